@@ -1,0 +1,42 @@
+# The README's quick start: `make demo` and `make test`. Each creates .venv on first use.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+STAMP_TEST := $(VENV)/.installed-test
+export MPLBACKEND := Agg
+
+.PHONY: demo test quick generated check-generated bench clean
+
+$(BIN)/python:
+	$(PY) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+
+$(STAMP): $(BIN)/python pyproject.toml setup.py
+	$(BIN)/pip install -q -e .
+	@touch $@
+
+$(STAMP_TEST): $(BIN)/python pyproject.toml setup.py
+	$(BIN)/pip install -q -e '.[test]'
+	@touch $@ $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/python -m afford.demo
+
+test: $(STAMP_TEST)
+	$(BIN)/python -m pytest -q -p no:cacheprovider
+
+quick: $(STAMP_TEST)
+	$(BIN)/python -m pytest -q -x -m "not slow" -p no:cacheprovider
+
+generated: $(STAMP)
+	for s in scenes/*.yaml scenes/*.afford; do [ -f "$$s" ] && $(BIN)/afford compile "$$s" || exit 1; done
+
+check-generated: $(STAMP)
+	for s in scenes/*.yaml scenes/*.afford; do [ -f "$$s" ] && $(BIN)/afford compile --check "$$s" || exit 1; done
+
+bench: $(STAMP)
+	$(BIN)/afford bench
+
+clean:
+	rm -rf $(VENV) build dist *.egg-info

@@ -1,0 +1,67 @@
+"""The `afford` command line: a thin layer over the library, one module per command.
+
+Exit codes: 0 success, 2 bad input (the message says where and what would be right),
+1 internal fault. Subcommands are imported only when run, so `afford --help` stays fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import click
+
+from afford.cli.common import run_guarded
+
+# command name -> "module:attribute" of a click command; one line per command module.
+COMMANDS = {
+    "compile": "afford.cli.compile:compile_command",
+    "check": "afford.cli.compile:check_command",
+    "fmt": "afford.cli.fmt:fmt_command",
+    "schema": "afford.cli.fmt:schema_command",
+}
+
+HELP = {
+    "compile": "Compile a scene into generated/<scene>/ (graph, supervisor).",
+    "check": "Validate scene files; write nothing.",
+    "fmt": "Print a scene in YAML or the .afford syntax.",
+    "schema": "Print the JSON Schema of the scene format.",
+    "viz": "Export the affordance graph or the supervisor FSM as a picture or data.",
+    "simulate": "Replay an operator recording through supervisor, fixtures and IK.",
+    "intent": "Make datasets, train and evaluate intention classifiers.",
+    "experiment": "Reproduce the paper's experiment on the simulated operator.",
+    "bench": "Measure compile, tick, IK and intention timings.",
+}
+
+
+class LazyGroup(click.Group):
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return list(COMMANDS)
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        target = COMMANDS.get(name)
+        if target is None:
+            return None
+        module, attr = target.split(":")
+        return getattr(importlib.import_module(module), attr)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        rows = [(name, HELP.get(name, "")) for name in COMMANDS]
+        with formatter.section("Commands"):
+            formatter.write_dl(rows)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="afford")
+def cli() -> None:
+    """afford: from a scene file to the supervisor of an assisted teleoperation system.
+
+    \b
+    Quick start:
+      afford compile scenes/kitchen.yaml        # writes generated/kitchen/
+      afford viz fsm export scenes/kitchen.yaml --format png -o fsm.png
+    """
+
+
+def main(argv: list[str] | None = None) -> None:
+    sys.exit(run_guarded(cli, argv))

@@ -1,0 +1,6 @@
+"""Bounds on untrusted scene files, so a hostile file costs little to reject."""
+
+MAX_FILE_BYTES = 1 << 20  # 1 MiB: a scene of thousands of objects fits well inside
+MAX_DEPTH = 32  # the format nests 6 deep; anything far deeper is not a scene
+MAX_NODES = 200_000  # nodes after alias expansion: stops "billion laughs" files
+MAX_NAME_LENGTH = 64
