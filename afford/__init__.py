@@ -1,0 +1,40 @@
+"""afford: from a declarative scene to the supervisor of an assisted teleoperation system.
+
+>>> import afford
+>>> scene = afford.load_scene("scenes/kitchen.yaml")          # doctest: +SKIP
+>>> graph = afford.build_graph(scene)                          # doctest: +SKIP
+>>> spec = afford.compile_supervisor(graph, scene)             # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+__version__ = "0.1.0"
+
+# Public names, imported on first use so that `import afford` stays light (no CasADi,
+# pinocchio or scikit-learn until a run-time name is touched).
+_EXPORTS = {
+    "AffordError": "afford.errors",
+    "InputError": "afford.errors",
+    "SceneError": "afford.errors",
+    "DataError": "afford.errors",
+    "IKError": "afford.errors",
+    "Diagnostic": "afford.errors",
+    "Span": "afford.errors",
+    "Scene": "afford.model",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'afford' has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)
+
+
+def __dir__() -> list[str]:
+    return __all__
