@@ -117,6 +117,25 @@ class ObjectState:
     actions: tuple[str, ...] = ()
     slots: tuple[Slot, ...] = ()
     span: Span | None = _nospan()
+    action_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Facet:
+    """What one graph node can do and have done to it: an object, or one state of it."""
+
+    id: str
+    object: str
+    state: str | None
+    actions: tuple[str, ...]
+    slots: tuple[Slot, ...]
+    action_spans: tuple[Span, ...] = ()
+
+    def slot(self, label: str) -> Slot | None:
+        for s in self.slots:
+            if s.label == label:
+                return s
+        return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,6 +147,7 @@ class SceneObject:
     states: tuple[ObjectState, ...] = ()
     initial: str | None = None
     span: Span | None = _nospan()
+    action_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
 
     @property
     def stateful(self) -> bool:
@@ -139,14 +159,18 @@ class SceneObject:
             return (self.name,)
         return tuple(node_id(self.name, s.name) for s in self.states)
 
-    def facets(self) -> tuple[tuple[str, str | None, tuple[str, ...], tuple[Slot, ...]], ...]:
-        """(node id, state, actions, slots) per graph node, shared fields merged into each state."""
+    def facets(self) -> tuple[Facet, ...]:
+        """One Facet per graph node, the shared actions and slots merged into each state."""
         if not self.states:
-            return ((self.name, None, self.actions, self.slots),)
-        return tuple(
-            (node_id(self.name, s.name), s.name, self.actions + s.actions, self.slots + s.slots)
-            for s in self.states
-        )
+            return (Facet(self.name, self.name, None, self.actions, self.slots, self.action_spans),)
+        return tuple(self._state_facet(s) for s in self.states)
+
+    def _state_facet(self, state: ObjectState) -> Facet:
+        pairs = dict(zip(self.actions, self.action_spans or (None,) * len(self.actions)))
+        for label, span in zip(state.actions, state.action_spans or (None,) * len(state.actions)):
+            pairs.setdefault(label, span)
+        spans = tuple(pairs.values()) if None not in pairs.values() else ()
+        return Facet(node_id(self.name, state.name), self.name, state.name, tuple(pairs), self.slots + state.slots, spans)
 
 
 @dataclass(frozen=True, slots=True)
@@ -155,6 +179,7 @@ class Robot:
     actions: tuple[str, ...]
     arm: str = "left"
     span: Span | None = _nospan()
+    action_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)

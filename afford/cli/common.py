@@ -9,7 +9,7 @@ import click
 
 from afford.errors import AffordError, CheckFailed, InputError, SceneError
 
-EXIT_OK, EXIT_FAULT, EXIT_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAULT, EXIT_INPUT, EXIT_STALE = 0, 1, 2, 3
 
 
 def print_warnings(diagnostics) -> None:
@@ -37,7 +37,7 @@ def run_guarded(cli: click.Command, argv: list[str] | None) -> int:
         return EXIT_INPUT
     except CheckFailed as e:
         click.echo(str(e), err=True)
-        return EXIT_INPUT
+        return EXIT_STALE
     except InputError as e:
         click.echo(f"error: {e}", err=True)
         return EXIT_INPUT
