@@ -1,0 +1,101 @@
+"""The JSON Schema of scene format 1, for editors; afford's own validator stays the authority."""
+
+from __future__ import annotations
+
+IDENT = {"type": "string", "pattern": "^[A-Za-z][A-Za-z0-9_]*$", "maxLength": 64}
+NUMBER = {"oneOf": [{"type": "number"}, {"type": "string", "pattern": r"^\s*-?[0-9.eE+-]+\s*(m|cm|mm|rad|deg)\s*$"}]}
+
+
+def _vec(n: int, description: str) -> dict:
+    return {"type": "array", "items": NUMBER, "minItems": n, "maxItems": n, "description": description}
+
+
+LABELS = {"type": "array", "items": IDENT, "description": "affordance labels"}
+APPROACH = {
+    "type": ["object", "null"],
+    "description": "an approach funnel (virtual fixture) in the object frame",
+    "additionalProperties": False,
+    "properties": {
+        "point": _vec(3, "the preferred grasp or contact point; default [0, 0, 0]"),
+        "axis": _vec(3, "approach direction, from the point towards the gripper; default [0, 0, 1]"),
+        "radius": {**NUMBER, "description": "lateral half-width; default 0.10 m"},
+        "depth": {**NUMBER, "description": "extent along the axis; default 0.40 m"},
+    },
+}
+REGION = {
+    "type": "object",
+    "description": "a rigid interaction region (a box) in the object frame",
+    "additionalProperties": False,
+    "required": ["center", "size"],
+    "properties": {"center": _vec(3, "box centre"), "size": _vec(3, "box sizes, all > 0")},
+}
+SLOT = {
+    "oneOf": [
+        IDENT,
+        {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["name"],
+            "properties": {"name": IDENT, "approach": APPROACH, "region": REGION},
+            "not": {"required": ["approach", "region"]},
+        },
+    ]
+}
+SLOTS = {"type": "array", "items": SLOT, "description": "what can be done to this object"}
+POSE = {
+    "type": "object",
+    "additionalProperties": False,
+    "properties": {
+        "position": _vec(3, "object frame origin in the robot base frame"),
+        "rpy": _vec(3, "roll, pitch, yaw"),
+        "quaternion": _vec(4, "x, y, z, w"),
+    },
+    "not": {"required": ["rpy", "quaternion"]},
+}
+STATE = {
+    "type": ["object", "null"],
+    "additionalProperties": False,
+    "properties": {"actions": LABELS, "slots": SLOTS},
+}
+OBJECT = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["name"],
+    "properties": {
+        "name": IDENT,
+        "pose": POSE,
+        "actions": LABELS,
+        "slots": SLOTS,
+        "states": {"type": "object", "minProperties": 1, "propertyNames": IDENT, "additionalProperties": STATE},
+        "initial": IDENT,
+    },
+    "dependentRequired": {"states": ["initial"], "initial": ["states"]},
+}
+
+
+def scene_schema() -> dict:
+    """The JSON Schema (draft 2020-12) of scene files, format 1."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "afford-scene-1",
+        "title": "afford scene, format 1",
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["afford", "scene", "robot", "objects"],
+        "properties": {
+            "afford": {"const": 1, "description": "format version"},
+            "scene": IDENT,
+            "units": {
+                "type": "object",
+                "additionalProperties": False,
+                "properties": {"length": {"enum": ["m", "cm", "mm"]}, "angle": {"enum": ["rad", "deg"]}},
+            },
+            "robot": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["name", "actions"],
+                "properties": {"name": IDENT, "arm": {"enum": ["left", "right"]}, "actions": {**LABELS, "minItems": 1}},
+            },
+            "objects": {"type": ["array", "null"], "items": OBJECT},
+        },
+    }
