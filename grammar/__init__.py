@@ -1,0 +1,1 @@
+"""The DSL grammar (`afford.lark`), shipped as the package `afford.grammar` (see setup.py)."""
