@@ -1,0 +1,305 @@
+"""`Supervisor`: one tick in (time, hand, gripper, poses, intention), state + command out.
+
+Per tick: the intention source sees the operator's reference; the event rules
+(afford.runtime.events) and the intention give at most one event, which the transitions
+Machine applies only when the current state allows it (refused events are counted); the
+state's fixture constrains the reference; the IK turns it into the next joint command,
+which is checked (finite, within position and speed limits) before it leaves. A bad sample
+(non-finite, wrong shape) holds the last safe command and changes nothing else.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from time import perf_counter_ns
+from types import MappingProxyType
+from typing import Any, Mapping
+
+import numpy as np
+from transitions import MachineError
+
+from afford.constraints import Constraint, Funnel, as_pose, from_spec
+from afford.errors import InputError
+from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
+from afford.runtime.intent import GeometricIntent, IntentSource
+from afford.runtime.load import load_spec
+from afford.runtime.machine import build_machine, parse_spec
+
+STAGES = ("intent", "fsm", "constraint", "ik")
+
+
+@dataclass(frozen=True, eq=False)
+class StepResult:
+    """What one tick gives.
+
+    Attributes:
+        state: the state after this tick's event.
+        reference: the operator's reference x̄_R [m, base].
+        constrained: the constrained reference x̃_R given to the IK [m, base].
+        q: the joint command (7,) [rad], the arm's next joint positions.
+        ee: the end effector's position at q [m, base].
+        intent: the intended target node this tick (source or caller), or None.
+        events: the events of this tick, applied or refused (`Event.applied`).
+        hold: True when the tick held the last command (bad sample or unsafe IK output).
+    """
+
+    state: str
+    reference: np.ndarray
+    constrained: np.ndarray
+    q: np.ndarray
+    ee: np.ndarray
+    intent: str | None
+    events: tuple[Event, ...]
+    hold: bool = False
+
+
+class _Model:
+    """The Machine's model: transitions keeps the current state in `state`."""
+
+    state: str
+
+
+class Supervisor:
+    """The run-time supervisor of one arm.
+
+    Args:
+        spec: the compiled supervisor dict (docs/artefacts.md), a SupervisorSpec, a Scene or
+            a path (see `afford.runtime.load.load_spec`).
+        arm: "left" or "right"; default the spec's arm.
+        ik: an object with ArmIK's interface; default `afford.ik.ArmIK(arm)`.
+        intent: an IntentSource; default `GeometricIntent` on this supervisor's candidates.
+        fixtures: False runs the state machine but passes the operator's reference through.
+        dt: control period [s] (100 Hz: Baxter's joint position mode).
+        law: the funnel law, "paper" (default) or "rim".
+        tolerances: thresholds of the event rules.
+        use_rows: also give the state's fixture to the QP as linear rows.
+        q0: initial joint positions (7,) [rad]; default the IK's neutral pose.
+        profile: record each stage's duration [ns] of the last tick in `timing`.
+    """
+
+    def __init__(self, spec: Any, arm: str | None = None, ik: Any = None,
+                 intent: IntentSource | None = None, fixtures: bool = True, dt: float = 0.01,
+                 law: str = "paper", tolerances: Tolerances = Tolerances(),
+                 use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
+        self.spec = parse_spec(load_spec(spec))
+        self.arm = arm or self.spec.arm
+        if self.arm not in ("left", "right"):
+            raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
+        if ik is None:
+            from afford.ik import ArmIK
+
+            ik = ArmIK(arm=self.arm)
+        self.ik, self.fixtures, self.dt, self.use_rows = ik, fixtures, float(dt), use_rows
+        self.profile, self.timing = profile, dict.fromkeys(STAGES, 0)
+        self._nominal: dict[str, np.ndarray] = {}
+        for o in self.spec.objects:
+            pose = np.eye(4)
+            pose[:3, :3] = np.asarray(o.get("rotation", np.eye(3)), dtype=float)
+            pose[:3, 3] = np.asarray(o["position"], dtype=float)
+            self._nominal[str(o["id"])] = pose
+        self._base: dict[str, Constraint] = {
+            name: from_spec(s.constraint, law=law)
+            for name, s in self.spec.states.items() if s.constraint is not None
+        }
+        self._allowed = {n: frozenset(v) for n, v in self.spec.intents.items()}
+        self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
+        self.detector = EventDetector(tolerances)
+        self.model = _Model()
+        self.machine = build_machine(self.spec, self.model)
+        self._q0 = np.array(ik.q_neutral if q0 is None else q0, dtype=float)
+        self.reset()
+
+    @classmethod
+    def from_scene(cls, path_or_scene: Any, **kwargs: Any) -> "Supervisor":
+        """A supervisor compiled from a scene (file or Scene) or read from compiled artefacts."""
+        return cls(load_spec(path_or_scene), **kwargs)
+
+    # -- state ---------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """Back to the initial state, nominal poses, q0; counters cleared."""
+        self.machine.set_state(self.spec.initial, self.model)
+        self._poses = {k: v.copy() for k, v in self._nominal.items()}
+        self._positions = {k: v[:3, 3].copy() for k, v in self._poses.items()}
+        self.objects = MappingProxyType(self._positions)
+        self._placed: dict[str, Constraint] = dict(self._base)
+        self.held_offset = np.zeros(3)
+        self._cands: dict[str, Constraint] | None = None
+        self.q = self._q0.copy()
+        self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
+        self._ref, self._cref = self.ee.copy(), self.ee.copy()
+        self._was_closed = False
+        self._intent: str | None = None
+        self.refused = 0
+        self.holds = 0
+        self.entered: list[tuple[float, str]] = [(0.0, self.spec.initial)]
+        self.intent_source.reset()
+        self._enter(self.ee)
+
+    @property
+    def state(self) -> str:
+        return self.model.state
+
+    @property
+    def constraint(self) -> Constraint | None:
+        """The current state's fixture as applied (re-placed, shifted to the held point)."""
+        return self._current
+
+    def _effective(self, name: str) -> Constraint | None:
+        c = self._placed.get(name)
+        if c is not None and self.spec.states[name].kind == "interaction":
+            # The controlled point is the held object's frame origin: the fixture acts on
+            # (gripper - held_offset), i.e. it is translated by held_offset for the gripper.
+            c = c.shifted(self.held_offset)
+        return c
+
+    def _enter(self, ref: np.ndarray) -> None:
+        self._current = self._effective(self.state)
+        self._rot = _orientation(self._current)
+        self.detector.enter(self._current, ref)
+        self._cands = None
+
+    def candidates(self) -> Mapping[str, Constraint]:
+        """Target node -> the fixture that intending it would switch on, from this state."""
+        if self._cands is None:
+            self._cands = {}
+            for target, dest in self.spec.intents[self.state].items():
+                c = self._effective(dest)
+                if c is not None:
+                    self._cands[target] = c
+        return self._cands
+
+    def update_poses(self, poses: Mapping[str, Any]) -> None:
+        """Observed object poses (node id -> position (3,) or 4x4) replace the current ones."""
+        for node, pose in poses.items():
+            if node not in self._poses:
+                raise InputError(f"unknown object node {node!r} in the observed poses")
+            try:
+                a = np.asarray(pose, dtype=float)
+                if a.shape == (3,):
+                    p = self._poses[node].copy()
+                    p[:3, 3] = a
+                    a = p
+                a = as_pose(a)
+            except ValueError as e:
+                raise InputError(f"pose of {node!r}: {e}") from None
+            if not np.all(np.isfinite(a)):
+                raise InputError(f"pose of {node!r} is not finite")
+            self._poses[node] = a
+            self._positions[node] = a[:3, 3].copy()
+            for name, c in self._base.items():
+                if c.node == node:
+                    self._placed[name] = c.placed(a)
+        self._current = self._effective(self.state)
+        self._rot = _orientation(self._current)
+        self._cands = None
+
+    # -- the tick ------------------------------------------------------------------------
+
+    def step(self, t: float, hand: Any, gripper: float, poses: Mapping[str, Any] | None = None,
+             intent: str | None = None) -> StepResult:
+        """One control tick.
+
+        Args:
+            t: time [s].
+            hand: the operator's reference x̄_R (3,) [m, base].
+            gripper: 0 open .. 1 closed.
+            poses: observed object poses, node id -> position (3,) or 4x4 (base <- object).
+            intent: an intended target node that overrides the intention source.
+
+        Returns:
+            The StepResult; on a bad sample, the last command held (`hold=True`).
+        """
+        t0 = perf_counter_ns()
+        x = np.asarray(hand, dtype=float)
+        g = float(gripper) if gripper is not None else math.nan
+        if x.shape != (3,) or not (math.isfinite(x[0]) and math.isfinite(x[1])
+                                   and math.isfinite(x[2]) and math.isfinite(g)):
+            return self._hold(Event("gap", reason="bad sample"))
+        if poses:
+            self.update_poses(poses)
+        closed = g >= CLOSED
+        allowed = self._allowed[self.state]
+        predicted = self.intent_source.update(t, x, self.objects, allowed)
+        want = intent if intent is not None else predicted
+        t1 = perf_counter_ns()
+        events = self._events(t, x, closed, want, allowed)
+        self._was_closed = closed
+        t2 = perf_counter_ns()
+        c = self._current
+        cref = c.apply(x) if (self.fixtures and c is not None) else x.copy()
+        t3 = perf_counter_ns()
+        rows = c.rows(cref) if (self.use_rows and self.fixtures and c is not None) else None
+        rot = self._rot if self.fixtures else None
+        q = self.ik.step(self.q, cref, rot, self.dt, rows)
+        if not self._safe(q):
+            self.holds += 1
+            events = events + (Event("hold", reason="unsafe IK output"),)
+            q = self.q
+        else:
+            self.q = np.array(q, dtype=float)
+        self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
+        t4 = perf_counter_ns()
+        if self.profile:
+            self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
+        self._ref, self._cref, self._intent = x, cref, want
+        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, events)
+
+    def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
+                allowed: frozenset[str]) -> tuple[Event, ...]:
+        kind = self.spec.states[self.state].kind
+        ev = self.detector.detect(kind, self._current, x, self.ee, closed, self._was_closed)
+        if ev is None and want is not None:
+            if want in allowed:
+                ev = Event("intend", want)
+            elif want != self.spec.states[self.state].target:
+                self.refused += 1
+                return (Event("intend", want, "not allowed in " + self.state, applied=False),)
+        if ev is None:
+            return ()
+        return (self.fire(ev, t, x),)
+
+    def fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
+        """Offer an event to the machine; apply it if the state allows it, else count it."""
+        before = self.state
+        try:
+            ok = self.model.trigger(ev.trigger, target_node=ev.target)
+        except MachineError:
+            ok = False
+        if not ok:
+            self.refused += 1
+            return Event(ev.trigger, ev.target, ev.reason or "not allowed in " + before, False)
+        info = self.spec.states[self.state]
+        if ev.trigger == "grasp" and info.object in self._positions:
+            self.held_offset = self.ee - self._positions[info.object]
+        elif ev.trigger == "release":
+            self.held_offset = np.zeros(3)
+        self.entered.append((float(t), self.state))
+        self._enter(self._ref if ref is None else ref)
+        return ev
+
+    def _safe(self, q: Any) -> bool:
+        q = np.asarray(q, dtype=float)
+        if q.shape != self.q.shape or not np.all(np.isfinite(q)):
+            return False
+        ik, eps = self.ik, 1e-9
+        if np.any(q < ik.lower - eps) or np.any(q > ik.upper + eps):
+            return False
+        return bool(np.all(np.abs(q - self.q) <= ik.vmax * self.dt * (1 + 1e-6) + eps))
+
+    def _hold(self, ev: Event) -> StepResult:
+        self.holds += 1
+        return StepResult(self.state, self._ref.copy(), self._cref.copy(), self.q.copy(),
+                          self.ee.copy(), None, (ev,), hold=True)
+
+
+def _orientation(c: Constraint | None) -> np.ndarray | None:
+    """Fingers along -axis in funnel states (PAPER.md §6); None (the IK's nominal) elsewhere."""
+    if not isinstance(c, Funnel):
+        return None
+    try:
+        from afford.ik.kinematics import approach_rotation
+    except ImportError:  # an IK without the helper: keep its nominal orientation
+        return None
+    return approach_rotation(c.axis)

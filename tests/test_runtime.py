@@ -1,0 +1,263 @@
+"""The run-time supervisor: machine from the spec, events, intention, fixtures, safety.
+
+A point-mass stand-in replaces the Baxter IK here (joints 0-2 are the end effector's
+position), so these tests exercise the supervisor's logic alone; tests/test_simulate.py
+runs the real IK.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import afford
+from afford.errors import InputError
+from afford.runtime import Event, GeometricIntent, IntentSource, Supervisor
+from afford.runtime.machine import parse_spec
+from afford.errors import DataError
+
+
+class PointIK:
+    """Joints 0-2 are x, y, z [m]; each moves at most vmax·dt towards the target."""
+
+    joint_names = [f"j{i}" for i in range(7)]
+    lower, upper = np.full(7, -5.0), np.full(7, 5.0)
+    vmax = np.full(7, 2.0)
+    q_neutral = np.array([0.55, 0.10, 0.20, 0, 0, 0, 0])
+
+    def fk(self, q):
+        return np.array(q[:3], dtype=float), np.eye(3)
+
+    def step(self, q, p_target, R_target=None, dt=0.01, rows=None):
+        q = np.array(q, dtype=float)
+        q[:3] += np.clip(np.asarray(p_target) - q[:3], -self.vmax[:3] * dt, self.vmax[:3] * dt)
+        return q
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    scene = afford.load_scene("scenes/kitchen.yaml")
+    return afford.compile_supervisor(afford.build_graph(scene), scene).to_dict()
+
+
+def path(*legs):
+    """Hand samples at 100 Hz: legs of (to [m], duration [s], gripper), linear in between."""
+    x = np.array(PointIK.q_neutral[:3])
+    out = []
+    for to, dur, g in legs:
+        to = np.asarray(to, dtype=float)
+        n = max(1, int(round(dur / 0.01)))
+        for i in range(1, n + 1):
+            out.append((x + (to - x) * i / n, g))
+        x = to
+    return out
+
+
+def run(sup, samples, **kw):
+    results = [sup.step(i * 0.01, x, g, **kw) for i, (x, g) in enumerate(samples)]
+    return results, [s for _, s in sup.entered]
+
+
+LID_ABOVE, LID_GRASP = [0.70, -0.05, 0.30], [0.70, -0.05, -0.01]
+POT_ABOVE, POT_COVER = [0.80, 0.25, 0.34], [0.80, 0.25, 0.11]  # the lid's origin 4 cm below
+
+
+def kitchen_task():
+    return path(
+        (LID_ABOVE, 1.0, 0), ([0.72, -0.04, 0.02], 1.0, 0), (LID_GRASP, 0.3, 0), (LID_GRASP, 0.2, 0),
+        (LID_GRASP, 0.2, 1), (LID_ABOVE, 1.0, 1), (POT_ABOVE, 1.0, 1), (POT_COVER, 1.0, 1),
+        (POT_COVER, 0.2, 1), (POT_COVER, 0.2, 0), ([0.80, 0.25, 0.45], 0.5, 0),
+        ([0.55, 0.10, 0.20], 1.0, 0),
+    )
+
+
+def test_kitchen_sequence_with_the_geometric_intent(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    results, states = run(sup, kitchen_task())
+    assert states == ["FREE_MOTION", "ACTION(lid)", "FREE_MOTION(lid)", "INTERACTION(lid, pot)",
+                      "FREE_MOTION(lid)", "FREE_MOTION"]
+    assert sup.refused == 0
+    # in ACTION(lid) the constrained reference ends on the axis at the grasp point
+    in_action = [r for r in results if r.state == "ACTION(lid)"]
+    assert np.allclose(in_action[-1].constrained, LID_GRASP, atol=1e-9)
+    # the lid's origin (4 cm under the gripper at the grasp) is the controlled point: the
+    # gripper's constrained reference ends 4 cm above the pot's cover point
+    in_cover = [r for r in results if r.state == "INTERACTION(lid, pot)"]
+    assert np.allclose(in_cover[-1].constrained, POT_COVER, atol=1e-6)
+    assert np.allclose(sup.held_offset, 0.0)  # released
+    dones = [e for r in results for e in r.events if e.trigger == "done"]
+    assert [e.reason for e in dones] == ["complete"]
+
+
+def test_constraint_acts_in_action_states_only(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    for r in map(lambda s: s, run(sup, kitchen_task())[0]):
+        kind = sup.spec.states[r.state].kind
+        if kind in ("free_motion", "holding"):
+            assert np.array_equal(r.constrained, r.reference)
+
+
+def test_no_fixture_runs_the_machine_but_passes_the_reference(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK(), fixtures=False)
+    task = path((LID_ABOVE, 1.0, 0), ([0.72, -0.04, -0.01], 1.0, 0), ([0.72, -0.04, -0.01], 0.3, 0),
+                ([0.72, -0.04, -0.01], 0.2, 1))
+    results, states = run(sup, task)
+    assert "ACTION(lid)" in states
+    assert all(np.array_equal(r.constrained, r.reference) for r in results)
+
+
+def test_wrong_goal_is_left_and_the_right_one_taken(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    # the caller (a classifier) says scoop at the start; the operator heads for the lid
+    first = sup.step(0.0, PointIK.q_neutral[:3], 0, intent="scoop")
+    assert first.state == "ACTION(scoop)" and first.events == (Event("intend", "scoop"),)
+    results, states = run(sup, path((LID_ABOVE, 1.0, 0), (LID_GRASP, 1.0, 0)))
+    assert states[:4] == ["FREE_MOTION", "ACTION(scoop)", "FREE_MOTION", "ACTION(lid)"]
+    leave = [e for r in results for e in r.events if e.trigger == "leave"]
+    assert len(leave) == 1
+
+
+def test_leaving_the_funnel_laterally(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    _, states = run(sup, path((LID_ABOVE, 1.0, 0), ([0.70, -0.05, 0.15], 0.5, 0),
+                              ([0.70, -0.30, 0.15], 0.5, 0)))
+    assert states == ["FREE_MOTION", "ACTION(lid)", "FREE_MOTION"]
+    assert sup.constraint is None
+
+
+def test_events_the_state_does_not_allow_are_refused(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    r = sup.step(0.0, [0.6, 0.0, 0.3], 0, intent="pot")  # pot takes no grasp: not from FREE_MOTION
+    assert r.state == "FREE_MOTION" and not r.events[0].applied and sup.refused == 1
+    ev = sup.fire(Event("grasp"), 0.01)
+    assert not ev.applied and sup.refused == 2 and sup.state == "FREE_MOTION"
+    # closing the gripper far from the grasp point, in ACTION(lid): no grasp
+    sup.step(0.02, [0.6, 0.0, 0.3], 0, intent="lid")
+    r = sup.step(0.03, [0.75, -0.05, 0.3], 1)
+    assert r.state == "ACTION(lid)" and not any(e.trigger == "grasp" for e in r.events)
+
+
+def test_observed_pose_moves_the_funnel(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    sup.step(0.0, [0.6, 0.0, 0.3], 0, poses={"lid": [0.60, 0.05, -0.05]}, intent="lid")
+    r = sup.step(0.01, [0.62, 0.05, -0.01], 0)  # z = 0 of the moved funnel: onto its point
+    assert r.state == "ACTION(lid)"
+    assert np.allclose(r.constrained, [0.60, 0.05, -0.01], atol=1e-9)
+    assert np.allclose(sup.objects["lid"], [0.60, 0.05, -0.05])
+    tilted = np.eye(4)
+    tilted[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]  # lid on its side: axis along -y
+    tilted[:3, 3] = [0.6, 0.05, 0.1]
+    sup.update_poses({"lid": tilted})
+    assert np.allclose(sup.constraint.axis, [0, -1, 0]) and np.allclose(sup.constraint.point, [0.6, 0.01, 0.1])
+    with pytest.raises(InputError):
+        sup.update_poses({"table": [0, 0, 0]})
+
+
+def test_region_interaction_locks_to_the_box(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    scoop_grasp = [0.65, 0.35, -0.02]
+    run(sup, path(([0.65, 0.35, 0.25], 1.0, 0), (scoop_grasp, 1.0, 0), (scoop_grasp, 0.2, 0),
+                  (scoop_grasp, 0.1, 1), ([0.60, 0.40, 0.30], 1.0, 1)))
+    assert sup.state == "FREE_MOTION(scoop)"
+    # towards the region (centre 0.11 m up; the scoop's origin is 3 cm under the gripper)
+    results, _ = run(sup, path(([0.80, 0.25, 0.20], 0.6, 1), ([0.86, 0.25, 0.14], 0.3, 1)))
+    assert sup.state == "INTERACTION(scoop, pot)"
+    box = sup.constraint
+    assert all(box.at_goal(r.constrained, 1e-9) for r in results if r.state == sup.state)
+    r = sup.step(10.0, [0.95, 0.25, 0.14], 1)  # beyond the box: held at its wall
+    assert math.isclose(r.constrained[0], 0.80 + 0.06, abs_tol=1e-9)
+    r = sup.step(10.01, [1.2, 0.25, 0.14], 1)  # far beyond the margin: done (left)
+    assert r.state == "FREE_MOTION(scoop)" and r.events[0].reason == "left"
+
+
+def test_opening_away_from_the_goal_abandons_the_interaction(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    run(sup, path((LID_ABOVE, 1.0, 0), (LID_GRASP, 1.0, 0), (LID_GRASP, 0.2, 0), (LID_GRASP, 0.1, 1),
+                  (POT_ABOVE, 1.0, 1), ([0.8, 0.25, 0.25], 0.5, 1)))
+    assert sup.state == "INTERACTION(lid, pot)"
+    r = sup.step(5.0, [0.8, 0.25, 0.25], 0)
+    assert r.state == "FREE_MOTION(lid)" and r.events[0].reason == "abandoned"
+    r = sup.step(5.01, [0.8, 0.25, 0.25], 0)
+    assert r.state == "FREE_MOTION" and r.events[0].trigger == "release"
+
+
+def test_a_bad_sample_holds_the_last_command(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    good = sup.step(0.0, [0.6, 0.1, 0.2], 0)
+    for bad in ([math.nan, 0, 0], [0, 0], [0.6, math.inf, 0.2]):
+        r = sup.step(0.01, bad, 0)
+        assert r.hold and np.array_equal(r.q, good.q) and r.state == good.state
+        assert all(np.isfinite(r.reference)) and all(np.isfinite(r.constrained))
+    assert sup.step(0.02, [0.6, 0.1, 0.2], math.nan).hold
+
+
+class UnsafeIK(PointIK):
+    def step(self, q, p_target, R_target=None, dt=0.01, rows=None):
+        return np.full(7, math.nan)
+
+
+def test_an_unsafe_ik_output_never_leaves(kitchen):
+    sup = Supervisor(kitchen, ik=UnsafeIK())
+    r = sup.step(0.0, [0.6, 0.1, 0.2], 0)
+    assert r.hold is False and np.array_equal(r.q, PointIK.q_neutral)
+    assert any(e.trigger == "hold" for e in r.events) and sup.holds == 1
+
+
+class Scripted:
+    """An IntentSource that names a fixed target from a given time on."""
+
+    def __init__(self, t0, target):
+        self.t0, self.target, self.calls = t0, target, 0
+
+    def reset(self):
+        self.calls = 0
+
+    def update(self, t, position, objects, allowed):
+        self.calls += 1
+        assert isinstance(allowed, frozenset) and set(objects) == {"pot", "lid", "scoop"}
+        return self.target if t >= self.t0 and self.target in allowed else None
+
+
+def test_a_pluggable_source_is_called_every_tick(kitchen):
+    src = Scripted(0.05, "lid")
+    assert isinstance(src, IntentSource)
+    sup = Supervisor(kitchen, ik=PointIK(), intent=src)
+    results, states = run(sup, path(([0.6, 0.1, 0.2], 0.1, 0)))
+    assert src.calls == len(results) and states == ["FREE_MOTION", "ACTION(lid)"]
+    assert results[5].intent == "lid" and results[4].intent is None
+
+
+def test_geometric_intent_needs_heading_in():
+    g = GeometricIntent()
+    objects = {"lid": np.array([0.7, 0.0, 0.0])}
+    allowed = frozenset({"lid"})
+    # inside the default funnel but moving up: no intention; moving down: the lid
+    assert [g.update(i * 0.01, [0.7, 0.0, 0.2 + 0.003 * i], objects, allowed) for i in range(10)][-1] is None
+    g.reset()
+    assert [g.update(i * 0.01, [0.7, 0.0, 0.3 - 0.003 * i], objects, allowed) for i in range(10)][-1] == "lid"
+    assert g.update(1.0, [0.7, 0.0, 0.1], objects, frozenset()) is None
+
+
+def test_malformed_specs_are_data_errors(kitchen):
+    broken = dict(kitchen, initial="NOWHERE")
+    with pytest.raises(DataError, match="initial"):
+        parse_spec(broken)
+    broken = dict(kitchen, transitions=[{"trigger": "jump", "source": "FREE_MOTION", "dest": "FREE_MOTION"}])
+    with pytest.raises(DataError, match="trigger"):
+        parse_spec(broken)
+    states = kitchen["states"] + [kitchen["states"][0]]
+    with pytest.raises(DataError, match="twice"):
+        parse_spec(dict(kitchen, states=states))
+
+
+def test_names_are_data_not_code(kitchen):
+    spec = {"format": 1, "initial": "FREE_MOTION", "objects": [], "states": [
+        {"name": "FREE_MOTION", "kind": "free_motion"},
+        {"name": "ACTION(__import__('os').system('x'))", "kind": "action",
+         "target": "__import__('os').system('x')", "constraint": None}],
+        "transitions": [{"trigger": "intend", "source": "FREE_MOTION",
+                         "dest": "ACTION(__import__('os').system('x'))",
+                         "target": "__import__('os').system('x')"}]}
+    sup = Supervisor(spec, ik=PointIK())
+    r = sup.step(0.0, [0.6, 0, 0.2], 0, intent="__import__('os').system('x')")
+    assert r.state == "ACTION(__import__('os').system('x'))"
