@@ -110,7 +110,10 @@ def syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, filename: str)
         tok = exc.token
         expected = describe_expected(accepted(exc))
         if tok.type == "$END":
-            line, col = _end_of(text)
+            # Just after the last token, where the missing text belongs.
+            line, col = getattr(tok, "end_line", None), getattr(tok, "end_column", None)
+            if not line or not col:
+                line, col = _end_of(text)
             return Diagnostic(Span(filename, line, col), f"expected {expected}, found the end of the file")
         message = f"expected {expected}, found {_show(str(tok))}"
         return Diagnostic(Span(filename, exc.line, exc.column), message)
