@@ -1,0 +1,151 @@
+"""The dataset format of INTERFACES.md: a folder of trial files `*.json`, read and written.
+
+A trial: `{"target": NAME, "objects": {NAME: [x, y, z], ...}, "t": [...], "x": [[x, y, z], ...]}`
+(robot base frame [m], time [s]); an optional `"meta"` object is kept but never needed.
+Reading checks every file and raises DataError naming it and what is wrong.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from afford.errors import DataError
+from afford.limits import MAX_NAME_LENGTH
+
+MAX_TRIAL_BYTES = 32 << 20  # 32 MiB: an hour at 1 kHz fits
+MAX_SAMPLES = 1_000_000
+MAX_OBJECTS = 1000
+MAX_TRIALS = 200_000
+MAX_COORD = 1e3  # [m] a hand or object further than a kilometre is not data
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One reach: the target's name, the objects (names and positions), and the samples."""
+
+    target: str
+    names: tuple[str, ...]
+    objects: np.ndarray  # (n, 3) [m]
+    t: np.ndarray  # (m,) [s], strictly increasing
+    x: np.ndarray  # (m, 3) [m]
+    meta: dict = field(default_factory=dict, compare=False)
+    source: str = ""
+
+    @property
+    def label(self) -> int:
+        return self.names.index(self.target)
+
+    def to_json(self) -> dict:
+        out = {
+            "target": self.target,
+            "objects": {n: [round(float(c), 6) for c in p] for n, p in zip(self.names, self.objects)},
+            "t": [round(float(v), 6) for v in self.t],
+            "x": [[round(float(c), 6) for c in p] for p in self.x],
+        }
+        if self.meta:
+            out["meta"] = self.meta
+        return out
+
+
+def _fail(path: str, msg: str) -> DataError:
+    return DataError(msg, file=path)
+
+
+def _point(v, path: str, what: str) -> list[float]:
+    if not isinstance(v, list) or len(v) != 3:
+        raise _fail(path, f"{what} must be a list [x, y, z]")
+    out = []
+    for c in v:
+        if isinstance(c, bool) or not isinstance(c, (int, float)):
+            raise _fail(path, f"{what} has a non-number {c!r}")
+        if not math.isfinite(c) or abs(c) > MAX_COORD:
+            raise _fail(path, f"{what} has a non-finite or absurd value {c!r}")
+        out.append(float(c))
+    return out
+
+
+def trial_from_json(data, path: str = "<trial>") -> Trial:
+    """Validate one trial's decoded JSON; DataError naming `path` and the problem."""
+    if not isinstance(data, dict):
+        raise _fail(path, "a trial must be a JSON object")
+    for key in ("target", "objects", "t", "x"):
+        if key not in data:
+            raise _fail(path, f"missing key {key!r}")
+    objs = data["objects"]
+    if not isinstance(objs, dict) or not objs:
+        raise _fail(path, "'objects' must be a non-empty object {name: [x, y, z]}")
+    if len(objs) > MAX_OBJECTS:
+        raise _fail(path, f"too many objects ({len(objs)} > {MAX_OBJECTS})")
+    for name in objs:
+        if not name or len(name) > MAX_NAME_LENGTH:
+            raise _fail(path, f"object name {name[:80]!r} is empty or longer than {MAX_NAME_LENGTH}")
+    target = data["target"]
+    if not isinstance(target, str) or target not in objs:
+        raise _fail(path, f"target {str(target)[:80]!r} is not among the objects {sorted(objs)[:10]}")
+    t, x = data["t"], data["x"]
+    if not isinstance(t, list) or not isinstance(x, list):
+        raise _fail(path, "'t' and 'x' must be lists")
+    if len(t) != len(x):
+        raise _fail(path, f"'t' has {len(t)} samples but 'x' has {len(x)}")
+    if len(t) < 2:
+        raise _fail(path, "a trial needs at least 2 samples")
+    if len(t) > MAX_SAMPLES:
+        raise _fail(path, f"too many samples ({len(t)} > {MAX_SAMPLES})")
+    for i, v in enumerate(t):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise _fail(path, f"t[{i}] is not a finite number: {v!r}")
+    tt = np.asarray(t, float)
+    bad = np.nonzero(np.diff(tt) <= 0)[0]
+    if len(bad):
+        raise _fail(path, f"t is not strictly increasing at index {int(bad[0]) + 1}")
+    xx = np.array([_point(p, path, f"x[{i}]") for i, p in enumerate(x)])
+    names = tuple(objs)
+    pts = np.array([_point(objs[n], path, f"object {n!r}") for n in names])
+    meta = data.get("meta") if isinstance(data.get("meta"), dict) else {}
+    return Trial(target, names, pts, tt, xx, meta, path)
+
+
+def read_trial(path: str | Path) -> Trial:
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_TRIAL_BYTES:
+            raise _fail(str(p), f"file too large ({size} bytes > {MAX_TRIAL_BYTES})")
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise _fail(str(p), f"cannot read: {e}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise DataError(f"invalid JSON: {e.msg}", file=str(p), line=e.lineno, col=e.colno) from None
+    return trial_from_json(data, str(p))
+
+
+def read_dataset(folder: str | Path) -> list[Trial]:
+    """Every `*.json` trial in `folder` (sorted by file name); DataError if none or one is bad."""
+    d = Path(folder)
+    if not d.is_dir():
+        raise DataError("not a dataset folder", file=str(d))
+    files = sorted(d.glob("*.json"))
+    if not files:
+        raise DataError("no trial files (*.json) in the dataset folder", file=str(d))
+    if len(files) > MAX_TRIALS:
+        raise DataError(f"too many trials ({len(files)} > {MAX_TRIALS})", file=str(d))
+    return [read_trial(f) for f in files]
+
+
+def write_dataset(folder: str | Path, trials) -> list[Path]:
+    """Write trials as `trial_00000.json`, ... (deterministic bytes for the same trials)."""
+    d = Path(folder)
+    d.mkdir(parents=True, exist_ok=True)
+    out = []
+    for i, tr in enumerate(trials):
+        p = d / f"trial_{i:05d}.json"
+        p.write_text(json.dumps(tr.to_json(), separators=(",", ":")) + "\n", encoding="utf-8")
+        out.append(p)
+    return out

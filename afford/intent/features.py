@@ -1,0 +1,148 @@
+"""Per-object features of the hand's motion: the paper's eq. 5, and the history they need.
+
+Eq. 5, per object i: d_i = |x_Oi − x_R| [m], ḋ_i = −v_R · s_i [m/s] with the line of sight
+s_i = (x_Oi − x_R)/d_i, and θ_i = acos(v_R · s_i / |v_R|) [rad].
+
+θ at low speed: the direction of a near-zero velocity estimate is noise, so cos θ is shrunk
+towards 0 (θ towards π/2, "no information") by w = |v|² / (|v|² + v0²): θ = acos(w cos θ).
+A stationary hand has θ_i = π/2 and ḋ_i = 0 for every object. An object at the hand
+(d_i = 0) has no line of sight: ḋ_i = 0, θ_i = π/2.
+
+`Kinematics` keeps what the history features need: the filtered hand (velocity.HandFilter),
+the rest point S where the current movement started, and the path length L since then.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from afford.intent.velocity import FilterParams, HandFilter
+
+V0 = 0.05  # [m/s] speed below which a velocity's direction is mostly noise (filter σ_v at rest)
+REST_SPEED = 0.08  # [m/s] the hand counts as resting below this speed ...
+REST_TIME = 0.2  # [s] ... held this long: S is then moved to the hand
+
+
+def eq5(p: np.ndarray, v: np.ndarray, objects: np.ndarray, v0: float = V0):
+    """The paper's eq. 5 features for a hand at p [m] moving at v [m/s].
+
+    Args:
+        p: hand position, shape (3,) [m].
+        v: hand velocity, shape (3,) [m/s].
+        objects: object positions, shape (n, 3) [m].
+        v0: speed scale of the low-speed definition of θ [m/s].
+
+    Returns:
+        (d [m], ddot [m/s], theta [rad]), each of shape (n,).
+    """
+    diff = objects - p
+    d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    safe = np.where(d > 1e-9, d, 1.0)
+    s = diff / safe[:, None]
+    s[d <= 1e-9] = 0.0
+    vs = s @ v
+    ddot = -vs
+    u2 = float(v @ v)
+    if u2 <= 0.0:
+        return d, ddot, np.full(len(d), math.pi / 2)
+    w = u2 / (u2 + v0 * v0)
+    cos = np.clip(w * vs / math.sqrt(u2), -1.0, 1.0)
+    return d, ddot, np.arccos(cos)
+
+
+class Kinematics:
+    """The hand's filtered state and its current movement's start (S) and path length (L)."""
+
+    def __init__(self, params: FilterParams | None = None):
+        self.filter = HandFilter(params)
+        self.reset()
+
+    def reset(self) -> None:
+        self.filter.reset()
+        self.start = np.zeros(3)
+        self.path = 0.0  # [m] travelled since S
+        self.rest_since: float | None = None
+        self.moving_for = 0.0  # [s] since S was last set
+
+    def update(self, t: float, x) -> None:
+        f = self.filter
+        t_prev = f.t
+        f.update(t, x)
+        if f.restarted:  # (re)started: the hand is the start
+            self.start = np.array(f.pos)
+            self.path, self.rest_since, self.moving_for = 0.0, t, 0.0
+            return
+        dt = t - t_prev
+        if dt <= 0.0:
+            return
+        speed = f.speed
+        if speed < REST_SPEED:
+            if self.rest_since is None:
+                self.rest_since = t
+            if t - self.rest_since >= REST_TIME:
+                self.start = np.array(f.pos)
+                self.path, self.moving_for = 0.0, 0.0
+                return
+        else:
+            self.rest_since = None
+        self.path += speed * dt
+        self.moving_for += dt
+
+    @property
+    def pos(self) -> np.ndarray:
+        return np.array(self.filter.pos)
+
+    @property
+    def vel(self) -> np.ndarray:
+        return np.array(self.filter.vel)
+
+
+# Names of the default model's per-object features, in order (see object_features).
+FEATURES = (
+    "cos", "ddot", "d", "d_rel", "excess", "excess_rel", "excess_norm", "progress",
+    "miss", "miss_rel", "cos_rel", "heading", "heading_rel", "speed",
+)
+
+
+def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | None = None,
+                    k: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Per-object features for the default model, shape (n, len(FEATURES)), and the heading.
+
+    Each row depends only on that object and the hand, plus contrasts with the best other
+    object (so one scorer, shared by all objects, sees the competition):
+
+    cos: w cos θ_i; ddot: ḋ_i [m/s]; d: d_i [m]; d_rel: d_i − min d [m];
+    excess: L + d_i − |S − x_Oi| [m], the extra length of going to i via the hand (the
+    minimum-cost predictor's cost); excess_rel: minus the smallest; excess_norm: excess /
+    (L + 2 cm); progress: (|S − x_Oi| − d_i) / |S − x_Oi|; miss: w d_i sin θ_i [m], how far
+    the velocity ray passes from i; miss_rel; cos_rel: max cos − cos_i; heading: the running
+    mean of cos, heading ← heading + k (cos − heading) (kept by the caller: pass None, or
+    the previous heading and the step's k = dt/(τ + dt)); heading_rel; speed: |v| [m/s].
+    """
+    p, v = kin.pos, kin.vel
+    d, ddot, theta = eq5(p, v, objects)
+    u = float(np.linalg.norm(v))
+    w = u * u / (u * u + V0 * V0)
+    cos = np.cos(theta)
+    heading = cos.copy() if heading is None or len(heading) != len(d) else heading + k * (cos - heading)
+    d0 = np.linalg.norm(objects - kin.start, axis=1)
+    excess = kin.path + d - d0
+    miss = w * d * np.sin(theta)
+    out = np.empty((len(d), len(FEATURES)))
+    out[:, 0] = cos
+    out[:, 1] = ddot
+    out[:, 2] = d
+    out[:, 3] = d - d.min()
+    out[:, 4] = excess
+    out[:, 5] = excess - excess.min()
+    out[:, 6] = excess / (kin.path + 0.02)
+    out[:, 7] = (d0 - d) / np.maximum(d0, 1e-3)
+    out[:, 8] = miss
+    out[:, 9] = miss - miss.min()
+    out[:, 10] = cos.max() - cos
+    out[:, 11] = heading
+    out[:, 12] = heading.max() - heading
+    out[:, 13] = u
+    return out, heading

@@ -1,0 +1,105 @@
+"""Scene layouts for simulated datasets, and the trials an operator makes in them.
+
+Robot base frame of PAPER.md: objects on a table around x 0.55-0.85, y −0.35..0.35,
+z −0.05; the hand rests in front of the robot around x 0.4-0.5, z 0.1-0.2; every object
+0.25-0.45 m from the hand's rest (brief). A fraction `hard` of layouts places one object
+nearly behind another along the line of sight from the hand (within 10°), the case where
+only the reach's extent, not its direction, tells them apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from afford.intent.dataset import Trial
+from afford.intent.operator import OPERATORS, OperatorParams, observe, plan_reach
+
+NAMES = ("pot", "lid", "scoop", "cup", "bowl", "spoon", "jar", "pan", "knife", "plate",
+         "box", "can")
+DIST = (0.25, 0.45)  # [m] object distance from the hand's rest (brief)
+MIN_SEPARATION = 0.08  # [m] between objects: they are solid things a few cm across
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A hand rest point and named objects [m]."""
+
+    rest: np.ndarray
+    names: tuple[str, ...]
+    objects: np.ndarray
+
+
+def _in_range(rest, p) -> bool:
+    return DIST[0] <= float(np.linalg.norm(p - rest)) <= DIST[1]
+
+
+def sample_layout(rng: np.random.Generator, n: int, hard: float = 0.2) -> Layout:
+    """Draw a layout of n objects (rejection sampling; names from NAMES, then o12, o13, ...)."""
+    names = tuple(NAMES[i] if i < len(NAMES) else f"o{i}" for i in range(n))
+    for _ in range(1000):
+        rest = np.array([rng.uniform(0.40, 0.50), rng.uniform(-0.10, 0.10), rng.uniform(0.10, 0.20)])
+        objs: list[np.ndarray] = []
+        if n >= 2 and rng.uniform() < hard:
+            pair = _behind_pair(rng, rest)
+            if pair is not None:
+                objs.extend(pair)
+        tries = 0
+        while len(objs) < n and tries < 500:
+            tries += 1
+            p = np.array([rng.uniform(0.55, 0.85), rng.uniform(-0.35, 0.35),
+                          -0.05 + rng.uniform(-0.01, 0.01)])
+            if _in_range(rest, p) and all(np.linalg.norm(p - q) >= MIN_SEPARATION for q in objs):
+                objs.append(p)
+        if len(objs) == n:
+            order = rng.permutation(n)
+            return Layout(rest, names, np.array([objs[i] for i in order]))
+    raise ValueError(f"cannot place {n} objects with the layout constraints")
+
+
+def _behind_pair(rng, rest):
+    """Two objects nearly on one ray from the rest point, 0.08+ m apart along it."""
+    for _ in range(100):
+        near = np.array([rng.uniform(0.55, 0.75), rng.uniform(-0.3, 0.3), -0.05])
+        r0 = float(np.linalg.norm(near - rest))
+        if not DIST[0] <= r0 <= DIST[1] - MIN_SEPARATION:
+            continue
+        u = (near - rest) / r0
+        r1 = rng.uniform(r0 + MIN_SEPARATION, DIST[1])
+        jitter = rng.normal(0.0, 1.0, 3)
+        jitter -= (jitter @ u) * u
+        jitter *= np.tan(np.radians(rng.uniform(0, 10))) * r1 / max(np.linalg.norm(jitter), 1e-9)
+        far = rest + r1 * u + jitter
+        if -0.20 <= far[2] <= 0.05 and _in_range(rest, far):
+            return [near, far]
+    return None
+
+
+def simulate_trials(layouts: int, trials: int, seed: int, n_objects=3,
+                    operator: OperatorParams | str = "default", hard: float = 0.2) -> list[Trial]:
+    """`layouts` layouts x `trials` reaches each; targets cycle through the objects.
+
+    Args:
+        n_objects: objects per layout: an int, or (lo, hi) drawn per layout.
+        operator: an OperatorParams or the name of a preset in OPERATORS.
+    """
+    op = OPERATORS[operator] if isinstance(operator, str) else operator
+    rng = np.random.default_rng(seed)
+    out = []
+    for li in range(layouts):
+        n = n_objects if isinstance(n_objects, int) else int(rng.integers(n_objects[0], n_objects[1] + 1))
+        lay = sample_layout(rng, n, hard)
+        first = int(rng.integers(n))
+        for k in range(trials):
+            i = (first + k) % n
+            start = lay.rest + rng.normal(0.0, 0.01, 3)  # the rest is never quite the same
+            goal = lay.objects[i] + np.array([0, 0, rng.uniform(*op.approach_height)])
+            goal = goal + rng.normal(0.0, op.endpoint, 3)
+            reach = plan_reach(rng, start, goal, op)
+            t, x, info = observe(rng, reach, op)
+            meta = {"layout": li, "onset": round(reach.onset + info["latency"], 4),
+                    "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
+                    "corrected": bool(reach.sub_duration > 0)}
+            out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
+    return out

@@ -1,0 +1,185 @@
+"""`default`: one scorer with shared weights, applied to each object, softmax across them.
+
+Each object's row of features (features.object_features: eq. 5, the minimum-cost excess,
+the miss distance of the velocity ray, a running mean of the heading, and contrasts with the
+best other object) goes through the same small network, score = a·f + w·tanh(W f + b);
+the probabilities are softmax(score / T) over however many objects the scene has, whatever
+their names. Trained once by maximum likelihood (L-BFGS, L2 penalty); the temperature T is
+then fitted on held-out trials so that the probabilities are calibrated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import minimize
+
+from afford.intent.features import FEATURES, object_features
+from afford.intent.models.base import (IntentModel, Predictor, check_array, softmax,
+                                       training_mask)
+
+HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
+
+
+class DefaultPredictor(Predictor):
+    def __init__(self, model: "DefaultModel"):
+        self.m = model
+        super().__init__(model.filter_params)
+
+    def _reset_state(self):
+        self.heading: np.ndarray | None = None
+
+    def features(self, dt: float, objects: np.ndarray) -> np.ndarray:
+        fresh = self.heading is None or dt <= 0
+        k = dt / (HEADING_TAU + dt) if dt > 0 else 1.0
+        feats, self.heading = object_features(self.kin, objects, None if fresh else self.heading, k)
+        return feats
+
+    def _score(self, t, dt, objects):
+        return softmax(self.m.scores(self.features(dt, objects)) / self.m.temperature)
+
+
+class _Recorder(DefaultPredictor):
+    """Runs the same pipeline over a trial and keeps the features at each scoring step."""
+
+    def _reset_state(self):
+        super()._reset_state()
+        self.rows: list[tuple[float, np.ndarray]] = []
+
+    def _score(self, t, dt, objects):
+        self.rows.append((t, self.features(dt, objects)))
+        return np.full(len(objects), 1.0 / len(objects))
+
+
+class DefaultModel(IntentModel):
+    kind = "default"
+
+    def __init__(self, hidden: int = 12, l2: float = 1e-3, filter_params=None):
+        super().__init__(filter_params)
+        self.hidden, self.l2 = hidden, l2
+        f = len(FEATURES)
+        self.mu, self.sd = np.zeros(f), np.ones(f)
+        self.a, self.W = np.zeros(f), np.zeros((f, hidden))
+        self.b, self.w = np.zeros(hidden), np.zeros(hidden)
+        self.temperature = 1.0
+
+    def predictor(self, names):
+        return DefaultPredictor(self)
+
+    def scores(self, feats: np.ndarray) -> np.ndarray:
+        z = (feats - self.mu) / self.sd
+        return z @ self.a + np.tanh(z @ self.W + self.b) @ self.w
+
+    # training ---------------------------------------------------------------------
+    def _examples(self, trials, progress):
+        groups: dict[int, tuple[list, list]] = {}
+        for i, tr in enumerate(trials):
+            rec = _Recorder(self)
+            for t, x in zip(tr.t, tr.x):
+                rec.update(float(t), x, tr.objects)
+            mask = training_mask(tr)
+            keep = set(np.asarray(tr.t)[mask].tolist())
+            g = groups.setdefault(len(tr.names), ([], []))
+            for t, f in rec.rows:
+                if t in keep:
+                    g[0].append(f)
+                    g[1].append(tr.label)
+            if progress and i % 100 == 0:
+                progress(f"features {i}/{len(trials)}")
+        return [(np.array(X), np.array(y)) for X, y in groups.values() if X]
+
+    def _unpack(self, th):
+        f, h = len(FEATURES), self.hidden
+        a = th[:f]
+        W = th[f:f + f * h].reshape(f, h)
+        b = th[f + f * h:f + f * h + h]
+        w = th[f + f * h + h:]
+        return a, W, b, w
+
+    def _loss(self, th, data, n_rows):
+        a, W, b, w = self._unpack(th)
+        loss, ga, gW, gb, gw = 0.0, 0 * a, 0 * W, 0 * b, 0 * w
+        for Z, y in data:
+            A = np.tanh(Z @ W + b)
+            s = Z @ a + A @ w
+            s = s - s.max(axis=1, keepdims=True)
+            lse = np.log(np.exp(s).sum(axis=1))
+            loss -= float(np.sum(s[np.arange(len(y)), y] - lse))
+            G = np.exp(s - lse[:, None])
+            G[np.arange(len(y)), y] -= 1.0
+            ga += np.einsum("snf,sn->f", Z, G)
+            gw += np.einsum("snh,sn->h", A, G)
+            dZ = (G[:, :, None] * w) * (1 - A * A)
+            gW += np.einsum("snf,snh->fh", Z, dZ)
+            gb += dZ.sum(axis=(0, 1))
+        grad = np.concatenate([ga, gW.ravel(), gb, gw]) / n_rows + 2 * self.l2 * th
+        return loss / n_rows + self.l2 * float(th @ th), grad
+
+    def fit(self, trials, seed=0, progress=None):
+        trials = list(trials)
+        held = [tr for i, tr in enumerate(trials) if i % 5 == 4]
+        train = [tr for i, tr in enumerate(trials) if i % 5 != 4] or trials
+        data = self._examples(train, progress)
+        if not data:
+            raise ValueError("no motion found in the training trials")
+        allrows = np.concatenate([X.reshape(-1, X.shape[-1]) for X, _ in data])
+        self.mu = allrows.mean(axis=0)
+        self.sd = np.maximum(allrows.std(axis=0), 1e-6)
+        data = [((X - self.mu) / self.sd, y) for X, y in data]
+        n_rows = sum(len(y) for _, y in data)
+        rng = np.random.default_rng(seed)
+        f, h = len(FEATURES), self.hidden
+        th0 = rng.normal(0.0, 0.3, f + f * h + h + h)
+        th0[:f] = 0.0
+        res = minimize(self._loss, th0, args=(data, n_rows), jac=True, method="L-BFGS-B",
+                       options={"maxiter": 400})
+        self.a, self.W, self.b, self.w = (np.array(v) for v in self._unpack(res.x))
+        if progress:
+            progress(f"fitted: loss {res.fun:.4f} after {res.nit} iterations")
+        if held:
+            self._fit_temperature(held, progress)
+        return self
+
+    def _fit_temperature(self, held, progress):
+        self.temperature = 1.0
+        data = [((X - self.mu) / self.sd, y) for X, y in self._examples(held, None)]
+        S = [(Z @ self.a + np.tanh(Z @ self.W + self.b) @ self.w, y) for Z, y in data]
+
+        def nll(T):
+            tot = 0.0
+            for s, y in S:
+                z = s / T
+                z = z - z.max(axis=1, keepdims=True)
+                tot -= float(np.sum(z[np.arange(len(y)), y] - np.log(np.exp(z).sum(axis=1))))
+            return tot
+
+        from scipy.optimize import minimize_scalar
+        self.temperature = float(minimize_scalar(nll, bounds=(0.2, 5.0), method="bounded").x)
+        if progress:
+            progress(f"temperature {self.temperature:.3f}")
+
+    # serialisation ----------------------------------------------------------------
+    def _params(self):
+        return {"features": list(FEATURES), "hidden": self.hidden, "l2": self.l2,
+                "mu": self.mu.tolist(), "sd": self.sd.tolist(), "a": self.a.tolist(),
+                "W": self.W.tolist(), "b": self.b.tolist(), "w": self.w.tolist(),
+                "temperature": self.temperature}
+
+    @classmethod
+    def _from_params(cls, d, filter_params):
+        if list(d["features"]) != list(FEATURES):
+            raise ValueError("its features are not this version's")
+        h = int(d["hidden"])
+        f = len(FEATURES)
+        m = cls(h, float(d["l2"]), filter_params)
+        m.mu = check_array(d["mu"], (f,), "mu")
+        m.sd = check_array(d["sd"], (f,), "sd")
+        if np.any(m.sd <= 0):
+            raise ValueError("sd must be positive")
+        m.a = check_array(d["a"], (f,), "a")
+        m.W = check_array(d["W"], (f, h), "W")
+        m.b = check_array(d["b"], (h,), "b")
+        m.w = check_array(d["w"], (h,), "w")
+        m.temperature = float(d["temperature"])
+        if not np.isfinite(m.temperature) or m.temperature <= 0:
+            raise ValueError("temperature must be positive")
+        return m
