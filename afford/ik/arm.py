@@ -1,0 +1,236 @@
+"""`ArmIK`: one differential-IK step per control tick on a Baxter arm (PAPER.md §6).
+
+Each tick solves one QP (afford/ik/qp.py) over the joint step dq [rad]: the position task
+(weight w_p), the orientation as a soft task below it (w_o: the fingers' axis only, yaw free,
+for the nominal "fingers down" and for an approach axis; the full rotation for an R_target),
+joint centring z = -k dt ∇H(q) (eq. 13) as a small regulariser w_c |dq - z|², joint position and
+speed limits as hard bounds, and the state's rows A p <= b softly. With w_o = 0 and
+w_c << w_p the step is eq. 14's J⁺e + (I - J⁺J) z up to a gap docs/ik.md derives. Every
+command is checked (finite, inside the bounds, KKT residual) before it is returned.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from afford.errors import IKError
+from afford.ik.inputs import clean_rows, nearest_rotation, unit_axis
+from afford.ik.kinematics import R_DOWN, Kinematics, rotation_error
+from afford.ik.qp import NV, TickQP
+from afford.ik.robot import load_arm
+
+# Mid-range postures with the fingers down (R_DOWN) at (0.65, ±0.2, 0.15) m: the minimum of H
+# (eq. 13) under that pose constraint, solved offline with SLSQP (docs/ik.md).
+Q_NEUTRAL_LEFT = np.array([-0.3474, -1.0846, -0.7614, 1.6503, 0.3608, 1.1512, -0.4148])
+MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # left <-> right joint signs
+DOWN = np.array([0.0, 0.0, -1.0])
+BOUND_TOL = 1e-9  # [rad] a solver's result may exceed a bound by this much (then clipped)
+KKT_TOL = 1e-8  # [1] accepted KKT residual: dq's error <= KKT_TOL / w_c in the weakest direction
+MAX_TASK_ERROR = 0.5  # [m] the position error one tick asks for is clamped to this length
+
+
+@dataclass(frozen=True)
+class IKWeights:
+    """Weights of the tick's QP.
+
+    Attributes:
+        position: w_p [1/m²], the position task.
+        orientation: w_o [1/rad²], the soft orientation task (0: position only, as eq. 14).
+        centring: w_c [1/rad²], the regulariser towards z = -k ∇H; w_c/w_p sets eq. 14's gap.
+        centring_gain: k per second [rad²/s]: z = -centring_gain · dt · ∇H(q).
+        slack: quadratic weight of a row's slack [1/m²].
+        slack_linear: linear weight of a row's slack [1/m] (an exact penalty above w_p·|e|).
+    """
+
+    position: float = 1.0
+    orientation: float = 0.05
+    centring: float = 1e-4
+    centring_gain: float = 1.0
+    slack: float = 1e4
+    slack_linear: float = 1e2
+
+
+@dataclass
+class IKStats:
+    """Counters over an ArmIK's life: ticks, and ticks that fell back to a safe command."""
+
+    steps: int = 0
+    fallbacks: int = 0
+    solver_failures: int = 0
+    bad_inputs: int = 0
+    reasons: dict[str, int] = field(default_factory=dict)
+
+    def count(self, reason: str) -> None:
+        self.fallbacks += 1
+        self.reasons[reason] = self.reasons.get(reason, 0) + 1
+
+
+class ArmIK:
+    """Differential inverse kinematics for one Baxter arm, a CasADi conic QP per tick.
+
+    Args:
+        arm: "left" or "right".
+        solver: the casadi conic plugin (default daqp: fastest and exact here, docs/ik.md).
+        weights: the QP's weights.
+        solver_options: plugin options merged over afford.ik.qp.SOLVER_OPTIONS.
+        keep_info: fill `last_step_info` on successful ticks too (costs a few µs).
+
+    The plugin's own success flag is not read (that costs ~11 µs, and qrqp's can be wrong):
+    every answer is checked by its bound violation and KKT residual instead.
+    """
+
+    def __init__(self, arm: str = "left", solver: str = "daqp", weights: IKWeights | None = None,
+                 solver_options: dict | None = None, keep_info: bool = False):
+        self.model = load_arm(arm)
+        self.arm = arm
+        self.kin = Kinematics(self.model)
+        self.weights = w = weights or IKWeights()
+        self.solver, self.solver_options, self.keep_info = solver, solver_options, keep_info
+        self.joint_names = self.model.joint_names
+        self.lower, self.upper, self.vmax = self.model.lower, self.model.upper, self.model.vmax
+        self.q_neutral = Q_NEUTRAL_LEFT * (1.0 if arm == "left" else MIRROR)
+        self.R_nominal = R_DOWN.copy()
+        self.stats = IKStats()
+        self.last_step_info: dict = {}
+        self._w_axis = np.array([w.position, 0.0, w.orientation, w.centring, w.centring_gain])
+        self._w_full = np.array([w.position, w.orientation, 0.0, w.centring, w.centring_gain])
+        self._qps: dict[int, TickQP] = {}
+        for m in (0, 8):  # built now so no tick pays for a build; more rows build lazily
+            self._qp(m)
+
+    def fk(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Gripper position [m] (3,) and rotation (3, 3) in the base frame."""
+        return self.kin.fk(np.asarray(q, dtype=float))
+
+    def jacobian(self, q) -> np.ndarray:
+        """The (6, 7) gripper Jacobian in base axes (linear rows first) [m/rad; rad/rad]."""
+        return self.kin.fk_jacobian(np.asarray(q, dtype=float))[2].copy()
+
+    def _qp(self, m: int) -> TickQP:
+        cap = 0 if m == 0 else max(8, 1 << (m - 1).bit_length())
+        qp = self._qps.get(cap)
+        if qp is None:
+            w = self.weights
+            qp = self._qps[cap] = TickQP(cap, self.solver, self.lower, self.upper, self.vmax,
+                                         e_max=MAX_TASK_ERROR, slack_weight=w.slack,
+                                         slack_linear=w.slack_linear, options=self.solver_options)
+        return qp
+
+    def step_bounds(self, q, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """The hard box on dq [rad]: position limits and |dq| <= vmax dt.
+
+        A q outside its range (by more than a tick) gets a box moving it back at full speed.
+        """
+        vdt = self.vmax * dt
+        return np.clip(self.lower - q, -vdt, vdt), np.clip(self.upper - q, -vdt, vdt)
+
+    def step(self, q, p_target, R_target=None, dt: float = 0.01, rows=None, axis=None) -> np.ndarray:
+        """One tick: the next joint command [rad] (7,), finite and inside the step's box.
+
+        Args:
+            q: the current joints [rad] (7,).
+            p_target: the gripper position wanted [m] (3,), base frame.
+            R_target: the gripper rotation wanted (3, 3), a soft task. None: the fingers (the
+                gripper's z) point along -axis, yaw free; with axis None too, straight down.
+            dt: the tick [s]; the speed limit allows |dq| <= vmax dt.
+            rows: optional (A (m, 3), b (m,)): keep A p <= b (soft, large weight) through the
+                linearisation A (p + J_p dq) <= b.
+            axis: an approach axis (3,), out of the object: the fingers point along -axis.
+
+        Raises:
+            IKError: only when q itself is not 7 finite numbers (no safe command exists).
+        """
+        q = np.asarray(q, dtype=float)
+        if q.shape != (NV,) or not np.isfinite(q).all():
+            raise IKError(f"joint state must be 7 finite numbers, got {q!r}")
+        self.stats.steps += 1
+        try:
+            return self._step(q, p_target, R_target, dt, rows, axis)
+        except Exception as exc:  # never raise in the loop: hold, and say why
+            self.stats.count(f"exception: {type(exc).__name__}")
+            self.last_step_info = {"status": "fallback", "reason": repr(exc)}
+            return self._safe_hold(q, dt)
+
+    def _safe_hold(self, q, dt) -> np.ndarray:
+        """Stay put, or, if q is outside its range, move back towards it at full speed."""
+        try:
+            if math.isfinite(dt) and dt > 0:
+                lo, hi = self.step_bounds(q, float(dt))
+                return q + np.clip(0.0, lo, hi)
+        except (TypeError, ValueError):
+            pass
+        return q.copy()
+
+    def _hold(self, q, dt, reason: str) -> np.ndarray:
+        self.stats.bad_inputs += 1
+        self.stats.count(reason)
+        self.last_step_info = {"status": "fallback", "reason": reason}
+        return self._safe_hold(q, dt)
+
+    def _step(self, q, p_target, R_target, dt, rows, axis) -> np.ndarray:
+        if not (isinstance(dt, (int, float, np.floating)) and math.isfinite(dt) and dt > 0):
+            return self._hold(q, dt, "dt not positive")
+        p_target = np.asarray(p_target, dtype=float)
+        if p_target.shape != (3,) or not np.isfinite(p_target).all():
+            return self._hold(q, dt, "bad p_target")
+        if R_target is not None:
+            R_target = np.asarray(R_target, dtype=float)
+            if R_target.shape != (3, 3) or not np.isfinite(R_target).all():
+                return self._hold(q, dt, "bad R_target")
+        elif axis is not None:
+            axis = unit_axis(axis)
+            if axis is None:
+                return self._hold(q, dt, "bad axis")
+        (A, b), dropped = clean_rows(rows)
+        if dropped:
+            self.stats.bad_inputs += 1
+        qp = self._qp(len(b))
+        p, R, J = self.kin.fk_jacobian(q)
+        qp.q[:] = q
+        qp.dt[0] = dt
+        qp.J[:] = J
+        qp.p[:] = p
+        qp.R[:] = R
+        qp.p_target[:] = p_target
+        if R_target is not None:
+            qp.e_o[:] = rotation_error(nearest_rotation(R_target), R)
+            qp.w[:] = self._w_full
+        else:
+            qp.axis[:] = DOWN if axis is None else -axis
+            qp.w[:] = self._w_axis
+        if qp.m:
+            k = len(b)
+            qp.A[:k] = A
+            qp.A[k:] = 0.0
+            qp.b[:k] = b
+            qp.b[k:] = np.inf
+        qp()
+        viol, total, kkt = qp.check.tolist()
+        if viol <= BOUND_TOL and kkt <= KKT_TOL and math.isfinite(total):
+            if self.keep_info:
+                self.last_step_info = {"status": "ok", "cost": qp.cost, "kkt": kkt, "violation": viol,
+                                       "slack": qp.x[NV:NV + len(b)].copy()}
+            return qp.q_next.copy()
+        return self._solver_failed(q, dt, qp, viol, total, kkt)
+
+    def _solver_failed(self, q, dt, qp: TickQP, viol, total, kkt) -> np.ndarray:
+        """The damped-least-squares position step clipped into the box (or hold, if not finite)."""
+        self.stats.solver_failures += 1
+        if not math.isfinite(total):
+            reason = "not finite"
+        else:
+            reason = "bounds violated" if viol > BOUND_TOL else "not optimal (KKT)"
+        self.stats.count(f"solver: {reason}")
+        self.last_step_info = {"status": "fallback", "reason": reason, "kkt": kkt, "violation": viol}
+        if np.isfinite(qp.q_safe).all():
+            return qp.q_safe.copy()
+        return self._safe_hold(q, dt)
+
+    def solve(self, p_target, R_target=None, q0=None, **kwargs):
+        """Iterate steps to convergence from q0 (default q_neutral): `afford.ik.solve.solve_ik`."""
+        from afford.ik.solve import solve_ik
+
+        return solve_ik(self, p_target, R_target, q0, **kwargs)

@@ -1,0 +1,49 @@
+"""Checking what a tick is given: constraint rows and target rotations from other modules."""
+
+from __future__ import annotations
+
+import numpy as np
+
+NO_ROWS = (np.zeros((0, 3)), np.zeros(0))
+_I3 = np.eye(3)
+
+
+def clean_rows(rows) -> tuple[tuple[np.ndarray, np.ndarray], bool]:
+    """The usable rows of (A (m, 3), b (m,)) and whether any were dropped.
+
+    A row with a non-finite number or a zero normal says nothing usable and is dropped; a
+    wrongly shaped argument gives no rows. Rows are normalised later, inside the QP.
+    """
+    if rows is None:
+        return NO_ROWS, False
+    try:
+        A = np.atleast_2d(np.asarray(rows[0], dtype=float))
+        b = np.atleast_1d(np.asarray(rows[1], dtype=float))
+    except (TypeError, ValueError, IndexError):
+        return NO_ROWS, True
+    if A.size == 0 and b.size == 0:
+        return NO_ROWS, False
+    if A.ndim != 2 or A.shape[1] != 3 or b.shape != (A.shape[0],):
+        return NO_ROWS, True
+    keep = np.isfinite(A).all(axis=1) & np.isfinite(b) & (np.abs(A).sum(axis=1) > 1e-12)
+    if keep.all():
+        return (A, b), False
+    return (A[keep], b[keep]), True
+
+
+def nearest_rotation(R: np.ndarray) -> np.ndarray:
+    """The rotation nearest to R (a caller's matrix may have drifted from orthonormal)."""
+    if np.abs(R.T @ R - _I3).max() < 1e-9 and np.linalg.det(R) > 0:
+        return R
+    U, _, Vt = np.linalg.svd(R)
+    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt)) or 1.0])
+    return U @ D @ Vt
+
+
+def unit_axis(axis) -> np.ndarray | None:
+    """axis / |axis|, or None when it is not 3 finite numbers of non-zero length."""
+    a = np.asarray(axis, dtype=float)
+    if a.shape != (3,) or not np.isfinite(a).all():
+        return None
+    n = float(np.sqrt(a @ a))
+    return a / n if n > 1e-12 else None

@@ -1,0 +1,159 @@
+"""The differential-IK quadratic programme of one tick, built once as a CasADi Function.
+
+Decision variables x = [dq (7); s (m)]: the joint step [rad] and one slack per constraint
+row [m]. One `casadi.Function` holds the whole tick: the QP's matrices from the Jacobian (SX),
+the `casadi.conic` solve (fixed sparsity: dense 7x7 joint block, diagonal slack block), an
+optimality certificate (KKT residual, bound violation) and the clipped command. It is called
+through `Function.buffer()` on numpy arrays it reads and writes in place, so a tick pays no
+numpy -> DM conversion.
+
+    min ½ w_p |J_p dq - e_p|² + ½ w_o |J_o dq - e_o|² + ½ w_c |dq - z|² + Σ (½ w_s s² + w_l s)
+    s.t. lo <= dq <= hi,  Â (p + J_p dq) - s <= b̂,  s >= 0
+    lo = clip(lower - q, -vmax dt, vmax dt), hi = clip(upper - q, -vmax dt, vmax dt)
+    z = -k dt ∇H(q) (eq. 13), e_p = p_t - p clamped to |e_p| <= e_max, Â, b̂ rows of unit length
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+NV = 7  # arm joints
+BIG = 1e6  # caps an infinite distance to a bound inside the complementarity measure
+
+# Per-plugin options: quiet, and the plugin's own tolerances left at their defaults.
+SOLVER_OPTIONS: dict[str, dict] = {
+    "daqp": {},
+    "qpoases": {"printLevel": "none", "sparse": False, "error_on_fail": False},
+    "osqp": {"osqp": {"verbose": False}, "error_on_fail": False},
+    "proxqp": {"error_on_fail": False},
+    "hpipm": {"error_on_fail": False},
+    "qrqp": {"print_iter": False, "print_header": False, "print_info": False, "error_on_fail": False},
+    "piqp": {"error_on_fail": False},
+    "highs": {"highs": {"output_flag": False}, "error_on_fail": False},
+}
+
+
+def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l):
+    """Symbols and the QP's data as SX: returns (inputs, names, qp dict, extras)."""
+    q, dt = ca.SX.sym("q", NV), ca.SX.sym("dt")
+    J, p, pt = ca.SX.sym("J", 6, NV), ca.SX.sym("p", 3), ca.SX.sym("p_target", 3)
+    R, e_o, z_t = ca.SX.sym("R", 3, 3), ca.SX.sym("e_o", 3), ca.SX.sym("axis", 3)
+    A, b, w = ca.SX.sym("A", m, 3), ca.SX.sym("b", m), ca.SX.sym("w", 5)
+    wp, wo, wa, wc, k = w[0], w[1], w[2], w[3], w[4]
+    Jp, Jo = J[:3, :], J[3:, :]
+    # Axis task: turn the fingers' axis z_g onto z_t by the shortest rotation, yaw left free.
+    z_g = R[:, 2]
+    c = ca.cross(z_g, z_t)
+    s_, cos_ = ca.norm_2(c), ca.dot(z_g, z_t)
+    # Antiparallel axes: cross() vanishes, so turn about any axis perpendicular to z_g.
+    alt = ca.cross(z_g, ca.if_else(ca.fabs(z_g[0]) < 0.9, ca.DM([1, 0, 0]), ca.DM([0, 1, 0])))
+    c = ca.if_else(s_ > 1e-9, c / ca.fmax(s_, 1e-12), alt / ca.fmax(ca.norm_2(alt), 1e-12) * (cos_ < 0))
+    e_a = ca.atan2(s_, cos_) * c
+    W_a = ca.DM.eye(3) - z_g @ z_g.T
+    e = pt - p
+    e = e * ca.fmin(1.0, e_max / ca.fmax(ca.norm_2(e), 1e-12))
+    lo_, hi_ = ca.DM(lower), ca.DM(upper)
+    span = hi_ - lo_
+    z = -k * dt * (q - 0.5 * (hi_ + lo_)) / (span * span)
+    JoW = Jo.T @ W_a
+    Hq = wp * (Jp.T @ Jp) + wo * (Jo.T @ Jo) + wa * (JoW @ Jo) + wc * ca.DM.eye(NV)
+    gq = -(wp * (Jp.T @ e) + wo * (Jo.T @ e_o) + wa * (JoW @ e_a) + wc * z)
+    vdt = ca.DM(vmax) * dt
+    lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
+    hi = ca.fmin(ca.fmax(hi_ - q, -vdt), vdt)
+    if m:
+        norms = ca.fmax(ca.sqrt(ca.sum2(A * A)), 1e-12)
+        An = A / ca.repmat(norms, 1, 3)
+        a = ca.horzcat(An @ Jp, -ca.DM.eye(m))
+        uba = b / norms - An @ p
+        H = ca.diagcat(Hq, w_s * ca.DM.eye(m))
+        g = ca.vertcat(gq, w_l * ca.DM.ones(m))
+        lbx, ubx = ca.vertcat(lo, ca.DM.zeros(m)), ca.vertcat(hi, ca.inf * ca.DM.ones(m))
+    else:
+        a, uba, H, g, lbx, ubx = ca.SX(0, NV), ca.SX(0, 1), Hq, gq, lo, hi
+    # Damped least squares on the position alone: the fallback when the QP's answer fails checks.
+    dls = Jp.T @ ca.solve(Jp @ Jp.T + 1e-4 * ca.DM.eye(3), e)
+    inputs = [q, dt, J, p, pt, R, e_o, z_t, A, b, w]
+    names = ["q", "dt", "J", "p", "p_target", "R", "e_o", "axis", "A", "b", "w"]
+    return inputs, names, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), dict(lo=lo, hi=hi, dls=dls)
+
+
+def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slack_weight: float = 1e4,
+               slack_linear: float = 1e2, options: dict | None = None) -> ca.Function:
+    """The tick as one Function: (q, dt, J, p, p_target, R, e_o, axis, A, b, w) -> (q_next, q_safe, x, check, cost).
+
+    Orientation: w_o |J_o dq - e_o|² (e_o the full rotation error, from the caller) and
+    w_a |J_o dq - e_a|²_W (the fingers' axis R[:, 2] onto `axis`, W = I - z zᵀ leaves yaw
+    free); w = (w_p, w_o, w_a, w_c, k).
+
+    Args:
+        m: soft constraint rows (0: none). Unused rows: A = 0, b = +inf.
+        solver: a casadi conic plugin.
+        lower, upper, vmax: the joints' limits [rad], [rad/s].
+        e_max: the longest position error one tick asks for [m].
+        slack_weight, slack_linear: a row slack's quadratic [1/m²] and linear [1/m] weights.
+        options: plugin options merged over SOLVER_OPTIONS.
+
+    Outputs: q_next = q + clip(dq, lo, hi); q_safe = q + clip(damped least squares, lo, hi);
+    x = [dq; s] as solved; check = (bound and row violation [rad|m], Σx (NaN/inf shows),
+    KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
+    """
+    ins, names, qp, ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear)
+    prep = ca.Function("ik_prep", ins, [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"], ex["dls"]])
+    opts = dict(SOLVER_OPTIONS.get(solver, {}))
+    opts.update(options or {})
+    sp = {"h": ca.Sparsity.dense(NV, NV) if not m else ca.diagcat(ca.Sparsity.dense(NV, NV), ca.Sparsity.diag(m)),
+          "a": ca.Sparsity(0, NV) if not m else ca.horzcat(ca.Sparsity.dense(m, NV), ca.Sparsity.diag(m))}
+    conic = ca.conic("ik_qp", solver, sp, opts)
+
+    mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(names, ins)]
+    h, g, a, uba, lbx, ubx, lo, hi, dls = prep(*mx)
+    h, a = ca.project(h, sp["h"]), ca.project(a, sp["a"])
+    sol = conic(h=h, g=g, a=a, lba=-ca.inf, uba=uba, lbx=lbx, ubx=ubx)
+    x, lam_x, lam_a = sol["x"], sol["lam_x"], sol["lam_a"]
+    # Certificate: a convex QP's point is optimal iff these vanish; it does not trust the plugin.
+    cap = lambda d: ca.fmin(d, BIG)  # noqa: E731 - distances to infinite bounds
+    viol = ca.mmax(ca.vertcat(lbx - x, x - ubx, (a @ x - uba) if m else ca.MX(0, 1), ca.MX(0)))
+    stat = ca.sum1(ca.fabs(h @ x + g + (a.T @ lam_a if m else 0) + lam_x))
+    comp = ca.sum1(ca.fmax(lam_x, 0) * cap(ubx - x) + ca.fmax(-lam_x, 0) * cap(x - lbx))
+    if m:
+        comp += ca.sum1(ca.fmax(lam_a, 0) * cap(uba - a @ x) + ca.fmax(-lam_a, 0))
+    dq = x[:NV]
+    q_next = mx[0] + ca.fmin(ca.fmax(dq, lo), hi)
+    q_safe = mx[0] + ca.fmin(ca.fmax(dls, lo), hi)
+    check = ca.vertcat(viol, ca.sum1(x), stat + comp)
+    return ca.Function(f"ik_tick_{solver}_{m}", mx, [q_next, q_safe, x, check, sol["cost"]],
+                       names, ["q_next", "q_safe", "x", "check", "cost"])
+
+
+class TickQP:
+    """`build_tick`'s Function bound to numpy arrays: write the inputs, call, read the outputs.
+
+    Attributes (numpy views the caller writes): q, dt, J (6, 7), p, p_target, R (3, 3), e_o,
+    axis, A (m, 3), b (m,), w (w_p, w_o, w_a, w_c, k). Read: q_next, q_safe, x, check, cost.
+    """
+
+    def __init__(self, m: int, solver: str, lower, upper, vmax, **kwargs):
+        self.m, self.solver = m, solver
+        self.function = build_tick(m, solver, lower, upper, vmax, **kwargs)
+        self._buf, self._eval = self.function.buffer()
+        self._in = [np.zeros(self.function.nnz_in(i)) for i in range(self.function.n_in())]
+        self._out = [np.zeros(self.function.nnz_out(i)) for i in range(self.function.n_out())]
+        for i, arr in enumerate(self._in):
+            self._buf.set_arg(i, memoryview(arr))
+        for i, arr in enumerate(self._out):
+            self._buf.set_res(i, memoryview(arr))
+        self.q, self.dt, J, self.p, self.p_target, R, self.e_o, self.axis, A, self.b, self.w = self._in
+        self.J = J.reshape(NV, 6).T  # column-major storage: a transposed C view
+        self.R = R.reshape(3, 3).T
+        self.A = A.reshape(3, m).T
+        self.q_next, self.q_safe, self.x, self.check, self._cost = self._out
+
+    def __call__(self) -> None:
+        """Solve with the numbers now in the input arrays."""
+        self._eval()
+
+    @property
+    def cost(self) -> float:
+        return float(self._cost[0])
