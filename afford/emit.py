@@ -14,8 +14,25 @@ GENERATOR = f"afford {__version__}"
 ARTEFACTS = ("graph.json", "graph.dot", "supervisor.json", "supervisor.py")
 
 
-def dump_json(data) -> str:
-    return json.dumps(data, indent=2, sort_keys=True, ensure_ascii=True, allow_nan=False) + "\n"
+def _compact(value) -> str:
+    return json.dumps(value, sort_keys=True, ensure_ascii=True, allow_nan=False, separators=(", ", ": "))
+
+
+def dump_json(data: dict) -> str:
+    """A JSON object with one line per top-level scalar and per list item.
+
+    Readable and diff-friendly like an indented dump, but written by the C encoder, so a
+    scene of a thousand objects dumps in milliseconds rather than seconds.
+    """
+    lines = []
+    for key in sorted(data):
+        value = data[key]
+        if isinstance(value, list) and value:
+            items = ",\n".join(f"    {_compact(v)}" for v in value)
+            lines.append(f"  {_compact(key)}: [\n{items}\n  ]")
+        else:
+            lines.append(f"  {_compact(key)}: {_compact(value)}")
+    return "{\n" + ",\n".join(lines) + "\n}\n"
 
 
 def _source_line(scene: Scene) -> str:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
-    """A 1-based position in a source file."""
+class Span(NamedTuple):
+    """A 1-based position in a source file (a tuple: cheap to make by the ten thousand)."""
 
     file: str
     line: int

@@ -113,11 +113,16 @@ def compile_supervisor(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
     states = [StateSpec(FREE_MOTION, "free_motion")]
     transitions: list[TransitionSpec] = []
 
+    fixtures: dict[tuple[str, str], dict] = {}  # many states share a target's slot: resolve once
+
     def fixture(target: str, label: str) -> dict:
-        facet = by_id[target]
-        slot = facet.slot(label)
-        assert slot is not None, (target, label)
-        return constraint_spec(target, label, slot.constraint, poses[facet.object])
+        key = (target, label)
+        if key not in fixtures:
+            facet = by_id[target]
+            slot = facet.slot(label)
+            assert slot is not None, key
+            fixtures[key] = constraint_spec(target, label, slot.constraint, poses[facet.object])
+        return fixtures[key]
 
     robot_edges = [(None, v, k) for _, v, k in graph.out_edges(robot, keys=True)]
     for name, (_, x, label) in zip(_names("action", robot_edges), robot_edges):

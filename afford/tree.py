@@ -7,7 +7,7 @@ turns it into the scene model, so both syntaxes get the same checks and the same
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Union
+from typing import NamedTuple, Union
 
 from afford.errors import Span
 
@@ -22,9 +22,8 @@ class Quantity:
     unit: str
 
 
-@dataclass(frozen=True, slots=True)
-class Node:
-    """One node of a scene document.
+class Node(NamedTuple):
+    """One node of a scene document (a tuple, so large files convert quickly).
 
     kind is "map" (value: tuple of (key Node, value Node)), "seq" (value: tuple of Node)
     or "scalar" (value: a Python scalar or a Quantity).

@@ -10,7 +10,10 @@ import yaml.constructor
 
 from afford.errors import Diagnostic, SceneError, Span
 from afford.limits import MAX_DEPTH, MAX_NODES
-from afford.tree import Node, Quantity, mapping, scalar, seq
+from afford.tree import Node, Quantity
+
+# libyaml's loader when present (about 10x faster on large scenes), the same safe semantics.
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 # The only tags a scene may use: the core schema's. Anything else (!!python/object, !custom)
 # is refused before any construction happens.
@@ -40,7 +43,7 @@ def _check_depth(text: str, filename: str) -> None:
     """Walk the event stream (iterative, cheap) to bound nesting before composing (recursive)."""
     depth = 0
     count = 0
-    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+    for event in yaml.parse(text, Loader=_LOADER):
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
@@ -62,29 +65,46 @@ class _Converter:
 
     def convert(self, node: yaml.Node, depth: int = 0) -> Node:
         self.visits += 1
-        span = _span(self.filename, node.start_mark)
+        mark = node.start_mark
+        span = Span(self.filename, mark.line + 1, mark.column + 1)
         if self.visits > MAX_NODES:
             raise SceneError([Diagnostic(span, f"aliases expand to more than {MAX_NODES} nodes (an alias bomb?); write the scene out plainly")])
         if depth > MAX_DEPTH:
-            raise SceneError([Diagnostic(span, f"nested more than {MAX_DEPTH} levels deep (through aliases)")])
+            raise SceneError([Diagnostic(span, f"nested more than {MAX_DEPTH} levels deep; a scene nests at most 6")])
         if node.tag not in _ALLOWED_TAGS:
             if node.tag == "tag:yaml.org,2002:merge" or (isinstance(node, yaml.ScalarNode) and node.value == "<<"):
                 raise SceneError([Diagnostic(span, "YAML merge keys ('<<') are not supported; write the fields out")])
             raise SceneError([Diagnostic(span, f"YAML tag '{node.tag}' is not allowed in a scene; use plain values")])
-        if isinstance(node, yaml.MappingNode):
-            pairs = [(self.convert(k, depth + 1), self.convert(v, depth + 1)) for k, v in node.value]
-            return mapping(pairs, span)
-        if isinstance(node, yaml.SequenceNode):
-            return seq([self.convert(item, depth + 1) for item in node.value], span)
-        value = self.constructor.construct_object(node)
-        if isinstance(value, str):
+        if node.id == "mapping":
+            down = depth + 1
+            return Node("map", tuple((self.convert(k, down), self.convert(v, down)) for k, v in node.value), span)
+        if node.id == "sequence":
+            down = depth + 1
+            return Node("seq", tuple(self.convert(item, down) for item in node.value), span)
+        value = self._scalar(node)
+        if isinstance(value, str) and value[-1:] in _UNIT_ENDINGS:
             q = _quantity(value)
             if q is not None:
-                return scalar(q, span)
-        return scalar(value, span)
+                return Node("scalar", q, span)
+        return Node("scalar", value, span)
+
+    def _scalar(self, node: yaml.ScalarNode):
+        """The scalar's value by its resolved tag; plain forms fast, YAML's odd forms by the safe constructor."""
+        tag = node.tag[18:]
+        if tag == "str":
+            return node.value
+        try:
+            if tag == "int":
+                return int(node.value)
+            if tag == "float":
+                return float(node.value)
+        except ValueError:
+            pass
+        return self.constructor.construct_object(node)
 
 
 _UNITS = ("mm", "cm", "m", "deg", "rad")
+_UNIT_ENDINGS = ("m", "g", "d")
 
 
 def _quantity(text: str) -> Quantity | None:
@@ -101,11 +121,15 @@ def _quantity(text: str) -> Quantity | None:
 def parse_yaml(text: str, filename: str) -> Node:
     """Parse YAML text into the spanned tree; raise SceneError on any problem."""
     try:
-        _check_depth(text, filename)
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=_LOADER)
     except yaml.YAMLError as err:
         raise _yaml_error(filename, err) from None
     except RecursionError:
+        # Composing recurses; walk the (iterative) event stream to say where it got too deep.
+        try:
+            _check_depth(text, filename)
+        except yaml.YAMLError as err:
+            raise _yaml_error(filename, err) from None
         raise SceneError([Diagnostic(Span(filename, 1, 1), "nested too deeply")]) from None
     if root is None:
         raise SceneError([Diagnostic(Span(filename, 1, 1), "the file is empty; a scene starts with 'afford: 1'")])
