@@ -39,6 +39,19 @@ def grammar_text() -> str:
         return path.read_text(encoding="utf-8")
 
 
+class _WholeWords(lark.lark.PostLex):
+    """Lets every contextual lexer state read a NAME, so a keyword never matches a prefix.
+
+    Without it, where a keyword fits but a name does not, `slots` would lex as the keyword
+    `slot` and then the name `s`. With it, `slots` is one NAME and the parser reports it.
+    """
+
+    always_accept = ("NAME",)
+
+    def process(self, stream):
+        return stream
+
+
 @functools.lru_cache(maxsize=1)
 def parser() -> lark.Lark:
     """The LALR parser, built once per process (about 50 ms)."""
@@ -49,6 +62,7 @@ def parser() -> lark.Lark:
         strict=True,
         propagate_positions=True,
         maybe_placeholders=True,
+        postlex=_WholeWords(),
     )
 
 

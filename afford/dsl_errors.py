@@ -7,6 +7,7 @@ mapped to what is written, and the position of a premature end is the end of the
 from __future__ import annotations
 
 import copy
+import difflib
 
 import lark
 
@@ -16,9 +17,10 @@ from afford.errors import Diagnostic, Span
 _WORDS = {
     "NAME": "a name",
     "NUMBER": "a number",
-    "UNIT": "a unit (m, cm, mm, deg or rad)",
+    "UNIT": "a unit (m, cm, mm, deg or rad)",  # stands for every unit terminal
     "$END": "the end of the file",
 }
+_UNITS = {"MM", "CM", "METRE", "DEG", "RAD"}
 _HINTS = {
     '"': "names and labels are written without quotes",
     "'": "names and labels are written without quotes",
@@ -52,7 +54,10 @@ def lark_terminals():
 def describe_expected(names) -> str:
     """`a number, ',' or ')'`: the words first, then literals in a stable order."""
     words, literals = [], []
-    for name in set(names):
+    names = set(names)
+    if names & _UNITS:
+        names = (names - _UNITS) | {"UNIT"}
+    for name in names:
         if name in _WORDS:
             words.append(_WORDS[name])
         else:
@@ -99,6 +104,13 @@ def accepted(exc: lark.exceptions.UnexpectedInput) -> set[str]:
         return raw
 
 
+def _did_you_mean(word: str, names) -> str:
+    """`; did you mean 'center'?` when a misspelt keyword is close to one that fits."""
+    keywords = [t for t in (_literal(n) for n in names) if t and t.isalpha()]
+    close = difflib.get_close_matches(word, keywords, n=1, cutoff=0.75) if word.isalpha() else []
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
 def _end_of(text: str) -> tuple[int, int]:
     line = text.count("\n") + 1
     return line, len(text) - (text.rfind("\n") + 1) + 1
@@ -115,7 +127,7 @@ def syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, filename: str)
             if not line or not col:
                 line, col = _end_of(text)
             return Diagnostic(Span(filename, line, col), f"expected {expected}, found the end of the file")
-        message = f"expected {expected}, found {_show(str(tok))}"
+        message = f"expected {expected}, found {_show(str(tok))}{_did_you_mean(str(tok), accepted(exc))}"
         return Diagnostic(Span(filename, exc.line, exc.column), message)
     if isinstance(exc, lark.exceptions.UnexpectedCharacters):
         char = text[exc.pos_in_stream] if 0 <= exc.pos_in_stream < len(text) else exc.char

@@ -14,9 +14,7 @@ from afford.tree import Node, Quantity, mapping, scalar, seq
 
 # Object body keywords -> the tree's key; `slot` and `state` gather into one entry each.
 _GATHERED = {"slot": "slots", "state": "states"}
-_POSE_KEYS = {"position": "position", "rpy": "rpy", "quaternion": "quaternion"}
-_APPROACH_KEYS = ("point", "axis", "radius", "depth")
-_REGION_KEYS = ("center", "size")
+_POSE_KEYS = ("position", "rpy", "quaternion")
 
 
 class _Builder:
@@ -144,19 +142,20 @@ class _Builder:
         return mapping(pairs, self.at_tree(tree))
 
     def state(self, tree: Tree) -> tuple[Node, Node]:
+        """`state NAME { ... }` -> (name, map of `actions` and one gathered `slots` list)."""
         name_tok, *items = tree.children
-        pairs: list[tuple[Node, Node]] = []
+        entries: list[tuple[Node, Node | list[Node]]] = []
         slots: list[Node] = []
         for item in items:
             if item is None:
                 continue
             if item.data == "slot":
                 if not slots:
-                    pairs.append((self.key("slots", self.at_tree(item)), slots))  # type: ignore[arg-type]
+                    entries.append((self.key("slots", self.at_tree(item)), slots))
                 slots.append(self.slot(item))
             else:
-                pairs.append(self.keyed(item))
-        pairs = [(k, seq(v, k.span) if isinstance(v, list) else v) for k, v in pairs]
+                entries.append(self.keyed(item))
+        pairs = [(k, seq(v, k.span) if isinstance(v, list) else v) for k, v in entries]
         return self.name(name_tok), mapping(pairs, self.at_tree(tree))
 
 
