@@ -134,8 +134,8 @@ def velocity_lag(params: FilterParams | None = None, rate: float | None = None) 
 def smoothed_speed(t: np.ndarray, x: np.ndarray, window: float = 0.3) -> np.ndarray:
     """Offline (centred, zero-lag) speed of a trial [m/s], robust to isolated outliers.
 
-    A running median over `window` [s] removes jumps, then a centred least-squares line over
-    the same window gives the velocity at each sample.
+    A three-sample running median removes jumps, then a centred least-squares line over
+    `window` gives the velocity at each sample.
     """
     t = np.asarray(t, float)
     x = np.asarray(x, float)
@@ -143,34 +143,40 @@ def smoothed_speed(t: np.ndarray, x: np.ndarray, window: float = 0.3) -> np.ndar
     h = window / 2
     lo = np.searchsorted(t, t - h, side="left")
     hi = np.searchsorted(t, t + h, side="right")
-    med = np.empty_like(x)
-    for i in range(m):
-        med[i] = np.median(x[lo[i]:hi[i]], axis=0)
-    speed = np.zeros(m)
-    for i in range(m):
-        tt = t[lo[i]:hi[i]]
-        if len(tt) < 2:
-            continue
-        tc = tt - tt.mean()
-        den = float(tc @ tc)
-        if den <= 0:
-            continue
-        v = tc @ med[lo[i]:hi[i]] / den
-        speed[i] = math.sqrt(float(v @ v))
-    return speed
+    # a three-sample running median removes isolated jumps (whatever the gaps)
+    med = x.copy()
+    if m >= 3:
+        med[1:-1] = np.median(np.stack([x[:-2], x[1:-1], x[2:]]), axis=0)
+    # every window as a row of a padded (m, w) index table; `pad` marks the unused cells
+    w = int((hi - lo).max())
+    idx = lo[:, None] + np.arange(w)
+    pad = idx >= hi[:, None]
+    idx = np.minimum(idx, m - 1)
+    mw = med[idx]
+    tw = np.where(pad, np.nan, t[idx])
+    tc = tw - np.nanmean(tw, axis=1, keepdims=True)
+    tc = np.where(pad, 0.0, tc)
+    den = np.einsum("ij,ij->i", tc, tc)
+    mw = np.where(pad[:, :, None], 0.0, mw)
+    v = np.einsum("ij,ijk->ik", tc, mw) / np.where(den > 0, den, 1.0)[:, None]
+    v[den <= 0] = 0.0
+    return np.sqrt(np.einsum("ij,ij->i", v, v))
 
 
 @dataclass(frozen=True)
 class OnsetRule:
     """Onset: the start of the last stretch, up to the speed peak, above a threshold.
 
-    threshold = max(fraction x peak speed, floor); the onset is the earliest sample from
-    which the smoothed speed stays at or above it until the sample of peak speed.
+    threshold = max(fraction x peak speed, floor, noise_factor x the median smoothed speed of
+    the samples slower than 20 % of the peak, i.e. the noise as this trial shows it); the
+    onset is the earliest sample from which the smoothed speed stays at or above the
+    threshold until the sample of peak speed.
     """
 
     fraction: float = 0.05  # 5 % of peak speed, the usual kinematic onset criterion
     floor: float = 0.05  # [m/s] above most of the smoothed speed's noise at rest (σ 10 mm, 30 Hz)
     window: float = 0.3  # [s] of the offline smoother
+    noise_factor: float = 2.0  # x the median smoothed speed among slow samples (< 20 % peak)
 
 
 def detect_onset(t, x, rule: OnsetRule | None = None) -> float | None:
@@ -184,7 +190,9 @@ def detect_onset(t, x, rule: OnsetRule | None = None) -> float | None:
     if len(sp) == 0:
         return None
     k = int(np.argmax(sp))
-    thr = max(rule.fraction * sp[k], rule.floor)
+    low = sp[sp < 0.2 * sp[k]]  # rest and the slow ends of the reach: the noise shows there
+    noise = rule.noise_factor * float(np.median(low)) if len(low) >= 5 else 0.0
+    thr = max(rule.fraction * sp[k], rule.floor, noise)
     if sp[k] < thr:
         return None
     below = np.nonzero(sp[:k + 1] < thr)[0]

@@ -1,0 +1,72 @@
+"""The intention classifiers behind one interface (base.IntentModel), and their files.
+
+A model file is JSON: {"kind": "paper" | "mincost" | "default", "format": 1, "filter": {...},
+...the model's arrays}. Loading validates every field and raises DataError on a bad file.
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+
+from afford.errors import DataError
+from afford.intent.models.base import FORMAT, IntentModel, Predictor, bad_model, filter_from_dict
+from afford.intent.models.default import DefaultModel
+from afford.intent.models.mincost import MinCost
+from afford.intent.models.paper import PaperModel
+
+KINDS: dict[str, type[IntentModel]] = {"paper": PaperModel, "mincost": MinCost, "default": DefaultModel}
+MAX_MODEL_BYTES = 64 << 20
+SHIPPED = "intent_default.json"  # in afford/data: the shipped default model
+
+__all__ = ["KINDS", "IntentModel", "Predictor", "load_model", "make_model", "model_from_dict",
+           "save_model", "shipped_model"]
+
+
+def make_model(kind: str) -> IntentModel:
+    """An untrained model of this kind."""
+    if kind not in KINDS:
+        raise DataError(f"unknown model kind {kind!r} (expected one of {', '.join(KINDS)})")
+    return KINDS[kind]()
+
+
+def model_from_dict(d, path: str = "<model>") -> IntentModel:
+    if not isinstance(d, dict):
+        raise bad_model(path, "a model file must be a JSON object")
+    kind, fmt = d.get("kind"), d.get("format")
+    if kind not in KINDS:
+        raise bad_model(path, f"unknown kind {kind!r}")
+    if fmt != FORMAT:
+        raise bad_model(path, f"format {fmt!r} is not {FORMAT}")
+    try:
+        return KINDS[kind]._from_params(d, filter_from_dict(d.get("filter", {})))
+    except (KeyError, ValueError, TypeError, IndexError) as e:
+        msg = f"missing field {e}" if isinstance(e, KeyError) else str(e)
+        raise bad_model(path, msg) from None
+
+
+def load_model(path: str | Path) -> IntentModel:
+    """Read a model file (or the word `default`: the shipped model); DataError if it is bad."""
+    if str(path) == "default":
+        return shipped_model()
+    p = Path(path)
+    try:
+        if p.stat().st_size > MAX_MODEL_BYTES:
+            raise bad_model(str(p), "file too large")
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise DataError(f"cannot read: {e.strerror or e}", file=str(p)) from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise bad_model(str(p), f"invalid JSON ({e})") from None
+    return model_from_dict(data, str(p))
+
+
+def save_model(model: IntentModel, path: str | Path) -> None:
+    Path(path).write_text(json.dumps(model.to_dict(), separators=(",", ":")) + "\n", encoding="utf-8")
+
+
+def shipped_model() -> IntentModel:
+    """The default model shipped in afford/data (trained once on simulated layouts)."""
+    text = resources.files("afford").joinpath("data", SHIPPED).read_text(encoding="utf-8")
+    return model_from_dict(json.loads(text), f"afford/data/{SHIPPED}")

@@ -1,0 +1,82 @@
+"""`ClassifierIntent`: the run-time IntentSource built from a classifier and the trigger.
+
+Implements afford.runtime.intent.IntentSource: `update(t, position, objects, allowed)` is
+called once per tick whatever the state; it feeds the hand position to the model's
+predictor, gets probabilities over the objects, and passes them through the trigger (FSM
+filter, threshold with hysteresis, hold, recovery).
+
+Graph nodes of one stateful object (a lock closed, a lock open) share a position: the model
+sees each distinct position once, and every node there gets that position's probability.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from afford.intent.models import load_model, shipped_model
+from afford.intent.models.base import IntentModel
+from afford.intent.trigger import Trigger, TriggerParams
+
+SAME_PLACE = 1e-3  # [m] nodes closer than this are one place for the model
+
+
+class ClassifierIntent:
+    """An IntentSource driven by an intention classifier.
+
+    Args:
+        model: an IntentModel, a model file's path, or None for the shipped default model.
+        threshold: probability at which a target engages [0-1].
+        release: probability below which an engaged target releases (< threshold).
+        hold: time the target must stay above threshold before it engages [s].
+        refractory: how long a target whose funnel was left stays blocked, at most [s].
+    """
+
+    def __init__(self, model: IntentModel | str | None = None, threshold: float = 0.8,
+                 release: float = 0.5, hold: float = 0.15, refractory: float = 1.0):
+        if model is None:
+            model = shipped_model()
+        elif not isinstance(model, IntentModel):
+            model = load_model(model)
+        self.model = model
+        self.trigger = Trigger(TriggerParams(threshold, release, hold, refractory))
+        self.reset()
+
+    def reset(self) -> None:
+        self.trigger.reset()
+        self._key: tuple | None = None
+        self._pred = None
+        self.probs: dict[str, float] = {}  # the last probabilities, per node (for logs)
+
+    def _places(self, objects: Mapping[str, np.ndarray]):
+        names = sorted(objects)
+        pts: list[np.ndarray] = []
+        owner: list[str] = []
+        group: dict[str, int] = {}
+        for n in names:
+            p = np.asarray(objects[n], dtype=float)
+            for i, q in enumerate(pts):
+                if float(np.linalg.norm(p - q)) < SAME_PLACE:
+                    group[n] = i
+                    break
+            else:
+                group[n] = len(pts)
+                pts.append(p)
+                owner.append(n)
+        return owner, np.array(pts).reshape(-1, 3), group
+
+    def update(self, t: float, position, objects: Mapping[str, np.ndarray],
+               allowed: frozenset[str]) -> str | None:
+        if not objects:
+            return self.trigger.update(t, {}, frozenset())
+        owner, pts, group = self._places(objects)
+        key = tuple(owner)
+        if key != self._key:
+            keep = self._pred is not None and self.model.kind != "paper"
+            if not keep:
+                self._pred = self.model.predictor(owner)
+            self._key = key
+        probs = self._pred.update(float(t), np.asarray(position, dtype=float), pts)
+        self.probs = {n: float(probs[group[n]]) for n in group}
+        return self.trigger.update(t, self.probs, frozenset(a for a in allowed if a in objects))
