@@ -39,6 +39,7 @@ class IKWeights:
     Attributes:
         position: w_p [1/m²], the position task.
         orientation: w_o [1/rad²], the soft orientation task (0: position only, as eq. 14).
+        rotation_rate: the orientation task asks for at most this rotation per second [rad/s].
         centring: w_c [1/rad²], the regulariser towards z = -k ∇H; w_c/w_p sets eq. 14's gap.
         centring_gain: k per second [rad²/s]: z = -centring_gain · dt · ∇H(q).
         slack: quadratic weight of a row's slack [1/m²].
@@ -46,7 +47,8 @@ class IKWeights:
     """
 
     position: float = 1.0
-    orientation: float = 0.05
+    orientation: float = 1e-3
+    rotation_rate: float = 1.0
     centring: float = 1e-4
     centring_gain: float = 1.0
     slack: float = 1e4
@@ -116,7 +118,8 @@ class ArmIK:
             w = self.weights
             qp = self._qps[cap] = TickQP(cap, self.solver, self.lower, self.upper, self.vmax,
                                          e_max=MAX_TASK_ERROR, slack_weight=w.slack,
-                                         slack_linear=w.slack_linear, options=self.solver_options)
+                                         slack_linear=w.slack_linear, rotation_rate=w.rotation_rate,
+                                         options=self.solver_options)
         return qp
 
     def step_bounds(self, q, dt: float) -> tuple[np.ndarray, np.ndarray]:

@@ -23,7 +23,7 @@ BIG = 1e6  # caps an infinite distance to a bound inside the complementarity mea
 
 # Per-plugin options: quiet, and the plugin's own tolerances left at their defaults.
 SOLVER_OPTIONS: dict[str, dict] = {
-    "daqp": {},
+    "daqp": {"error_on_fail": False},
     "qpoases": {"printLevel": "none", "sparse": False, "error_on_fail": False},
     "osqp": {"osqp": {"verbose": False}, "error_on_fail": False},
     "proxqp": {"error_on_fail": False},
@@ -34,7 +34,7 @@ SOLVER_OPTIONS: dict[str, dict] = {
 }
 
 
-def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l):
+def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     """Symbols and the QP's data as SX: returns (inputs, names, qp dict, extras)."""
     q, dt = ca.SX.sym("q", NV), ca.SX.sym("dt")
     J, p, pt = ca.SX.sym("J", 6, NV), ca.SX.sym("p", 3), ca.SX.sym("p_target", 3)
@@ -56,9 +56,13 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l):
     lo_, hi_ = ca.DM(lower), ca.DM(upper)
     span = hi_ - lo_
     z = -k * dt * (q - 0.5 * (hi_ + lo_)) / (span * span)
+    # The orientation tasks ask for at most w_max·dt per tick, so they never crowd out the position.
+    rot_cap = w_max * dt
+    e_a = e_a * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_a), 1e-12))
+    e_oc = e_o * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_o), 1e-12))
     JoW = Jo.T @ W_a
     Hq = wp * (Jp.T @ Jp) + wo * (Jo.T @ Jo) + wa * (JoW @ Jo) + wc * ca.DM.eye(NV)
-    gq = -(wp * (Jp.T @ e) + wo * (Jo.T @ e_o) + wa * (JoW @ e_a) + wc * z)
+    gq = -(wp * (Jp.T @ e) + wo * (Jo.T @ e_oc) + wa * (JoW @ e_a) + wc * z)
     vdt = ca.DM(vmax) * dt
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
     hi = ca.fmin(ca.fmax(hi_ - q, -vdt), vdt)
@@ -80,7 +84,7 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l):
 
 
 def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slack_weight: float = 1e4,
-               slack_linear: float = 1e2, options: dict | None = None) -> ca.Function:
+               slack_linear: float = 1e2, rotation_rate: float = 1.0, options: dict | None = None) -> ca.Function:
     """The tick as one Function: (q, dt, J, p, p_target, R, e_o, axis, A, b, w) -> (q_next, q_safe, x, check, cost).
 
     Orientation: w_o |J_o dq - e_o|² (e_o the full rotation error, from the caller) and
@@ -92,6 +96,7 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
         solver: a casadi conic plugin.
         lower, upper, vmax: the joints' limits [rad], [rad/s].
         e_max: the longest position error one tick asks for [m].
+        rotation_rate: the orientation tasks ask for at most this rotation per second [rad/s].
         slack_weight, slack_linear: a row slack's quadratic [1/m²] and linear [1/m] weights.
         options: plugin options merged over SOLVER_OPTIONS.
 
@@ -99,7 +104,7 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
     x = [dq; s] as solved; check = (bound and row violation [rad|m], Σx (NaN/inf shows),
     KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
     """
-    ins, names, qp, ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear)
+    ins, names, qp, ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate)
     prep = ca.Function("ik_prep", ins, [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"], ex["dls"]])
     opts = dict(SOLVER_OPTIONS.get(solver, {}))
     opts.update(options or {})
@@ -157,3 +162,45 @@ class TickQP:
     @property
     def cost(self) -> float:
         return float(self._cost[0])
+
+
+def build_newton(solver: str, lower, upper, cap, options: dict | None = None) -> ca.Function:
+    """One damped Gauss-Newton step of a full IK solve as a QP: (q, J, e, w) -> (q_next, check).
+
+    min ½ |J_p dq - e_p|² + ½ w_o |J_o dq - e_o|² + ½ λ |dq|², lower <= q + dq <= upper,
+    |dq| <= cap [rad]; w = (w_o, λ). check = (bound violation [rad], Σ dq).
+    """
+    q, J, e, w = ca.SX.sym("q", NV), ca.SX.sym("J", 6, NV), ca.SX.sym("e", 6), ca.SX.sym("w", 2)
+    Jp, Jo = J[:3, :], J[3:, :]
+    H = Jp.T @ Jp + w[0] * (Jo.T @ Jo) + w[1] * ca.DM.eye(NV)
+    g = -(Jp.T @ e[:3] + w[0] * (Jo.T @ e[3:]))
+    c = ca.DM(cap)
+    lo = ca.fmin(ca.fmax(ca.DM(lower) - q, -c), c)
+    hi = ca.fmin(ca.fmax(ca.DM(upper) - q, -c), c)
+    prep = ca.Function("newton_prep", [q, J, e, w], [H, g, lo, hi])
+    opts = dict(SOLVER_OPTIONS.get(solver, {}))
+    opts.update(options or {})
+    conic = ca.conic("newton_qp", solver, {"h": ca.Sparsity.dense(NV, NV), "a": ca.Sparsity(0, NV)}, opts)
+    mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip("qJew", (q, J, e, w))]
+    H, g, lo, hi = prep(*mx)
+    x = conic(h=ca.densify(H), g=g, lbx=lo, ubx=hi)["x"]
+    viol = ca.mmax(ca.vertcat(lo - x, x - hi))
+    return ca.Function(f"ik_newton_{solver}", mx, [mx[0] + ca.fmin(ca.fmax(x, lo), hi), ca.vertcat(viol, ca.sum1(x))],
+                       ["q", "J", "e", "w"], ["q_next", "check"])
+
+
+class BufferedFunction:
+    """A casadi Function bound to numpy arrays through `Function.buffer()`: `ins`, `outs`."""
+
+    def __init__(self, function: ca.Function):
+        self.function = function
+        self._buf, self._eval = function.buffer()
+        self.ins = [np.zeros(function.nnz_in(i)) for i in range(function.n_in())]
+        self.outs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
+        for i, arr in enumerate(self.ins):
+            self._buf.set_arg(i, memoryview(arr))
+        for i, arr in enumerate(self.outs):
+            self._buf.set_res(i, memoryview(arr))
+
+    def __call__(self) -> None:
+        self._eval()
