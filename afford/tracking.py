@@ -96,8 +96,26 @@ class BaseMapping:
 
 
 def hand_in_base(ls, rs, ne, to, hand, mapping: BaseMapping = BaseMapping()) -> np.ndarray | None:
-    """One skeleton sample (camera frame) -> the hand in the robot base frame, or None (gap)."""
-    frame = torso_frame(ls, rs, ne, to)
-    if frame is None or not all(math.isfinite(c) for c in hand):
+    """One skeleton sample (camera frame) -> the hand in the robot base frame, or None (gap).
+
+    The per-tick path: the same equations as `torso_frame` and `TorsoFrame.to_torso`, in
+    plain floats (a few µs instead of tens with small numpy arrays).
+    """
+    uy_t = _unit(_sub(ls, rs))
+    uz = _unit(_sub(ne, to))
+    if uy_t is None or uz is None:
         return None
-    return mapping.to_base(frame.to_torso(hand))
+    ux = _unit(_cross(uy_t, uz))
+    if ux is None:
+        return None
+    uy = _cross(uz, ux)
+    d = _sub(hand, to)
+    if not (math.isfinite(d[0]) and math.isfinite(d[1]) and math.isfinite(d[2])):
+        return None
+    x = (ux[0] * d[0] + ux[1] * d[1] + ux[2] * d[2],  # Rᵀ d: the rows of Rᵀ are u_x, u_y, u_z
+         uy[0] * d[0] + uy[1] * d[1] + uy[2] * d[2],
+         uz[0] * d[0] + uz[1] * d[1] + uz[2] * d[2])
+    if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[2])):
+        return None
+    off = mapping.offset
+    return np.array((x[0] + off[0], x[1] + off[1], x[2] + off[2]))

@@ -6,4 +6,5 @@ The sections' dicts are merged into the one JSON object that INTERFACES.md descr
 # section name -> module; each module has run(quick: bool, progress) -> dict and table(result) -> str
 SECTIONS = {
     "compile": "afford.bench.compile",
+    "runtime": "afford.bench.runtime",
 }

@@ -43,7 +43,7 @@ class GeometricIntent:
     """
 
     def __init__(self, candidates: Callable[[], Mapping[str, Constraint]] | None = None,
-                 min_speed: float = 0.02, smoothing: float = 0.05):
+                 min_speed: float = 0.05, smoothing: float = 0.1):
         self.candidates = candidates
         self.min_speed = min_speed
         self.smoothing = smoothing
@@ -51,25 +51,29 @@ class GeometricIntent:
 
     def reset(self) -> None:
         self._t: float | None = None
-        self._x: np.ndarray | None = None
-        self._v = np.zeros(3)
+        self._x = (0.0, 0.0, 0.0)
+        self._v = [0.0, 0.0, 0.0]
 
     def velocity(self) -> np.ndarray:
         """The filtered velocity estimate [m/s]."""
-        return self._v
+        return np.array(self._v)
 
-    def _track(self, t: float, x: np.ndarray) -> None:
+    def _track(self, t: float, x) -> None:
+        # plain floats: this runs every tick, and small numpy arrays cost µs per operation
+        x = (float(x[0]), float(x[1]), float(x[2]))
         if self._t is not None and t > self._t:
             dt = t - self._t
             k = dt / (self.smoothing + dt)
-            self._v = self._v + k * ((x - self._x) / dt - self._v)
-        self._t, self._x = t, np.array(x, dtype=float)
+            v, p = self._v, self._x
+            for i in range(3):
+                v[i] += k * ((x[i] - p[i]) / dt - v[i])
+        self._t, self._x = t, x
 
     def update(self, t, position, objects, allowed):
-        x = np.asarray(position, dtype=float)
-        self._track(t, x)
+        self._track(t, position)
         if not allowed:
             return None
+        x = np.asarray(position, dtype=float)
         cands = self.candidates() if self.candidates is not None else {}
         best, best_d = None, math.inf
         for target in sorted(allowed):  # sorted: the same answer whatever the set's order
@@ -80,16 +84,19 @@ class GeometricIntent:
                 c = Funnel.from_axis(objects[target], (0.0, 0.0, 1.0))
             if not self._heading_in(c, x):
                 continue
-            d = float(np.linalg.norm(x - c.goal))
+            g = c.goal
+            d = math.dist((x[0], x[1], x[2]), (g[0], g[1], g[2]))
             if d < best_d:
                 best, best_d = target, d
         return best
 
     def _heading_in(self, c: Constraint, x: np.ndarray) -> bool:
+        v = self._v
         if isinstance(c, Funnel):
-            return c.inside(x) and float(self._v @ c.axis) < -self.min_speed
+            a = c.axis
+            return v[0] * a[0] + v[1] * a[1] + v[2] * a[2] < -self.min_speed and c.inside(x)
         if c.left(x):
             return False
-        to_goal = c.goal - x
-        n = float(np.linalg.norm(to_goal))
-        return n < 1e-9 or float(self._v @ to_goal) / n > self.min_speed
+        d = c.goal - x
+        n = math.sqrt(float(d @ d))
+        return n < 1e-9 or (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / n > self.min_speed

@@ -1,0 +1,61 @@
+"""The simulation log: one CSV row per control tick (INTERFACES.md "Operator and log files").
+
+Columns: t, state, ref_x..z (operator reference), cref_x..z (constrained reference), ee_x..z
+(end effector after IK), q0..q6 (joint command), intent, and beyond the contract: gripper,
+event (this tick's events, `!` marking a refused one, `;`-separated), hold (1 when the tick
+held the last command), err (|ee − cref| [m]), qd_max (largest joint speed [rad/s]) and
+qd_frac (largest joint speed over its limit). A non-finite number is never written.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+from afford.errors import AffordError, DataError
+
+COLUMNS = (
+    ["t", "state", "ref_x", "ref_y", "ref_z", "cref_x", "cref_y", "cref_z", "ee_x", "ee_y", "ee_z"]
+    + [f"q{i}" for i in range(7)]
+    + ["intent", "gripper", "event", "hold", "err", "qd_max", "qd_frac"]
+)
+
+
+def _num(v: float, digits: int) -> str:
+    if not math.isfinite(v):
+        raise AffordError("internal: a non-finite value reached the log")
+    return f"{v:.{digits}f}"
+
+
+class LogWriter:
+    """Writes log rows to a CSV file; use as a context manager."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._f = self.path.open("w", newline="", encoding="utf-8")
+        except OSError as e:
+            raise DataError(f"cannot write the log ({e.strerror})", file=str(path)) from None
+        self._w = csv.writer(self._f, lineterminator="\n")
+        self._w.writerow(COLUMNS)
+        self.rows = 0
+
+    def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float) -> None:
+        """One tick: r is the tick's StepResult."""
+        row = [_num(t, 4), r.state]
+        row += [_num(v, 6) for v in (*r.reference, *r.constrained, *r.ee, *r.q)]
+        row += [r.intent or "", _num(gripper, 3), ";".join(str(e) for e in r.events),
+                "1" if r.hold else "0", _num(err, 6), _num(qd_max, 4), _num(qd_frac, 4)]
+        self._w.writerow(row)
+        self.rows += 1
+
+    def close(self) -> None:
+        self._f.close()
+
+    def __enter__(self) -> "LogWriter":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
