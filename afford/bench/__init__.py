@@ -7,4 +7,5 @@ The sections' dicts are merged into the one JSON object that INTERFACES.md descr
 SECTIONS = {
     "compile": "afford.bench.compile",
     "runtime": "afford.bench.runtime",
+    "ik": "afford.bench.ik",
 }
