@@ -15,8 +15,9 @@ from afford.limits import MAX_NAME_LENGTH
 from afford.tree import Node, Quantity
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
-LENGTH_UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
-ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
+# Divisors, not factors: 70 / 100 is 0.7 exactly where 70 * 0.01 is 0.7000000000000001.
+LENGTH_UNITS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
+ANGLE_UNITS = {"rad": 1.0, "deg": 180.0 / math.pi}
 
 
 def describe(node: Node) -> str:
@@ -118,10 +119,10 @@ class Reader:
                 need = f"a {dimension}" if dimension else "a plain number"
                 self.error(node.span, f"{what} is {need}; '{v.value:g} {v.unit}' is {'a' if kind == 'length' else 'an'} {kind}")
                 return None
-            value = v.value * table[v.unit]
+            value = v.value / table[v.unit]
         elif isinstance(v, (int, float)) and not isinstance(v, bool):
             scale = self.length_scale if dimension == "length" else self.angle_scale if dimension == "angle" else 1.0
-            value = float(v) * scale
+            value = float(v) / scale
         else:
             self.error(node.span, f"{what} must be a number; found {describe(node)}")
             return None

@@ -265,7 +265,7 @@ class _SceneBuilder:
             if norm < 1e-12:
                 r.error(f["axis"].span, f"{where}: approach.axis has zero length; give the approach direction, e.g. [0, 0, 1]")
                 axis = None
-            else:
+            elif abs(norm - 1.0) > 1e-12:  # a unit axis stays as written, so it reads back equal
                 axis = tuple(a / norm for a in axis)
         radius = self.positive(f, "radius", where, DEFAULT_RADIUS)
         depth = self.positive(f, "depth", where, DEFAULT_DEPTH)

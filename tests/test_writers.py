@@ -16,7 +16,7 @@ from afford.writers import to_afford, to_yaml
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 # lab.yaml has an approach axis that the validator's normalisation moves by one ulp when
 # applied twice, so no text can re-read to it exactly (reported; see strategies._unit_axis).
-ROUND_TRIP_FILES = ["workshop.afford", "kitchen.yaml", "locks.yaml"]
+ROUND_TRIP_FILES = sorted(p.name for p in (Path(__file__).parent.parent / "scenes").iterdir() if p.suffix in (".yaml", ".afford"))
 WRITERS = {"afford": (to_afford, "x.afford"), "yaml": (to_yaml, "x.yaml")}
 
 
