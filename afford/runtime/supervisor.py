@@ -11,7 +11,6 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from time import perf_counter_ns
 from types import MappingProxyType
 from typing import Any, Mapping
@@ -25,33 +24,9 @@ from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
 from afford.runtime.machine import build_machine, parse_spec
+from afford.runtime.result import StepResult
 
 STAGES = ("intent", "fsm", "constraint", "ik")
-
-
-@dataclass(frozen=True, eq=False)
-class StepResult:
-    """What one tick gives.
-
-    Attributes:
-        state: the state after this tick's event.
-        reference: the operator's reference x̄_R [m, base].
-        constrained: the constrained reference x̃_R given to the IK [m, base].
-        q: the joint command (7,) [rad], the arm's next joint positions.
-        ee: the end effector's position at q [m, base].
-        intent: the intended target node this tick (source or caller), or None.
-        events: the events of this tick, applied or refused (`Event.applied`).
-        hold: True when the tick held the last command (bad sample or unsafe IK output).
-    """
-
-    state: str
-    reference: np.ndarray
-    constrained: np.ndarray
-    q: np.ndarray
-    ee: np.ndarray
-    intent: str | None
-    events: tuple[Event, ...]
-    hold: bool = False
 
 
 class _Model:
