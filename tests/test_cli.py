@@ -1,0 +1,111 @@
+"""The command line: exit codes 0 / 2 / 3 / 1, messages with positions, never a traceback for input."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from afford.cli import COMMANDS, cli
+from afford.cli.common import run_guarded
+
+
+def run(args: list[str], capsys) -> tuple[int, str, str]:
+    code = run_guarded(cli, args)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_compile_writes_the_four_artefacts(tmp_path: Path, capsys) -> None:
+    code, out, err = run(["compile", "scenes/kitchen.yaml", "-o", str(tmp_path)], capsys)
+    assert code == 0, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["graph.dot", "graph.json", "supervisor.json", "supervisor.py"]
+    assert "7 states, 12 transitions" in out
+
+
+def test_invalid_scene_exits_2_writes_nothing_and_shows_no_traceback(tmp_path: Path, capsys) -> None:
+    out_dir = tmp_path / "out"
+    code, _, err = run(["compile", "tests/invalid/zero_axis.yaml", "-o", str(out_dir)], capsys)
+    assert code == 2
+    assert "tests/invalid/zero_axis.yaml:11:26: " in err and "Traceback" not in err
+    assert not out_dir.exists()
+
+
+@pytest.mark.parametrize("args", [["compile", "no/such/file.yaml"], ["check", "README.md"], ["compile"],
+                                  ["fmt", "scenes/kitchen.yaml", "--to", "json"], ["nosuchcommand"]])
+def test_usage_and_missing_files_exit_2(args: list[str], capsys) -> None:
+    code, _, err = run(args, capsys)
+    assert code == 2
+    assert "Traceback" not in err and err.strip()
+
+
+def test_check_stale_folder_exits_3_with_a_diff(tmp_path: Path, capsys) -> None:
+    assert run(["compile", "scenes/kitchen.yaml", "-o", str(tmp_path)], capsys)[0] == 0
+    (tmp_path / "graph.dot").write_text("digraph {}\n")
+    code, _, err = run(["compile", "--check", "scenes/kitchen.yaml", "-o", str(tmp_path)], capsys)
+    assert code == 3
+    assert "+++" in err and "is not current" in err
+    assert (tmp_path / "graph.dot").read_text() == "digraph {}\n"  # --check writes nothing
+
+
+def test_internal_fault_exits_1(monkeypatch, capsys) -> None:
+    import afford.compile
+
+    def broken(*_a, **_k):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(afford.compile, "compile_scene", broken)
+    code, _, err = run(["compile", "scenes/kitchen.yaml"], capsys)
+    assert code == 1 and "internal error: RuntimeError: boom" in err
+
+
+def test_check_many_files_reports_each(capsys) -> None:
+    code, out, err = run(["check", "scenes/kitchen.yaml", "tests/invalid/arm.yaml", "scenes/locks.yaml"], capsys)
+    assert code == 2
+    assert "scenes/kitchen.yaml: OK" in out and "scenes/locks.yaml: OK" in out
+    assert "tests/invalid/arm.yaml:5:8:" in err and "1 error in 1 file" in err
+
+
+def test_fmt_converts_both_ways(tmp_path: Path, capsys) -> None:
+    code, text, _ = run(["fmt", "scenes/kitchen.yaml", "--to", "afford"], capsys)
+    assert code == 0 and text.startswith("afford 1")
+    (tmp_path / "k.afford").write_text(text)
+    code, back, _ = run(["fmt", str(tmp_path / "k.afford"), "--to", "yaml"], capsys)
+    assert code == 0
+    from afford.source import load_scene, loads_scene
+
+    assert loads_scene(back, "k.yaml")[0] == load_scene("scenes/kitchen.yaml")
+
+
+def test_schema_is_json_and_accepts_the_shipped_scenes(capsys) -> None:
+    import jsonschema
+    import yaml
+
+    code, text, _ = run(["schema"], capsys)
+    schema = json.loads(text)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    for path in Path("scenes").glob("*.yaml"):
+        jsonschema.validate(yaml.safe_load(path.read_text()), schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(yaml.safe_load(Path("tests/invalid/arm.yaml").read_text()), schema)
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_every_command_has_help(name: str, capsys) -> None:
+    code, out, _ = run([name, "--help"], capsys)
+    assert code == 0 and "Usage: afford" in out and len(out.splitlines()) > 4
+
+
+def test_console_script_from_another_folder(tmp_path: Path) -> None:
+    exe = shutil.which("afford", path=str(Path(sys.executable).parent))
+    assert exe, "the afford console script is installed beside the interpreter"
+    scene = Path("scenes/kitchen.yaml").resolve()
+    res = subprocess.run([exe, "compile", str(scene), "-o", "out"], cwd=tmp_path, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "out" / "supervisor.py").exists()
+    res = subprocess.run([exe, "check", "nope.yaml"], cwd=tmp_path, capture_output=True, text=True)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
