@@ -9,6 +9,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import afford
 from afford.errors import InputError
@@ -261,3 +263,38 @@ def test_names_are_data_not_code(kitchen):
     sup = Supervisor(spec, ik=PointIK())
     r = sup.step(0.0, [0.6, 0, 0.2], 0, intent="__import__('os').system('x')")
     assert r.state == "ACTION(__import__('os').system('x'))"
+
+
+def test_the_spec_comes_from_any_artefact(kitchen):
+    from afford.runtime import load_spec
+
+    for path in ("generated/kitchen/supervisor.json", "generated/kitchen/supervisor.py",
+                 "scenes/kitchen.yaml"):
+        spec = load_spec(path)
+        assert spec["states"] == kitchen["states"] and spec["transitions"] == kitchen["transitions"]
+    sup = Supervisor.from_scene("generated/kitchen/supervisor.py", ik=PointIK())
+    assert sup.state == "FREE_MOTION" and sup.arm == "left"
+    with pytest.raises(DataError):
+        load_spec("scenes/no_such_scene.yaml")
+
+
+EVENTS = st.sampled_from([("intend", "lid"), ("intend", "scoop"), ("intend", "pot"),
+                          ("grasp", None), ("leave", None), ("release", None), ("done", None)])
+
+
+@settings(max_examples=60, deadline=None)
+@given(seq=st.lists(EVENTS, max_size=25))
+def test_the_machine_only_takes_the_graphs_transitions(kitchen, seq):
+    sup = Supervisor(kitchen, ik=PointIK())
+    allowed = {(t["source"], t["trigger"], t.get("target")): t["dest"] for t in kitchen["transitions"]}
+    refused = 0
+    for trigger, target in seq:
+        before = sup.state
+        ev = sup.fire(Event(trigger, target), 0.0)
+        key = (before, trigger, target)
+        if ev.applied:
+            assert allowed[key] == sup.state
+        else:
+            refused += 1
+            assert key not in allowed and sup.state == before
+    assert sup.refused == refused
