@@ -1,0 +1,82 @@
+"""Exports of the affordance graph and of the supervisor, as data or as a figure.
+
+>>> data = export_graph(graph, "dot")        # doctest: +SKIP
+>>> png = export_fsm(spec, "png")            # doctest: +SKIP
+
+Text formats: `dot` (Graphviz), `graphml`, `json`, `mermaid`; pictures: `svg`, `png`
+(matplotlib only: Graphviz is not needed). Every export is deterministic: the same input
+gives the same bytes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import networkx as nx
+
+from afford.errors import InputError
+from afford.viz import formats
+
+GRAPH_FORMATS = ("dot", "graphml", "json", "mermaid", "svg", "png")
+FSM_FORMATS = ("dot", "graphml", "json", "mermaid", "svg", "png")
+TEXT_FORMATS = ("dot", "graphml", "json", "mermaid", "svg")
+
+__all__ = ["FSM_FORMATS", "GRAPH_FORMATS", "TEXT_FORMATS", "export_fsm", "export_graph"]
+
+
+class FormatError(InputError):
+    """An export format afford does not write."""
+
+
+def _check_format(fmt: str, valid: tuple[str, ...]) -> str:
+    fmt = str(fmt).lower()
+    if fmt not in valid:
+        raise FormatError(f"unknown format {fmt!r}; valid formats: {', '.join(valid)}")
+    return fmt
+
+
+def export_graph(graph: nx.MultiDiGraph, fmt: str) -> bytes:
+    """The affordance graph in format `fmt` (one of GRAPH_FORMATS) as bytes."""
+    fmt = _check_format(fmt, GRAPH_FORMATS)
+    if fmt in ("svg", "png"):
+        from afford.viz.draw import render
+        from afford.viz.layout import graph_diagram
+
+        return render(graph_diagram(graph), fmt)
+    return {"dot": formats.graph_dot, "graphml": formats.graph_graphml, "json": formats.graph_json,
+            "mermaid": formats.graph_mermaid}[fmt](graph)
+
+
+def check_spec(spec: Any) -> dict:
+    """The spec if it has the shape of supervisor.json (as far as drawing needs); InputError otherwise."""
+    if hasattr(spec, "to_dict"):
+        spec = spec.to_dict()
+    if not isinstance(spec, dict):
+        raise InputError(f"a supervisor spec is a dict, not {type(spec).__name__}")
+    names = set()
+    for i, s in enumerate(spec.get("states", [])):
+        if not isinstance(s, dict) or "name" not in s:
+            raise InputError(f"supervisor state {i} has no name")
+        if str(s["name"]) in names:
+            raise InputError(f"supervisor state {s['name']!r} is defined twice")
+        names.add(str(s["name"]))
+    for i, t in enumerate(spec.get("transitions", [])):
+        for end in ("source", "dest"):
+            if not isinstance(t, dict) or str(t.get(end)) not in names:
+                raise InputError(f"supervisor transition {i}: {end} is not a state")
+    if spec.get("initial") is not None and str(spec["initial"]) not in names:
+        raise InputError(f"supervisor initial state {spec['initial']!r} is not a state")
+    return spec
+
+
+def export_fsm(spec: dict, fmt: str) -> bytes:
+    """The supervisor (the dict of supervisor.json, or an object with `to_dict()`) in format `fmt`."""
+    fmt = _check_format(fmt, FSM_FORMATS)
+    spec = check_spec(spec)
+    if fmt in ("svg", "png"):
+        from afford.viz.draw import render
+        from afford.viz.fsm_layout import fsm_diagram
+
+        return render(fsm_diagram(spec), fmt)
+    return {"dot": formats.fsm_dot, "graphml": formats.fsm_graphml, "json": formats.fsm_json,
+            "mermaid": formats.fsm_mermaid}[fmt](spec)

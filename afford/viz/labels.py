@@ -1,0 +1,57 @@
+"""The words a figure or a text export shows for a node, a state, a transition, a constraint."""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+# Supervisor state kinds in the order of their columns, left to right.
+KIND_ORDER = ("free_motion", "action", "holding", "interaction")
+KIND_TITLES = {
+    "free_motion": "FREE_MOTION",
+    "action": "ACTION(X)",
+    "holding": "FREE_MOTION(X)",
+    "interaction": "INTERACTION(X, Y)",
+}
+
+
+def node_label(node_id: str, attrs: Mapping[str, Any]) -> str:
+    """`lid` for a plain node, `lock (closed)` for the node of a stateful object's state."""
+    state = attrs.get("state")
+    if state is not None and attrs.get("object") is not None:
+        return f"{attrs['object']} ({state})"
+    return str(node_id)
+
+
+def transition_label(transition: Mapping[str, Any]) -> str:
+    """`intend lid` for an intention (it names its target), the trigger otherwise."""
+    trigger = str(transition.get("trigger", ""))
+    target = transition.get("target")
+    if trigger == "intend" and target is not None:
+        return f"intend {target}"
+    return trigger
+
+
+def number(value: Any) -> str:
+    """A length [m] with two decimals, or more when two would round it away."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    for digits in (2, 3):
+        s = f"{v:.{digits}f}"
+        if abs(float(s) - v) < 1e-9:
+            return s
+    return f"{v:.4g}"
+
+
+def constraint_text(constraint: Mapping[str, Any] | None) -> str | None:
+    """`funnel r=0.10 d=0.40`, `region 0.12×0.12×0.08`, or None when there is none."""
+    if not constraint:
+        return None
+    kind = constraint.get("type")
+    if kind == "funnel":
+        return f"funnel r={number(constraint.get('radius'))} d={number(constraint.get('depth'))}"
+    if kind == "region":
+        size = constraint.get("size") or ()
+        return "region " + "×".join(number(s) for s in size)
+    return str(kind)

@@ -1,0 +1,438 @@
+"""afford.viz and `afford viz`: every export format, determinism, hostile names, figure layout."""
+
+from __future__ import annotations
+
+import io
+import json
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from collections import Counter
+from functools import lru_cache
+from pathlib import Path
+
+import networkx as nx
+import pytest
+from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from afford.errors import InputError
+from afford.viz import FSM_FORMATS, GRAPH_FORMATS, export_fsm, export_graph, samples
+from afford.viz.escape import dot_quote, mermaid_text
+from afford.viz.fsm_layout import fsm_diagram
+from afford.viz.geometry import measure
+from afford.viz.labels import constraint_text, number
+from afford.viz.layout import graph_diagram
+from afford.viz.route import conflicts
+from afford.viz.style import PAD
+
+ROOT = Path(__file__).resolve().parents[1]
+HOSTILE = ['say "hi"', "back\\slash\\", "{brace}", "two\nlines", "a -> b; c [d]", "$x^$ <b>&amp;", "#1; %%", "\\"]
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+def hostile_graph() -> nx.MultiDiGraph:
+    """Node ids and labels made of DOT and Mermaid syntax; a stateful node among them."""
+    g = nx.MultiDiGraph()
+    g.add_node("robot", kind="robot", object="robot", state=None, position=[0.0, 0.0, 0.0])
+    for i, name in enumerate(HOSTILE):
+        g.add_node(name, kind="object", object=name, state=None, position=[0.5, 0.1 * i, 0.0])
+        g.add_edge("robot", name, key=name, label=name)
+    g.add_node('box."s', kind="object", object="box", state='"s', position=[0.5, 0.0, 0.0])
+    g.add_edge(HOSTILE[0], 'box."s', key="}{", label="}{")
+    return g
+
+
+def hostile_spec() -> dict:
+    spec = samples.kitchen_spec()
+    rename = {s["name"]: f'{s["name"]} "{i}" \\ {{x}}\n;' for i, s in enumerate(spec["states"])}
+    for s in spec["states"]:
+        s["name"] = rename[s["name"]]
+    for t in spec["transitions"]:
+        t["source"], t["dest"] = rename[t["source"]], rename[t["dest"]]
+        t["trigger"] = t["trigger"] + ' "q" -->'
+    spec["initial"] = rename[spec["initial"]]
+    return spec
+
+
+GRAPHS = {"kitchen": samples.kitchen, "lock": samples.lock_scene, "twenty": samples.twenty, "hostile": hostile_graph}
+SPECS = {"kitchen": samples.kitchen_spec, "lock": lambda: samples.make_spec(samples.lock_scene()),
+         "thirty": samples.thirty_spec, "hostile": hostile_spec}
+
+
+@lru_cache(maxsize=None)
+def graph_bytes(name: str, fmt: str) -> bytes:
+    return export_graph(GRAPHS[name](), fmt)
+
+
+@lru_cache(maxsize=None)
+def fsm_bytes(name: str, fmt: str) -> bytes:
+    return export_fsm(SPECS[name](), fmt)
+
+
+# --------------------------------------------------------------------------- a small DOT reader
+
+
+def dot_tokens(text: str) -> list[tuple[str, str]]:
+    """Tokens of a DOT file; quoted strings unescaped. Fails on anything unterminated or stray."""
+    out, i = [], 0
+    while i < len(text):
+        c = text[i]
+        if c.isspace():
+            i += 1
+        elif c == '"':
+            j, buf = i + 1, []
+            while True:
+                assert j < len(text), "unterminated string"
+                ch = text[j]
+                assert ch != "\n", "raw line break inside a string"
+                if ch == "\\":
+                    nxt = text[j + 1]
+                    buf.append({'"': '"', "\\": "\\", "n": "\n"}.get(nxt, "\\" + nxt))
+                    j += 2
+                    continue
+                if ch == '"':
+                    break
+                buf.append(ch)
+                j += 1
+            out.append(("str", "".join(buf)))
+            i = j + 1
+        elif text.startswith("->", i):
+            out.append(("op", "->"))
+            i += 2
+        elif c in "{}[];,=":
+            out.append(("op", c))
+            i += 1
+        else:
+            j = i
+            while j < len(text) and (text[j].isalnum() or text[j] in "_.#"):
+                j += 1
+            assert j > i, f"unexpected character {c!r}"
+            out.append(("id", text[i:j]))
+            i = j
+    return out
+
+
+def read_dot(text: str) -> tuple[set[str], Counter]:
+    """Declared node ids and the multiset of (source, target, label) edges; checks nesting."""
+    tokens = dot_tokens(text)
+    depth = 0
+    for kind, tok in tokens:
+        if (kind, tok) == ("op", "{"):
+            depth += 1
+        elif (kind, tok) == ("op", "}"):
+            depth -= 1
+            assert depth >= 0, "unbalanced braces"
+    assert depth == 0, "unbalanced braces"
+    nodes, edges, i = set(), Counter(), 0
+    while i < len(tokens):
+        kind, tok = tokens[i]
+        if kind == "str" and i + 1 < len(tokens) and tokens[i + 1] == ("op", "["):
+            prev = tokens[i - 1] if i else ("op", ";")
+            attrs, j = _attrs(tokens, i + 1)
+            if prev == ("op", "->"):
+                edges[(tokens[i - 2][1], tok, attrs.get("label"))] += 1
+            elif prev[0] == "op" and prev[1] in ";{}" and "shape" not in attrs:
+                nodes.add(tok)
+            i = j
+        else:
+            i += 1
+    return nodes, edges
+
+
+def _attrs(tokens, i):
+    assert tokens[i] == ("op", "[")
+    attrs, i = {}, i + 1
+    while tokens[i] != ("op", "]"):
+        if tokens[i] == ("op", ","):
+            i += 1
+            continue
+        key, eq, value = tokens[i], tokens[i + 1], tokens[i + 2]
+        assert eq == ("op", "="), f"expected = after {key}"
+        attrs[key[1]] = value[1]
+        i += 3
+    return attrs, i + 1
+
+
+# --------------------------------------------------------------------------- text formats
+
+
+@pytest.mark.parametrize("name", GRAPHS)
+def test_graph_dot_declares_every_node_and_edge(name):
+    g = GRAPHS[name]()
+    nodes, edges = read_dot(graph_bytes(name, "dot").decode())
+    assert nodes == set(g.nodes)
+    assert edges == Counter((u, v, a["label"]) for u, v, a in g.edges(data=True))
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_fsm_dot_declares_every_state_and_transition(name):
+    from afford.viz.labels import transition_label
+
+    spec = SPECS[name]()
+    nodes, edges = read_dot(fsm_bytes(name, "dot").decode())
+    assert nodes == {s["name"] for s in spec["states"]}
+    expected = Counter((t["source"], t["dest"], transition_label(t)) for t in spec["transitions"])
+    got = Counter({k: n for k, n in edges.items() if k[2] is not None})
+    assert got == expected
+
+
+@pytest.mark.parametrize("name", GRAPHS)
+def test_graph_graphml_reads_back(name):
+    g = GRAPHS[name]()
+    back = nx.read_graphml(io.BytesIO(graph_bytes(name, "graphml")), force_multigraph=True)
+    assert list(back.nodes) == list(g.nodes)
+    assert Counter((u, v, a["label"]) for u, v, a in back.edges(data=True)) == \
+        Counter((u, v, a["label"]) for u, v, a in g.edges(data=True))
+    for n, a in g.nodes(data=True):
+        assert json.loads(back.nodes[n]["position"]) == a["position"]
+        assert back.nodes[n].get("state") == a["state"]  # None is left out, read back as absent
+
+
+def test_fsm_graphml_reads_back():
+    spec = samples.kitchen_spec()
+    back = nx.read_graphml(io.BytesIO(fsm_bytes("kitchen", "graphml")), force_multigraph=True)
+    assert list(back.nodes) == [s["name"] for s in spec["states"]]
+    assert back.number_of_edges() == len(spec["transitions"])
+    for s in spec["states"]:
+        got = back.nodes[s["name"]].get("constraint")
+        assert (json.loads(got) if got is not None else None) == s["constraint"]
+
+
+@pytest.mark.parametrize("name", GRAPHS)
+def test_graph_json_is_node_link_of_the_input(name):
+    g = GRAPHS[name]()
+    data = json.loads(graph_bytes(name, "json"))
+    back = nx.node_link_graph(data, edges="edges")
+    assert list(back.nodes(data=True)) == list(g.nodes(data=True))
+    assert sorted(back.edges(keys=True, data=True)) == sorted(g.edges(keys=True, data=True))
+    edges = [(e["source"], e["target"], e["key"]) for e in data["edges"]]
+    assert edges == sorted(edges)
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_fsm_json_is_the_spec(name):
+    text = fsm_bytes(name, "json").decode()
+    assert json.loads(text) == SPECS[name]()
+    assert text.startswith('{\n  "')  # two-space indent
+
+
+def _mermaid_labels(text: str) -> list[str]:
+    return re.findall(r'"([^"]*)"', text)
+
+
+def _unentity(s: str) -> str:
+    return re.sub(r"#(\d+);", lambda m: chr(int(m.group(1))), s)
+
+
+@pytest.mark.parametrize("name", ["kitchen", "hostile"])
+def test_graph_mermaid_lines_keep_their_shape(name):
+    g = GRAPHS[name]()
+    text = graph_bytes(name, "mermaid").decode()
+    lines = text.splitlines()
+    assert lines[0] == "flowchart LR"
+    shapes = [r'n\d+\(\["[^"\n]*"\]\)', r'n\d+\["[^"\n]*"\]', r'subgraph g\d+\["[^"\n]*"\]', "end",
+              r'n\d+ -->\|"[^"\n]*"\| n\d+']
+    for line in lines[1:]:
+        assert any(re.fullmatch(p, line.strip()) for p in shapes), line
+    labels = {_unentity(s) for s in _mermaid_labels(text)}
+    assert {a["label"] for _, _, a in g.edges(data=True)} <= labels
+
+
+def test_fsm_mermaid_lines_keep_their_shape():
+    spec = hostile_spec()
+    text = fsm_bytes("hostile", "mermaid").decode()
+    shapes = [r'state "[^"\n]*" as s\d+', r"s\d+ : [A-Za-z0-9 _.,()=×/#;-]*", r"\[\*\] --> s\d+",
+              r"s\d+ --> s\d+ : [A-Za-z0-9 _.,()=×/#;-]*", r"classDef \w+ fill:#[0-9a-f]{6}",
+              r"class s\d+(,s\d+)* \w+", "direction LR"]
+    for line in text.splitlines()[1:]:
+        assert any(re.fullmatch(p, line.strip()) for p in shapes), line
+    names = [_unentity(s) for s in re.findall(r'state "([^"]*)"', text)]
+    assert names == [s["name"] for s in spec["states"]]
+
+
+# --------------------------------------------------------------------------- pictures
+
+
+def _png_size(data: bytes) -> tuple[int, int]:
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+@pytest.mark.parametrize("kind,name", [("graph", "kitchen"), ("graph", "hostile"), ("fsm", "kitchen"), ("fsm", "hostile")])
+def test_pictures_are_png_and_svg(kind, name):
+    get = graph_bytes if kind == "graph" else fsm_bytes
+    png = get(name, "png")
+    assert png.startswith(PNG_SIGNATURE)
+    w, h = _png_size(png)
+    assert 300 <= w <= 16000 and 100 <= h <= 16000
+    root = ET.fromstring(get(name, "svg"))
+    assert root.tag.endswith("svg")
+
+
+def test_figure_grows_with_the_number_of_states():
+    small = _png_size(fsm_bytes("kitchen", "png"))
+    large = _png_size(fsm_bytes("thirty", "png"))
+    assert large[1] > 3 * small[1]
+
+
+@pytest.mark.parametrize("fmt", GRAPH_FORMATS)
+def test_graph_export_is_deterministic(fmt):
+    assert export_graph(samples.lock_scene(), fmt) == graph_bytes("lock", fmt)
+
+
+@pytest.mark.parametrize("fmt", FSM_FORMATS)
+def test_fsm_export_is_deterministic(fmt):
+    assert export_fsm(SPECS["lock"](), fmt) == fsm_bytes("lock", fmt)
+
+
+def test_svg_has_no_date():
+    assert b"<dc:date>" not in fsm_bytes("kitchen", "svg")
+
+
+# --------------------------------------------------------------------------- layout quality
+
+
+def _check_layout(d):
+    assert conflicts({b.id: b for b in d.boxes}, list(d.routes)) == 0
+    for i, a in enumerate(d.boxes):
+        x0, y0, x1, y1 = a.rect
+        assert 0 <= x0 and x1 <= d.width and 0 <= y0 and y1 <= d.height
+        for line in a.lines:  # text never wider than its box
+            assert measure(line.text, line.size, line.bold)[0] <= a.w - 2 * PAD + 1e-9
+        for b in d.boxes[i + 1:]:
+            bx0, by0, bx1, by1 = b.rect
+            assert x1 <= bx0 or bx1 <= x0 or y1 <= by0 or by1 <= y0, (a.id, b.id)
+    for r in d.routes:
+        x0, y0, x1, y1 = r.label_rect
+        assert 0 <= x0 and x1 <= d.width and 0 <= y0 and y1 <= d.height
+
+
+@pytest.mark.parametrize("name", GRAPHS)
+def test_graph_figure_has_no_overlaps(name):
+    _check_layout(graph_diagram(GRAPHS[name]()))
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_fsm_figure_has_no_overlaps(name):
+    _check_layout(fsm_diagram(SPECS[name]()))
+
+
+def test_graph_figure_puts_the_robot_left_and_frames_states():
+    d = graph_diagram(samples.lock_scene())
+    x = {b.id: b.x for b in d.boxes}
+    assert x["baxter"] == min(x.values())
+    assert x["baxter"] < x["lid"] < x["pot"]
+    assert x["key"] < x["lock.closed"] == x["lock.open"]
+    labels = {b.id: b.lines[0].text for b in d.boxes}
+    assert labels["lock.closed"] == "lock (closed)"
+    for obj in ("lock", "drawer"):
+        members = [b for b in d.boxes if b.id.startswith(obj + ".")]
+        assert any(all(f.x0 <= b.rect[0] and b.rect[2] <= f.x1 and f.y0 <= b.rect[1] and b.rect[3] <= f.y1
+                       for b in members) for f in d.frames)
+
+
+def test_fsm_figure_columns_legend_and_pairs():
+    d = fsm_diagram(samples.kitchen_spec())
+    x = {b.id: b.x for b in d.boxes}
+    assert x["FREE_MOTION"] < x["ACTION(lid)"] < x["FREE_MOTION(lid)"] < x["INTERACTION(lid, pot)"]
+    assert x["ACTION(lid)"] == x["ACTION(scoop)"]
+    assert [t for _, t in d.legend] == ["free motion", "action (approach X)", "holding X", "interaction X with Y"]
+    assert d.initial == "FREE_MOTION"
+    texts = {b.id: [line.text for line in b.lines] for b in d.boxes}
+    assert texts["ACTION(lid)"] == ["ACTION(lid)", "funnel r=0.10 d=0.40"]
+    assert texts["INTERACTION(scoop, pot)"] == ["INTERACTION(scoop, pot)", "region 0.12×0.12×0.08"]
+    there = next(r for r in d.routes if (r.source, r.target) == ("FREE_MOTION", "ACTION(lid)"))
+    back = next(r for r in d.routes if (r.source, r.target) == ("ACTION(lid)", "FREE_MOTION"))
+    assert there.label == "intend lid" and back.label == "leave"
+    assert abs(there.label_xy[1] - back.label_xy[1]) > there.label_wh[1]  # two curves, apart
+
+
+# --------------------------------------------------------------------------- escaping, labels, errors
+
+
+_text = st.text(st.characters(blacklist_categories=("Cc", "Cs", "Cf", "Zl", "Zp")) | st.sampled_from('"\\\n{}[];'))
+
+
+@settings(max_examples=200, deadline=None)
+@given(_text)
+def test_dot_quote_reads_back_as_one_string(s):
+    assert dot_tokens(dot_quote(s)) == [("str", s.replace("\r\n", "\n").replace("\r", "\n"))]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text())
+def test_dot_quote_is_one_token_even_with_control_characters(s):
+    tokens = dot_tokens(dot_quote(s))
+    assert len(tokens) == 1 and tokens[0][0] == "str"
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text())
+def test_mermaid_text_is_safe_and_reversible(s):
+    out = mermaid_text(s)
+    assert re.fullmatch(r"[A-Za-z0-9 _.,()=×/#;-]*", out)
+    assert _unentity(out) == s
+
+
+def test_labels():
+    assert number(0.1) == "0.10" and number(0.125) == "0.125" and number(0.004) == "0.004"
+    assert constraint_text({"type": "region", "size": [0.03, 0.04, 0.03]}) == "region 0.03×0.04×0.03"
+    assert constraint_text(None) is None
+
+
+def test_unknown_format_and_bad_spec_are_input_errors():
+    with pytest.raises(InputError, match="valid formats: dot, graphml"):
+        export_graph(samples.kitchen(), "pdf")
+    spec = samples.kitchen_spec()
+    spec["transitions"].append({"trigger": "x", "source": "FREE_MOTION", "dest": "NOWHERE"})
+    with pytest.raises(InputError, match="dest is not a state"):
+        export_fsm(spec, "dot")
+
+
+# --------------------------------------------------------------------------- command line
+
+
+def _cli():
+    from afford.cli import cli
+
+    return cli
+
+
+def test_cli_exports_real_scenes(tmp_path):
+    runner = CliRunner()
+    out = tmp_path / "fsm.png"
+    r = runner.invoke(_cli(), ["viz", "fsm", "export", str(ROOT / "scenes/kitchen.yaml"), "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert out.read_bytes().startswith(PNG_SIGNATURE)
+    assert str(out) in r.stderr
+    r = runner.invoke(_cli(), ["viz", "graph", "export", str(ROOT / "scenes/kitchen.yaml"), "-f", "json", "-o", "-"])
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.stdout)
+    assert {n["id"] for n in data["nodes"]} >= {"baxter", "lid", "scoop", "pot"}
+    r = runner.invoke(_cli(), ["viz", "fsm", "export", str(ROOT / "scenes/kitchen.yaml"), "-f", "dot", "-o", "-"])
+    assert r.exit_code == 0
+    assert '"INTERACTION(lid, pot)"' in r.stdout
+
+
+@pytest.mark.parametrize("args,message", [
+    (["-f", "pdf", "-o", "x.pdf"], "is not one of: dot, graphml"),
+    (["-o", "x.unknown"], "cannot tell the format"),
+    (["-o", "-"], "needs --format"),
+])
+def test_cli_format_errors_exit_2(args, message, tmp_path):
+    r = CliRunner().invoke(_cli(), ["viz", "graph", "export", str(ROOT / "scenes/kitchen.yaml"), *args])
+    assert r.exit_code == 2
+    assert message in r.output
+
+
+def test_cli_missing_scene_exits_2_without_traceback(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "afford", "viz", "fsm", "export", str(tmp_path / "nope.yaml"),
+                           "-o", str(tmp_path / "x.svg")], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and "nope.yaml" in proc.stderr
+    assert not (tmp_path / "x.svg").exists()
