@@ -1,11 +1,55 @@
-"""`afford bench`: one section per stage, each a module with `run(quick, progress) -> dict`.
+"""`afford bench`: one section per stage, each a module with `run(quick) -> dict` and `table(result)`.
 
 The sections' dicts are merged into the one JSON object that INTERFACES.md describes.
 """
 
-# section name -> module; each module has run(quick: bool, progress) -> dict and table(result) -> str
+from __future__ import annotations
+
+import importlib
+import sys
+import time
+from typing import Callable
+
+# section name -> module; each module has run(quick: bool) -> dict and table(result) -> rows
 SECTIONS = {
     "compile": "afford.bench.compile",
     "runtime": "afford.bench.runtime",
     "ik": "afford.bench.ik",
 }
+
+# keys INTERFACES.md promises, present (null when a section could not run) in every result
+REQUIRED = ("tick_us", "stages_us", "ik_step_us", "pink_step_us", "compile_s", "ik_solve")
+
+
+def run_all(quick: bool = False, only: tuple[str, ...] = (), report: Callable[[str], None] | None = None) -> dict:
+    """Run every section (or `only` those), merging their figures into one dict."""
+    result: dict = {key: None for key in REQUIRED}
+    seconds: dict[str, float] = {}
+    for name, module in SECTIONS.items():
+        if only and name not in only:
+            continue
+        if report:
+            report(f"bench: {name} …")
+        t0 = time.perf_counter()
+        result.update(importlib.import_module(module).run(quick))
+        seconds[name] = round(time.perf_counter() - t0, 2)
+    result["bench_seconds"] = seconds
+    result["machine"] = _machine()
+    return result
+
+
+def rows(result: dict, only: tuple[str, ...] = ()) -> list[tuple[str, str]]:
+    out: list[tuple[str, str]] = []
+    for name, module in SECTIONS.items():
+        if only and name not in only:
+            continue
+        out.extend(importlib.import_module(module).table(result))
+    return out
+
+
+def _machine() -> dict:
+    import os
+    import platform
+
+    return {"python": platform.python_version(), "cpus": os.cpu_count(), "platform": sys.platform,
+            "processor": platform.machine()}

@@ -35,7 +35,10 @@ def run(quick: bool = False) -> dict:
         seconds[str(n)] = round(best, 4)
         _, edges, states = runs[0]
         detail[str(n)] = {"edges": edges, "states": states, "us_per_edge": round(1e6 * best / max(edges, 1), 1)}
-    return {"compile_s": seconds, "compile_detail": detail}
+    # time ratio over edge ratio between the two largest sizes: <= 1 means no faster than edges
+    a, b = str(sizes[-2]), str(sizes[-1])
+    growth = (seconds[b] / seconds[a]) / (detail[b]["edges"] / detail[a]["edges"])
+    return {"compile_s": seconds, "compile_detail": detail, "compile_growth_vs_edges": round(growth, 2)}
 
 
 def table(result: dict) -> list[tuple[str, str]]:
@@ -43,4 +46,5 @@ def table(result: dict) -> list[tuple[str, str]]:
     for n, s in result["compile_s"].items():
         d = result["compile_detail"][n]
         rows.append((f"compile {n} objects", f"{s * 1000:.1f} ms  ({d['edges']} edges, {d['states']} states, {d['us_per_edge']} µs/edge)"))
+    rows.append(("compile time growth / edge growth", f"{result['compile_growth_vs_edges']} (100 -> 1000 objects; <= 1 is linear or better)"))
     return rows

@@ -19,7 +19,7 @@ COMMANDS = {
     "check": "afford.cli.compile:check_command",
     "fmt": "afford.cli.fmt:fmt_command",
     "schema": "afford.cli.fmt:schema_command",
-    "simulate": "afford.cli.simulate:simulate_command",
+    "bench": "afford.cli.bench:bench_command",
     "viz": "afford.cli.viz:viz_group",
     "simulate": "afford.cli.simulate:simulate_command",
     "intent": "afford.cli.intent:intent_group",

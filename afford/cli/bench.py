@@ -1,0 +1,35 @@
+"""`afford bench`."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import click
+
+
+@click.command("bench")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object (INTERFACES.md 'Benchmark') on stdout.")
+@click.option("--quick", is_flag=True, help="Fewer repetitions and targets: a rough figure in seconds.")
+@click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent.")
+def bench_command(as_json: bool, quick: bool, only: tuple[str, ...]) -> None:
+    """Measure compile time, the control tick and its stages, the IK step and solve, intention.
+
+    Times are wall-clock on this machine: run it on a quiet machine. Targets (issue figures):
+    tick p50 <= 100 µs and p99 <= 1 ms; IK step <= 0.2x a pink step; 1000 objects compile
+    in < 2 s; full-pose random-target IK success >= 99.8 % at <= 0.5 ms mean.
+    """
+    from afford.bench import SECTIONS, rows, run_all
+
+    unknown = [name for name in only if name not in SECTIONS]
+    if unknown:
+        raise click.BadParameter(f"unknown section {unknown[0]!r}; sections: {', '.join(SECTIONS)}", param_hint="--only")
+    report = (lambda msg: click.echo(msg, err=True)) if sys.stderr.isatty() else None
+    result = run_all(quick=quick, only=only, report=report)
+    if as_json:
+        click.echo(json.dumps(result, indent=2, sort_keys=True, default=float))
+        return
+    table = rows(result, only)
+    width = max((len(label) for label, _ in table), default=10)
+    for label, value in table:
+        click.echo(f"{label:<{width}}  {value}")
