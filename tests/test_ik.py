@@ -349,3 +349,17 @@ def test_solve_position_only_and_unreachable(ik):
     assert res.success and np.linalg.norm(ik.fk(res.q)[0] - [0.7, 0.3, 0.0]) < 1e-5
     far = ik.solve([3.0, 3.0, 3.0], max_restarts=2)
     assert not far.success and far.error > 1.0 and np.isfinite(far.q).all()
+
+
+def test_sx_chain_matches_pinocchio(ik, ik_right):
+    from afford.ik.chain import as_numpy_check
+
+    rng = np.random.default_rng(6)
+    for arm in (ik, ik_right):
+        for _ in range(5):
+            q = random_q(arm, rng)
+            p, R, J = as_numpy_check(arm.model.model, arm.model.frame_id, q)
+            p_ref, R_ref = arm.fk(q)
+            np.testing.assert_allclose(p, p_ref, atol=1e-12)
+            np.testing.assert_allclose(R, R_ref, atol=1e-12)
+            np.testing.assert_allclose(J, arm.jacobian(q), atol=1e-12)

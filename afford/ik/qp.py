@@ -164,31 +164,6 @@ class TickQP:
         return float(self._cost[0])
 
 
-def build_newton(solver: str, lower, upper, cap, options: dict | None = None) -> ca.Function:
-    """One damped Gauss-Newton step of a full IK solve as a QP: (q, J, e, w) -> (q_next, check).
-
-    min ½ |J_p dq - e_p|² + ½ w_o |J_o dq - e_o|² + ½ λ |dq|², lower <= q + dq <= upper,
-    |dq| <= cap [rad]; w = (w_o, λ). check = (bound violation [rad], Σ dq).
-    """
-    q, J, e, w = ca.SX.sym("q", NV), ca.SX.sym("J", 6, NV), ca.SX.sym("e", 6), ca.SX.sym("w", 2)
-    Jp, Jo = J[:3, :], J[3:, :]
-    H = Jp.T @ Jp + w[0] * (Jo.T @ Jo) + w[1] * ca.DM.eye(NV)
-    g = -(Jp.T @ e[:3] + w[0] * (Jo.T @ e[3:]))
-    c = ca.DM(cap)
-    lo = ca.fmin(ca.fmax(ca.DM(lower) - q, -c), c)
-    hi = ca.fmin(ca.fmax(ca.DM(upper) - q, -c), c)
-    prep = ca.Function("newton_prep", [q, J, e, w], [H, g, lo, hi])
-    opts = dict(SOLVER_OPTIONS.get(solver, {}))
-    opts.update(options or {})
-    conic = ca.conic("newton_qp", solver, {"h": ca.Sparsity.dense(NV, NV), "a": ca.Sparsity(0, NV)}, opts)
-    mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip("qJew", (q, J, e, w))]
-    H, g, lo, hi = prep(*mx)
-    x = conic(h=ca.densify(H), g=g, lbx=lo, ubx=hi)["x"]
-    viol = ca.mmax(ca.vertcat(lo - x, x - hi))
-    return ca.Function(f"ik_newton_{solver}", mx, [mx[0] + ca.fmin(ca.fmax(x, lo), hi), ca.vertcat(viol, ca.sum1(x))],
-                       ["q", "J", "e", "w"], ["q_next", "check"])
-
-
 class BufferedFunction:
     """A casadi Function bound to numpy arrays through `Function.buffer()`: `ins`, `outs`."""
 

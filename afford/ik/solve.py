@@ -1,12 +1,13 @@
-"""Full inverse kinematics: damped Gauss-Newton QPs to convergence, with random restarts.
+"""Full inverse kinematics: damped Gauss-Newton QPs to convergence, with restarts.
 
 Used by the benchmark (random reachable targets, beside TRAC-IK's published figures) and to
-find start postures. Each iteration is one small QP (afford/ik/qp.py `build_newton`): the
-pose error's Gauss-Newton model, Levenberg-Marquardt damping λ (shrunk after a step that
-lowers the error, raised and the step undone after one that does not, so the last
-iterations are plain Gauss-Newton and converge quadratically), joint limits as hard bounds
-and a trust region |dq_i| <= vmax_i · TRUST. An attempt that stalls restarts from a random
-posture inside the limits.
+find start postures. One iteration is one CasADi call (`build_newton`): FK and Jacobian from
+the SX chain (afford/ik/chain.py, the pinocchio model's numbers), the pose error, and a QP
+with the Gauss-Newton model, Levenberg-Marquardt damping λ = λ0 min(1, |e|²) (plain
+Gauss-Newton near the solution, so the last iterations converge quadratically), the joint
+limits as hard bounds and a trust region |dq_i| <= vmax_i · TRUST. An attempt that stalls
+restarts: first from the stored random postures whose poses lie nearest the target, then
+from fresh random postures.
 """
 
 from __future__ import annotations
@@ -15,15 +16,19 @@ import math
 import time
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
+from afford.ik.chain import forward, rotation_log
 from afford.ik.inputs import nearest_rotation
-from afford.ik.kinematics import rotation_error
-from afford.ik.qp import BufferedFunction, build_newton
+from afford.ik.qp import NV, SOLVER_OPTIONS, BufferedFunction
 
 TRUST = 0.4  # [s] the trust region is vmax · TRUST: 0.6 rad at the shoulder, 1.6 at the wrist
 ROT_WEIGHT = 0.3  # [m²/rad²] weight of the rotation error against the position's in a pose solve
-LAMBDA0, LAMBDA_MIN, LAMBDA_MAX = 1e-3, 1e-9, 1.0  # [1/rad²] LM damping: start, floor, give up
+LAMBDA0 = 1e-3  # [1/rad²] LM damping scale
+STALL = 3  # iterations without a 1 % improvement that end an attempt
+SEEDS = 256  # random postures stored for restarts
+NEAREST_SEEDS = 3  # restarts taken from the stored postures nearest the target
 
 
 @dataclass(frozen=True)
@@ -47,85 +52,112 @@ class IKResult:
     restarts: int = 0
 
 
-def _newton(ik) -> BufferedFunction:
-    f = getattr(ik, "_newton", None)
-    if f is None:
-        f = ik._newton = BufferedFunction(build_newton(ik.solver, ik.lower, ik.upper, ik.vmax * TRUST))
-    return f
+def build_newton(ik, solver: str) -> ca.Function:
+    """(q, p_t, R_t, w) -> (q_next, err): one damped Gauss-Newton QP step; err = (|e_p|², θ²) at q.
+
+    w = (w_rot, λ0): w_rot = 0 solves for the position only.
+    """
+    q, pt, Rt, w = ca.SX.sym("q", NV), ca.SX.sym("p_t", 3), ca.SX.sym("R_t", 3, 3), ca.SX.sym("w", 2)
+    p, R, J = forward(ik.model.model, ik.model.frame_id, q)
+    e, (e_o, theta) = pt - p, rotation_log(Rt @ R.T)
+    e2, r2 = ca.dot(e, e), theta * theta
+    lam = w[1] * ca.fmin(1.0, e2 + w[0] * r2) + 1e-9
+    Jp, Jo = J[:3, :], J[3:, :]
+    H = Jp.T @ Jp + w[0] * (Jo.T @ Jo) + lam * ca.DM.eye(NV)
+    g = -(Jp.T @ e + w[0] * (Jo.T @ e_o))
+    cap = ca.DM(ik.vmax * TRUST)
+    lo = ca.fmin(ca.fmax(ca.DM(ik.lower) - q, -cap), cap)
+    hi = ca.fmin(ca.fmax(ca.DM(ik.upper) - q, -cap), cap)
+    prep = ca.Function("newton_prep", [q, pt, Rt, w], [ca.densify(H), g, lo, hi, ca.vertcat(e2, r2)])
+    conic = ca.conic("newton_qp", solver, {"h": ca.Sparsity.dense(NV, NV), "a": ca.Sparsity(0, NV)},
+                     dict(SOLVER_OPTIONS.get(solver, {})))
+    mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(("q", "p_t", "R_t", "w"), (q, pt, Rt, w))]
+    H_, g_, lo_, hi_, err = prep(*mx)
+    x = conic(h=H_, g=g_, lbx=lo_, ubx=hi_)["x"]
+    return ca.Function(f"ik_newton_{solver}", mx, [mx[0] + ca.fmin(ca.fmax(x, lo_), hi_), err],
+                       ["q", "p_t", "R_t", "w"], ["q_next", "err"])
 
 
-def solve_ik(ik, p_target, R_target=None, q0=None, max_iters: int = 40, tol: float = 1e-5,
-             rot_tol: float = 1e-5, max_restarts: int = 50, timeout: float = 0.005,
+class _Seeds:
+    """Random postures inside the limits and their poses, for restarts near a target."""
+
+    def __init__(self, ik, n: int):
+        self.q = np.random.default_rng(12345).uniform(ik.lower, ik.upper, size=(n, NV))
+        poses = [ik.fk(q) for q in self.q]
+        self.p = np.array([p for p, _ in poses])
+        self.R = np.array([R for _, R in poses])
+
+    def nearest(self, p, R, k: int) -> list[int]:
+        d = np.sum((self.p - p) ** 2, axis=1)
+        if R is not None:  # 3 - tr(RᵀR_i) = 2(1 - cos θ): a rotation distance
+            d = d + ROT_WEIGHT * (3.0 - np.einsum("nij,ij->n", self.R, R))
+        return list(np.argsort(d)[:k])
+
+
+def _solver_parts(ik):
+    parts = getattr(ik, "_newton_parts", None)
+    if parts is None:
+        parts = ik._newton_parts = (BufferedFunction(build_newton(ik, ik.solver)), _Seeds(ik, SEEDS))
+    return parts
+
+
+def solve_ik(ik, p_target, R_target=None, q0=None, max_iters: int = 20, tol: float = 1e-5,
+             rot_tol: float = 1e-5, max_restarts: int = 100, timeout: float = 0.005,
              rng: np.random.Generator | None = None) -> IKResult:
     """Solve fk(q) = (p_target, R_target) (position only if R_target is None).
 
     Args:
-        ik: an ArmIK (its kinematics, limits and solver plugin are used).
+        ik: an ArmIK (its model, limits and solver plugin are used).
         p_target: position [m] (3,), base frame.
         R_target: rotation (3, 3), or None for a position-only solve.
         q0: start [rad] (7,); default ik.q_neutral. Clipped into the limits.
         max_iters: iterations per attempt.
         tol: position tolerance [m]; rot_tol: rotation tolerance [rad].
-        max_restarts: random restarts after the first attempt.
+        max_restarts: restarts after the first attempt.
         timeout: wall-clock limit over all attempts [s] (TRAC-IK's default is 5 ms).
-        rng: the restarts' random source (default: seeded, so results repeat).
+        rng: the fresh restarts' random source (default: seeded, so results repeat).
     """
     p_t = np.asarray(p_target, dtype=float)
     pose = R_target is not None
     R_t = nearest_rotation(np.asarray(R_target, dtype=float)) if pose else None
     rng = rng or np.random.default_rng(0)
     q = np.clip(ik.q_neutral if q0 is None else np.asarray(q0, dtype=float), ik.lower, ik.upper)
-    f = _newton(ik)
-    fq, fJ, fe, fw = f.ins
-    Jv = fJ.reshape(7, 6).T
-    q_next, check = f.outs
-    fw[0] = ROT_WEIGHT if pose else 0.0
+    f, seeds = _solver_parts(ik)
+    fq, fp, fR, fw = f.ins
+    q_next, err = f.outs
+    fp[:] = p_t
+    fR.reshape(3, 3).T[:] = R_t if pose else np.eye(3)
     wr = ROT_WEIGHT if pose else 0.0
-    kin, tol2, rtol2 = ik.kin, tol * tol, rot_tol * rot_tol
+    fw[:] = (wr, LAMBDA0)
+    rtol2 = rot_tol * rot_tol if pose else math.inf
+    tol2 = tol * tol
+    near = None
     start = time.perf_counter()
-    iters, best = 0, (math.inf, 0.0, 0.0, q.copy())
+    iters, best = 0, (math.inf, 0.0, 0.0, q)
     for attempt in range(max_restarts + 1):
-        lam, prev, q_prev = LAMBDA0, math.inf, q
+        prev, bad = math.inf, 0
         for _ in range(max_iters):
-            p, R, J = kin.fk_jacobian(q)
-            e = p_t - p
-            e2 = float(e @ e)
-            if pose:
-                e_o = rotation_error(R_t, R)
-                r2 = float(e_o @ e_o)
-            else:
-                r2 = 0.0
-            total = e2 + wr * r2
-            if total >= prev:  # the step did not help: undo it, damp harder
-                lam *= 10.0
-                if lam > LAMBDA_MAX:
-                    break
-                q = q_prev
-                p, R, J = kin.fk_jacobian(q)
-                e = p_t - p
-                if pose:
-                    e_o = rotation_error(R_t, R)
-            else:
-                if total < best[0]:
-                    best = (total, e2, r2, q)
-                if e2 <= tol2 and r2 <= rtol2:
-                    return IKResult(q.copy(), True, iters, math.sqrt(e2), math.sqrt(r2), attempt)
-                lam = max(lam * 0.1, LAMBDA_MIN)
-                prev, q_prev = total, q
             fq[:] = q
-            Jv[:] = J
-            fe[:3] = e
-            if pose:
-                fe[3:] = e_o
-            fw[1] = lam
             f()
+            e2, r2 = err.tolist()
+            total = e2 + wr * r2
+            if total < best[0]:
+                best = (total, e2, r2, q)
+            if e2 <= tol2 and r2 <= rtol2:
+                return IKResult(q.copy(), True, iters, math.sqrt(e2), math.sqrt(r2) if pose else 0.0, attempt)
+            if total > 0.99 * prev:
+                bad += 1
+                if bad >= STALL:
+                    break
+            else:
+                bad = 0
+            prev = min(prev, total)
             iters += 1
-            viol, s = check.tolist()
-            if not (viol <= 1e-9 and math.isfinite(s)):
-                break
             q = q_next.copy()
         if time.perf_counter() - start > timeout:
             break
-        q = rng.uniform(ik.lower, ik.upper)
+        if near is None:
+            near = seeds.nearest(p_t, R_t, NEAREST_SEEDS)
+        q = seeds.q[near.pop(0)].copy() if near else rng.uniform(ik.lower, ik.upper)
     _, e2, r2, q = best
-    return IKResult(q.copy(), False, iters, math.sqrt(e2), math.sqrt(r2), attempt)
+    return IKResult(q.copy(), False, iters, math.sqrt(e2), math.sqrt(r2) if pose else 0.0, attempt)
