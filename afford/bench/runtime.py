@@ -2,12 +2,14 @@
 
 The tick is tracking (skeleton -> torso frame -> base), intention, FSM (events and the
 machine), constraint and one IK step, without logging, timed with perf_counter_ns over a
-few thousand ticks (the recording replayed several times). Also the tracking error
-|ee − constrained reference| and the count of joint position or speed limit violations.
+few thousand ticks (the recording replayed several times), with the garbage collector off
+while timing. Also the tracking error |ee − constrained reference| and the count of ticks
+whose command broke a joint position or speed limit.
 """
 
 from __future__ import annotations
 
+import gc
 from pathlib import Path
 from time import perf_counter_ns
 
@@ -24,7 +26,7 @@ SKELETON = ROOT / "scenes" / "recordings" / "kitchen_skeleton.csv"
 
 def _skeleton_rows(path: Path) -> list[list[float]]:
     data = np.genfromtxt(path, delimiter=",", names=True)
-    return np.column_stack([data[c] for c in SKELETON_COLUMNS]).tolist()  # rows of floats, as a driver gives
+    return np.column_stack([data[c] for c in SKELETON_COLUMNS]).tolist()  # floats, as a driver gives
 
 
 def _pct(values_ns: list[int]) -> dict[str, float]:
@@ -32,45 +34,52 @@ def _pct(values_ns: list[int]) -> dict[str, float]:
     return {"p50": round(float(np.percentile(a, 50)), 2), "p99": round(float(np.percentile(a, 99)), 2)}
 
 
+def _replay(sup: Supervisor, stream, raw, row_of, out: dict) -> None:
+    ik = sup.ik
+    sup.reset()
+    q_prev = sup.q.copy()
+    for k in range(len(stream.t)):
+        j = raw[row_of[k]]
+        t0 = perf_counter_ns()
+        hand_in_base(j[1:4], j[4:7], j[7:10], j[10:13], j[13:16])
+        t1 = perf_counter_ns()
+        r = sup.step(float(stream.t[k]), stream.x[k], float(stream.gripper[k]))
+        t2 = perf_counter_ns()
+        out["tick"].append(t2 - t0)
+        out["tracking"].append(t1 - t0)
+        for s in STAGES:
+            out[s].append(sup.timing[s])
+        out["err"].append(float(np.linalg.norm(r.ee - r.constrained)))
+        dq = np.abs(r.q - q_prev)
+        if (np.any(r.q < ik.lower - 1e-9) or np.any(r.q > ik.upper + 1e-9)
+                or np.any(dq > ik.vmax * sup.dt * (1 + 1e-6))):
+            out["violations"].append(k)
+        q_prev = r.q
+
+
 def run(quick: bool = False) -> dict:
     """Time the tick; `quick` replays the recording once instead of four times."""
-    rec = read_skeleton(SKELETON)
-    stream = resample(rec)
+    stream = resample(read_skeleton(SKELETON))
     raw = _skeleton_rows(SKELETON)
     # each tick re-estimates the torso frame from the skeleton row it falls in (30 Hz rows)
     row_of = np.clip(np.searchsorted([r[0] for r in raw], stream.t, side="right") - 1, 0, len(raw) - 1)
     sup = Supervisor(SCENE, profile=True)
-    ik = sup.ik
-    tick, stages = [], {s: [] for s in ("tracking",) + STAGES}
-    errs, violations = [], 0
-    for _ in range(1 if quick else 4):
-        sup.reset()
-        q_prev = sup.q.copy()
-        for k in range(len(stream.t)):
-            j = raw[row_of[k]]
-            t0 = perf_counter_ns()
-            hand_in_base(j[1:4], j[4:7], j[7:10], j[10:13], j[13:16])
-            t1 = perf_counter_ns()
-            r = sup.step(float(stream.t[k]), stream.x[k], float(stream.gripper[k]))
-            t2 = perf_counter_ns()
-            tick.append(t2 - t0)
-            stages["tracking"].append(t1 - t0)
-            for s in STAGES:
-                stages[s].append(sup.timing[s])
-            errs.append(float(np.linalg.norm(r.ee - r.constrained)))
-            dq = np.abs(r.q - q_prev)
-            if (np.any(r.q < ik.lower - 1e-9) or np.any(r.q > ik.upper + 1e-9)
-                    or np.any(dq > ik.vmax * sup.dt * (1 + 1e-6))):
-                violations += 1
-            q_prev = r.q
-    e = np.asarray(errs) * 1e3
+    out: dict[str, list] = {k: [] for k in ("tick", "tracking", *STAGES, "err", "violations")}
+    gc.collect()
+    gc.disable()  # a collection inside a timed tick is the collector's cost, not the tick's
+    try:
+        for _ in range(1 if quick else 4):
+            _replay(sup, stream, raw, row_of, out)
+    finally:
+        gc.enable()
+    e = np.asarray(out["err"]) * 1e3
     return {
-        "tick_us": _pct(tick),
-        "stages_us": {s: _pct(v) for s, v in stages.items()},
+        "tick_us": _pct(out["tick"]),
+        "stages_us": {s: _pct(out[s]) for s in ("tracking", *STAGES)},
         "tracking_error_mm": {"median": round(float(np.median(e)), 3),
                               "p95": round(float(np.percentile(e, 95)), 3)},
-        "limit_violations": violations,
-        "runtime_ticks": len(tick),
+        "limit_violations": len(out["violations"]),
+        "runtime_ticks": len(out["tick"]),
     }
 
 
