@@ -143,3 +143,21 @@ def test_cli_bad_input_exits_2_without_traceback(tmp_path, capsys, args):
     code = run_guarded(cli, ["simulate", KITCHEN, *args, "-o", str(tmp_path / "l.csv")])
     err = capsys.readouterr().err
     assert code == 2 and "Traceback" not in err
+
+
+def test_unreachable_references_never_break_a_limit():
+    from afford.runtime import Supervisor
+
+    sup = Supervisor(KITCHEN)
+    ik, q = sup.ik, sup.q.copy()
+    for k, hand in enumerate([[3.0, 3.0, 3.0]] * 40 + [[-1.0, 0.0, -2.0]] * 40 + [[0.7, -0.05, -0.01]] * 40):
+        r = sup.step(k * 0.01, hand, 0)
+        assert np.all(np.isfinite(r.q)) and np.all(r.q >= ik.lower - 1e-9) and np.all(r.q <= ik.upper + 1e-9)
+        assert np.all(np.abs(r.q - q) <= ik.vmax * 0.01 * (1 + 1e-6) + 1e-9)
+        q = r.q
+
+
+def test_a_spreadsheet_bom_is_accepted(tmp_path):
+    p = tmp_path / "bom.csv"
+    p.write_bytes("\ufefft,x,y,z,gripper\n0,0.6,0.2,0.1,0\n".encode("utf-8"))
+    assert len(read_operator(p)) == 1

@@ -53,7 +53,7 @@ def _open(path: str | Path):
     try:
         if p.stat().st_size > MAX_BYTES:
             raise DataError(f"file larger than {MAX_BYTES >> 20} MiB", file=str(p))
-        return p.open(newline="", encoding="utf-8")
+        return p.open(newline="", encoding="utf-8-sig")  # -sig: a spreadsheet's BOM is not part of "t"
     except OSError as e:
         raise DataError(f"cannot read ({e.strerror})", file=str(p)) from None
 
