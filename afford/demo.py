@@ -1,0 +1,76 @@
+"""`make demo`: the main job on the bundled paper scene, end to end, saying where everything is.
+
+1. compile scenes/kitchen.yaml into generated/kitchen/;
+2. draw its affordance graph and supervisor (the paper's Figs. 5 and 6);
+3. replay the bundled operator recording through supervisor, fixtures and IK;
+4. run the paper's experiment in its quick form, when that command is installed.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+import time
+from pathlib import Path
+
+SCENE = Path("scenes/kitchen.yaml")
+OUT = Path("out/demo")
+
+
+def _step(title: str) -> None:
+    print(f"\n== {title}", flush=True)
+
+
+def compile_and_draw() -> None:
+    from afford import compile as pipeline
+    from afford.viz import export_fsm, export_graph
+
+    _step(f"compile {SCENE}")
+    result = pipeline.compile_scene(SCENE)
+    for w in result.warnings:
+        print(w, file=sys.stderr)
+    for path in pipeline.write(result):
+        print(f"  wrote {path}")
+    spec = result.spec
+    counts = {k: sum(s.kind == k for s in spec.states) for k in ("action", "holding", "interaction")}
+    print(f"  {len(spec.states)} states ({counts['action']} ACTION, {counts['holding']} FREE_MOTION(X), "
+          f"{counts['interaction']} INTERACTION), {len(spec.transitions)} transitions")
+    _step("pictures (paper Figs. 5 and 6)")
+    OUT.mkdir(parents=True, exist_ok=True)
+    from afford.graph import build_graph
+
+    for name, data in (("kitchen_graph.png", export_graph(build_graph(result.scene), "png")),
+                       ("kitchen_fsm.png", export_fsm(spec.to_dict(), "png")),
+                       ("kitchen_fsm.svg", export_fsm(spec.to_dict(), "svg"))):
+        (OUT / name).write_bytes(data)
+        print(f"  wrote {OUT / name}")
+
+
+def replay() -> None:
+    _step("replay the bundled operator recording (afford simulate)")
+    from afford.simulate.demo import run_demo
+
+    result = run_demo(OUT / "kitchen_log.csv")
+    print(result.summary())
+
+
+def experiment() -> None:
+    if importlib.util.find_spec("afford.experiment") is None:
+        return
+    _step("the paper's experiment, quick form (afford experiment --quick)")
+    from afford.experiment.run import run_experiment
+
+    report = run_experiment(out_dir=OUT / "experiment", quick=True, progress=sys.stderr.isatty())
+    print(f"  report: {report}")
+
+
+def main() -> None:
+    t0 = time.perf_counter()
+    compile_and_draw()
+    replay()
+    experiment()
+    print(f"\ndemo done in {time.perf_counter() - t0:.0f} s; everything is under {OUT}/ and generated/kitchen/")
+
+
+if __name__ == "__main__":
+    main()
