@@ -24,12 +24,15 @@ BAD_ROWS_PRINTED = 20
               help="With --skeleton: torso frame -> robot base offset [m] (default 0.35 0 0).")
 @click.option("--law", type=click.Choice(["paper", "rim"]), default="paper", show_default=True,
               help="Funnel law: the paper's (eq. 3) or the variant continuous at the rim.")
+@click.option("--intent", "intent", default="geometric", show_default=True, metavar="SOURCE",
+              help="Intention source: 'geometric' (inside an allowed target's funnel and heading "
+                   "in), 'classifier' (the shipped model), or a model file from `afford intent train`.")
 @click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
               help="The log CSV to write (one row per 10 ms tick).")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
 def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
-                     out: Path, quiet: bool) -> None:
+                     intent: str, out: Path, quiet: bool) -> None:
     """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
@@ -71,6 +74,12 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         click.echo(f"{rec.source}:{line}: skipped: {msg}", err=True)
     if len(rec.bad) > BAD_ROWS_PRINTED:
         click.echo(f"{rec.source}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
-    result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law, progress=True)
+    source = None
+    if intent != "geometric":
+        from afford.intent.source import ClassifierIntent
+
+        source = ClassifierIntent(None if intent == "classifier" else intent)
+    result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
+                      intent=source, progress=True)
     if not quiet:
         click.echo(result.summary())
