@@ -23,7 +23,7 @@ BIG = 1e6  # caps an infinite distance to a bound inside the complementarity mea
 
 # Per-plugin options: quiet, and the plugin's own tolerances left at their defaults.
 SOLVER_OPTIONS: dict[str, dict] = {
-    "daqp": {"error_on_fail": False},
+    "daqp": {"error_on_fail": False, "daqp": {"primal_tol": 1e-10}},  # default 1e-6 let a bound slip by 5e-6
     "qpoases": {"printLevel": "none", "sparse": False, "error_on_fail": False},
     "osqp": {"osqp": {"verbose": False}, "error_on_fail": False},
     "proxqp": {"error_on_fail": False},
@@ -83,9 +83,38 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     return inputs, names, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), dict(lo=lo, hi=hi, dls=dls)
 
 
+def _certificate(m: int, sp: dict) -> ca.Function:
+    """SX: the QP's answer -> (q_next, q_safe, check); one call node instead of many MX ones.
+
+    A convex QP's point is optimal iff primal feasibility, stationarity and complementarity
+    hold; this measures them from the plugin's x and multipliers, trusting nothing else.
+    """
+    n = NV + m
+    h, a = ca.SX.sym("h", sp["h"]), ca.SX.sym("a", sp["a"])
+    g, uba, lbx, ubx = ca.SX.sym("g", n), ca.SX.sym("uba", m), ca.SX.sym("lbx", n), ca.SX.sym("ubx", n)
+    x, lam_x, lam_a = ca.SX.sym("x", n), ca.SX.sym("lam_x", n), ca.SX.sym("lam_a", m)
+    q, lo, hi, dls = ca.SX.sym("q", NV), ca.SX.sym("lo", NV), ca.SX.sym("hi", NV), ca.SX.sym("dls", NV)
+    cap = lambda d: ca.fmin(d, BIG)  # noqa: E731 - distances to infinite bounds
+    ax = a @ x
+    viol = ca.mmax(ca.vertcat(lbx - x, x - ubx, ax - uba, 0))
+    stat = ca.sum1(ca.fabs(h @ x + g + a.T @ lam_a + lam_x))
+    comp = ca.sum1(ca.fmax(lam_x, 0) * cap(ubx - x) + ca.fmax(-lam_x, 0) * cap(x - lbx))
+    if m:
+        comp += ca.sum1(ca.fmax(lam_a, 0) * cap(uba - ax) + ca.fmax(-lam_a, 0))
+    q_next = q + ca.fmin(ca.fmax(x[:NV], lo), hi)
+    q_safe = q + ca.fmin(ca.fmax(dls, lo), hi)
+    check = ca.vertcat(viol, ca.sum1(x), stat + comp)
+    return ca.Function("ik_certificate", [h, g, a, uba, lbx, ubx, x, lam_x, lam_a, q, lo, hi, dls],
+                       [q_next, q_safe, check])
+
+
 def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slack_weight: float = 1e4,
-               slack_linear: float = 1e2, rotation_rate: float = 1.0, options: dict | None = None) -> ca.Function:
+               slack_linear: float = 1e2, rotation_rate: float = 1.0,
+               options: dict | None = None) -> tuple[ca.Function, ca.Function]:
     """The tick as one Function: (q, dt, J, p, p_target, R, e_o, axis, A, b, w) -> (q_next, q_safe, x, check, cost).
+
+    Returns (tick, prep): prep maps the same inputs to the QP's data (h, g, a, uba, lbx,
+    ubx, lo, hi, dls), for checking a plugin's answer against another solver.
 
     Orientation: w_o |J_o dq - e_o|² (e_o the full rotation error, from the caller) and
     w_a |J_o dq - e_a|²_W (the fingers' axis R[:, 2] onto `axis`, W = I - z zᵀ leaves yaw
@@ -112,24 +141,16 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
           "a": ca.Sparsity(0, NV) if not m else ca.horzcat(ca.Sparsity.dense(m, NV), ca.Sparsity.diag(m))}
     conic = ca.conic("ik_qp", solver, sp, opts)
 
+    post = _certificate(m, sp)
     mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(names, ins)]
     h, g, a, uba, lbx, ubx, lo, hi, dls = prep(*mx)
     h, a = ca.project(h, sp["h"]), ca.project(a, sp["a"])
     sol = conic(h=h, g=g, a=a, lba=-ca.inf, uba=uba, lbx=lbx, ubx=ubx)
-    x, lam_x, lam_a = sol["x"], sol["lam_x"], sol["lam_a"]
-    # Certificate: a convex QP's point is optimal iff these vanish; it does not trust the plugin.
-    cap = lambda d: ca.fmin(d, BIG)  # noqa: E731 - distances to infinite bounds
-    viol = ca.mmax(ca.vertcat(lbx - x, x - ubx, (a @ x - uba) if m else ca.MX(0, 1), ca.MX(0)))
-    stat = ca.sum1(ca.fabs(h @ x + g + (a.T @ lam_a if m else 0) + lam_x))
-    comp = ca.sum1(ca.fmax(lam_x, 0) * cap(ubx - x) + ca.fmax(-lam_x, 0) * cap(x - lbx))
-    if m:
-        comp += ca.sum1(ca.fmax(lam_a, 0) * cap(uba - a @ x) + ca.fmax(-lam_a, 0))
-    dq = x[:NV]
-    q_next = mx[0] + ca.fmin(ca.fmax(dq, lo), hi)
-    q_safe = mx[0] + ca.fmin(ca.fmax(dls, lo), hi)
-    check = ca.vertcat(viol, ca.sum1(x), stat + comp)
-    return ca.Function(f"ik_tick_{solver}_{m}", mx, [q_next, q_safe, x, check, sol["cost"]],
+    q_next, q_safe, check = post(h, g, a, uba, lbx, ubx, sol["x"], sol["lam_x"], sol["lam_a"], mx[0], lo, hi, dls)
+    x = sol["x"]
+    tick = ca.Function(f"ik_tick_{solver}_{m}", mx, [q_next, q_safe, x, check, sol["cost"]],
                        names, ["q_next", "q_safe", "x", "check", "cost"])
+    return tick, prep
 
 
 class TickQP:
@@ -141,7 +162,7 @@ class TickQP:
 
     def __init__(self, m: int, solver: str, lower, upper, vmax, **kwargs):
         self.m, self.solver = m, solver
-        self.function = build_tick(m, solver, lower, upper, vmax, **kwargs)
+        self.function, self.prep = build_tick(m, solver, lower, upper, vmax, **kwargs)
         self._buf, self._eval = self.function.buffer()
         self._in = [np.zeros(self.function.nnz_in(i)) for i in range(self.function.n_in())]
         self._out = [np.zeros(self.function.nnz_out(i)) for i in range(self.function.n_out())]
