@@ -187,13 +187,13 @@ class Supervisor:
             The StepResult; on a bad sample, the last command held (`hold=True`).
         """
         t0 = perf_counter_ns()
+        if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
+            self.update_poses(poses)
         x = np.asarray(hand, dtype=float)
         g = float(gripper) if gripper is not None else math.nan
         if x.shape != (3,) or not (math.isfinite(x[0]) and math.isfinite(x[1])
                                    and math.isfinite(x[2]) and math.isfinite(g)):
             return self._hold(Event("gap", reason="bad sample"))
-        if poses:
-            self.update_poses(poses)
         closed = g >= CLOSED
         allowed = self._allowed[self.state]
         predicted = self.intent_source.update(t, x, self.objects, allowed)
