@@ -122,7 +122,10 @@ class Reader:
             value = v.value / table[v.unit]
         elif isinstance(v, (int, float)) and not isinstance(v, bool):
             scale = self.length_scale if dimension == "length" else self.angle_scale if dimension == "angle" else 1.0
-            value = float(v) / scale
+            try:
+                value = float(v) / scale
+            except OverflowError:
+                value = math.inf
         else:
             self.error(node.span, f"{what} must be a number; found {describe(node)}")
             return None

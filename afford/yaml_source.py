@@ -93,6 +93,10 @@ class _Converter:
         tag = node.tag[18:]
         if tag == "str":
             return node.value
+        if tag in ("int", "float") and len(node.value) > 100:
+            mark = node.start_mark
+            raise SceneError([Diagnostic(Span(self.filename, mark.line + 1, mark.column + 1),
+                                         f"a number of {len(node.value)} characters is not a coordinate; write it plainly")])
         try:
             if tag == "int":
                 return int(node.value)
@@ -100,7 +104,12 @@ class _Converter:
                 return float(node.value)
         except ValueError:
             pass
-        return self.constructor.construct_object(node)
+        try:
+            return self.constructor.construct_object(node)
+        except (ValueError, OverflowError, yaml.YAMLError) as err:
+            mark = node.start_mark
+            raise SceneError([Diagnostic(Span(self.filename, mark.line + 1, mark.column + 1),
+                                         f"cannot read the value {node.value[:30]!r}: {err}")]) from None
 
 
 _UNITS = ("mm", "cm", "m", "deg", "rad")
