@@ -1,8 +1,8 @@
 """`afford bench` section "ik": the differential-IK tick, pink beside it, full solves, tracking.
 
-Keys: ik_step_us {p50, p99}; pink_step_us {p50, p99} or null (null when qpsolvers has no
+Keys: ik_step_us {p50, p99} (and ik_step_cpu_us, thread CPU time); pink_step_us {p50, p99} or null (null when qpsolvers has no
 solver; pink_build_us then times pink's work up to the solver call, a lower bound on its step);
-pink_ratio; ik_solve {position, pose} over random reachable targets; ik_tracking on a
+pink_ratio; ik_solve {position, pose, pose_50ms} over random reachable targets; ik_tracking on a
 pick-and-place at 100 Hz; trac_ik_reference, TRAC-IK's published Baxter figures.
 """
 
@@ -31,16 +31,20 @@ def _circle(ik: ArmIK, n: int) -> np.ndarray:
     return p0 + 0.05 * np.column_stack([np.cos(np.pi * t) - 1, np.sin(np.pi * t), 0 * t])
 
 
-def time_steps(ik: ArmIK, n: int) -> dict:
-    """Time n ticks along `_circle` (q fed back, as in the loop)."""
+def time_steps(ik: ArmIK, n: int) -> tuple[dict, dict]:
+    """Time n ticks along `_circle` (q fed back, as in the loop): wall clock and thread CPU.
+
+    The CPU time leaves out the time the thread waits for a core, so it varies less with the
+    machine's load than the wall clock (which is what a control loop lives by).
+    """
     refs = _circle(ik, n)
-    q, times = ik.q_neutral.copy(), np.empty(n)
-    clock = time.perf_counter
+    q, wall, cpu = ik.q_neutral.copy(), np.empty(n), np.empty(n)
+    clock, tclock = time.perf_counter, time.thread_time
     for i, ref in enumerate(refs):
-        t0 = clock()
+        c0, t0 = tclock(), clock()
         q = ik.step(q, ref)
-        times[i] = clock() - t0
-    return _percentiles(times)
+        wall[i], cpu[i] = clock() - t0, tclock() - c0
+    return _percentiles(wall), _percentiles(cpu)
 
 
 def time_pink(ik: ArmIK, n: int) -> tuple[dict | None, dict | None, str]:
@@ -94,13 +98,14 @@ def random_targets(ik: ArmIK, n: int, seed: int = 7) -> list[tuple[np.ndarray, n
     return [ik.fk(q) for q in rng.uniform(ik.lower, ik.upper, size=(n, 7))]
 
 
-def time_solves(ik: ArmIK, targets, pose: bool, progress=None) -> dict:
-    """Solve every target from q_neutral (restarts as solve_ik does them)."""
-    ok, iters, restarts, times = 0, 0, 0, []
+def time_solves(ik: ArmIK, targets, pose: bool, progress=None, timeout: float = 0.005) -> dict:
+    """Solve every target from q_neutral (restarts as solve_ik does them, until `timeout` [s])."""
+    ok, iters, restarts, times, cpu = 0, 0, 0, [], []
     for k, (p, R) in enumerate(targets):
-        t0 = time.perf_counter()
-        res = ik.solve(p, R if pose else None)
+        c0, t0 = time.thread_time(), time.perf_counter()
+        res = ik.solve(p, R if pose else None, timeout=timeout)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
         ok += res.success
         iters += res.iterations
         restarts += res.restarts
@@ -108,6 +113,7 @@ def time_solves(ik: ArmIK, targets, pose: bool, progress=None) -> dict:
             progress(f"ik solve ({'pose' if pose else 'position'}) {k}/{len(targets)}")
     n = len(targets)
     out = {"success": round(ok / n, 4), "mean_ms": round(1e3 * float(np.mean(times)), 4),
+           "mean_cpu_ms": round(1e3 * float(np.mean(cpu)), 4), "timeout_ms": 1e3 * timeout,
            "p99_ms": round(1e3 * float(np.percentile(times, 99)), 4),
            "mean_iterations": round(iters / n, 2), "targets": n}
     if pose:
@@ -144,17 +150,21 @@ def run(quick: bool = False, progress=None) -> dict:
     """The section's figures; quick: fewer ticks and 100 instead of 1000 solve targets."""
     ik = ArmIK("left")
     n_ticks, n_targets = (2000, 100) if quick else (20000, 1000)
-    step = time_steps(ik, n_ticks)
+    step, step_cpu = time_steps(ik, n_ticks)
     pink_step, pink_build, note = time_pink(ik, max(n_ticks // 4, 500))
     targets = random_targets(ik, n_targets)
+    ik.solve(*targets[0])  # builds the solve's CasADi function and seeds outside the timing
     result = {
         "ik_step_us": step,
+        "ik_step_cpu_us": step_cpu,
         "pink_step_us": pink_step,
         "pink_ratio": round(step["p50"] / pink_step["p50"], 4) if pink_step else None,
         "pink_build_us": pink_build,
         "pink_note": note,
         "ik_solve": {"position": time_solves(ik, targets, False, progress),
-                     "pose": time_solves(ik, targets, True, progress)},
+                     "pose": time_solves(ik, targets, True, progress),
+                     # the same without the 5 ms cut: what the method finds, whatever the load
+                     "pose_50ms": time_solves(ik, targets, True, progress, timeout=0.05)},
         "ik_tracking": tracking(ik),
         "trac_ik_reference": dict(TRAC_IK),
         "ik_fallbacks": ik.stats.fallbacks,
@@ -177,12 +187,14 @@ def table(result: dict) -> list[tuple[str, str]]:
             b = result["pink_build_us"]
             rows.append(("pink build_ik only p50 / p99", f"{b['p50']:.1f} / {b['p99']:.1f} µs"))
             rows.append(("IK step / pink build_ik (upper bound on the ratio)", f"{result['pink_build_ratio']:.3f}"))
-    for mode in ("position", "pose"):
+    c = result["ik_step_cpu_us"]
+    rows.append(("IK step thread CPU p50 / p99", f"{c['p50']:.1f} / {c['p99']:.1f} µs"))
+    for mode in ("position", "pose", "pose_50ms"):
         r = result["ik_solve"][mode]
         extra = f", {r['restarts']:.2f} restarts" if "restarts" in r else ""
-        rows.append((f"IK solve {mode} ({r['targets']} targets)",
-                     f"{100 * r['success']:.2f} % in {r['mean_ms']:.3f} ms mean, "
-                     f"{r['mean_iterations']:.1f} iterations{extra}"))
+        rows.append((f"IK solve {mode} ({r['targets']} targets, {r['timeout_ms']:g} ms cut)",
+                     f"{100 * r['success']:.2f} % in {r['mean_ms']:.3f} ms mean "
+                     f"({r['mean_cpu_ms']:.3f} CPU), {r['mean_iterations']:.1f} iterations{extra}"))
     t, ref = result["ik_tracking"], result["trac_ik_reference"]
     rows.append(("TRAC-IK Baxter (published, C++)", f"{100 * ref['pose_success']:.2f} % in {ref['mean_ms']} ms"))
     rows.append(("tracking pick-and-place median / p95", f"{t['median_mm']:.3f} / {t['p95_mm']:.3f} mm"))
