@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from afford.constraints import Funnel, Region, alpha_paper, complete_frame, from_spec
@@ -28,8 +28,10 @@ def test_law_is_invariant_to_the_xy_choice(point, axis, theta, x):
     # Spin the x-y pair about the axis: the constrained reference must not change.
     frame2 = rot_about(axis, theta) @ f1.frame
     f2 = Funnel(point, frame2, 0.3, 0.5)
+    # On the rim itself (lateral = radius to rounding) inside/outside is decided by the last ulp.
+    assume(abs(f1.lateral(x) - 0.3) > 1e-9)
     assert np.allclose(f1.apply(x), f2.apply(x), atol=1e-9)
-    assert f1.inside(x) == f2.inside(x) or abs(f1.lateral(x) - 0.3) < 1e-9
+    assert f1.inside(x) == f2.inside(x)
 
 
 @settings(max_examples=200, deadline=None)
