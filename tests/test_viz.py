@@ -436,3 +436,13 @@ def test_cli_missing_scene_exits_2_without_traceback(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "nope.yaml" in proc.stderr
     assert not (tmp_path / "x.svg").exists()
+
+
+def test_cli_invalid_scene_exits_2_with_its_place(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("afford: 1\nscene: bad\nrobot: {name: baxter, actions: [grasp]}\nobjects:\n  - name: 1lid\n")
+    proc = subprocess.run([sys.executable, "-m", "afford", "viz", "graph", "export", str(bad), "-o", str(tmp_path / "g.dot")],
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and "bad.yaml:5:" in proc.stderr
+    assert not (tmp_path / "g.dot").exists()

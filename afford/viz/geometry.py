@@ -139,18 +139,27 @@ def overlaps(rect: np.ndarray, rects: np.ndarray, margin: float = 0.0) -> np.nda
     )
 
 
+def _at(p0: Point, c: Point, p2: Point, t: float) -> Point:
+    u = 1.0 - t
+    return (u * u * p0[0] + 2 * u * t * c[0] + t * t * p2[0], u * u * p0[1] + 2 * u * t * c[1] + t * t * p2[1])
+
+
+def _in(p: Point, box: Box, margin: float) -> bool:
+    return abs(p[0] - box.x) <= box.w / 2 + margin and abs(p[1] - box.y) <= box.h / 2 + margin
+
+
 def clip_to_boxes(p0: Point, c: Point, p2: Point, a: Box, b: Box, margin: float) -> tuple[Point, Point, Point]:
     """The visible part of a curve from inside box a to inside box b: from a's edge to b's."""
-    t = np.linspace(0.0, 1.0, 129)
-    pts = bezier(p0, c, p2, t)
-    in_a = inside(pts, np.array([a.rect]), margin)[:, 0]
-    in_b = inside(pts, np.array([b.rect]), margin)[:, 0]
-    out_a = np.nonzero(~in_a)[0]
-    out_b = np.nonzero(~in_b)[0]
-    if len(out_a) == 0 or len(out_b) == 0:
+    n = 32
+    ts = [k / n for k in range(n + 1)]
+    inside_a = [_in(_at(p0, c, p2, t), a, margin) for t in ts]
+    inside_b = [_in(_at(p0, c, p2, t), b, margin) for t in ts]
+    if all(inside_a) or all(inside_b):
         return p0, c, p2  # overlapping boxes: nothing sensible to clip
-    t0 = _edge(p0, c, p2, a, margin, t[max(out_a[0] - 1, 0)], t[out_a[0]])
-    t1 = _edge(p0, c, p2, b, margin, t[min(out_b[-1] + 1, 128)], t[out_b[-1]])
+    first_out = inside_a.index(False)
+    last_out = n - inside_b[::-1].index(False)
+    t0 = _edge(p0, c, p2, a, margin, ts[max(first_out - 1, 0)], ts[first_out])
+    t1 = _edge(p0, c, p2, b, margin, ts[min(last_out + 1, n)], ts[last_out])
     if t1 <= t0:
         return p0, c, p2
     return sub_curve(p0, c, p2, t0, t1)
@@ -158,10 +167,9 @@ def clip_to_boxes(p0: Point, c: Point, p2: Point, a: Box, b: Box, margin: float)
 
 def _edge(p0: Point, c: Point, p2: Point, box: Box, margin: float, t_in: float, t_out: float) -> float:
     """Bisection for the parameter where the curve crosses the box's border."""
-    rect = np.array([box.rect])
-    for _ in range(20):
+    for _ in range(16):
         mid = (t_in + t_out) / 2
-        if inside(bezier(p0, c, p2, [mid]), rect, margin)[0, 0]:
+        if _in(_at(p0, c, p2, mid), box, margin):
             t_in = mid
         else:
             t_out = mid

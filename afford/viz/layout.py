@@ -33,7 +33,7 @@ def place_and_route(build: Callable[[float], tuple[dict[str, Box], list[Frame]]]
     or a box; when no spacing achieves it, the one with the fewest such faults."""
     search = len(edges) <= MAX_SEARCH
     best = None
-    for scale in SCALES:
+    for scale in SCALES if search else SCALES[-1:]:  # a large graph: one pass, widest spacing
         boxes, frames = build(scale)
         routes = route(boxes, edges, search=search)
         score = 100 * conflicts(boxes, routes) + crossings(boxes, routes)
