@@ -102,8 +102,10 @@ class Kinematics:
 # Names of the default model's per-object features, in order (see object_features).
 FEATURES = (
     "cos", "ddot", "d", "d_rel", "excess", "excess_rel", "excess_norm", "progress",
-    "miss", "miss_rel", "cos_rel", "heading", "heading_rel", "speed",
+    "miss", "miss_rel", "cos_rel", "heading", "heading_rel", "speed", "ahead", "ahead_rel",
+    "bow_cos", "bow_rel",
 )
+AHEAD = 0.2  # [s] look-ahead of the extrapolated excess (about the filter's lag and more)
 
 
 def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | None = None,
@@ -119,7 +121,14 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
     (L + 2 cm); progress: (|S − x_Oi| − d_i) / |S − x_Oi|; miss: w d_i sin θ_i [m], how far
     the velocity ray passes from i; miss_rel; cos_rel: max cos − cos_i; heading: the running
     mean of cos, heading ← heading + k (cos − heading) (kept by the caller: pass None, or
-    the previous heading and the step's k = dt/(τ + dt)); heading_rel; speed: |v| [m/s].
+    the previous heading and the step's k = dt/(τ + dt)); heading_rel; speed: |v| [m/s];
+    ahead: the excess at the hand extrapolated AHEAD seconds along its velocity [m]
+    (the path bends towards the goal, so the velocity points at it better than the
+    displacement from S does); ahead_rel; bow_cos: w cos of the angle between the velocity
+    and the velocity a single-bow path from S to i through the hand would have now (a
+    parabola S + s Δ + 4 h s (1 − s) n: at progress s its tangent is Δ + b (1 − 2s)/(s(1 − s))
+    with b the hand's offset from the line S→i), cos θ_i where s is outside (0.05, 0.95);
+    bow_rel: max − it.
     """
     p, v = kin.pos, kin.vel
     d, ddot, theta = eq5(p, v, objects)
@@ -145,4 +154,25 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
     out[:, 11] = heading
     out[:, 12] = heading.max() - heading
     out[:, 13] = u
+    ahead = kin.path + u * AHEAD + np.linalg.norm(objects - (p + AHEAD * v), axis=1) - d0
+    out[:, 14] = ahead
+    out[:, 15] = ahead - ahead.min()
+    bc = _bow_cos(p, v, kin.start, objects, u, w)
+    out[:, 16] = np.where(np.isnan(bc), cos, bc)
+    out[:, 17] = out[:, 16].max() - out[:, 16]
     return out, heading
+
+
+def _bow_cos(p, v, start, objects, u, w):
+    """cos between v and the tangent of the single-bow path S -> object through p (NaN: none)."""
+    delta = objects - start
+    dd = np.einsum("ij,ij->i", delta, delta)
+    rel = p - start
+    s = (delta @ rel) / np.maximum(dd, 1e-12)
+    b = rel[None, :] - s[:, None] * delta
+    ok = (s > 0.05) & (s < 0.95) & (dd > 1e-6) & (u > 0)
+    sc = np.clip(s, 0.05, 0.95)
+    tangent = delta + b * ((1 - 2 * sc) / (sc * (1 - sc)))[:, None]
+    tn = np.sqrt(np.einsum("ij,ij->i", tangent, tangent))
+    c = w * (tangent @ v) / np.maximum(tn * max(u, 1e-12), 1e-12)
+    return np.where(ok, c, np.nan)

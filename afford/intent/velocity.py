@@ -11,8 +11,8 @@ axes, which see the same noise), run on every sample whatever the rate:
   the filter re-acquires at the measurement (the hand really is elsewhere);
 - a gap longer than `max_gap` restarts the filter.
 
-Its lag, for a hand accelerating steadily, is `velocity_lag()` [s] (0.05 s with the
-defaults at 30 Hz, 0.06 s at 100 Hz): the velocity estimate is the true velocity of that long ago.
+Its lag, for a hand accelerating steadily, is `velocity_lag()` [s] (0.033 s with the
+defaults at 30 Hz, 0.041 s at 100 Hz): the velocity estimate is the true velocity of that long ago.
 
 `detect_onset` is the offline rule the evaluation uses to find when a trial's motion starts.
 """
@@ -41,7 +41,7 @@ class FilterParams:
 
     rate: float = 30.0
     sigma: float = 0.008
-    accel_psd: float = 0.5
+    accel_psd: float = 2.0
     gate: float = 4.0
     max_rejects: int = 3
     max_gap: float = 0.5

@@ -18,6 +18,7 @@ from afford.intent.models.base import (IntentModel, Predictor, check_array, soft
                                        training_mask)
 
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
+EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training
 
 
 class DefaultPredictor(Predictor):
@@ -53,9 +54,10 @@ class _Recorder(DefaultPredictor):
 class DefaultModel(IntentModel):
     kind = "default"
 
-    def __init__(self, hidden: int = 12, l2: float = 1e-3, filter_params=None):
+    def __init__(self, hidden: int = 12, l2: float = 1e-3, filter_params=None,
+                 early_weight: float = 2.0):
         super().__init__(filter_params)
-        self.hidden, self.l2 = hidden, l2
+        self.hidden, self.l2, self.early_weight = hidden, l2, early_weight
         f = len(FEATURES)
         self.mu, self.sd = np.zeros(f), np.ones(f)
         self.a, self.W = np.zeros(f), np.zeros((f, hidden))
@@ -78,14 +80,16 @@ class DefaultModel(IntentModel):
                 rec.update(float(t), x, tr.objects)
             mask = training_mask(tr)
             keep = set(np.asarray(tr.t)[mask].tolist())
-            g = groups.setdefault(len(tr.names), ([], []))
+            onset = float(np.asarray(tr.t)[mask][0]) + 0.1 if mask.any() else 0.0
+            g = groups.setdefault(len(tr.names), ([], [], []))
             for t, f in rec.rows:
                 if t in keep:
                     g[0].append(f)
                     g[1].append(tr.label)
+                    g[2].append(self.early_weight if t - onset <= EARLY else 1.0)
             if progress and i % 100 == 0:
                 progress(f"features {i}/{len(trials)}")
-        return [(np.array(X), np.array(y)) for X, y in groups.values() if X]
+        return [(np.array(X), np.array(y), np.array(w)) for X, y, w in groups.values() if X]
 
     def _unpack(self, th):
         f, h = len(FEATURES), self.hidden
@@ -98,14 +102,15 @@ class DefaultModel(IntentModel):
     def _loss(self, th, data, n_rows):
         a, W, b, w = self._unpack(th)
         loss, ga, gW, gb, gw = 0.0, 0 * a, 0 * W, 0 * b, 0 * w
-        for Z, y in data:
+        for Z, y, sw in data:
             A = np.tanh(Z @ W + b)
             s = Z @ a + A @ w
             s = s - s.max(axis=1, keepdims=True)
             lse = np.log(np.exp(s).sum(axis=1))
-            loss -= float(np.sum(s[np.arange(len(y)), y] - lse))
+            loss -= float(np.sum(sw * (s[np.arange(len(y)), y] - lse)))
             G = np.exp(s - lse[:, None])
             G[np.arange(len(y)), y] -= 1.0
+            G *= sw[:, None]
             ga += np.einsum("snf,sn->f", Z, G)
             gw += np.einsum("snh,sn->h", A, G)
             dZ = (G[:, :, None] * w) * (1 - A * A)
@@ -121,11 +126,11 @@ class DefaultModel(IntentModel):
         data = self._examples(train, progress)
         if not data:
             raise ValueError("no motion found in the training trials")
-        allrows = np.concatenate([X.reshape(-1, X.shape[-1]) for X, _ in data])
+        allrows = np.concatenate([X.reshape(-1, X.shape[-1]) for X, _, _ in data])
         self.mu = allrows.mean(axis=0)
         self.sd = np.maximum(allrows.std(axis=0), 1e-6)
-        data = [((X - self.mu) / self.sd, y) for X, y in data]
-        n_rows = sum(len(y) for _, y in data)
+        data = [((X - self.mu) / self.sd, y, w) for X, y, w in data]
+        n_rows = float(sum(w.sum() for _, _, w in data))
         rng = np.random.default_rng(seed)
         f, h = len(FEATURES), self.hidden
         th0 = rng.normal(0.0, 0.3, f + f * h + h + h)
@@ -141,7 +146,7 @@ class DefaultModel(IntentModel):
 
     def _fit_temperature(self, held, progress):
         self.temperature = 1.0
-        data = [((X - self.mu) / self.sd, y) for X, y in self._examples(held, None)]
+        data = [((X - self.mu) / self.sd, y) for X, y, _ in self._examples(held, None)]
         S = [(Z @ self.a + np.tanh(Z @ self.W + self.b) @ self.w, y) for Z, y in data]
 
         def nll(T):
@@ -160,6 +165,7 @@ class DefaultModel(IntentModel):
     # serialisation ----------------------------------------------------------------
     def _params(self):
         return {"features": list(FEATURES), "hidden": self.hidden, "l2": self.l2,
+                "early_weight": self.early_weight,
                 "mu": self.mu.tolist(), "sd": self.sd.tolist(), "a": self.a.tolist(),
                 "W": self.W.tolist(), "b": self.b.tolist(), "w": self.w.tolist(),
                 "temperature": self.temperature}
@@ -170,7 +176,7 @@ class DefaultModel(IntentModel):
             raise ValueError("its features are not this version's")
         h = int(d["hidden"])
         f = len(FEATURES)
-        m = cls(h, float(d["l2"]), filter_params)
+        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)))
         m.mu = check_array(d["mu"], (f,), "mu")
         m.sd = check_array(d["sd"], (f,), "sd")
         if np.any(m.sd <= 0):

@@ -1,0 +1,101 @@
+"""Bench section "intent": per-tick prediction time, and (not quick) a small train/eval.
+
+intent_predict_us: the shipped default model's predictor, per 30 Hz sample (each one a full
+filter + features + model evaluation, the worst case: at higher input rates the model is
+evaluated at most 30 times a second), for 3 and 10 objects; intent_source_us the same
+through ClassifierIntent (model + trigger), as the run time calls it; mincost and paper for
+3 objects beside it.
+"""
+
+from __future__ import annotations
+
+from time import perf_counter, perf_counter_ns
+
+import numpy as np
+
+from afford.intent.layouts import simulate_trials
+from afford.intent.models import make_model, shipped_model
+
+
+def _pct(ns: list[int]) -> dict[str, float]:
+    a = np.asarray(ns, float) / 1e3
+    return {"p50": round(float(np.percentile(a, 50)), 2), "p99": round(float(np.percentile(a, 99)), 2)}
+
+
+def _stream(n: int, seed: int, samples: int):
+    rng = np.random.default_rng(seed)
+    objs = np.column_stack([rng.uniform(0.55, 0.85, n), rng.uniform(-0.35, 0.35, n), np.full(n, -0.05)])
+    t = np.arange(samples) / 30.0
+    phase = (t % 2.0) / 1.2  # reaches to and fro, with rests
+    s = np.clip(phase, 0, 1) ** 2
+    x = np.array([0.45, 0.0, 0.15]) + np.outer(s, objs[0] - [0.45, 0.0, 0.15])
+    return t, x + rng.normal(0, 0.005, x.shape), objs
+
+
+def _time_predictor(model, n: int, samples: int) -> dict:
+    t, x, objs = _stream(n, n, samples)
+    pr = model.predictor([f"o{i}" for i in range(n)])
+    ns = []
+    for k in range(samples):
+        t0 = perf_counter_ns()
+        pr.update(float(t[k]), x[k], objs)
+        ns.append(perf_counter_ns() - t0)
+    return _pct(ns[30:])
+
+
+def _time_source(model, n: int, samples: int) -> dict:
+    from afford.intent.source import ClassifierIntent
+
+    t, x, objs = _stream(n, n, samples)
+    objects = {f"o{i}": objs[i] for i in range(n)}
+    allowed = frozenset(objects)
+    src = ClassifierIntent(model)
+    ns = []
+    for k in range(samples):
+        t0 = perf_counter_ns()
+        src.update(float(t[k]), x[k], objects, allowed)
+        ns.append(perf_counter_ns() - t0)
+    return _pct(ns[30:])
+
+
+def run(quick: bool = False, progress=None) -> dict:
+    samples = 600 if quick else 3000
+    model = shipped_model()
+    out = {
+        "intent_predict_us": {str(n): _time_predictor(model, n, samples) for n in (3, 10)},
+        "intent_source_us": {str(n): _time_source(model, n, samples) for n in (3, 10)},
+    }
+    train = simulate_trials(6, 3, 1)
+    out["intent_predict_us_by_model"] = {
+        "mincost": _time_predictor(make_model("mincost").fit(train), 3, samples),
+        "paper": _time_predictor(make_model("paper").fit(train), 3, samples),
+    }
+    if not quick:
+        from afford.intent.evaluate import evaluate
+
+        train = simulate_trials(60, 6, 101)
+        test = simulate_trials(20, 6, 102)
+        t0 = perf_counter()
+        m = make_model("default").fit(train)
+        out["intent_train_s"] = round(perf_counter() - t0, 2)
+        out["intent_train_trials"] = len(train)
+        r = evaluate(m, test)
+        out["intent_eval_accuracy_at"] = {k: round(v, 3) for k, v in r["accuracy_at"].items()}
+    return out
+
+
+def table(result: dict) -> list[tuple[str, str]]:
+    rows = []
+    for n, v in result["intent_predict_us"].items():
+        rows.append((f"intent predict, {n} objects", f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
+    for n, v in result["intent_source_us"].items():
+        rows.append((f"intent source (model + trigger), {n} objects",
+                     f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
+    for k, v in result.get("intent_predict_us_by_model", {}).items():
+        rows.append((f"intent predict {k}, 3 objects", f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
+    if "intent_train_s" in result:
+        rows.append((f"intent train default ({result['intent_train_trials']} trials)",
+                     f"{result['intent_train_s']:.1f} s"))
+        acc = result["intent_eval_accuracy_at"]
+        rows.append(("intent accuracy at 0.25/0.5/1.0 s", " / ".join(f"{acc[k]:.2f}" for k in acc)))
+    return rows

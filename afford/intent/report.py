@@ -1,0 +1,84 @@
+"""The measured results of docs/intent.md, reproducible: `python -m afford.intent.report DIR`.
+
+Generates the datasets (fixed seeds, layouts never shared between training and testing),
+trains paper, mincost and default on three-object layouts of the default operator, and
+evaluates every model on: new layouts of the same operator (in distribution), the "other"
+operator (faster, more curved, noisier, 50 Hz), and five-object layouts; the shipped model
+too. Writes results.json, the accuracy-against-time plots and a confusion matrix into DIR.
+With --ship it also trains the shipped model (2-6 objects per layout) into afford/data.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from afford.intent.evaluate import evaluate
+from afford.intent.layouts import simulate_trials
+from afford.intent.models import make_model, save_model, shipped_model
+
+SHIP_DATA = dict(layouts=300, trials=6, seed=1000, n_objects=(2, 6))
+TRAIN = dict(layouts=200, trials=6, seed=1, n_objects=3)
+TESTS = {
+    "in-distribution (3 objects)": dict(layouts=100, trials=6, seed=2, n_objects=3),
+    "other operator (3 objects)": dict(layouts=100, trials=6, seed=3, n_objects=3, operator="other"),
+    "5 objects": dict(layouts=100, trials=5, seed=4, n_objects=5),
+}
+
+
+def _log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def ship(path: Path) -> float:
+    """Train the shipped default model; returns the training time [s]."""
+    data = simulate_trials(**SHIP_DATA)
+    t0 = time.perf_counter()
+    m = make_model("default").fit(data, seed=0)
+    dt = time.perf_counter() - t0
+    save_model(m, path)
+    return dt
+
+
+def main(out: Path, do_ship: bool = False) -> dict:
+    from afford.intent import plots
+
+    out.mkdir(parents=True, exist_ok=True)
+    res: dict = {"train": TRAIN, "tests": TESTS, "train_s": {}, "results": {}}
+    if do_ship:
+        target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
+        res["ship_train_s"] = ship(target)
+        _log(f"shipped model trained in {res['ship_train_s']:.1f} s")
+    train = simulate_trials(**TRAIN)
+    models = {}
+    for kind in ("paper", "mincost", "default"):
+        t0 = time.perf_counter()
+        models[kind] = make_model(kind).fit(train, seed=0)
+        res["train_s"][kind] = round(time.perf_counter() - t0, 1)
+        _log(f"{kind} trained in {res['train_s'][kind]} s")
+    models["shipped"] = shipped_model()
+    for name, spec in TESTS.items():
+        test = simulate_trials(**spec)
+        rows = []
+        for label, m in models.items():
+            if label == "paper" and spec["n_objects"] != TRAIN["n_objects"]:
+                continue  # fixed object count: the paper model cannot run there
+            r = evaluate(m, test)
+            r["label"] = label
+            rows.append(r)
+            _log(f"{name}: {label} {r['accuracy_at']}")
+        res["results"][name] = rows
+        slug = name.split(" (")[0].replace(" ", "_").replace("-", "_")
+        plots.accuracy_curve(rows, out / f"intent_accuracy_{slug}.png",
+                             title=f"{name}: {len(test)} trials, 95 % Wilson bands")
+        if slug == "in_distribution":
+            plots.confusion(rows[-2], out / "intent_confusion_default.png")
+    (out / "results.json").write_text(json.dumps(res, indent=1) + "\n")
+    return res
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    main(Path(next((a for a in args if not a.startswith("-")), "intent-report")), "--ship" in args)

@@ -1,0 +1,128 @@
+"""The classifiers: probabilities over any object count, files, training and evaluation."""
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from afford.errors import DataError, InputError
+from afford.intent.evaluate import evaluate, wilson
+from afford.intent.layouts import sample_layout, simulate_trials
+from afford.intent.models import load_model, make_model, model_from_dict, save_model
+from afford.intent.models.default import DefaultModel
+
+
+@pytest.fixture(scope="module")
+def data():
+    return simulate_trials(8, 3, seed=11), simulate_trials(4, 3, seed=12)
+
+
+@pytest.fixture(scope="module")
+def models(data):
+    train, _ = data
+    return {
+        "mincost": make_model("mincost").fit(train),
+        "default": DefaultModel(hidden=6).fit(train),
+        "paper": make_model("paper").fit(train),
+    }
+
+
+def _stream(seed, n):
+    rng = np.random.default_rng(seed)
+    lay = sample_layout(rng, n)
+    goal = lay.objects[rng.integers(n)]
+    t = np.arange(0, 1.5, 1 / 30)
+    s = np.clip(t / 1.2, 0, 1)[:, None]
+    x = lay.rest + s * (goal - lay.rest) + rng.normal(0, 0.005, (len(t), 3))
+    return t, x, lay.objects
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(1, 10), st.integers(0, 10_000))
+def test_probabilities_sum_to_one_for_any_object_count(models, n, seed):
+    t, x, objs = _stream(seed, n)
+    for kind in ("mincost", "default"):
+        pr = models[kind].predictor([f"n{i}" for i in range(n)])
+        for tk, xk in zip(t, x):
+            p = pr.update(float(tk), xk, objs)
+            assert p.shape == (n,)
+            assert np.all(p >= 0) and p.sum() == pytest.approx(1.0)
+
+
+def test_paper_model_sums_to_one_and_refuses_another_count(models):
+    t, x, objs = _stream(5, 3)
+    pr = models["paper"].predictor(["pot", "lid", "scoop"])
+    for tk, xk in zip(t, x):
+        assert pr.update(float(tk), xk, objs).sum() == pytest.approx(1.0)
+    with pytest.raises(InputError):
+        models["paper"].predictor(["a", "b", "c", "d"])
+
+
+def test_default_model_ignores_names_and_order(models):
+    t, x, objs = _stream(7, 4)
+    m = models["default"]
+    p1 = m.predictor(list("abcd"))
+    p2 = m.predictor(["x1", "x2", "x3", "x4"])
+    perm = np.array([2, 0, 3, 1])
+    p3 = m.predictor(list("wxyz"))
+    for tk, xk in zip(t, x):
+        a = p1.update(float(tk), xk, objs)
+        b = p2.update(float(tk), xk, objs)
+        c = p3.update(float(tk), xk, objs[perm])
+    assert a == pytest.approx(b)
+    assert c == pytest.approx(a[perm])
+
+
+@pytest.mark.parametrize("kind", ["mincost", "default", "paper"])
+def test_model_file_round_trip(models, data, kind, tmp_path):
+    m = models[kind]
+    path = tmp_path / "m.json"
+    save_model(m, path)
+    m2 = load_model(path)
+    trial = data[1][0]
+    assert m2.predict_trial(trial) == pytest.approx(m.predict_trial(trial))
+
+
+@pytest.mark.parametrize("change,msg", [
+    (lambda d: d.pop("kind"), "kind"),
+    (lambda d: d.update(format=99), "format"),
+    (lambda d: d.update(a=[float("nan")] * len(d["a"])), "non-finite"),
+    (lambda d: d.update(W=[[0.0]]), "shape"),
+    (lambda d: d.pop("temperature"), "temperature"),
+    (lambda d: d.update(filter={"sigma": -1}), "filter"),
+])
+def test_bad_model_files_raise_data_error(models, tmp_path, change, msg):
+    d = json.loads(json.dumps(models["default"].to_dict()))
+    change(d)
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps(d))
+    with pytest.raises(DataError, match=msg) as e:
+        load_model(p)
+    assert str(p) in str(e.value)
+    with pytest.raises(DataError):
+        model_from_dict([1, 2])
+
+
+def test_training_beats_chance_and_eval_reports_the_interface_keys(models, data):
+    r = evaluate(models["default"], data[1])
+    assert set(r["accuracy_at"]) == {"0.25", "0.5", "1.0"}
+    assert r["accuracy_at"]["1.0"] > 0.6  # chance is 1/3
+    for s, (lo, hi) in r["accuracy_at_ci"].items():
+        assert lo <= r["accuracy_at"][s] <= hi
+    m = np.array(r["confusion"]["matrix"])
+    assert m.shape == (len(r["confusion"]["labels"]),) * 2
+    assert m.trace() / m.sum() == pytest.approx(r["accuracy"], abs=0.15)
+
+
+def test_mincost_beta_is_fitted(models):
+    assert models["mincost"].beta != pytest.approx(20.0)  # the untrained default
+    assert models["mincost"].beta > 1.0
+
+
+def test_wilson_interval():
+    lo, hi = wilson(8, 10)
+    assert 0.49 < lo < 0.5 and 0.94 < hi < 0.95  # the textbook values 0.490, 0.943
+    assert wilson(0, 10)[0] == 0.0 and wilson(10, 10)[1] == pytest.approx(1.0)
+    assert wilson(5, 10)[0] < wilson(50, 100)[0] < 0.5  # more trials, narrower
