@@ -15,6 +15,7 @@ SECTIONS = {
     "compile": "afford.bench.compile",
     "runtime": "afford.bench.runtime",
     "ik": "afford.bench.ik",
+    "intent": "afford.bench.intent",
 }
 
 # keys INTERFACES.md promises, present (null when a section could not run) in every result
