@@ -446,3 +446,35 @@ def test_cli_invalid_scene_exits_2_with_its_place(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "bad.yaml:5:" in proc.stderr
     assert not (tmp_path / "g.dot").exists()
+
+
+_labels = st.sampled_from(["grasp", "cover", "fill", "pour", "stir", "cut"])
+_object = st.fixed_dictionaries({
+    "name": st.from_regex(r"[a-z][a-z0-9_]{0,14}", fullmatch=True),
+    "actions": st.lists(_labels, max_size=2, unique=True),
+    "slots": st.lists(_labels, max_size=3, unique=True),
+    "states": st.one_of(st.none(), st.fixed_dictionaries({"s1": st.tuples(st.just(()), st.lists(_labels, max_size=1)),
+                                                         "s2": st.tuples(st.just(()), st.lists(_labels, max_size=1))})),
+})
+
+
+def _on_border(p, box, margin=0.05):
+    x0, y0, x1, y1 = box.rect
+    inside = x0 - margin <= p[0] <= x1 + margin and y0 - margin <= p[1] <= y1 + margin
+    near = min(abs(p[0] - x0), abs(p[0] - x1), abs(p[1] - y0), abs(p[1] - y1)) <= margin
+    return inside and near
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.lists(_object, max_size=6, unique_by=lambda o: o["name"]))
+def test_random_graph_figures_are_well_formed(objects):
+    g = samples.make_graph("baxter", ["grasp", "cover"], objects)
+    d = graph_diagram(g)
+    boxes = {b.id: b for b in d.boxes}
+    assert set(boxes) == set(g.nodes)
+    assert len(d.routes) == g.number_of_edges()
+    for r in d.routes:  # each curve runs from its source's border to its target's
+        assert _on_border(r.p0, boxes[r.source]) and _on_border(r.p2, boxes[r.target])
+    for i, a in enumerate(d.boxes):
+        for b in d.boxes[i + 1:]:
+            assert a.rect[2] <= b.rect[0] or b.rect[2] <= a.rect[0] or a.rect[3] <= b.rect[1] or b.rect[3] <= a.rect[1]

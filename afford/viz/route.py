@@ -110,6 +110,13 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
         first_u, first_v, _ = edges[group[0]]
         bar = boxes[first_u].tall or boxes[first_v].tall  # level edges: straight when alone
         slots = _slots(len(group), 0.0 if bar else rad, spread)
+        a, b = boxes[first_u], boxes[first_v]
+        stacked = not bar and abs(a.x - b.x) < 1e-6
+        if stacked:  # one above the other: from side to side, bulging out beside them
+            dist = max(abs(a.y - b.y), 1e-6)
+            lw = max(measure(edges[i][2], EDGE_PT)[0] for i in group)
+            need = (lw + 0.4) / dist
+            slots = [need * (1 + 0.6 * (k // 2)) * (1 if k % 2 == 0 else -1) for k in range(len(group))]
         best = None
         for delta in deltas:
             trial = _Placed(list(placed.labels), list(placed.curves))
@@ -117,7 +124,11 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
             for slot, i in zip(slots, group):
                 u, v, label = edges[i]
                 r = (slot + delta) if u == first_u else -(slot + delta)
-                offsets = (ports.get((i, u), 0.0), ports.get((i, v), 0.0))
+                if stacked:
+                    side = 1.0 if r * (boxes[v].y - boxes[u].y) > 0 else -1.0
+                    offsets = ((side * boxes[u].w / 2, 0.0), (side * boxes[v].w / 2, 0.0))
+                else:
+                    offsets = ((0.0, ports.get((i, u), 0.0)), (0.0, ports.get((i, v), 0.0)))
                 c, route_i = _best_label(boxes, ids, rects, trial, u, v, label, r, ts, offsets)
                 cost += c + 1.5 * abs(delta)
                 chosen.append(route_i)
@@ -137,7 +148,8 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
 def _best_label(boxes, ids, rects, placed: _Placed, u, v, label, rad, ts, offsets) -> tuple[float, Route]:
     a, b = boxes[u], boxes[v]
     pa, pb = a.anchor(b), b.anchor(a)
-    pa, pb = (pa[0], pa[1] + offsets[0]), (pb[0], pb[1] + offsets[1])
+    (dxa, dya), (dxb, dyb) = offsets
+    pa, pb = (pa[0] + dxa, pa[1] + dya), (pb[0] + dxb, pb[1] + dyb)
     p0, c, p2 = clip_to_boxes(pa, control_point(pa, pb, rad), pb, a, b, ARROW_GAP)
     pts = bezier(p0, c, p2, _SAMPLES)
     others = np.array([j for j, n in enumerate(ids) if n not in (u, v)], dtype=int)
