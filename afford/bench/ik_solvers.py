@@ -3,7 +3,8 @@
 Not part of `afford bench` (it takes a minute, and a plugin may crash the process: hpipm
 does): `python -m afford.bench.ik_solvers [--problems N]` prints a JSON table that
 docs/ik.md records. Per plugin, over the same random ticks (random q inside the limits,
-near and far targets, dt 0.01 s): the full tick's time, the largest bound violation, the
+near and far targets, dt 0.01 s): the full tick's time (and, apart, the tick's time while
+tracking a slow circle, the common case: few bounds active), the largest bound violation, the
 largest KKT residual (the certificate the tick checks), the largest distance of dq from
 an exact reference (bounded-variable least squares, scipy's BVLS, an active-set method
 that is exact for this box QP), and the ticks the certificate would send to the fallback.
@@ -64,7 +65,11 @@ def measure(plugin: str, n: int) -> dict:
         ref = _reference(qp.prep(*args))
         dist = max(dist, float(np.abs(qp.x[:7] - ref).max()))
     us = np.array(times) * 1e6
-    return {"plugin": plugin, "tick_p50_us": round(float(np.percentile(us, 50)), 1),
+    from afford.bench.ik import time_steps
+
+    track_wall, _ = time_steps(ik, 2000)  # the realistic tick: tracking a slow circle at 100 Hz
+    return {"plugin": plugin, "tracking_tick_p50_us": track_wall["p50"], "tracking_tick_p99_us": track_wall["p99"],
+            "tick_p50_us": round(float(np.percentile(us, 50)), 1),
             "tick_p99_us": round(float(np.percentile(us, 99)), 1), "max_bound_violation": viol,
             "max_kkt_residual": kkt, "max_dq_error_vs_bvls": dist, "rejected_ticks": rejected,
             "ticks": n}
