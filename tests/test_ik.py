@@ -363,3 +363,16 @@ def test_sx_chain_matches_pinocchio(ik, ik_right):
             np.testing.assert_allclose(p, p_ref, atol=1e-12)
             np.testing.assert_allclose(R, R_ref, atol=1e-12)
             np.testing.assert_allclose(J, arm.jacobian(q), atol=1e-12)
+
+
+def test_last_step_info_reports_status_and_active_bounds():
+    ik = ArmIK("left", keep_info=True)
+    q = ik.q_neutral.copy()
+    ik.step(q, ik.fk(q)[0] + [0.3, 0, 0])  # far: the speed bounds saturate
+    info = ik.last_step_info
+    assert info["status"] == "ok" and info["kkt"] <= 1e-8
+    assert len(info["active_lower"]) + len(info["active_upper"]) > 0
+    ik.step(q, [np.nan, 0, 0])
+    assert ik.last_step_info["status"] == "fallback"
+    ik.step(q, ik.fk(q)[0])
+    assert ik.last_step_info["status"] == "ok"

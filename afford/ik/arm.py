@@ -70,6 +70,9 @@ class IKStats:
         self.reasons[reason] = self.reasons.get(reason, 0) + 1
 
 
+_OK = {"status": "ok"}  # last_step_info of a successful tick without keep_info (no per-tick dict)
+
+
 class ArmIK:
     """Differential inverse kinematics for one Baxter arm, a CasADi conic QP per tick.
 
@@ -174,7 +177,11 @@ class ArmIK:
         return self._safe_hold(q, dt)
 
     def _step(self, q, p_target, R_target, dt, rows, axis) -> np.ndarray:
-        if not (isinstance(dt, (int, float, np.floating)) and math.isfinite(dt) and dt > 0):
+        try:
+            dt = float(dt)
+        except (TypeError, ValueError):
+            return self._hold(q, math.nan, "dt not a number")
+        if not (math.isfinite(dt) and dt > 0):
             return self._hold(q, dt, "dt not positive")
         p_target = np.asarray(p_target, dtype=float)
         if p_target.shape != (3,) or not np.isfinite(p_target).all():
@@ -213,10 +220,17 @@ class ArmIK:
         qp()
         viol, total, kkt = qp.check.tolist()
         if viol <= BOUND_TOL and kkt <= KKT_TOL and math.isfinite(total):
+            q_next = qp.q_next.copy()
             if self.keep_info:
-                self.last_step_info = {"status": "ok", "cost": qp.cost, "kkt": kkt, "violation": viol,
-                                       "slack": qp.x[NV:NV + len(b)].copy()}
-            return qp.q_next.copy()
+                dq = q_next - q
+                lo, hi = self.step_bounds(q, dt)
+                self.last_step_info = {"status": "ok", "solver": self.solver, "cost": qp.cost, "kkt": kkt,
+                                       "violation": viol, "slack": qp.x[NV:NV + len(b)].copy(),
+                                       "active_lower": np.flatnonzero(dq <= lo + 1e-12),
+                                       "active_upper": np.flatnonzero(dq >= hi - 1e-12)}
+            else:
+                self.last_step_info = _OK
+            return q_next
         return self._solver_failed(q, dt, qp, viol, total, kkt)
 
     def _solver_failed(self, q, dt, qp: TickQP, viol, total, kkt) -> np.ndarray:
