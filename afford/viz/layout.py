@@ -2,8 +2,10 @@
 
 Objects form units (a plain object is one box; a stateful object is a framed stack of its
 state boxes). A unit's layer is the fewest edges from the robot to any of its nodes; nodes
-the robot cannot reach sit one layer before what they act on. Inside a layer, units are
-ordered by the mean height of their neighbours (a few barycentre sweeps, ties in file order).
+the robot cannot reach sit one layer before what they act on, and an object acted on by
+another of its own layer moves one layer right (so that edges run left to right, like the
+pot right of lid and scoop). Inside a layer, units are ordered by the mean height of their
+neighbours (a few barycentre sweeps, ties in file order).
 """
 
 from __future__ import annotations
