@@ -33,6 +33,8 @@ _EXPORTS = {
     "to_yaml": "afford.writers",
     "to_afford": "afford.writers",
     "Supervisor": "afford.runtime.supervisor",
+    "export_graph": "afford.viz",
+    "export_fsm": "afford.viz",
     "AffordError": "afford.errors",
     "InputError": "afford.errors",
     "SceneError": "afford.errors",
