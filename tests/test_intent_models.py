@@ -126,3 +126,15 @@ def test_wilson_interval():
     assert 0.49 < lo < 0.5 and 0.94 < hi < 0.95  # the textbook values 0.490, 0.943
     assert wilson(0, 10)[0] == 0.0 and wilson(10, 10)[1] == pytest.approx(1.0)
     assert wilson(5, 10)[0] < wilson(50, 100)[0] < 0.5  # more trials, narrower
+
+
+def test_shipped_model_loads_and_works_for_any_count():
+    from afford.intent.models import shipped_model
+
+    m = shipped_model()
+    assert m.kind == "default" and load_model("default").to_dict() == m.to_dict()
+    for n in (1, 2, 7):
+        t, x, objs = _stream(n, n)
+        pr = m.predictor([f"o{i}" for i in range(n)])
+        p = [pr.update(float(tk), xk, objs) for tk, xk in zip(t, x)][-1]
+        assert p.sum() == pytest.approx(1.0)
