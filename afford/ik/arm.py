@@ -150,11 +150,13 @@ class ArmIK:
             IKError: only when q itself is not 7 finite numbers (no safe command exists).
         """
         q = np.asarray(q, dtype=float)
-        if q.shape != (NV,) or not np.isfinite(q).all():
+        if q.shape != (NV,):
             raise IKError(f"joint state must be 7 finite numbers, got {q!r}")
         self.stats.steps += 1
         try:
             return self._step(q, p_target, R_target, dt, rows, axis)
+        except IKError:
+            raise
         except Exception as exc:  # never raise in the loop: hold, and say why
             self.stats.count(f"exception: {type(exc).__name__}")
             self.last_step_info = {"status": "fallback", "reason": repr(exc)}
@@ -183,8 +185,10 @@ class ArmIK:
             return self._hold(q, math.nan, "dt not a number")
         if not (math.isfinite(dt) and dt > 0):
             return self._hold(q, dt, "dt not positive")
+        # Finiteness of q and p_target is checked only when a tick fails its certificate: a NaN
+        # or inf in either always does (it reaches x or Σx), and the common tick saves ~3 µs.
         p_target = np.asarray(p_target, dtype=float)
-        if p_target.shape != (3,) or not np.isfinite(p_target).all():
+        if p_target.shape != (3,):
             return self._hold(q, dt, "bad p_target")
         if R_target is not None:
             R_target = np.asarray(R_target, dtype=float)
@@ -235,6 +239,10 @@ class ArmIK:
 
     def _solver_failed(self, q, dt, qp: TickQP, viol, total, kkt) -> np.ndarray:
         """The damped-least-squares position step clipped into the box (or hold, if not finite)."""
+        if not np.isfinite(q).all():
+            raise IKError(f"joint state must be 7 finite numbers, got {q!r}")
+        if not np.isfinite(qp.p_target).all():
+            return self._hold(q, dt, "bad p_target")
         self.stats.solver_failures += 1
         if not math.isfinite(total):
             reason = "not finite"
@@ -242,8 +250,18 @@ class ArmIK:
             reason = "bounds violated" if viol > BOUND_TOL else "not optimal (KKT)"
         self.stats.count(f"solver: {reason}")
         self.last_step_info = {"status": "fallback", "reason": reason, "kkt": kkt, "violation": viol}
-        if np.isfinite(qp.q_safe).all():
-            return qp.q_safe.copy()
+        try:
+            Jp = qp.J[:3]
+            e = qp.p_target - qp.p
+            n = float(np.linalg.norm(e))
+            if n > MAX_TASK_ERROR:
+                e *= MAX_TASK_ERROR / n
+            lo, hi = self.step_bounds(q, dt)
+            q_safe = q + np.clip(Jp.T @ np.linalg.solve(Jp @ Jp.T + 1e-4 * np.eye(3), e), lo, hi)
+            if np.isfinite(q_safe).all():
+                return q_safe
+        except (np.linalg.LinAlgError, ValueError):
+            pass
         return self._safe_hold(q, dt)
 
     def solve(self, p_target, R_target=None, q0=None, **kwargs):

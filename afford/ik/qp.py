@@ -34,6 +34,17 @@ SOLVER_OPTIONS: dict[str, dict] = {
 }
 
 
+def _gram(M: ca.SX) -> ca.SX:
+    """MᵀM with each product below the diagonal shared with its mirror (symmetric by construction)."""
+    n = M.shape[1]
+    cols = [M[:, j] for j in range(n)]
+    H = ca.SX(n, n)
+    for i in range(n):
+        for j in range(i, n):
+            H[i, j] = H[j, i] = ca.dot(cols[i], cols[j])
+    return H
+
+
 def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     """Symbols and the QP's data as SX: returns (inputs, names, qp dict, extras)."""
     q, dt = ca.SX.sym("q", NV), ca.SX.sym("dt")
@@ -50,7 +61,6 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     alt = ca.cross(z_g, ca.if_else(ca.fabs(z_g[0]) < 0.9, ca.DM([1, 0, 0]), ca.DM([0, 1, 0])))
     c = ca.if_else(s_ > 1e-9, c / ca.fmax(s_, 1e-12), alt / ca.fmax(ca.norm_2(alt), 1e-12) * (cos_ < 0))
     e_a = ca.atan2(s_, cos_) * c
-    W_a = ca.DM.eye(3) - z_g @ z_g.T
     e = pt - p
     e = e * ca.fmin(1.0, e_max / ca.fmax(ca.norm_2(e), 1e-12))
     lo_, hi_ = ca.DM(lower), ca.DM(upper)
@@ -60,9 +70,14 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     rot_cap = w_max * dt
     e_a = e_a * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_a), 1e-12))
     e_oc = e_o * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_o), 1e-12))
-    JoW = Jo.T @ W_a
-    Hq = wp * (Jp.T @ Jp) + wo * (Jo.T @ Jo) + wa * (JoW @ Jo) + wc * ca.DM.eye(NV)
-    gq = -(wp * (Jp.T @ e) + wo * (Jo.T @ e_oc) + wa * (JoW @ e_a) + wc * z)
+    # Both orientation forms in one term (one of w_o, w_a is 0 in a tick): W = w_o I + w_a W_a, and
+    # W e_a = w_a e_a since e_a ⊥ z_g. H = MᵀM + w_c I with M = [√w_p J_p; √W J_o], √W from W's
+    # eigenvalues (w_o along z_g, w_o + w_a across), built as a Gram matrix: half the products.
+    zz = z_g @ z_g.T
+    sqrt_w = ca.sqrt(wo + wa) * (ca.DM.eye(3) - zz) + ca.sqrt(wo) * zz
+    M = ca.vertcat(ca.sqrt(wp) * Jp, sqrt_w @ Jo)
+    Hq = _gram(M) + wc * ca.DM.eye(NV)
+    gq = -(wp * (Jp.T @ e) + Jo.T @ (wo * e_oc + wa * e_a) + wc * z)
     vdt = ca.DM(vmax) * dt
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
     hi = ca.fmin(ca.fmax(hi_ - q, -vdt), vdt)
@@ -76,15 +91,13 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
         lbx, ubx = ca.vertcat(lo, ca.DM.zeros(m)), ca.vertcat(hi, ca.inf * ca.DM.ones(m))
     else:
         a, uba, H, g, lbx, ubx = ca.SX(0, NV), ca.SX(0, 1), Hq, gq, lo, hi
-    # Damped least squares on the position alone: the fallback when the QP's answer fails checks.
-    dls = Jp.T @ ca.solve(Jp @ Jp.T + 1e-4 * ca.DM.eye(3), e)
     inputs = [q, dt, J, p, pt, R, e_o, z_t, A, b, w]
     names = ["q", "dt", "J", "p", "p_target", "R", "e_o", "axis", "A", "b", "w"]
-    return inputs, names, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), dict(lo=lo, hi=hi, dls=dls)
+    return inputs, names, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), dict(lo=lo, hi=hi)
 
 
 def _certificate(m: int, sp: dict) -> ca.Function:
-    """SX: the QP's answer -> (q_next, q_safe, check); one call node instead of many MX ones.
+    """SX: the QP's answer -> (q_next, check); one call node instead of many MX ones.
 
     A convex QP's point is optimal iff primal feasibility, stationarity and complementarity
     hold; this measures them from the plugin's x and multipliers, trusting nothing else.
@@ -93,7 +106,7 @@ def _certificate(m: int, sp: dict) -> ca.Function:
     h, a = ca.SX.sym("h", sp["h"]), ca.SX.sym("a", sp["a"])
     g, uba, lbx, ubx = ca.SX.sym("g", n), ca.SX.sym("uba", m), ca.SX.sym("lbx", n), ca.SX.sym("ubx", n)
     x, lam_x, lam_a = ca.SX.sym("x", n), ca.SX.sym("lam_x", n), ca.SX.sym("lam_a", m)
-    q, lo, hi, dls = ca.SX.sym("q", NV), ca.SX.sym("lo", NV), ca.SX.sym("hi", NV), ca.SX.sym("dls", NV)
+    q, lo, hi = ca.SX.sym("q", NV), ca.SX.sym("lo", NV), ca.SX.sym("hi", NV)
     cap = lambda d: ca.fmin(d, BIG)  # noqa: E731 - distances to infinite bounds
     ax = a @ x
     viol = ca.mmax(ca.vertcat(lbx - x, x - ubx, ax - uba, 0))
@@ -102,19 +115,17 @@ def _certificate(m: int, sp: dict) -> ca.Function:
     if m:
         comp += ca.sum1(ca.fmax(lam_a, 0) * cap(uba - ax) + ca.fmax(-lam_a, 0))
     q_next = q + ca.fmin(ca.fmax(x[:NV], lo), hi)
-    q_safe = q + ca.fmin(ca.fmax(dls, lo), hi)
     check = ca.vertcat(viol, ca.sum1(x), stat + comp)
-    return ca.Function("ik_certificate", [h, g, a, uba, lbx, ubx, x, lam_x, lam_a, q, lo, hi, dls],
-                       [q_next, q_safe, check])
+    return ca.Function("ik_certificate", [h, g, a, uba, lbx, ubx, x, lam_x, lam_a, q, lo, hi], [q_next, check])
 
 
 def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slack_weight: float = 1e4,
                slack_linear: float = 1e2, rotation_rate: float = 1.0,
                options: dict | None = None) -> tuple[ca.Function, ca.Function]:
-    """The tick as one Function: (q, dt, J, p, p_target, R, e_o, axis, A, b, w) -> (q_next, q_safe, x, check, cost).
+    """The tick as one Function: (q, dt, J, p, p_target, R, e_o, axis, A, b, w) -> (q_next, x, check, cost).
 
     Returns (tick, prep): prep maps the same inputs to the QP's data (h, g, a, uba, lbx,
-    ubx, lo, hi, dls), for checking a plugin's answer against another solver.
+    ubx, lo, hi), for checking a plugin's answer against another solver.
 
     Orientation: w_o |J_o dq - e_o|² (e_o the full rotation error, from the caller) and
     w_a |J_o dq - e_a|²_W (the fingers' axis R[:, 2] onto `axis`, W = I - z zᵀ leaves yaw
@@ -129,12 +140,12 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
         slack_weight, slack_linear: a row slack's quadratic [1/m²] and linear [1/m] weights.
         options: plugin options merged over SOLVER_OPTIONS.
 
-    Outputs: q_next = q + clip(dq, lo, hi); q_safe = q + clip(damped least squares, lo, hi);
+    Outputs: q_next = q + clip(dq, lo, hi);
     x = [dq; s] as solved; check = (bound and row violation [rad|m], Σx (NaN/inf shows),
     KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
     """
     ins, names, qp, ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate)
-    prep = ca.Function("ik_prep", ins, [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"], ex["dls"]])
+    prep = ca.Function("ik_prep", ins, [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"]])
     opts = dict(SOLVER_OPTIONS.get(solver, {}))
     opts.update(options or {})
     sp = {"h": ca.Sparsity.dense(NV, NV) if not m else ca.diagcat(ca.Sparsity.dense(NV, NV), ca.Sparsity.diag(m)),
@@ -143,13 +154,16 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
 
     post = _certificate(m, sp)
     mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(names, ins)]
-    h, g, a, uba, lbx, ubx, lo, hi, dls = prep(*mx)
-    h, a = ca.project(h, sp["h"]), ca.project(a, sp["a"])
+    h, g, a, uba, lbx, ubx, lo, hi = prep(*mx)
+    if prep.sparsity_out(0) != sp["h"]:
+        h = ca.project(h, sp["h"])
+    if prep.sparsity_out(2) != sp["a"]:
+        a = ca.project(a, sp["a"])
     sol = conic(h=h, g=g, a=a, lba=-ca.inf, uba=uba, lbx=lbx, ubx=ubx)
-    q_next, q_safe, check = post(h, g, a, uba, lbx, ubx, sol["x"], sol["lam_x"], sol["lam_a"], mx[0], lo, hi, dls)
+    q_next, check = post(h, g, a, uba, lbx, ubx, sol["x"], sol["lam_x"], sol["lam_a"], mx[0], lo, hi)
     x = sol["x"]
-    tick = ca.Function(f"ik_tick_{solver}_{m}", mx, [q_next, q_safe, x, check, sol["cost"]],
-                       names, ["q_next", "q_safe", "x", "check", "cost"])
+    tick = ca.Function(f"ik_tick_{solver}_{m}", mx, [q_next, x, check, sol["cost"]],
+                       names, ["q_next", "x", "check", "cost"])
     return tick, prep
 
 
@@ -157,7 +171,7 @@ class TickQP:
     """`build_tick`'s Function bound to numpy arrays: write the inputs, call, read the outputs.
 
     Attributes (numpy views the caller writes): q, dt, J (6, 7), p, p_target, R (3, 3), e_o,
-    axis, A (m, 3), b (m,), w (w_p, w_o, w_a, w_c, k). Read: q_next, q_safe, x, check, cost.
+    axis, A (m, 3), b (m,), w (w_p, w_o, w_a, w_c, k). Read: q_next, x, check, cost.
     """
 
     def __init__(self, m: int, solver: str, lower, upper, vmax, **kwargs):
@@ -174,7 +188,7 @@ class TickQP:
         self.J = J.reshape(NV, 6).T  # column-major storage: a transposed C view
         self.R = R.reshape(3, 3).T
         self.A = A.reshape(3, m).T
-        self.q_next, self.q_safe, self.x, self.check, self._cost = self._out
+        self.q_next, self.x, self.check, self._cost = self._out
 
     def __call__(self) -> None:
         """Solve with the numbers now in the input arrays."""
