@@ -34,7 +34,7 @@ SOLVER_OPTIONS: dict[str, dict] = {
 }
 
 
-def _gram(M: ca.SX) -> ca.SX:
+def gram(M: ca.SX) -> ca.SX:
     """MᵀM with each product below the diagonal shared with its mirror (symmetric by construction)."""
     n = M.shape[1]
     cols = [M[:, j] for j in range(n)]
@@ -76,7 +76,7 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     zz = z_g @ z_g.T
     sqrt_w = ca.sqrt(wo + wa) * (ca.DM.eye(3) - zz) + ca.sqrt(wo) * zz
     M = ca.vertcat(ca.sqrt(wp) * Jp, sqrt_w @ Jo)
-    Hq = _gram(M) + wc * ca.DM.eye(NV)
+    Hq = gram(M) + wc * ca.DM.eye(NV)
     gq = -(wp * (Jp.T @ e) + Jo.T @ (wo * e_oc + wa * e_a) + wc * z)
     vdt = ca.DM(vmax) * dt
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)

@@ -21,7 +21,7 @@ import numpy as np
 
 from afford.ik.chain import forward, rotation_log
 from afford.ik.inputs import nearest_rotation
-from afford.ik.qp import NV, SOLVER_OPTIONS, BufferedFunction
+from afford.ik.qp import NV, SOLVER_OPTIONS, BufferedFunction, gram
 
 TRUST = 0.4  # [s] the trust region is vmax · TRUST: 0.6 rad at the shoulder, 1.6 at the wrist
 ROT_WEIGHT = 0.3  # [m²/rad²] weight of the rotation error against the position's in a pose solve
@@ -63,7 +63,7 @@ def build_newton(ik, solver: str) -> ca.Function:
     e2, r2 = ca.dot(e, e), theta * theta
     lam = w[1] * ca.fmin(1.0, e2 + w[0] * r2) + 1e-9
     Jp, Jo = J[:3, :], J[3:, :]
-    H = Jp.T @ Jp + w[0] * (Jo.T @ Jo) + lam * ca.DM.eye(NV)
+    H = gram(ca.vertcat(Jp, ca.sqrt(w[0]) * Jo)) + lam * ca.DM.eye(NV)
     g = -(Jp.T @ e + w[0] * (Jo.T @ e_o))
     cap = ca.DM(ik.vmax * TRUST)
     lo = ca.fmin(ca.fmax(ca.DM(ik.lower) - q, -cap), cap)
