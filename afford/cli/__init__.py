@@ -23,6 +23,7 @@ COMMANDS = {
     "viz": "afford.cli.viz:viz_group",
     "simulate": "afford.cli.simulate:simulate_command",
     "intent": "afford.cli.intent:intent_group",
+    "experiment": "afford.cli.experiment:experiment_command",
 }
 
 HELP = {
