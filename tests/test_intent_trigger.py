@@ -111,3 +111,21 @@ def test_nodes_at_one_place_share_its_probability():
 def test_trigger_params_are_checked():
     with pytest.raises(ValueError):
         TriggerParams(on=0.4, off=0.6)
+
+
+def test_only_an_approached_target_engages():
+    trig = Trigger(TriggerParams(on=0.8, off=0.5, hold=0.0))
+    both = frozenset("ab")
+    assert trig.update(0.0, {"a": 0.9, "b": 0.1}, both, approaching=frozenset("b")) is None
+    assert trig.update(0.1, {"a": 0.9, "b": 0.1}, both, approaching=frozenset("a")) == "a"
+    # once engaged, a pause in the approach does not release it (hysteresis is on p only)
+    assert trig.update(0.2, {"a": 0.9, "b": 0.1}, both, approaching=frozenset()) == "a"
+
+
+def test_classifier_intent_ignores_a_hand_retreating_from_everything():
+    objects = {"pot": np.array([0.8, 0.25, -0.05]), "scoop": np.array([0.65, 0.35, -0.05])}
+    src = ClassifierIntent(MinCost(beta=60.0), hold=0.0)
+    t = np.arange(0, 1.5, 1 / 30)
+    x = np.array([0.8, 0.25, 0.1]) + np.outer(np.clip(t - 0.2, 0, 1), [0.0, 0.0, 0.3])  # lift up
+    outs = [src.update(float(tk), xk, objects, frozenset(objects)) for tk, xk in zip(t, x)]
+    assert set(outs) == {None}

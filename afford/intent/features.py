@@ -10,6 +10,9 @@ A stationary hand has θ_i = π/2 and ḋ_i = 0 for every object. An object at t
 
 `Kinematics` keeps what the history features need: the filtered hand (velocity.HandFilter),
 the rest point S where the current movement started, and the path length L since then.
+S is a running mean of the hand while it rests (speed is too noisy to tell rest from
+motion with Kinect noise; displacement is not): the hand moves once it leaves REST_RADIUS
+of that mean, and comes to a new rest once it has stayed within REST_RADIUS for REST_TIME.
 """
 
 from __future__ import annotations
@@ -21,8 +24,9 @@ import numpy as np
 from afford.intent.velocity import FilterParams, HandFilter
 
 V0 = 0.05  # [m/s] speed below which a velocity's direction is mostly noise (filter σ_v at rest)
-REST_SPEED = 0.08  # [m/s] the hand counts as resting below this speed ...
-REST_TIME = 0.2  # [s] ... held this long: S is then moved to the hand
+REST_RADIUS = 0.025  # [m] the hand rests while it stays this close to where it rests ...
+REST_TIME = 0.4  # [s] ... and comes to a new rest once it has stayed this long within it
+REST_TAU = 0.3  # [s] time constant of the running mean that places the rest point S
 
 
 def eq5(p: np.ndarray, v: np.ndarray, objects: np.ndarray, v0: float = V0):
@@ -63,32 +67,41 @@ class Kinematics:
         self.filter.reset()
         self.start = np.zeros(3)
         self.path = 0.0  # [m] travelled since S
-        self.rest_since: float | None = None
-        self.moving_for = 0.0  # [s] since S was last set
+        self.resting = True
+        self._anchor = np.zeros(3)  # running mean of the resting hand: S while it rests
+        self._cand = np.zeros(3)  # where the hand may be coming to rest
+        self._cand_since = 0.0
 
     def update(self, t: float, x) -> None:
         f = self.filter
         t_prev = f.t
         f.update(t, x)
+        p = np.array(f.pos)
         if f.restarted:  # (re)started: the hand is the start
-            self.start = np.array(f.pos)
-            self.path, self.rest_since, self.moving_for = 0.0, t, 0.0
+            self._anchor, self._cand, self._cand_since = p.copy(), p.copy(), t
+            self.start, self.path, self.resting = p.copy(), 0.0, True
             return
         dt = t - t_prev
         if dt <= 0.0:
             return
-        speed = f.speed
-        if speed < REST_SPEED:
-            if self.rest_since is None:
-                self.rest_since = t
-            if t - self.rest_since >= REST_TIME:
-                self.start = np.array(f.pos)
-                self.path, self.moving_for = 0.0, 0.0
-                return
+        k = dt / (REST_TAU + dt)
+        if float(np.linalg.norm(p - self._cand)) > REST_RADIUS:
+            self._cand, self._cand_since = p.copy(), t
         else:
-            self.rest_since = None
-        self.path += speed * dt
-        self.moving_for += dt
+            self._cand += k * (p - self._cand)
+        if self.resting:
+            if float(np.linalg.norm(p - self._anchor)) > REST_RADIUS:
+                self.resting = False  # the movement starts from the rest's mean
+            else:
+                self._anchor += k * (p - self._anchor)
+            self.start = self._anchor.copy()
+            self.path = float(np.linalg.norm(p - self.start))
+            return
+        self.path += f.speed * dt
+        if t - self._cand_since >= REST_TIME:  # stayed within REST_RADIUS: a new rest
+            self._anchor = self._cand.copy()
+            self.start, self.resting = self._anchor.copy(), True
+            self.path = float(np.linalg.norm(p - self.start))
 
     @property
     def pos(self) -> np.ndarray:

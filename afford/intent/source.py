@@ -3,7 +3,9 @@
 Implements afford.runtime.intent.IntentSource: `update(t, position, objects, allowed)` is
 called once per tick whatever the state; it feeds the hand position to the model's
 predictor, gets probabilities over the objects, and passes them through the trigger (FSM
-filter, threshold with hysteresis, hold, recovery).
+filter, threshold with hysteresis, hold, recovery), telling it which targets the hand is
+approaching (distance falling faster than APPROACH_SPEED, or within NEAR): only those
+may engage, so lifting away from everything after a release engages nothing.
 
 Graph nodes of one stateful object (a lock closed, a lock open) share a position: the model
 sees each distinct position once, and every node there gets that position's probability.
@@ -15,11 +17,14 @@ from typing import Mapping
 
 import numpy as np
 
+from afford.intent.features import eq5
 from afford.intent.models import load_model, shipped_model
 from afford.intent.models.base import IntentModel
 from afford.intent.trigger import Trigger, TriggerParams
 
 SAME_PLACE = 1e-3  # [m] nodes closer than this are one place for the model
+APPROACH_SPEED = 0.03  # [m/s] a target may engage only while the hand nears it this fast ...
+NEAR = 0.06  # [m] ... or is already this close to it
 
 
 class ClassifierIntent:
@@ -79,4 +84,8 @@ class ClassifierIntent:
             self._key = key
         probs = self._pred.update(float(t), np.asarray(position, dtype=float), pts)
         self.probs = {n: float(probs[group[n]]) for n in group}
-        return self.trigger.update(t, self.probs, frozenset(a for a in allowed if a in objects))
+        d, ddot, _ = eq5(self._pred.kin.pos, self._pred.kin.vel, pts)
+        near = (ddot < -APPROACH_SPEED) | (d < NEAR)
+        approaching = frozenset(n for n in group if near[group[n]])
+        return self.trigger.update(t, self.probs, frozenset(a for a in allowed if a in objects),
+                                   approaching)

@@ -5,7 +5,9 @@ current state allows. Only an allowed target can be returned (the FSM filter). P
 are not renormalised over the allowed targets: when the hand heads for a disallowed object,
 an allowed neighbour must not inherit its mass and lock a fixture.
 
-- Engage: the best allowed target has p ≥ `on` continuously for `hold` seconds.
+- Engage: the best allowed target has p ≥ `on` continuously for `hold` seconds (and, when
+  the caller says which targets the hand is approaching, is one of them: a classifier
+  trained on reaches says little sensible about a hand that retreats from everything).
 - Release: the engaged target's p falls below `off` (< on: hysteresis), or it is no longer
   allowed. While engaged the trigger returns that target (when allowed), None otherwise.
 - Recovery: a target that was engaged and then stopped being allowed (the supervisor took
@@ -50,8 +52,10 @@ class Trigger:
         self._taken: set[str] = set()  # engaged, then disallowed (the FSM took it)
         self._blocked: dict[str, float] = {}  # target -> time it was blocked
 
-    def update(self, t: float, probs: Mapping[str, float], allowed: frozenset[str]) -> str | None:
-        """One tick: time [s], probability per object name, allowed target names."""
+    def update(self, t: float, probs: Mapping[str, float], allowed: frozenset[str],
+               approaching: frozenset[str] | None = None) -> str | None:
+        """One tick: time [s], probability per object name, allowed target names, and
+        (optionally) the targets the hand is approaching: only those may engage."""
         p = self.p
         for g in list(self._taken):
             if g in allowed:  # back where g can be intended: the operator left g's funnel
@@ -70,7 +74,7 @@ class Trigger:
         best, best_p = None, -1.0
         for g in sorted(allowed):  # sorted: ties break the same way every run
             q = probs.get(g, 0.0)
-            if q > best_p and g not in self._blocked:
+            if q > best_p and g not in self._blocked and (approaching is None or g in approaching):
                 best, best_p = g, q
         if best is None or best_p < p.on:
             self._cand = None
