@@ -101,7 +101,7 @@ def _solver_parts(ik):
     return parts
 
 
-def solve_ik(ik, p_target, R_target=None, q0=None, max_iters: int = 20, tol: float = 1e-5,
+def solve_ik(ik, p_target, R_target=None, q0=None, max_iters: int = 40, tol: float = 1e-5,
              rot_tol: float = 1e-5, max_restarts: int = 100, timeout: float = 0.005,
              rng: np.random.Generator | None = None) -> IKResult:
     """Solve fk(q) = (p_target, R_target) (position only if R_target is None).
