@@ -195,8 +195,11 @@ def test_a_failed_solve_falls_back_to_the_clipped_dls_step(ik, monkeypatch):
 def test_every_plugin_failure_is_caught_not_raised():
     weak = ArmIK("left", weights=IKWeights(centring=0.0, orientation=0.0))  # singular H: daqp fails
     q = weak.q_neutral.copy()
-    q_next = weak.step(q, weak.fk(q)[0] + [0.01, 0, 0])
+    target = weak.fk(q)[0] + [0.01, 0, 0]
+    q_next = weak.step(q, target)
     assert_safe(weak, q, q_next, 0.01)
+    assert weak.stats.solver_failures == 1  # the certificate, not the plugin's flag, caught it
+    assert np.linalg.norm(weak.fk(q_next)[0] - target) < 0.01  # the fallback still moves
 
 
 # -- what a step does -----------------------------------------------------------------------
@@ -376,3 +379,20 @@ def test_last_step_info_reports_status_and_active_bounds():
     assert ik.last_step_info["status"] == "fallback"
     ik.step(q, ik.fk(q)[0])
     assert ik.last_step_info["status"] == "ok"
+
+
+def test_bench_section_reports_the_interface_keys():
+    from afford.bench import ik as bench_ik
+
+    result = bench_ik.run(quick=True)
+    for key in ("ik_step_us", "pink_step_us", "pink_ratio", "ik_solve", "trac_ik_reference"):
+        assert key in result
+    assert result["ik_step_us"]["p50"] > 0 and result["ik_step_us"]["p99"] >= result["ik_step_us"]["p50"]
+    for mode in ("position", "pose"):
+        r = result["ik_solve"][mode]
+        assert 0.0 <= r["success"] <= 1.0 and r["mean_ms"] > 0 and r["mean_iterations"] > 0
+    assert "restarts" in result["ik_solve"]["pose"]
+    assert (result["pink_step_us"] is None) == (result["pink_ratio"] is None)
+    assert result["ik_tracking"]["limit_violations"] == 0
+    rows = bench_ik.table(result)
+    assert rows and all(isinstance(a, str) and isinstance(b, str) for a, b in rows)
