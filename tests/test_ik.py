@@ -396,3 +396,26 @@ def test_bench_section_reports_the_interface_keys():
     assert result["ik_tracking"]["limit_violations"] == 0
     rows = bench_ik.table(result)
     assert rows and all(isinstance(a, str) and isinstance(b, str) for a, b in rows)
+
+
+def test_sx_rotation_log_matches_pinocchio_up_to_pi():
+    import casadi as ca
+
+    from afford.ik.chain import rotation_log
+
+    Rs = ca.SX.sym("R", 3, 3)
+    log = ca.Function("log", [Rs], list(rotation_log(Rs)))
+    rng = np.random.default_rng(8)
+    for angle in (0.0, 1e-9, 1e-4, 0.5, 2.0, 3.0, np.pi - 1e-5, np.pi - 1e-8, np.pi):
+        for _ in range(5):
+            axis = rng.normal(size=3)
+            w = axis / np.linalg.norm(axis) * angle
+            R = pin.exp3(w)
+            v, theta = (np.array(x.full()).ravel() for x in log(R))
+            ref = pin.log3(R)
+            assert theta[0] == pytest.approx(np.linalg.norm(ref), abs=1e-7)
+            if angle < np.pi - 1e-6:
+                np.testing.assert_allclose(v, ref, atol=1e-7)
+            else:  # at π the sign of the axis is a free choice
+                assert min(np.linalg.norm(v - ref), np.linalg.norm(v + ref)) < 1e-4
+                np.testing.assert_allclose(pin.exp3(v), R, atol=1e-6)

@@ -18,7 +18,7 @@ import numpy as np
 
 from afford.errors import IKError
 from afford.ik.inputs import clean_rows, nearest_rotation, unit_axis
-from afford.ik.kinematics import R_DOWN, Kinematics, rotation_error
+from afford.ik.kinematics import R_DOWN, Kinematics
 from afford.ik.qp import NV, TickQP
 from afford.ik.robot import load_arm
 
@@ -30,6 +30,7 @@ DOWN = np.array([0.0, 0.0, -1.0])
 BOUND_TOL = 1e-9  # [rad] a solver's result may exceed a bound by this much (then clipped)
 KKT_TOL = 1e-8  # [1] accepted KKT residual: dq's error <= KKT_TOL / w_c in the weakest direction
 MAX_TASK_ERROR = 0.5  # [m] the position error one tick asks for is clamped to this length
+PREBUILT_ROWS = (0, 4, 6, 8)  # QP sizes built with the ArmIK (a funnel gives 4 rows, a region 6)
 
 
 @dataclass(frozen=True)
@@ -103,8 +104,11 @@ class ArmIK:
         self._w_axis = np.array([w.position, 0.0, w.orientation, w.centring, w.centring_gain])
         self._w_full = np.array([w.position, w.orientation, 0.0, w.centring, w.centring_gain])
         self._qps: dict[int, TickQP] = {}
-        for m in (0, 8):  # built now so no tick pays for a build; more rows build lazily
-            self._qp(m)
+        # Built now so no tick pays for a build (~25 ms each): exact sizes for a funnel's 4 rows
+        # and a region's 6 (a smaller QP is faster), 8 for any other count up to 8; more
+        # rows build a padded QP (16, 32, ...) on first use.
+        for m in PREBUILT_ROWS:
+            self._build(m)
 
     def fk(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Gripper position [m] (3,) and rotation (3, 3) in the base frame."""
@@ -115,14 +119,21 @@ class ArmIK:
         return self.kin.fk_jacobian(np.asarray(q, dtype=float))[2].copy()
 
     def _qp(self, m: int) -> TickQP:
-        cap = 0 if m == 0 else max(8, 1 << (m - 1).bit_length())
+        qp = self._qps.get(m)
+        if qp is not None:
+            return qp
+        cap = 8 if m <= 8 else 1 << (m - 1).bit_length()  # padded: unused rows are 0 <= inf
         qp = self._qps.get(cap)
         if qp is None:
-            w = self.weights
-            qp = self._qps[cap] = TickQP(cap, self.solver, self.lower, self.upper, self.vmax,
-                                         e_max=MAX_TASK_ERROR, slack_weight=w.slack,
-                                         slack_linear=w.slack_linear, rotation_rate=w.rotation_rate,
-                                         options=self.solver_options)
+            qp = self._build(cap)
+        return qp
+
+    def _build(self, m: int) -> TickQP:
+        w = self.weights
+        qp = self._qps[m] = TickQP(m, self.solver, self.lower, self.upper, self.vmax,
+                                   e_max=MAX_TASK_ERROR, slack_weight=w.slack,
+                                   slack_linear=w.slack_linear, rotation_rate=w.rotation_rate,
+                                   options=self.solver_options)
         return qp
 
     def step_bounds(self, q, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -210,7 +221,7 @@ class ArmIK:
         qp.R[:] = R
         qp.p_target[:] = p_target
         if R_target is not None:
-            qp.e_o[:] = rotation_error(nearest_rotation(R_target), R)
+            qp.R_target[:] = nearest_rotation(R_target)
             qp.w[:] = self._w_full
         else:
             qp.axis[:] = DOWN if axis is None else -axis

@@ -53,12 +53,23 @@ def forward(model, frame_id: int, q: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
 
 
 def rotation_log(R_e: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """log(R_e) as a rotation vector (3,) [rad] and its angle [rad], robust away from π."""
+    """log(R_e) as a rotation vector (3,) [rad] and its angle θ [rad], as pinocchio's log3.
+
+    v = vee(R_e - R_eᵀ)/2 = sin θ · axis gives the axis except near θ = 0 (then log ≈ v) and
+    θ = π, where v vanishes: there the axis is the largest column of (R_e + I)/2 = a aᵀ, signed
+    to agree with v.
+    """
     v = 0.5 * ca.vertcat(R_e[2, 1] - R_e[1, 2], R_e[0, 2] - R_e[2, 0], R_e[1, 0] - R_e[0, 1])
     s = ca.norm_2(v)
     c = ca.fmin(ca.fmax(0.5 * (R_e[0, 0] + R_e[1, 1] + R_e[2, 2] - 1.0), -1.0), 1.0)
     theta = ca.atan2(s, c)
-    return ca.if_else(s > 1e-9, v * (theta / ca.fmax(s, 1e-12)), v), theta
+    B = 0.5 * (R_e + ca.DM.eye(3))
+    d0, d1, d2 = B[0, 0], B[1, 1], B[2, 2]
+    col = ca.if_else(ca.logic_and(d0 >= d1, d0 >= d2), B[:, 0], ca.if_else(d1 >= d2, B[:, 1], B[:, 2]))
+    a = col / ca.fmax(ca.norm_2(col), 1e-12)
+    a = ca.if_else(ca.dot(a, v) < 0, -a, a)
+    general = v * (theta / ca.fmax(s, 1e-12))
+    return ca.if_else(s > 1e-6, general, ca.if_else(c < 0, theta * a, v)), theta
 
 
 def as_numpy_check(model, frame_id: int, q: np.ndarray):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 NO_ROWS = (np.zeros((0, 3)), np.zeros(0))
@@ -25,6 +27,9 @@ def clean_rows(rows) -> tuple[tuple[np.ndarray, np.ndarray], bool]:
         return NO_ROWS, False
     if A.ndim != 2 or A.shape[1] != 3 or b.shape != (A.shape[0],):
         return NO_ROWS, True
+    # Fast path for the usual case (all finite, no zero normal); a sum that overflows goes slow.
+    if math.isfinite(float(A.sum() + b.sum())) and float((A * A).sum(axis=1).min()) > 1e-24:
+        return (A, b), False
     keep = np.isfinite(A).all(axis=1) & np.isfinite(b) & (np.abs(A).sum(axis=1) > 1e-12)
     if keep.all():
         return (A, b), False
@@ -33,7 +38,9 @@ def clean_rows(rows) -> tuple[tuple[np.ndarray, np.ndarray], bool]:
 
 def nearest_rotation(R: np.ndarray) -> np.ndarray:
     """The rotation nearest to R (a caller's matrix may have drifted from orthonormal)."""
-    if np.abs(R.T @ R - _I3).max() < 1e-9 and np.linalg.det(R) > 0:
+    a, b, c, d, e, f, g, h, i = R.ravel().tolist()
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)  # np.linalg.det: ~10 µs
+    if det > 0 and np.abs(R.T @ R - _I3).max() < 1e-9:
         return R
     U, _, Vt = np.linalg.svd(R)
     D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt)) or 1.0])

@@ -18,6 +18,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from afford.ik.chain import rotation_log
+
 NV = 7  # arm joints
 BIG = 1e6  # caps an infinite distance to a bound inside the complementarity measure
 
@@ -49,7 +51,7 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     """Symbols and the QP's data as SX: returns (inputs, names, qp dict, extras)."""
     q, dt = ca.SX.sym("q", NV), ca.SX.sym("dt")
     J, p, pt = ca.SX.sym("J", 6, NV), ca.SX.sym("p", 3), ca.SX.sym("p_target", 3)
-    R, e_o, z_t = ca.SX.sym("R", 3, 3), ca.SX.sym("e_o", 3), ca.SX.sym("axis", 3)
+    R, R_t, z_t = ca.SX.sym("R", 3, 3), ca.SX.sym("R_target", 3, 3), ca.SX.sym("axis", 3)
     A, b, w = ca.SX.sym("A", m, 3), ca.SX.sym("b", m), ca.SX.sym("w", 5)
     wp, wo, wa, wc, k = w[0], w[1], w[2], w[3], w[4]
     Jp, Jo = J[:3, :], J[3:, :]
@@ -69,6 +71,7 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     # The orientation tasks ask for at most w_max·dt per tick, so they never crowd out the position.
     rot_cap = w_max * dt
     e_a = e_a * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_a), 1e-12))
+    e_o, _ = rotation_log(R_t @ R.T)  # the full rotation error (used when w_o > 0)
     e_oc = e_o * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_o), 1e-12))
     # Both orientation forms in one term (one of w_o, w_a is 0 in a tick): W = w_o I + w_a W_a, and
     # W e_a = w_a e_a since e_a ⊥ z_g. H = MᵀM + w_c I with M = [√w_p J_p; √W J_o], √W from W's
@@ -91,8 +94,8 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
         lbx, ubx = ca.vertcat(lo, ca.DM.zeros(m)), ca.vertcat(hi, ca.inf * ca.DM.ones(m))
     else:
         a, uba, H, g, lbx, ubx = ca.SX(0, NV), ca.SX(0, 1), Hq, gq, lo, hi
-    inputs = [q, dt, J, p, pt, R, e_o, z_t, A, b, w]
-    names = ["q", "dt", "J", "p", "p_target", "R", "e_o", "axis", "A", "b", "w"]
+    inputs = [q, dt, J, p, pt, R, R_t, z_t, A, b, w]
+    names = ["q", "dt", "J", "p", "p_target", "R", "R_target", "axis", "A", "b", "w"]
     return inputs, names, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), dict(lo=lo, hi=hi)
 
 
@@ -122,12 +125,12 @@ def _certificate(m: int, sp: dict) -> ca.Function:
 def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slack_weight: float = 1e4,
                slack_linear: float = 1e2, rotation_rate: float = 1.0,
                options: dict | None = None) -> tuple[ca.Function, ca.Function]:
-    """The tick as one Function: (q, dt, J, p, p_target, R, e_o, axis, A, b, w) -> (q_next, x, check, cost).
+    """The tick as one Function: (q, dt, J, p, p_target, R, R_target, axis, A, b, w) -> (q_next, x, check, cost).
 
     Returns (tick, prep): prep maps the same inputs to the QP's data (h, g, a, uba, lbx,
     ubx, lo, hi), for checking a plugin's answer against another solver.
 
-    Orientation: w_o |J_o dq - e_o|² (e_o the full rotation error, from the caller) and
+    Orientation: w_o |J_o dq - e_o|² (e_o = log(R_target Rᵀ), the full rotation error) and
     w_a |J_o dq - e_a|²_W (the fingers' axis R[:, 2] onto `axis`, W = I - z zᵀ leaves yaw
     free); w = (w_p, w_o, w_a, w_c, k).
 
@@ -170,7 +173,7 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
 class TickQP:
     """`build_tick`'s Function bound to numpy arrays: write the inputs, call, read the outputs.
 
-    Attributes (numpy views the caller writes): q, dt, J (6, 7), p, p_target, R (3, 3), e_o,
+    Attributes (numpy views the caller writes): q, dt, J (6, 7), p, p_target, R (3, 3), R_target (3, 3),
     axis, A (m, 3), b (m,), w (w_p, w_o, w_a, w_c, k). Read: q_next, x, check, cost.
     """
 
@@ -184,9 +187,10 @@ class TickQP:
             self._buf.set_arg(i, memoryview(arr))
         for i, arr in enumerate(self._out):
             self._buf.set_res(i, memoryview(arr))
-        self.q, self.dt, J, self.p, self.p_target, R, self.e_o, self.axis, A, self.b, self.w = self._in
+        self.q, self.dt, J, self.p, self.p_target, R, R_t, self.axis, A, self.b, self.w = self._in
         self.J = J.reshape(NV, 6).T  # column-major storage: a transposed C view
         self.R = R.reshape(3, 3).T
+        self.R_target = R_t.reshape(3, 3).T
         self.A = A.reshape(3, m).T
         self.q_next, self.x, self.check, self._cost = self._out
 
