@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 DPI = 100
-NAMES = {"fixture": "with fixture", "no_fixture": "without fixture", "wrong_goal": "wrong goal first",
-         "leave_fixture": "leave funnel, fixture", "leave_no_fixture": "leave funnel, no fixture"}
+NAMES = {"fixture": "with fixture", "no_fixture": "without fixture", "wrong_goal": "wrong goal\nfirst",
+         "leave_fixture": "leave funnel,\nfixture", "leave_no_fixture": "leave funnel,\nno fixture"}
 
 
 def _plt():
@@ -104,9 +104,11 @@ def noise_sweep(rows: list, path: Path) -> Path:
     fig, ax = plt.subplots(figsize=(4.6, 3.4))
     s = [1000 * r["sigma_m"] for r in rows]
     for k, style in (("no_fixture", "o-"), ("fixture", "s-")):
-        ax.plot(s, [r[k]["mean_time_s"] for r in rows], style, label=NAMES[k] + " (mean)")
-        ax.plot(s, [r[k]["median_time_s"] for r in rows], style, alpha=0.4, label=NAMES[k] + " (median)")
+        line, = ax.plot(s, [r[k]["mean_time_s"] for r in rows], style, label=NAMES[k] + " (mean)")
+        ax.plot(s, [r[k]["median_time_s"] for r in rows], style, alpha=0.4, color=line.get_color(),
+                label=NAMES[k] + " (median)")
     ax.set_xlabel("tracking noise σ per axis [mm]")
+    ax.set_title("task time against the tracking noise")
     ax.set_ylabel("task time [s]")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)

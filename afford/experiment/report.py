@@ -17,6 +17,10 @@ def _ci(v) -> str:
     return f"[{v[0]:.2f}, {v[1]:.2f}]"
 
 
+def _pci(v) -> str:
+    return f"[{100 * v[0]:.0f}, {100 * v[1]:.0f}] %"
+
+
 def _p(p: float) -> str:
     return "< 0.0001" if p < 1e-4 else f"{p:.4f}"
 
@@ -51,8 +55,11 @@ def _why(s: dict) -> list[str]:
         out.append(f"- {label} the fixture the gripper first comes within 3 cm of the grasp point at "
                    f"{_s(tn)} on average and the grasp follows {_s(tt - tn)} later; the operator makes "
                    f"{c[k]['corrections_mean']:.1f} corrective sub-movements per trial.")
-    out.append(f"- The approach is nearly the same in both conditions: the difference is in the final "
-               f"alignment. Inside ACTION(lid) the funnel scales the lateral offset by α = log(1 + z), "
+    dn = near["no_fixture"]["mean"] - near["fixture"]["mean"]
+    dt = s["task_time_s"]["no_fixture"]["mean"] - s["task_time_s"]["fixture"]["mean"]
+    share = dn / dt if abs(dt) > 1e-9 else 0.0
+    out.append(f"- Getting near takes {dn:+.2f} s longer without the fixture, {100 * share:.0f} % of the "
+               f"{dt:+.2f} s difference: the rest is the final alignment. Inside ACTION(lid) the funnel scales the lateral offset by α = log(1 + z), "
                f"so near the grasp height the gripper sits on the knob's axis whatever the hand does: "
                f"the operator has only the height to get right. Without it, the lateral error of the hand "
                f"(primary-reach scatter, undershoot, and the Kinect's tracking noise, which the IK passes "
@@ -77,7 +84,7 @@ def _intent(s: dict) -> list[str]:
            f"segments (the paper: 93), {it['folds']}-fold cross-validation by repetition.", "",
            "| model | segments right | accuracy | 95 % Wilson |", "|---|---|---|---|"]
     for k, r in it["models"].items():
-        out.append(f"| {k} | {r['correct']} / {r['segments']} | {_pct(r['accuracy'])} | {_ci(r['accuracy_ci'])} |")
+        out.append(f"| {k} | {r['correct']} / {r['segments']} | {_pct(r['accuracy'])} | {_pci(r['accuracy_ci'])} |")
     out.append("")
     for k, r in it["models"].items():
         labels, m = r["confusion"]["labels"], r["confusion"]["matrix"]
@@ -108,6 +115,18 @@ def _wrong(s: dict) -> list[str]:
             t = tests[key]
             out.append(f"- {text} {t['mean_difference']:+.2f} s on average (95 % t interval {_ci(t['t_interval'])}"
                        + (f", Wilcoxon p {_p(t['wilcoxon']['p'])}" if "wilcoxon" in t else "") + ").")
+    if "wrong_goal" in c:
+        w, g = c["wrong_goal"]["time_in_wrong_action_s"], s.get("geometry", {})
+        out.append(f"- Why a wrong first goal costs {'little' if abs(tests.get('wrong_goal_cost', {}).get('mean_difference', 0)) < 0.25 else 'this much'}: "
+                   f"the supervisor spent {w:.2f} s on average in the wrong ACTION state. The paper's funnel "
+                   f"acts only inside its own radius; the wrong intention comes when the hand enters the lid's "
+                   f"funnel (that is when the intention fires), and the {g.get('wrong_goal')}'s axis is "
+                   f"{g.get('axis_distance_m', float('nan')):.2f} m from the lid's (radii {g.get('wrong_radius', float('nan')):.2f} "
+                   f"and {g['radius']:.2f} m): {'the funnels do not overlap, so nothing pulled the gripper' if g.get('axis_distance_m', 0) > g['radius'] + g.get('wrong_radius', 0) else 'the funnels overlap, so the wrong one could pull the gripper'}; the "
+                   "leave rule for a funnel never entered (5 cm farther from its point than on entry) freed the "
+                   "state, and the lid's fixture came that much later. A wrong goal whose funnel holds the hand "
+                   "would pull the gripper towards the wrong axis until the hand left it laterally: the "
+                   "leave-the-funnel rows show what leaving and coming back costs.")
     out += ["", "Funnel exits are the supervisor's applied `leave` events; without the fixture the machine "
             "still runs (its states are entered and left), only the reference passes through unchanged. "
             "\"Grasp applied\" counts the trials whose close the supervisor took as a `grasp` (gripper within "
@@ -128,11 +147,11 @@ def write_report(path: Path, s: dict) -> Path:
         f"| task time without fixture, mean (median) | 6 s | {_s(T['no_fixture']['mean'])} ({_s(T['no_fixture']['median'])}) |",
         f"| task time with fixture, mean (median) | 3 s | {_s(T['fixture']['mean'])} ({_s(T['fixture']['median'])}) |",
         f"| ratio of means without / with | 2 | {tt.get('ratio_of_means', float('nan')):.2f} {_ci(tt.get('ratio_interval', [0, 0]))} |",
-        f"| success rate without / with | not reported | {_pct(sr['a'])} {_ci(sr['a_ci'])} / {_pct(sr['b'])} {_ci(sr['b_ci'])} |",
+        f"| success rate without / with | not reported | {_pct(sr['a'])} {_pci(sr['a_ci'])} / {_pct(sr['b'])} {_pci(sr['b_ci'])} |",
         f"| final lateral error without / with, mean | \"improved\" (Figs. 8, 9) | "
         f"{1000 * s['final_error_m']['no_fixture']['mean']:.1f} mm / {1000 * s['final_error_m']['fixture']['mean']:.1f} mm |",
         f"| intention segments | 93 | {s['intent']['segments']} |",
-        f"| intention accuracy, paper's network | \"a very low failure rate\" | {_pct(s['intent']['accuracy'])} {_ci(s['intent']['accuracy_ci'])} |",
+        f"| intention accuracy, paper's network | \"a very low failure rate\" | {_pct(s['intent']['accuracy'])} {_pci(s['intent']['accuracy_ci'])} |",
         "", verdict(tt) if "ratio_of_means" in tt else "Too few trials for a verdict.", "",
         "## Statistics (task time, paired: without − with)", "",
         f"- mean difference {tt['mean_difference']:+.2f} s, median {tt['median_difference']:+.2f} s",

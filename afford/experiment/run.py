@@ -49,7 +49,17 @@ def _condition_summary(rs) -> dict:
             "funnel_exits": int(sum(r.exits for r in rs)),
             "trials_with_exit": int(sum(r.exits > 0 for r in rs)),
             "corrections_mean": float(np.mean([r.corrections for r in rs])),
-            "grasp_applied": int(sum(r.grasped for r in rs))}
+            "grasp_applied": int(sum(r.grasped for r in rs)),
+            "time_in_wrong_action_s": float(np.mean([_wrong_time(r) for r in rs]))}
+
+
+def _wrong_time(r) -> float:
+    """Time spent in ACTION states of another target than the task's [s]."""
+    total, entered = 0.0, list(r.entered) + [(r.time, "")]
+    for (t0, name), (t1, _) in zip(entered, entered[1:]):
+        if name.startswith("ACTION(") and name != f"ACTION({protocol.TASK_TARGET})":
+            total += t1 - t0
+    return total
 
 
 def _scene_parts(scene: Path):
@@ -105,6 +115,7 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
     finally:
         bar.close()
     summary = _summary(seed, n, quick, scene, study, results, rows, params, figs)
+    summary["geometry"] = _round(_geometry(spec, others[0] if others else None))
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     from afford.experiment.report import write_report
 
@@ -172,6 +183,21 @@ def _summary(seed, n, quick, scene, study, results, rows, params, figs) -> dict:
         "figures": figs,
     }
     return _round(s)
+
+
+def _geometry(spec: dict, wrong: str | None) -> dict:
+    """The task's funnel and the wrong goal's: their points, radii and the distance of their axes."""
+    f = {s["target"]: s["constraint"] for s in spec["states"] if s["kind"] == "action"}
+    lid = f[protocol.TASK_TARGET]
+    out = {"target": protocol.TASK_TARGET, "point": lid["point"], "radius": lid["radius"],
+           "depth": lid["depth"], "wrong_goal": wrong}
+    if wrong is not None and f.get(wrong, {}).get("type") == "funnel":
+        w = f[wrong]
+        d = np.subtract(w["point"], lid["point"])
+        a = np.asarray(lid["axis"], float)
+        out["wrong_radius"] = w["radius"]
+        out["axis_distance_m"] = float(np.linalg.norm(d - (d @ a) * a))
+    return out
 
 
 def _first_near(r, radius: float = 0.03) -> float:
