@@ -104,7 +104,7 @@ class ArmIK:
         self._w_axis = np.array([w.position, 0.0, w.orientation, w.centring, w.centring_gain])
         self._w_full = np.array([w.position, w.orientation, 0.0, w.centring, w.centring_gain])
         self._qps: dict[int, TickQP] = {}
-        # Built now so no tick pays for a build (~25 ms each): exact sizes for a funnel's 4 rows
+        # Built now so no tick pays for a build (~10 ms each): exact sizes for a funnel's 4 rows
         # and a region's 6 (a smaller QP is faster), 8 for any other count up to 8; more
         # rows build a padded QP (16, 32, ...) on first use.
         for m in PREBUILT_ROWS:
