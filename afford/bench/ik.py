@@ -1,7 +1,8 @@
 """`afford bench` section "ik": the differential-IK tick, pink beside it, full solves, tracking.
 
-Keys: ik_step_us {p50, p99} (and ik_step_cpu_us, thread CPU time); pink_step_us {p50, p99} or null (null when qpsolvers has no
-solver; pink_build_us then times pink's work up to the solver call, a lower bound on its step);
+Keys: ik_step_us {p50, p99} (and ik_step_cpu_us, thread CPU time); pink_step_us {p50, p99}
+or null (null when qpsolvers has no solver; pink_build_us then times pink's work up to the
+solver call, a lower bound on its step);
 pink_ratio; ik_solve {position, pose, pose_50ms} over random reachable targets; ik_tracking on a
 pick-and-place at 100 Hz; trac_ik_reference, TRAC-IK's published Baxter figures.
 """
@@ -186,7 +187,8 @@ def table(result: dict) -> list[tuple[str, str]]:
         if result.get("pink_build_us"):
             b = result["pink_build_us"]
             rows.append(("pink build_ik only p50 / p99", f"{b['p50']:.1f} / {b['p99']:.1f} µs"))
-            rows.append(("IK step / pink build_ik (upper bound on the ratio)", f"{result['pink_build_ratio']:.3f}"))
+            rows.append(("IK step / pink build_ik (upper bound on the ratio)",
+                         f"{result['pink_build_ratio']:.3f}"))
     c = result["ik_step_cpu_us"]
     rows.append(("IK step thread CPU p50 / p99", f"{c['p50']:.1f} / {c['p99']:.1f} µs"))
     for mode in ("position", "pose", "pose_50ms"):
@@ -198,5 +200,6 @@ def table(result: dict) -> list[tuple[str, str]]:
     t, ref = result["ik_tracking"], result["trac_ik_reference"]
     rows.append(("TRAC-IK Baxter (published, C++)", f"{100 * ref['pose_success']:.2f} % in {ref['mean_ms']} ms"))
     rows.append(("tracking pick-and-place median / p95", f"{t['median_mm']:.3f} / {t['p95_mm']:.3f} mm"))
-    rows.append(("tracking limit violations / max speed", f"{t['limit_violations']} / {100 * t['max_speed_fraction']:.1f} % of vmax"))
+    rows.append(("tracking limit violations / max speed",
+                 f"{t['limit_violations']} / {100 * t['max_speed_fraction']:.1f} % of vmax"))
     return rows

@@ -23,9 +23,10 @@ from afford.ik.chain import rotation_log
 NV = 7  # arm joints
 BIG = 1e6  # caps an infinite distance to a bound inside the complementarity measure
 
-# Per-plugin options: quiet, and the plugin's own tolerances left at their defaults.
+# Per-plugin options: quiet, never raising (the certificate judges); tolerances at their defaults
+# except daqp's primal one (at 1e-6 it let a bound slip by 5e-6 rad, docs/ik.md).
 SOLVER_OPTIONS: dict[str, dict] = {
-    "daqp": {"error_on_fail": False, "daqp": {"primal_tol": 1e-10}},  # default 1e-6 let a bound slip by 5e-6
+    "daqp": {"error_on_fail": False, "daqp": {"primal_tol": 1e-10}},
     "qpoases": {"printLevel": "none", "sparse": False, "error_on_fail": False},
     "osqp": {"osqp": {"verbose": False}, "error_on_fail": False},
     "proxqp": {"error_on_fail": False},
@@ -148,7 +149,8 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
     KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
     """
     ins, names, qp, ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate)
-    prep = ca.Function("ik_prep", ins, [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"]])
+    data = [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"]]
+    prep = ca.Function("ik_prep", ins, data)
     opts = dict(SOLVER_OPTIONS.get(solver, {}))
     opts.update(options or {})
     sp = {"h": ca.Sparsity.dense(NV, NV) if not m else ca.diagcat(ca.Sparsity.dense(NV, NV), ca.Sparsity.diag(m)),
