@@ -348,7 +348,7 @@ def test_solve_reaches_random_reachable_poses(ik):
 
 
 def test_solve_position_only_and_unreachable(ik):
-    res = ik.solve([0.7, 0.3, 0.0])
+    res = ik.solve([0.7, 0.3, 0.0], timeout=1.0)
     assert res.success and np.linalg.norm(ik.fk(res.q)[0] - [0.7, 0.3, 0.0]) < 1e-5
     far = ik.solve([3.0, 3.0, 3.0], max_restarts=2)
     assert not far.success and far.error > 1.0 and np.isfinite(far.q).all()
