@@ -4,6 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 STAMP_TEST := $(VENV)/.installed-test
+STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 
 .PHONY: demo test quick generated check-generated bench clean
@@ -18,6 +19,10 @@ $(STAMP): $(BIN)/python pyproject.toml setup.py
 
 $(STAMP_TEST): $(BIN)/python pyproject.toml setup.py
 	$(BIN)/pip install -q -e '.[test]'
+	@touch $@ $(STAMP)
+
+$(STAMP_BENCH): $(BIN)/python pyproject.toml setup.py
+	$(BIN)/pip install -q -e '.[bench]'
 	@touch $@ $(STAMP)
 
 demo: $(STAMP)
@@ -35,7 +40,8 @@ generated: $(STAMP)
 check-generated: $(STAMP)
 	for s in scenes/*.yaml scenes/*.afford; do [ -f "$$s" ] && $(BIN)/afford compile --check "$$s" || exit 1; done
 
-bench: $(STAMP)
+# the bench extra brings pink (and a QP solver for it) to measure the IK step against
+bench: $(STAMP_BENCH)
 	$(BIN)/afford bench
 
 clean:
