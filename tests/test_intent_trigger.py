@@ -129,3 +129,28 @@ def test_classifier_intent_ignores_a_hand_retreating_from_everything():
     x = np.array([0.8, 0.25, 0.1]) + np.outer(np.clip(t - 0.2, 0, 1), [0.0, 0.0, 0.3])  # lift up
     outs = [src.update(float(tk), xk, objects, frozenset(objects)) for tk, xk in zip(t, x)]
     assert set(outs) == {None}
+
+
+def test_an_ambiguous_reach_engages_only_once_it_is_resolved():
+    """The hand heads between a and b (a little towards a), then turns to b: with the
+    threshold and hold, a never engages; a naive trigger (0.6, no hold) takes a."""
+    objects = {"a": np.array([0.72, -0.10, -0.05]), "b": np.array([0.72, 0.10, -0.05])}
+    rest = np.array([0.45, 0.0, 0.15])
+    mid = (objects["a"] + objects["b"]) / 2
+    t = np.arange(0, 2.5, 1 / 30)
+    s1 = np.clip((t - 0.2) / 0.8, 0, 1)
+    s1 = s1 ** 3 * (10 - 15 * s1 + 6 * s1 * s1)
+    s2 = np.clip((t - 0.9) / 0.6, 0, 1)
+    s2 = s2 ** 3 * (10 - 15 * s2 + 6 * s2 * s2)
+    via = rest + 0.7 * (mid + 0.2 * (objects["a"] - mid) - rest)
+    x = rest + np.outer(s1, via - rest) + np.outer(s2, objects["b"] - via)
+
+    def run(threshold, hold):
+        src = ClassifierIntent(MinCost(beta=60.0), threshold=threshold, release=0.5, hold=hold)
+        return [src.update(float(tk), xk, objects, frozenset(objects)) for tk, xk in zip(t, x)]
+
+    outs = run(0.8, 0.15)
+    assert "a" not in outs
+    assert t[outs.index("b")] > 0.9  # not before the turn
+    naive = run(0.6, 0.0)
+    assert "a" in naive and naive.index("a") < naive.index("b")

@@ -59,7 +59,7 @@ def intent_group() -> None:
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed.")
 @click.option("--objects", "objects", default="3", show_default=True,
               help="Objects per layout: a count (3) or a range drawn per layout (3-5).")
-@click.option("--operator", type=click.Choice(["default", "other"]), default="default",
+@click.option("--operator", type=click.Choice(["default", "other", "broad"]), default="default",
               show_default=True, help="Operator model (see docs/intent.md).")
 @click.option("--hard", type=click.FloatRange(0, 1), default=0.2, show_default=True,
               help="Fraction of layouts with one object nearly behind another.")

@@ -96,3 +96,39 @@ def evaluate(model, trials: Sequence[Trial], progress=None) -> dict:
     if all(len(v) == n for v in true_hits.values()) and n:
         out["accuracy_at_true_onset"] = {str(s): float(np.mean(v)) for s, v in true_hits.items()}
     return out
+
+
+def evaluate_trigger(model, trials: Sequence[Trial], **trigger) -> dict:
+    """What the trigger does on each trial: the first target it engages, and when.
+
+    Every object is allowed throughout (free motion); a run stops at the first engagement,
+    as the supervisor would then leave free motion. Returns the fractions of trials whose
+    first engagement is right, wrong, or absent, and the median and 90th percentile of the
+    time from the detected onset to a right engagement [s].
+    """
+    from afford.intent.source import ClassifierIntent
+
+    right, wrong, none, delays = 0, 0, 0, []
+    for tr in trials:
+        src = ClassifierIntent(model, **trigger)
+        objects = dict(zip(tr.names, tr.objects))
+        allowed = frozenset(tr.names)
+        hit = None
+        for t, x in zip(tr.t, tr.x):
+            g = src.update(float(t), x, objects, allowed)
+            if g is not None:
+                hit = (g, float(t))
+                break
+        if hit is None:
+            none += 1
+            continue
+        if hit[0] != tr.target:
+            wrong += 1
+            continue
+        right += 1
+        onset = detect_onset(tr.t, tr.x)
+        delays.append(hit[1] - (onset if onset is not None else float(tr.t[0])))
+    n = max(len(trials), 1)
+    return {"right": right / n, "wrong": wrong / n, "none": none / n,
+            "delay_s": {"median": float(np.median(delays)) if delays else None,
+                        "p90": float(np.percentile(delays, 90)) if delays else None}}

@@ -79,6 +79,11 @@ OPERATORS = {
     "other": OperatorParams(duration=(0.5, 0.9), bow=(0.10, 0.25), bow_skew=(0.6, 1.6),
                             submovement=0.4, sigma=(0.008, 0.015), noise_corr=0.5,
                             outlier_rate=0.02, rate=50.0, hold=(0.1, 0.4)),
+    # "broad": wide ranges around both, tracked at 100 Hz, for training the shipped model
+    # (domain randomisation: people and trackers unlike either preset).
+    "broad": OperatorParams(duration=(0.5, 2.0), bow=(0.0, 0.25), bow_skew=(0.6, 1.6),
+                            rest=(0.0, 0.5), submovement=0.3, sigma=(0.001, 0.015),
+                            noise_corr=0.3, outlier_rate=0.015, rate=100.0),
 }
 
 

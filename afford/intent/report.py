@@ -5,7 +5,9 @@ trains paper, mincost and default on three-object layouts of the default operato
 evaluates every model on: new layouts of the same operator (in distribution), the "other"
 operator (faster, more curved, noisier, 50 Hz), and five-object layouts; the shipped model
 too. Writes results.json, the accuracy-against-time plots and a confusion matrix into DIR.
-With --ship it also trains the shipped model (2-6 objects per layout) into afford/data.
+With --ship it also trains the shipped model into afford/data: 2-6 objects per layout, from
+the default, other and broad operators (so its "other operator" row is not out of
+distribution; the `default` row, trained on the default operator only, is).
 """
 
 from __future__ import annotations
@@ -15,11 +17,14 @@ import sys
 import time
 from pathlib import Path
 
-from afford.intent.evaluate import evaluate
+from afford.intent.evaluate import evaluate, evaluate_trigger
 from afford.intent.layouts import simulate_trials
 from afford.intent.models import make_model, save_model, shipped_model
 
-SHIP_DATA = dict(layouts=300, trials=6, seed=1000, n_objects=(2, 6))
+# the shipped model: 2-6 objects per layout, three operator models (seeds unused elsewhere)
+SHIP_DATA = (dict(layouts=150, trials=6, seed=1000, n_objects=(2, 6)),
+             dict(layouts=75, trials=6, seed=1001, n_objects=(2, 6), operator="other"),
+             dict(layouts=75, trials=6, seed=1002, n_objects=(2, 6), operator="broad"))
 TRAIN = dict(layouts=200, trials=6, seed=1, n_objects=3)
 TESTS = {
     "in-distribution (3 objects)": dict(layouts=100, trials=6, seed=2, n_objects=3),
@@ -34,7 +39,7 @@ def _log(msg: str) -> None:
 
 def ship(path: Path) -> float:
     """Train the shipped default model; returns the training time [s]."""
-    data = simulate_trials(**SHIP_DATA)
+    data = [tr for spec in SHIP_DATA for tr in simulate_trials(**spec)]
     t0 = time.perf_counter()
     m = make_model("default").fit(data, seed=0)
     dt = time.perf_counter() - t0
@@ -67,6 +72,8 @@ def main(out: Path, do_ship: bool = False) -> dict:
                 continue  # fixed object count: the paper model cannot run there
             r = evaluate(m, test)
             r["label"] = label
+            if label != "paper":
+                r["trigger"] = evaluate_trigger(m, test)
             rows.append(r)
             _log(f"{name}: {label} {r['accuracy_at']}")
         res["results"][name] = rows
