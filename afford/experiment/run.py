@@ -22,7 +22,8 @@ from afford.experiment import figures, intent_study, protocol, stats
 from afford.experiment.params import ExperimentParams
 from afford.experiment.progress import Progress
 
-SCENE = Path(__file__).resolve().parents[2] / "scenes" / "kitchen.yaml"
+SCENE = Path("scenes") / "kitchen.yaml"  # from the repository root, as the README runs it
+PACKAGED_SCENE = Path(__file__).resolve().parents[2] / "scenes" / "kitchen.yaml"
 DEFAULT_TRIALS, QUICK_TRIALS = 30, 6
 MAX_TRIALS = 1000
 PAPER = {"task_time_s": {"no_fixture": 6.0, "fixture": 3.0}, "segments": 93,
@@ -92,7 +93,11 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
         raise InputError(f"trials must be an integer from 2 to {MAX_TRIALS}, not {n!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    scene = Path(scene) if scene is not None else SCENE
+    if scene is None:
+        scene = SCENE if SCENE.is_file() else PACKAGED_SCENE
+    scene = Path(scene)
+    if not scene.is_file():
+        raise InputError(f"{scene}: no such scene file (run from the repository's root)")
     params = ExperimentParams()
     spec, names, positions = _scene_parts(scene)
     try:
