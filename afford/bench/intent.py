@@ -4,7 +4,8 @@ intent_predict_us: the shipped default model's predictor, per 30 Hz sample (each
 filter + features + model evaluation, the worst case: at higher input rates the model is
 evaluated at most 30 times a second), for 3 and 10 objects; intent_source_us the same
 through ClassifierIntent (model + trigger), as the run time calls it; mincost and paper for
-3 objects beside it.
+3 objects beside it; intent_source_us_100hz the source fed at 100 Hz (the supervisor's
+rate: two ticks in three only filter the hand).
 """
 
 from __future__ import annotations
@@ -22,10 +23,10 @@ def _pct(ns: list[int]) -> dict[str, float]:
     return {"p50": round(float(np.percentile(a, 50)), 2), "p99": round(float(np.percentile(a, 99)), 2)}
 
 
-def _stream(n: int, seed: int, samples: int):
+def _stream(n: int, seed: int, samples: int, rate: float = 30.0):
     rng = np.random.default_rng(seed)
     objs = np.column_stack([rng.uniform(0.55, 0.85, n), rng.uniform(-0.35, 0.35, n), np.full(n, -0.05)])
-    t = np.arange(samples) / 30.0
+    t = np.arange(samples) / rate
     phase = (t % 2.0) / 1.2  # reaches to and fro, with rests
     s = np.clip(phase, 0, 1) ** 2
     x = np.array([0.45, 0.0, 0.15]) + np.outer(s, objs[0] - [0.45, 0.0, 0.15])
@@ -43,10 +44,10 @@ def _time_predictor(model, n: int, samples: int) -> dict:
     return _pct(ns[30:])
 
 
-def _time_source(model, n: int, samples: int) -> dict:
+def _time_source(model, n: int, samples: int, rate: float = 30.0) -> dict:
     from afford.intent.source import ClassifierIntent
 
-    t, x, objs = _stream(n, n, samples)
+    t, x, objs = _stream(n, n, samples, rate)
     objects = {f"o{i}": objs[i] for i in range(n)}
     allowed = frozenset(objects)
     src = ClassifierIntent(model)
@@ -64,6 +65,7 @@ def run(quick: bool = False, progress=None) -> dict:
     out = {
         "intent_predict_us": {str(n): _time_predictor(model, n, samples) for n in (3, 10)},
         "intent_source_us": {str(n): _time_source(model, n, samples) for n in (3, 10)},
+        "intent_source_us_100hz": {str(n): _time_source(model, n, samples, 100.0) for n in (3, 10)},
     }
     train = simulate_trials(6, 3, 1)
     out["intent_predict_us_by_model"] = {
@@ -90,6 +92,9 @@ def table(result: dict) -> list[tuple[str, str]]:
         rows.append((f"intent predict, {n} objects", f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
     for n, v in result["intent_source_us"].items():
         rows.append((f"intent source (model + trigger), {n} objects",
+                     f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
+    for n, v in result.get("intent_source_us_100hz", {}).items():
+        rows.append((f"intent source at 100 Hz input (scored at 30 Hz), {n} objects",
                      f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
     for k, v in result.get("intent_predict_us_by_model", {}).items():
         rows.append((f"intent predict {k}, 3 objects", f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))

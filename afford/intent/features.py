@@ -68,40 +68,43 @@ class Kinematics:
         self.start = np.zeros(3)
         self.path = 0.0  # [m] travelled since S
         self.resting = True
-        self._anchor = np.zeros(3)  # running mean of the resting hand: S while it rests
-        self._cand = np.zeros(3)  # where the hand may be coming to rest
+        self._anchor = [0.0, 0.0, 0.0]  # running mean of the resting hand: S while it rests
+        self._cand = [0.0, 0.0, 0.0]  # where the hand may be coming to rest
         self._cand_since = 0.0
 
     def update(self, t: float, x) -> None:
+        # plain floats: this runs on every sample, and 3-vectors are cheaper without numpy
         f = self.filter
         t_prev = f.t
         f.update(t, x)
-        p = np.array(f.pos)
+        p = f.pos
         if f.restarted:  # (re)started: the hand is the start
-            self._anchor, self._cand, self._cand_since = p.copy(), p.copy(), t
-            self.start, self.path, self.resting = p.copy(), 0.0, True
+            self._anchor, self._cand, self._cand_since = list(p), list(p), t
+            self.start, self.path, self.resting = np.array(p), 0.0, True
             return
         dt = t - t_prev
         if dt <= 0.0:
             return
         k = dt / (REST_TAU + dt)
-        if float(np.linalg.norm(p - self._cand)) > REST_RADIUS:
-            self._cand, self._cand_since = p.copy(), t
+        c = self._cand
+        if _dist(p, c) > REST_RADIUS:
+            self._cand, self._cand_since = list(p), t
         else:
-            self._cand += k * (p - self._cand)
+            self._cand = [c[i] + k * (p[i] - c[i]) for i in range(3)]
         if self.resting:
-            if float(np.linalg.norm(p - self._anchor)) > REST_RADIUS:
+            a = self._anchor
+            if _dist(p, a) > REST_RADIUS:
                 self.resting = False  # the movement starts from the rest's mean
             else:
-                self._anchor += k * (p - self._anchor)
-            self.start = self._anchor.copy()
-            self.path = float(np.linalg.norm(p - self.start))
+                self._anchor = a = [a[i] + k * (p[i] - a[i]) for i in range(3)]
+            self.start = np.array(a)
+            self.path = _dist(p, a)
             return
         self.path += f.speed * dt
         if t - self._cand_since >= REST_TIME:  # stayed within REST_RADIUS: a new rest
-            self._anchor = self._cand.copy()
-            self.start, self.resting = self._anchor.copy(), True
-            self.path = float(np.linalg.norm(p - self.start))
+            self._anchor = list(self._cand)
+            self.start, self.resting = np.array(self._anchor), True
+            self.path = _dist(p, self._anchor)
 
     @property
     def pos(self) -> np.ndarray:
@@ -110,6 +113,10 @@ class Kinematics:
     @property
     def vel(self) -> np.ndarray:
         return np.array(self.filter.vel)
+
+
+def _dist(a, b) -> float:
+    return math.sqrt((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2)
 
 
 # Names of the default model's per-object features, in order (see object_features).
@@ -145,11 +152,12 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
     """
     p, v = kin.pos, kin.vel
     d, ddot, theta = eq5(p, v, objects)
-    u = float(np.linalg.norm(v))
+    u = math.sqrt(float(v @ v))
     w = u * u / (u * u + V0 * V0)
     cos = np.cos(theta)
     heading = cos.copy() if heading is None or len(heading) != len(d) else heading + k * (cos - heading)
-    d0 = np.linalg.norm(objects - kin.start, axis=1)
+    d0v = objects - kin.start
+    d0 = np.sqrt(np.einsum("ij,ij->i", d0v, d0v))
     excess = kin.path + d - d0
     miss = w * d * np.sin(theta)
     out = np.empty((len(d), len(FEATURES)))
@@ -167,7 +175,8 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
     out[:, 11] = heading
     out[:, 12] = heading.max() - heading
     out[:, 13] = u
-    ahead = kin.path + u * AHEAD + np.linalg.norm(objects - (p + AHEAD * v), axis=1) - d0
+    av = objects - (p + AHEAD * v)
+    ahead = kin.path + u * AHEAD + np.sqrt(np.einsum("ij,ij->i", av, av)) - d0
     out[:, 14] = ahead
     out[:, 15] = ahead - ahead.min()
     bc = _bow_cos(p, v, kin.start, objects, u, w)

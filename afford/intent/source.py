@@ -52,24 +52,28 @@ class ClassifierIntent:
         self.trigger.reset()
         self._key: tuple | None = None
         self._pred = None
+        self._places_cache = None
+        self._last = None  # the predictor's last answer, and the approach set computed with it
+        self._approaching: frozenset[str] = frozenset()
         self.probs: dict[str, float] = {}  # the last probabilities, per node (for logs)
 
     def _places(self, objects: Mapping[str, np.ndarray]):
-        names = sorted(objects)
-        pts: list[np.ndarray] = []
-        owner: list[str] = []
-        group: dict[str, int] = {}
-        for n in names:
-            p = np.asarray(objects[n], dtype=float)
-            for i, q in enumerate(pts):
-                if float(np.linalg.norm(p - q)) < SAME_PLACE:
-                    group[n] = i
-                    break
-            else:
-                group[n] = len(pts)
-                pts.append(p)
-                owner.append(n)
-        return owner, np.array(pts).reshape(-1, 3), group
+        """(owner names, positions (k, 3), node -> place index), cached while nothing moves."""
+        names = tuple(sorted(objects))
+        pts = np.array([objects[n] for n in names], dtype=float).reshape(-1, 3)
+        if self._places_cache is not None:
+            c_names, c_pts, result = self._places_cache
+            if c_names == names and np.array_equal(c_pts, pts):
+                return result
+        diff = pts[:, None, :] - pts[None, :, :]
+        close = np.einsum("ijk,ijk->ij", diff, diff) < SAME_PLACE ** 2
+        first = np.argmax(close, axis=1)  # the first node at each node's place
+        owners = sorted(set(first.tolist()))
+        index = {o: i for i, o in enumerate(owners)}
+        group = {n: index[int(first[i])] for i, n in enumerate(names)}
+        result = ([names[o] for o in owners], pts[owners], group)
+        self._places_cache = (names, pts, result)
+        return result
 
     def update(self, t: float, position, objects: Mapping[str, np.ndarray],
                allowed: frozenset[str]) -> str | None:
@@ -83,9 +87,11 @@ class ClassifierIntent:
                 self._pred = self.model.predictor(owner)
             self._key = key
         probs = self._pred.update(float(t), np.asarray(position, dtype=float), pts)
-        self.probs = {n: float(probs[group[n]]) for n in group}
-        d, ddot, _ = eq5(self._pred.kin.pos, self._pred.kin.vel, pts)
-        near = (ddot < -APPROACH_SPEED) | (d < NEAR)
-        approaching = frozenset(n for n in group if near[group[n]])
+        if probs is not self._last:  # the model was re-evaluated (at most 30 Hz)
+            self._last = probs
+            self.probs = {n: float(probs[group[n]]) for n in group}
+            d, ddot, _ = eq5(self._pred.kin.pos, self._pred.kin.vel, pts)
+            near = (ddot < -APPROACH_SPEED) | (d < NEAR)
+            self._approaching = frozenset(n for n in group if near[group[n]])
         return self.trigger.update(t, self.probs, frozenset(a for a in allowed if a in objects),
-                                   approaching)
+                                   self._approaching)
