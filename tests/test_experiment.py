@@ -186,7 +186,9 @@ def test_summary_schema(quick_run):
     assert set(tt) >= {"n", "mean_difference", "t_interval", "bootstrap_interval", "ratio_of_means"}
     assert set(s["tests"]["success"]) >= {"a", "b", "a_ci", "b_ci", "mcnemar_p"}
     assert set(s["conditions"]) == {"fixture", "no_fixture", "wrong_goal", "leave_fixture",
-                                    "leave_no_fixture"}
+                                    "leave_no_fixture", "classifier_paper", "classifier_default"}
+    for c in s["conditions"].values():
+        assert 0 <= c["wrong_first"] <= 2 and c["time_in_wrong_action_s"] >= 0.0
 
 
 def test_report_and_figures(quick_run):

@@ -23,12 +23,15 @@ GRASP_TICKS = 20  # ticks the closed gripper is sent for, until the supervisor t
 
 @dataclass(frozen=True)
 class Condition:
-    """What differs between conditions: the fixture, a wrong first intention, an excursion."""
+    """What differs between conditions: the fixture, a wrong first intention, an excursion,
+    and the intention source (None: the run time's geometric default; else the name of a
+    classifier the protocol is given, run through afford.intent's trigger)."""
 
     name: str
     fixtures: bool
     wrong_goal: str | None = None
     excursion: bool = False
+    intent: str | None = None
 
 
 @dataclass(frozen=True, eq=False)

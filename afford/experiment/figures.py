@@ -14,7 +14,8 @@ import numpy as np
 
 DPI = 100
 NAMES = {"fixture": "with fixture", "no_fixture": "without fixture", "wrong_goal": "wrong goal\nfirst",
-         "leave_fixture": "leave funnel,\nfixture", "leave_no_fixture": "leave funnel,\nno fixture"}
+         "leave_fixture": "leave funnel,\nfixture", "leave_no_fixture": "leave funnel,\nno fixture",
+         "classifier_paper": "fixture by\npaper net", "classifier_default": "fixture by\ndefault model"}
 
 
 def _plt():
@@ -89,7 +90,7 @@ def distance(results: list, path: Path, title: str, tmax: float) -> Path:
 def conditions(results: dict, path: Path, limit: float) -> Path:
     plt = _plt()
     keys = [k for k in NAMES if k in results]
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = plt.subplots(figsize=(7.6, 3.8))
     ax.boxplot([[r.time for r in results[k]] for k in keys], tick_labels=[NAMES[k] for k in keys], widths=0.5)
     ax.axhline(limit, color="0.7", ls=":", lw=1)
     ax.set_ylabel("task time [s]")

@@ -102,9 +102,13 @@ def cross_validate(trials: list[Trial], kind: str, seed: int = 0,
                           "rows": "true target", "columns": "predicted"}}
 
 
-def run_study(names, positions, rest, seed: int, progress=None, folds: int = FOLDS) -> dict:
-    """Both models on the same 45 trials, the paper's network first (`folds` folds each)."""
-    trials = study_trials(names, positions, rest, seed)
+def train_all(trials: list[Trial], seed: int = 0) -> dict:
+    """Each model trained on all 45 trials: what the closed loop's classifier conditions use."""
+    return {k: make_model(k).fit(trials, seed=seed) for k in MODELS}
+
+
+def run_study(trials: list[Trial], seed: int, progress=None, folds: int = FOLDS) -> dict:
+    """Both models on the same trials, the paper's network first (`folds` folds each)."""
     results = {k: cross_validate(trials, k, seed, progress, folds) for k in MODELS}
     seg = [len(segment_ends(tr)) for tr in trials]
     return {"trajectories": len(trials), "segments": int(sum(seg)), "folds": folds,

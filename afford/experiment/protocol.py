@@ -22,10 +22,12 @@ MAIN = (Condition("fixture", True), Condition("no_fixture", False))
 TASK_TARGET = "lid"  # the paper's task: pick the lid
 
 
-def extra_conditions(wrong: str) -> tuple[Condition, ...]:
-    return (Condition("wrong_goal", True, wrong_goal=wrong),
-            Condition("leave_fixture", True, excursion=True),
+def extra_conditions(wrong: str | None, classifiers=("paper", "default")) -> tuple[Condition, ...]:
+    """The wrong-goal and leave conditions, and the fixture switched on by each classifier."""
+    out = (Condition("wrong_goal", True, wrong_goal=wrong),) if wrong else ()
+    out += (Condition("leave_fixture", True, excursion=True),
             Condition("leave_no_fixture", False, excursion=True))
+    return out + tuple(Condition(f"classifier_{k}", True, intent=k) for k in classifiers)
 
 
 def task_geometry(spec: dict, target: str = TASK_TARGET):
@@ -45,10 +47,16 @@ def task_geometry(spec: dict, target: str = TASK_TARGET):
     return point, axis, sorted(others)
 
 
-def supervisor_for(spec: dict, cond: Condition, ik=None):
+def supervisor_for(spec: dict, cond: Condition, ik=None, models=None):
+    """The condition's supervisor; `models` maps a condition's `intent` to an IntentModel."""
     from afford.runtime import Supervisor
 
-    sup = Supervisor(spec, ik=ik, fixtures=cond.fixtures)
+    intent = None
+    if cond.intent is not None:
+        from afford.intent.source import ClassifierIntent
+
+        intent = ClassifierIntent((models or {})[cond.intent])
+    sup = Supervisor(spec, ik=ik, intent=intent, fixtures=cond.fixtures)
     if cond.wrong_goal:
         sup.intent_source = WrongFirst(sup.intent_source, cond.wrong_goal)
     return sup
@@ -56,7 +64,7 @@ def supervisor_for(spec: dict, cond: Condition, ik=None):
 
 def run_conditions(spec: dict, conditions, trials: int, seed: int,
                    params: ExperimentParams = ExperimentParams(),
-                   tick: Callable[[], None] | None = None) -> dict[str, list[TrialResult]]:
+                   tick: Callable[[], None] | None = None, models=None) -> dict[str, list[TrialResult]]:
     """Every condition's trials, in condition order; `tick` after each trial (progress)."""
     point, axis, _ = task_geometry(spec)
     from afford.ik import ArmIK
@@ -64,7 +72,7 @@ def run_conditions(spec: dict, conditions, trials: int, seed: int,
     ik = ArmIK(arm=spec.get("arm", "left"))  # one IK for all: the supervisor resets q
     out = {}
     for cond in conditions:
-        sup = supervisor_for(spec, cond, ik)
+        sup = supervisor_for(spec, cond, ik, models)
         res = []
         for i in range(trials):
             res.append(run_trial(sup, cond, seed, i, point, axis, params))

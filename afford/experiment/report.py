@@ -77,6 +77,39 @@ def _why(s: dict) -> list[str]:
     return out
 
 
+def _chain(s: dict) -> list[str]:
+    """The fixture switched on by each classifier instead of the geometric intention."""
+    c, tests = s["conditions"], s["tests"]
+    keys = [k for k in c if k.startswith("classifier_")]
+    if not keys:
+        return []
+    out = ["## The paper's chain: a classifier switches the fixture on", "",
+           "The same trials with the fixture on and the intention from a classifier trained on the 45 "
+           "reaches of the intention part (through afford.intent's trigger: p ≥ 0.8 held 0.15 s), "
+           "instead of the run time's geometric intention.", "",
+           "| intention | ACTION(lid) entered, mean | mean time | median | success | wrong goal first (trials) | time in a wrong ACTION | vs geometric |",
+           "|---|---|---|---|---|---|---|---|"]
+    for k in ["fixture"] + keys:
+        v = c[k]
+        t = tests.get(f"{k}_vs_geometric", {})
+        vs = (f"{t['mean_difference']:+.2f} s {_ci(t['t_interval'])}" if "t_interval" in t else "")
+        label = "geometric" if k == "fixture" else k.removeprefix("classifier_")
+        out.append(f"| {label} | {_s(v['engaged_s']['mean'])} | {_s(v['task_time_s']['mean'])} | {_s(v['task_time_s']['median'])} | "
+                   f"{_pct(v['success_rate'])} | {v['wrong_first']} | {v['time_in_wrong_action_s']:.2f} s | {vs} |")
+    out += ["", "A classifier can engage earlier than the geometric rule (before the hand is in the funnel) "
+            "and can be wrong; a wrong or early engagement is left by the leave rule, and the trigger then "
+            "blocks the same target for up to 1 s (its refractory time)."]
+    base = c["fixture"]["task_time_s"]["values"]
+    for k in keys:
+        other = c[k]["task_time_s"]["values"]
+        same = sum(abs(a - b) < 1e-9 for a, b in zip(base, other))
+        out.append(f"- {k.removeprefix('classifier_')}: {same} of {len(base)} trials take exactly as long as "
+                   "with the geometric intention (engaging earlier gains nothing by itself: the fixture acts "
+                   "only inside the funnel, and the time is set by the final alignment); the others differ "
+                   "by an exit, a re-engagement or a wrong first goal.")
+    return out
+
+
 def _intent(s: dict) -> list[str]:
     it = s["intent"]
     out = ["## Intention (paper Fig. 4)", "",
@@ -104,6 +137,8 @@ def _wrong(s: dict) -> list[str]:
            "| condition | mean time | median | success | funnel exits (trials) | grasp applied |",
            "|---|---|---|---|---|---|"]
     for k, v in c.items():
+        if k.startswith("classifier_"):
+            continue
         out.append(f"| {k} | {_s(v['task_time_s']['mean'])} | {_s(v['task_time_s']['median'])} | "
                    f"{_pct(v['success_rate'])} | {v['funnel_exits']} ({v['trials_with_exit']}) | "
                    f"{v['grasp_applied']} / {s['trials']} |")
@@ -170,7 +205,7 @@ def write_report(path: Path, s: dict) -> Path:
                  if "t_interval" in fe else ""),
               "- a failure counts with the time limit "
               f"({s['params']['task']['time_limit']:.0f} s) as its time, which understates its true time", ""]
-    lines += _why(s) + [""] + _wrong(s) + [""] + _intent(s) + [""]
+    lines += _why(s) + [""] + _wrong(s) + [""] + _chain(s) + [""] + _intent(s) + [""]
     lines += ["## Figures", ""] + [f"- `{f}`" for f in s["figures"]] + [""]
     lines += ["## What this is not", "",
               "One simulated operator, whose every parameter is named with its source in docs/experiment.md; "

@@ -51,7 +51,20 @@ def _condition_summary(rs) -> dict:
             "trials_with_exit": int(sum(r.exits > 0 for r in rs)),
             "corrections_mean": float(np.mean([r.corrections for r in rs])),
             "grasp_applied": int(sum(r.grasped for r in rs)),
-            "time_in_wrong_action_s": float(np.mean([_wrong_time(r) for r in rs]))}
+            "time_in_wrong_action_s": float(np.mean([_wrong_time(r) for r in rs])),
+            "wrong_first": int(sum(_wrong_first(r) for r in rs)),
+            "engaged_s": stats.describe([_engaged(r) for r in rs])}
+
+
+def _engaged(r) -> float:
+    """When the task's ACTION state was first entered [s] (the trial's end if never)."""
+    return next((t for t, name in r.entered if name == f"ACTION({protocol.TASK_TARGET})"), r.time)
+
+
+def _wrong_first(r) -> bool:
+    """The first ACTION state entered was another target's than the task's."""
+    first = next((name for _, name in r.entered if name.startswith("ACTION(")), None)
+    return first is not None and first != f"ACTION({protocol.TASK_TARGET})"
 
 
 def _wrong_time(r) -> float:
@@ -105,15 +118,17 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
     except ValueError as e:
         raise InputError(f"{scene}: {e}") from None
     folds = 2 if quick else intent_study.FOLDS
-    conds = protocol.MAIN + (protocol.extra_conditions(others[0]) if others else ())
+    conds = protocol.MAIN + protocol.extra_conditions(others[0] if others else None)
     sweep = not quick
-    bar = Progress(2 * folds + n * len(conds) + (6 * n if sweep else 0), progress)
+    bar = Progress(2 * folds + 1 + n * len(conds) + (6 * n if sweep else 0), progress)
     try:
-        rest = _rest(spec)
         bar.stage("intention study")
-        study = intent_study.run_study(names, positions, rest, seed, bar.tick, folds=folds)
+        trials = intent_study.study_trials(names, positions, _rest(spec), seed)
+        study = intent_study.run_study(trials, seed, bar.tick, folds=folds)
+        models = intent_study.train_all(trials, seed)
+        bar.tick()
         bar.stage("picking the lid")
-        results = protocol.run_conditions(spec, conds, n, seed, params, bar.tick)
+        results = protocol.run_conditions(spec, conds, n, seed, params, bar.tick, models)
         rows = protocol.noise_sweep(spec, n, seed, params, bar.tick) if sweep else None
         bar.stage("figures")
         figs = _figures(out, scene, spec, study, results, rows, params)
@@ -163,7 +178,9 @@ def _summary(seed, n, quick, scene, study, results, rows, params, figs) -> dict:
     tests["success"]["order"] = ["no_fixture", "fixture"]
     for name, a, b in (("wrong_goal_cost", "wrong_goal", "fixture"),
                        ("leave_cost_with_fixture", "leave_fixture", "fixture"),
-                       ("leave_fixture_benefit", "leave_no_fixture", "leave_fixture")):
+                       ("leave_fixture_benefit", "leave_no_fixture", "leave_fixture"),
+                       ("classifier_paper_vs_geometric", "classifier_paper", "fixture"),
+                       ("classifier_default_vs_geometric", "classifier_default", "fixture")):
         if a in results:
             tests[name] = stats.paired(t(results[a]), t(results[b]), seed)
     near = {k: [_first_near(r) for r in rs] for k, rs in (("fixture", fix), ("no_fixture", nof))}
