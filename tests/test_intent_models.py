@@ -138,3 +138,35 @@ def test_shipped_model_loads_and_works_for_any_count():
         pr = m.predictor([f"o{i}" for i in range(n)])
         p = [pr.update(float(tk), xk, objs) for tk, xk in zip(t, x)][-1]
         assert p.sum() == pytest.approx(1.0)
+
+
+def test_predictions_do_not_depend_on_the_frame(models, data):
+    """Features are distances and angles: rotating and shifting a trial changes nothing."""
+    from afford.intent.dataset import Trial
+
+    tr = data[1][1]
+    c, s = np.cos(0.7), np.sin(0.7)
+    R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]) @ np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+    shift = np.array([1.5, -2.0, 0.3])
+    moved = Trial(tr.target, tr.names, tr.objects @ R.T + shift, tr.t, tr.x @ R.T + shift)
+    for kind in ("mincost", "default", "paper"):
+        assert models[kind].predict_trial(moved) == pytest.approx(models[kind].predict_trial(tr), abs=1e-6)
+
+
+def test_sampling_rate_changes_little(models):
+    """One reach tracked at 30 Hz and at 120 Hz: the same answer, similar probabilities."""
+    from afford.intent.operator import OPERATORS, observe, plan_reach, with_ranges
+
+    rng = np.random.default_rng(9)
+    lay = sample_layout(rng, 4, hard=0.0)
+    reach = plan_reach(rng, lay.rest, lay.objects[2], OPERATORS["default"], onset=0.3)
+    finals = []
+    for rate in (30.0, 120.0):
+        op = with_ranges(OPERATORS["default"], rate=rate, sigma=(0.004, 0.004), outlier_rate=0.0,
+                         dropout_rate=0.0, latency=(0.1, 0.1))
+        t, x, _ = observe(np.random.default_rng(1), reach, op)
+        pr = models["default"].predictor(lay.names)
+        P = np.array([pr.update(float(tk), xk, lay.objects) for tk, xk in zip(t, x)])
+        finals.append(P[np.searchsorted(t, 0.3 + 0.1 + reach.duration * 0.8)])
+    assert np.argmax(finals[0]) == np.argmax(finals[1]) == 2
+    assert finals[0] == pytest.approx(finals[1], abs=0.15)

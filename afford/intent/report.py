@@ -4,7 +4,8 @@ Generates the datasets (fixed seeds, layouts never shared between training and t
 trains paper, mincost and default on three-object layouts of the default operator, and
 evaluates every model on: new layouts of the same operator (in distribution), the "other"
 operator (faster, more curved, noisier, 50 Hz), and five-object layouts; the shipped model
-too. Writes results.json, the accuracy-against-time plots and a confusion matrix into DIR.
+too. Writes results.json, the trained models (paper.json, mincost.json, default.json), the
+accuracy-against-time plots and a confusion matrix into DIR.
 With --ship it also trains the shipped model into afford/data: 2-6 objects per layout, from
 the default, other and broad operators (so its "other operator" row is not out of
 distribution; the `default` row, trained on the default operator only, is).
@@ -62,6 +63,7 @@ def main(out: Path, do_ship: bool = False) -> dict:
         t0 = time.perf_counter()
         models[kind] = make_model(kind).fit(train, seed=0)
         res["train_s"][kind] = round(time.perf_counter() - t0, 1)
+        save_model(models[kind], out / f"{kind}.json")
         _log(f"{kind} trained in {res['train_s'][kind]} s")
     models["shipped"] = shipped_model()
     for name, spec in TESTS.items():
