@@ -103,4 +103,3 @@ class ExperimentParams:
     operator: OperatorParams = field(default_factory=OperatorParams)
     dt: float = 0.01  # [s] control period: Baxter's joint position mode at 100 Hz
     max_gap: float = 0.1  # [s] older last sample than this: a tracking gap, the robot holds
-    start_scatter: float = 0.0  # [m] the hand starts at the gripper (teleoperation engaged)

@@ -210,8 +210,9 @@ def write_report(path: Path, s: dict) -> Path:
     lines += ["## What this is not", "",
               "One simulated operator, whose every parameter is named with its source in docs/experiment.md; "
               "a kinematic robot (the joint command is the next joint state) without collisions, so a gripper "
-              "that goes below the knob is not stopped by it; the default geometric intention (inside the "
-              "funnel and heading in), not a trained classifier, switches the fixture on. The paper had one "
+              "that goes below the knob is not stopped by it; in the main conditions the run time's geometric "
+              "intention (inside the funnel and heading in) switches the fixture on, and the classifier-chained "
+              "conditions are measured beside them. The paper had one "
               "human subject and reports no spread, so its 6 s and 3 s are compared as means.", ""]
     path.write_text("\n".join(lines), encoding="utf-8")
     return path
