@@ -98,9 +98,10 @@ def run_trial(sup, cond: Condition, seed: int, trial: int, target, axis,
         i = max(0, min(int(round(a / dt)), k))
         j = max(i + 1, min(int(round(b / dt)) + 1, k + 1))
         seg = ee[i:j]
-        h = max(1, len(seg) // 2)
-        speed = float(np.linalg.norm(seg[h:].mean(axis=0) - seg[:h].mean(axis=0))) / max(h * dt, dt)
-        return seg.mean(axis=0), speed if len(seg) > 1 else 0.0
+        if len(seg) < 2:
+            return seg.mean(axis=0), 0.0
+        h = len(seg) // 2  # speed: the two halves' means, h ticks apart
+        return seg.mean(axis=0), float(np.linalg.norm(seg[h:].mean(axis=0) - seg[:h].mean(axis=0))) / (h * dt)
 
     exits, closed_at, grasped, k, last = 0, None, False, 0, 0
     for k in range(1, n + GRASP_TICKS):
