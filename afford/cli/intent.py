@@ -63,14 +63,16 @@ def intent_group() -> None:
               show_default=True, help="Operator model (see docs/intent.md).")
 @click.option("--hard", type=click.FloatRange(0, 1), default=0.2, show_default=True,
               help="Fraction of layouts with one object nearly behind another.")
+@click.option("--space", type=click.Choice(["default", "wide"]), default="default", show_default=True,
+              help="Where objects go: the brief's 0.25-0.45 m, or wide (0.15-0.65 m, shelves).")
 @click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),
               help="Folder to write trial_NNNNN.json files into.")
-def dataset_command(layouts, trials, seed, objects, operator, hard, out) -> None:
+def dataset_command(layouts, trials, seed, objects, operator, hard, space, out) -> None:
     """Simulate reaches of the operator model and write them as a dataset."""
     from afford.intent.dataset import write_dataset
     from afford.intent.layouts import simulate_trials
 
-    data = simulate_trials(layouts, trials, seed, _objects(objects), operator, hard)
+    data = simulate_trials(layouts, trials, seed, _objects(objects), operator, hard, space)
     paths = write_dataset(out, data)
     click.echo(f"{len(paths)} trials -> {out}/")
 

@@ -23,6 +23,24 @@ MIN_SEPARATION = 0.08  # [m] between objects: they are solid things a few cm acr
 
 
 @dataclass(frozen=True)
+class Space:
+    """Where layouts put things [m]: object distance from the rest, and the boxes."""
+
+    dist: tuple[float, float] = DIST
+    objects: tuple = ((0.55, 0.85), (-0.35, 0.35), (-0.06, -0.04))
+    rest: tuple = ((0.40, 0.50), (-0.10, 0.10), (0.10, 0.20))
+
+
+# SPACES["wide"]: nearer and further objects, a wider table and shelves, for the shipped
+# model's training (people do not all reach as far as this project's brief says).
+SPACES = {
+    "default": Space(),
+    "wide": Space((0.15, 0.65), ((0.35, 1.05), (-0.6, 0.6), (-0.15, 0.15)),
+                  ((0.30, 0.55), (-0.2, 0.2), (0.0, 0.3))),
+}
+
+
+@dataclass(frozen=True)
 class Layout:
     """A hand rest point and named objects [m]."""
 
@@ -31,26 +49,31 @@ class Layout:
     objects: np.ndarray
 
 
-def _in_range(rest, p) -> bool:
-    return DIST[0] <= float(np.linalg.norm(p - rest)) <= DIST[1]
+def _in_range(rest, p, dist=DIST) -> bool:
+    return dist[0] <= float(np.linalg.norm(p - rest)) <= dist[1]
 
 
-def sample_layout(rng: np.random.Generator, n: int, hard: float = 0.2) -> Layout:
+def _draw(rng, box) -> np.ndarray:
+    return np.array([rng.uniform(*r) for r in box])
+
+
+def sample_layout(rng: np.random.Generator, n: int, hard: float = 0.2,
+                  space: Space | None = None) -> Layout:
     """Draw a layout of n objects (rejection sampling; names from NAMES, then o12, o13, ...)."""
+    sp = space or Space()
     names = tuple(NAMES[i] if i < len(NAMES) else f"o{i}" for i in range(n))
     for _ in range(1000):
-        rest = np.array([rng.uniform(0.40, 0.50), rng.uniform(-0.10, 0.10), rng.uniform(0.10, 0.20)])
+        rest = _draw(rng, sp.rest)
         objs: list[np.ndarray] = []
         if n >= 2 and rng.uniform() < hard:
-            pair = _behind_pair(rng, rest)
+            pair = _behind_pair(rng, rest, sp.dist)
             if pair is not None:
                 objs.extend(pair)
         tries = 0
         while len(objs) < n and tries < 500:
             tries += 1
-            p = np.array([rng.uniform(0.55, 0.85), rng.uniform(-0.35, 0.35),
-                          -0.05 + rng.uniform(-0.01, 0.01)])
-            if _in_range(rest, p) and all(np.linalg.norm(p - q) >= MIN_SEPARATION for q in objs):
+            p = _draw(rng, sp.objects)
+            if _in_range(rest, p, sp.dist) and all(np.linalg.norm(p - q) >= MIN_SEPARATION for q in objs):
                 objs.append(p)
         if len(objs) == n:
             order = rng.permutation(n)
@@ -58,38 +81,41 @@ def sample_layout(rng: np.random.Generator, n: int, hard: float = 0.2) -> Layout
     raise ValueError(f"cannot place {n} objects with the layout constraints")
 
 
-def _behind_pair(rng, rest):
+def _behind_pair(rng, rest, dist=DIST):
     """Two objects nearly on one ray from the rest point, 0.08+ m apart along it."""
     for _ in range(100):
         near = np.array([rng.uniform(0.55, 0.75), rng.uniform(-0.3, 0.3), -0.05])
         r0 = float(np.linalg.norm(near - rest))
-        if not DIST[0] <= r0 <= DIST[1] - MIN_SEPARATION:
+        if not dist[0] <= r0 <= dist[1] - MIN_SEPARATION:
             continue
         u = (near - rest) / r0
-        r1 = rng.uniform(r0 + MIN_SEPARATION, DIST[1])
+        r1 = rng.uniform(r0 + MIN_SEPARATION, dist[1])
         jitter = rng.normal(0.0, 1.0, 3)
         jitter -= (jitter @ u) * u
         jitter *= np.tan(np.radians(rng.uniform(0, 10))) * r1 / max(np.linalg.norm(jitter), 1e-9)
         far = rest + r1 * u + jitter
-        if -0.20 <= far[2] <= 0.05 and _in_range(rest, far):
+        if -0.20 <= far[2] <= 0.05 and _in_range(rest, far, dist):
             return [near, far]
     return None
 
 
 def simulate_trials(layouts: int, trials: int, seed: int, n_objects=3,
-                    operator: OperatorParams | str = "default", hard: float = 0.2) -> list[Trial]:
+                    operator: OperatorParams | str = "default", hard: float = 0.2,
+                    space: Space | str = "default") -> list[Trial]:
     """`layouts` layouts x `trials` reaches each; targets cycle through the objects.
 
     Args:
         n_objects: objects per layout: an int, or (lo, hi) drawn per layout.
         operator: an OperatorParams or the name of a preset in OPERATORS.
+        space: a Space or the name of one in SPACES.
     """
+    sp = SPACES[space] if isinstance(space, str) else space
     op = OPERATORS[operator] if isinstance(operator, str) else operator
     rng = np.random.default_rng(seed)
     out = []
     for li in range(layouts):
         n = n_objects if isinstance(n_objects, int) else int(rng.integers(n_objects[0], n_objects[1] + 1))
-        lay = sample_layout(rng, n, hard)
+        lay = sample_layout(rng, n, hard, sp)
         first = int(rng.integers(n))
         for k in range(trials):
             i = (first + k) % n

@@ -7,13 +7,15 @@ operator (faster, more curved, noisier, 50 Hz), and five-object layouts; the shi
 too. Writes results.json, the trained models (paper.json, mincost.json, default.json), the
 accuracy-against-time plots and a confusion matrix into DIR.
 With --ship it also trains the shipped model into afford/data: 2-6 objects per layout, from
-the default, other and broad operators (so its "other operator" row is not out of
-distribution; the `default` row, trained on the default operator only, is).
+the default, other and broad operators and the default and wide layout spaces (so for it
+the "other operator" and "wide" rows are not out of distribution; for the `default` row,
+trained on the default operator and space only, they are).
 """
 
 from __future__ import annotations
 
 import json
+import re
 import sys
 import time
 from pathlib import Path
@@ -23,14 +25,18 @@ from afford.intent.layouts import simulate_trials
 from afford.intent.models import make_model, save_model, shipped_model
 
 # the shipped model: 2-6 objects per layout, three operator models (seeds unused elsewhere)
-SHIP_DATA = (dict(layouts=150, trials=6, seed=1000, n_objects=(2, 6)),
-             dict(layouts=75, trials=6, seed=1001, n_objects=(2, 6), operator="other"),
-             dict(layouts=75, trials=6, seed=1002, n_objects=(2, 6), operator="broad"))
+SHIP_DATA = (dict(layouts=100, trials=6, seed=1000, n_objects=(2, 6)),
+             dict(layouts=50, trials=6, seed=1001, n_objects=(2, 6), operator="other"),
+             dict(layouts=50, trials=6, seed=1002, n_objects=(2, 6), operator="broad"),
+             dict(layouts=50, trials=6, seed=1003, n_objects=(2, 6), space="wide"),
+             dict(layouts=50, trials=6, seed=1004, n_objects=(2, 6), operator="broad", space="wide"))
 TRAIN = dict(layouts=200, trials=6, seed=1, n_objects=3)
 TESTS = {
     "in-distribution (3 objects)": dict(layouts=100, trials=6, seed=2, n_objects=3),
     "other operator (3 objects)": dict(layouts=100, trials=6, seed=3, n_objects=3, operator="other"),
     "5 objects": dict(layouts=100, trials=5, seed=4, n_objects=5),
+    "wide layouts, broad operator (3-5 objects)": dict(layouts=100, trials=5, seed=5, n_objects=(3, 5),
+                                                       operator="broad", space="wide"),
 }
 
 
@@ -79,13 +85,42 @@ def main(out: Path, do_ship: bool = False) -> dict:
             rows.append(r)
             _log(f"{name}: {label} {r['accuracy_at']}")
         res["results"][name] = rows
-        slug = name.split(" (")[0].replace(" ", "_").replace("-", "_")
+        slug = re.sub(r"[^a-z0-9]+", "_", name.split(" (")[0].lower()).strip("_")
         plots.accuracy_curve(rows, out / f"intent_accuracy_{slug}.png",
                              title=f"{name}: {len(test)} trials, 95 % Wilson bands")
         if slug == "in_distribution":
             plots.confusion(rows[-2], out / "intent_confusion_default.png")
     (out / "results.json").write_text(json.dumps(res, indent=1) + "\n")
+    (out / "results.md").write_text(markdown(res))
     return res
+
+
+def _f(v) -> str:
+    return "—" if v is None else f"{v:.2f}"
+
+
+def markdown(res: dict) -> str:
+    """The accuracy and trigger tables of docs/intent.md."""
+    acc = ["| test set | model | 0.25 s | 0.5 s | 1.0 s | overall (0-1.5 s) "
+           "| at true onset + 0.25 / 0.5 / 1.0 s | NLL at 0.25 / 0.5 s |", "|---|---|---|---|---|---|---|---|"]
+    trig = ["| test set | model | right | wrong | none | delay median / p90 [s] |", "|---|---|---|---|---|---|"]
+    for name, rows in res["results"].items():
+        n = rows[0]["trials"] if rows else 0
+        shown = False
+        for i, r in enumerate(rows):
+            a, ci, tr = r["accuracy_at"], r["accuracy_at_ci"], r.get("accuracy_at_true_onset", {})
+            head = f"{name} ({n})" if i == 0 else ""
+            cells = " | ".join(f"{a[k]:.3f} [{ci[k][0]:.2f}, {ci[k][1]:.2f}]" for k in a)
+            acc.append(f"| {head} | {r['label']} | {cells} | {r['accuracy']:.3f} | "
+                       + " / ".join(_f(tr.get(k)) for k in a)
+                       + f" | {r['nll_at']['0.25']:.2f} / {r['nll_at']['0.5']:.2f} |")
+            g = r.get("trigger")
+            if g:
+                trig.append(f"| {'' if shown else name} | {r['label']} "
+                            f"| {g['right']:.3f} | {g['wrong']:.3f} | {g['none']:.3f} "
+                            f"| {_f(g['delay_s']['median'])} / {_f(g['delay_s']['p90'])} |")
+                shown = True
+    return "\n".join(acc) + "\n\n" + "\n".join(trig) + "\n"
 
 
 if __name__ == "__main__":
