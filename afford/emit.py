@@ -8,6 +8,7 @@ import networkx as nx
 
 from afford import __version__
 from afford.fsm import SupervisorSpec
+from afford.gcpause import gc_paused
 from afford.model import Scene
 
 GENERATOR = f"afford {__version__}"
@@ -97,6 +98,11 @@ def supervisor_py(spec: SupervisorSpec, scene: Scene, spec_json: str | None = No
 
 def artefacts(scene: Scene, graph: nx.MultiDiGraph, spec: SupervisorSpec) -> dict[str, str]:
     """File name -> text of every artefact, in a fixed order."""
+    with gc_paused():
+        return _artefacts(scene, graph, spec)
+
+
+def _artefacts(scene: Scene, graph: nx.MultiDiGraph, spec: SupervisorSpec) -> dict[str, str]:
     spec_json = supervisor_json(spec)
     return {
         "graph.json": graph_json(graph, scene),

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import networkx as nx
 
 from afford.constraint_spec import constraint_spec, mat, vec
+from afford.gcpause import gc_paused
 from afford.graph import facets, holdable
 from afford.model import Scene
 
@@ -107,6 +108,11 @@ def _base_name(kind: str, held: str | None, target: str | None) -> str:
 
 def compile_supervisor(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
     """Generate the supervisor specification of a scene from its affordance graph."""
+    with gc_paused():
+        return _compile(graph, scene)
+
+
+def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
     by_id = {f.id: f for f in facets(scene)}
     poses = {obj.name: obj.pose for obj in scene.objects}
     robot = scene.robot.name

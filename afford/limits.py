@@ -2,5 +2,6 @@
 
 MAX_FILE_BYTES = 1 << 20  # 1 MiB: a scene of thousands of objects fits well inside
 MAX_DEPTH = 32  # the format nests 6 deep; anything far deeper is not a scene
-MAX_NODES = 200_000  # nodes after alias expansion: stops "billion laughs" files
+MAX_NODES = 1_000_000  # values in a file, aliases expanded (1 MiB holds at most ~500k)
+MAX_ALIAS_NODES = 100_000  # extra values that aliases may add: stops "billion laughs" files
 MAX_NAME_LENGTH = 64

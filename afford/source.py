@@ -6,6 +6,7 @@ import hashlib
 from pathlib import Path
 
 from afford.errors import Diagnostic, SceneError, Span
+from afford.gcpause import gc_paused
 from afford.limits import MAX_FILE_BYTES
 from afford.model import Scene
 from afford.tree import Node
@@ -70,8 +71,9 @@ def load_scene_with_warnings(path: str | Path) -> tuple[Scene, list[Diagnostic]]
 
     check_suffix(path)
     text, digest = read_text(path)
-    tree = parse_text(text, str(path))
-    return build_scene(tree, source=str(path), sha256=digest)
+    with gc_paused():
+        tree = parse_text(text, str(path))
+        return build_scene(tree, source=str(path), sha256=digest)
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -86,4 +88,5 @@ def loads_scene(text: str, filename: str = "<string>") -> tuple[Scene, list[Diag
     if len(text.encode("utf-8")) > MAX_FILE_BYTES:
         raise SceneError([Diagnostic(Span(filename, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
-    return build_scene(parse_text(text, filename), source=filename, sha256=digest)
+    with gc_paused():
+        return build_scene(parse_text(text, filename), source=filename, sha256=digest)

@@ -9,7 +9,7 @@ import yaml
 import yaml.constructor
 
 from afford.errors import Diagnostic, SceneError, Span
-from afford.limits import MAX_DEPTH, MAX_NODES
+from afford.limits import MAX_ALIAS_NODES, MAX_DEPTH, MAX_NODES
 from afford.tree import Node, Quantity
 
 # libyaml's loader when present (about 10x faster on large scenes), the same safe semantics.
@@ -60,15 +60,23 @@ class _Converter:
 
     def __init__(self, filename: str):
         self.filename = filename
-        self.visits = 0
+        self.visits = 0  # nodes made, aliases expanded: bounded by MAX_NODES
+        self.seen: set[int] = set()
+        self.repeats = 0  # visits of a node already converted: only aliases do that
         self.constructor = yaml.constructor.SafeConstructor()
 
     def convert(self, node: yaml.Node, depth: int = 0) -> Node:
         self.visits += 1
         mark = node.start_mark
         span = Span(self.filename, mark.line + 1, mark.column + 1)
+        if id(node) in self.seen:
+            self.repeats += 1
+            if self.repeats > MAX_ALIAS_NODES:
+                raise SceneError([Diagnostic(span, f"aliases expand to more than {MAX_ALIAS_NODES} extra nodes (an alias bomb?); write the scene out plainly")])
+        else:
+            self.seen.add(id(node))
         if self.visits > MAX_NODES:
-            raise SceneError([Diagnostic(span, f"aliases expand to more than {MAX_NODES} nodes (an alias bomb?); write the scene out plainly")])
+            raise SceneError([Diagnostic(span, f"more than {MAX_NODES} values; too large for a scene")])
         if depth > MAX_DEPTH:
             raise SceneError([Diagnostic(span, f"nested more than {MAX_DEPTH} levels deep; a scene nests at most 6")])
         if node.tag not in _ALLOWED_TAGS:

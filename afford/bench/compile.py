@@ -7,6 +7,7 @@ import time
 from afford.bench.synthetic import synthetic_scene
 
 SIZES = (10, 100, 1000)
+GROWTH_SIZE = 2000  # one more size, only to see how time grows past 1000 objects
 
 
 def _compile_once(text: str, name: str) -> tuple[float, int, int]:
@@ -34,17 +35,26 @@ def run(quick: bool = False) -> dict:
         best = min(r[0] for r in runs)
         seconds[str(n)] = round(best, 4)
         _, edges, states = runs[0]
-        detail[str(n)] = {"edges": edges, "states": states, "us_per_edge": round(1e6 * best / max(edges, 1), 1)}
-    # time ratio over edge ratio between the two largest sizes: <= 1 means no faster than edges
-    a, b = str(sizes[-2]), str(sizes[-1])
-    growth = (seconds[b] / seconds[a]) / (detail[b]["edges"] / detail[a]["edges"])
-    return {"compile_s": seconds, "compile_detail": detail, "compile_growth_vs_edges": round(growth, 2)}
+        detail[str(n)] = {"edges": edges, "states": states}
+    if not quick:
+        text = synthetic_scene(GROWTH_SIZE)
+        runs = [_compile_once(text, f"synthetic{GROWTH_SIZE}.yaml") for _ in range(repeats)]
+        detail[str(GROWTH_SIZE)] = {"seconds": round(min(r[0] for r in runs), 4), "edges": runs[0][1], "states": runs[0][2]}
+    # time ratio over edge ratio between consecutive sizes: <= 1 means no faster than edges
+    growth = {}
+    keys = [k for k in detail]
+    for a, b in zip(keys, keys[1:]):
+        ta = seconds.get(a, detail[a].get("seconds"))
+        tb = seconds.get(b, detail[b].get("seconds"))
+        growth[f"{a}->{b}"] = round((tb / ta) / (detail[b]["edges"] / detail[a]["edges"]), 2)
+    return {"compile_s": seconds, "compile_detail": detail, "compile_growth_vs_edges": growth}
 
 
 def table(result: dict) -> list[tuple[str, str]]:
     rows = []
-    for n, s in result["compile_s"].items():
-        d = result["compile_detail"][n]
-        rows.append((f"compile {n} objects", f"{s * 1000:.1f} ms  ({d['edges']} edges, {d['states']} states, {d['us_per_edge']} µs/edge)"))
-    rows.append(("compile time growth / edge growth", f"{result['compile_growth_vs_edges']} (100 -> 1000 objects; <= 1 is linear or better)"))
+    for n, d in result["compile_detail"].items():
+        s = result["compile_s"].get(n, d.get("seconds"))
+        rows.append((f"compile {n} objects", f"{s * 1000:.1f} ms  ({d['edges']} edges, {d['states']} states, {1e6 * s / d['edges']:.0f} µs/edge)"))
+    growth = ", ".join(f"{k}: {v}" for k, v in result["compile_growth_vs_edges"].items())
+    rows.append(("compile time growth / edge growth", f"{growth} (objects; <= 1 is linear in edges or better)"))
     return rows

@@ -1,4 +1,4 @@
-# expect: 3:10 alias bomb
+# expect: 3:16 alias bomb
 afford: 1
 a0: &a0 [x, x, x, x, x, x, x, x, x, x]
 a1: &a1 [*a0, *a0, *a0, *a0, *a0, *a0, *a0, *a0, *a0, *a0]
