@@ -30,7 +30,7 @@ class PointIK:
     def fk(self, q):
         return np.array(q[:3], dtype=float), np.eye(3)
 
-    def step(self, q, p_target, R_target=None, dt=0.01, rows=None):
+    def step(self, q, p_target, R_target=None, dt=0.01, rows=None, axis=None):
         q = np.array(q, dtype=float)
         q[:3] += np.clip(np.asarray(p_target) - q[:3], -self.vmax[:3] * dt, self.vmax[:3] * dt)
         return q
@@ -194,7 +194,7 @@ def test_a_bad_sample_holds_the_last_command(kitchen):
 
 
 class UnsafeIK(PointIK):
-    def step(self, q, p_target, R_target=None, dt=0.01, rows=None):
+    def step(self, q, p_target, R_target=None, dt=0.01, rows=None, axis=None):
         return np.full(7, math.nan)
 
 

@@ -83,6 +83,9 @@ class Supervisor:
         self.model = _Model()
         self.machine = build_machine(self.spec, self.model)
         self._q0 = np.array(ik.q_neutral if q0 is None else q0, dtype=float)
+        eps = 1e-9
+        self._limits = (np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
+                        np.asarray(ik.vmax, dtype=float) * self.dt * (1 + 1e-6) + eps)
         self.reset()
 
     @classmethod
@@ -131,7 +134,7 @@ class Supervisor:
 
     def _enter(self, ref: np.ndarray) -> None:
         self._current = self._effective(self.state)
-        self._rot = _orientation(self._current)
+        self._axis = _approach_axis(self._current)
         self.detector.enter(self._current, ref)
         self._cands = None
 
@@ -167,7 +170,7 @@ class Supervisor:
                 if c.node == node:
                     self._placed[name] = c.placed(a)
         self._current = self._effective(self.state)
-        self._rot = _orientation(self._current)
+        self._axis = _approach_axis(self._current)
         self._cands = None
 
     # -- the tick ------------------------------------------------------------------------
@@ -206,8 +209,8 @@ class Supervisor:
         cref = c.apply(x) if (self.fixtures and c is not None) else x.copy()
         t3 = perf_counter_ns()
         rows = c.rows(cref) if (self.use_rows and self.fixtures and c is not None) else None
-        rot = self._rot if self.fixtures else None
-        q = self.ik.step(self.q, cref, rot, self.dt, rows)
+        axis = self._axis if self.fixtures else None
+        q = self.ik.step(self.q, cref, None, self.dt, rows, axis=axis)
         if not self._safe(q):
             self.holds += 1
             events = events + (Event("hold", reason="unsafe IK output"),)
@@ -255,13 +258,17 @@ class Supervisor:
         return ev
 
     def _safe(self, q: Any) -> bool:
+        """Finite, within position limits, within speed limits: one vector test per tick.
+
+        Comparisons with NaN are false and the limits are finite, so one `all` also
+        rejects non-finite commands.
+        """
         q = np.asarray(q, dtype=float)
-        if q.shape != self.q.shape or not np.all(np.isfinite(q)):
+        if q.shape != self.q.shape:
             return False
-        ik, eps = self.ik, 1e-9
-        if np.any(q < ik.lower - eps) or np.any(q > ik.upper + eps):
-            return False
-        return bool(np.all(np.abs(q - self.q) <= ik.vmax * self.dt * (1 + 1e-6) + eps))
+        lo, hi, step = self._limits
+        d = q - self.q
+        return bool(((q >= lo) & (q <= hi) & (d <= step) & (d >= -step)).all())
 
     def _hold(self, ev: Event) -> StepResult:
         self.holds += 1
@@ -269,12 +276,6 @@ class Supervisor:
                           self.ee.copy(), None, (ev,), hold=True)
 
 
-def _orientation(c: Constraint | None) -> np.ndarray | None:
-    """Fingers along -axis in funnel states (PAPER.md §6); None (the IK's nominal) elsewhere."""
-    if not isinstance(c, Funnel):
-        return None
-    try:
-        from afford.ik.kinematics import approach_rotation
-    except ImportError:  # an IK without the helper: keep its nominal orientation
-        return None
-    return approach_rotation(c.axis)
+def _approach_axis(c: Constraint | None) -> np.ndarray | None:
+    """Fingers along -axis in funnel states (PAPER.md §6), yaw left free; None (nominal) elsewhere."""
+    return np.asarray(c.axis, dtype=float) if isinstance(c, Funnel) else None
