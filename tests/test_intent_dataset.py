@@ -4,6 +4,8 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from afford.cli import main
 from afford.errors import DataError
@@ -112,3 +114,33 @@ def main_rc(argv):
     with pytest.raises(SystemExit) as e:
         main(argv)
     return e.value.code
+
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-5, 5) | st.floats(allow_nan=True) | st.text(max_size=4),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=3), inner, max_size=3),
+    max_leaves=12)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.dictionaries(st.sampled_from(["target", "objects", "t", "x", "meta"]), json_values))
+def test_any_json_is_a_trial_or_a_data_error(d):
+    from afford.intent.dataset import trial_from_json
+
+    base = _good()
+    base.update(d)
+    try:
+        tr = trial_from_json(base, "f.json")
+    except DataError as e:
+        assert str(e).startswith("f.json: ")
+        return
+    assert tr.target in tr.names and np.all(np.diff(tr.t) > 0) and np.all(np.isfinite(tr.x))
+
+
+def test_paper_model_with_two_objects():
+    from afford.intent.models import make_model
+
+    train = simulate_trials(6, 2, seed=21, n_objects=2)
+    m = make_model("paper").fit(train)
+    P = m.predict_trial(train[0])
+    assert P.shape[1] == 2 and np.allclose(P.sum(axis=1), 1.0)
