@@ -95,12 +95,18 @@ class IntentModel(ABC):
         return np.array([pr.update(float(t), x, trial.objects) for t, x in zip(trial.t, trial.x)])
 
 
-def training_mask(trial: Trial, before: float = 0.1, after: float = 2.0) -> np.ndarray:
-    """Samples that teach: from `before` [s] ahead of the detected onset to `after` past it."""
+def motion_window(trial: Trial, before: float = 0.1, after: float = 2.0):
+    """(mask, onset): the samples that teach, from `before` [s] ahead of the detected onset
+    to `after` past it, and that onset [s] (None, with an empty mask, if none is found)."""
     onset = detect_onset(trial.t, trial.x)
     if onset is None:
-        return np.zeros(len(trial.t), bool)
-    return (trial.t >= onset - before) & (trial.t <= onset + after)
+        return np.zeros(len(trial.t), bool), None
+    return (trial.t >= onset - before) & (trial.t <= onset + after), onset
+
+
+def training_mask(trial: Trial, before: float = 0.1, after: float = 2.0) -> np.ndarray:
+    """The mask of motion_window."""
+    return motion_window(trial, before, after)[0]
 
 
 def filter_from_dict(d) -> FilterParams:

@@ -11,11 +11,10 @@ then fitted on held-out trials so that the probabilities are calibrated.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import minimize
+from scipy.optimize import minimize, minimize_scalar
 
 from afford.intent.features import FEATURES, object_features
-from afford.intent.models.base import (IntentModel, Predictor, check_array, softmax,
-                                       training_mask)
+from afford.intent.models.base import IntentModel, Predictor, check_array, motion_window, softmax
 
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training
@@ -78,9 +77,8 @@ class DefaultModel(IntentModel):
             rec = _Recorder(self)
             for t, x in zip(tr.t, tr.x):
                 rec.update(float(t), x, tr.objects)
-            mask = training_mask(tr)
+            mask, onset = motion_window(tr)
             keep = set(np.asarray(tr.t)[mask].tolist())
-            onset = float(np.asarray(tr.t)[mask][0]) + 0.1 if mask.any() else 0.0
             g = groups.setdefault(len(tr.names), ([], [], []))
             for t, f in rec.rows:
                 if t in keep:
@@ -121,8 +119,14 @@ class DefaultModel(IntentModel):
 
     def fit(self, trials, seed=0, progress=None):
         trials = list(trials)
-        held = [tr for i, tr in enumerate(trials) if i % 5 == 4]
-        train = [tr for i, tr in enumerate(trials) if i % 5 != 4] or trials
+        # hold out whole layouts (every fifth distinct object placement) for the temperature,
+        # so that it is fitted on scenes the weights have not seen
+        layouts: dict[bytes, int] = {}
+        for tr in trials:
+            layouts.setdefault(np.round(tr.objects, 4).tobytes(), len(layouts))
+        held_out = [layouts[np.round(tr.objects, 4).tobytes()] % 5 == 4 for tr in trials]
+        held = [tr for tr, h in zip(trials, held_out) if h]
+        train = [tr for tr, h in zip(trials, held_out) if not h] or trials
         data = self._examples(train, progress)
         if not data:
             raise ValueError("no motion found in the training trials")
@@ -157,7 +161,6 @@ class DefaultModel(IntentModel):
                 tot -= float(np.sum(z[np.arange(len(y)), y] - np.log(np.exp(z).sum(axis=1))))
             return tot
 
-        from scipy.optimize import minimize_scalar
         self.temperature = float(minimize_scalar(nll, bounds=(0.2, 5.0), method="bounded").x)
         if progress:
             progress(f"temperature {self.temperature:.3f}")
