@@ -122,3 +122,17 @@ def test_onset_ignores_an_outlier_during_rest():
     t, x = _reach(0.6)
     x[5] += [0.07, 0, 0]  # a tracking jump long before the reach
     assert detect_onset(t, x) >= 0.55
+
+
+def test_a_non_finite_sample_is_ignored():
+    f = HandFilter()
+    for k in range(30):
+        f.update(k / 30, (0.01 * k, 0.0, 0.0))
+    before = (list(f.pos), list(f.vel))
+    f.update(1.0, (float("nan"), 0.0, 0.0))
+    f.update(1.01, (0.3, float("inf"), 0.0))
+    assert (list(f.pos), list(f.vel)) == before
+    kin = Kinematics()
+    kin.update(0.0, (float("nan"),) * 3)  # before any good sample: nothing breaks
+    kin.update(0.1, (0.4, 0.0, 0.1))
+    assert np.all(np.isfinite(kin.pos)) and np.all(np.isfinite(kin.start))

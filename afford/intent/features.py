@@ -78,13 +78,15 @@ class Kinematics:
         t_prev = f.t
         f.update(t, x)
         p = f.pos
+        if f.t is None:  # nothing usable yet
+            return
         if f.restarted:  # (re)started: the hand is the start
             self._anchor, self._cand, self._cand_since = list(p), list(p), t
             self.start, self.path, self.resting = np.array(p), 0.0, True
             return
-        dt = t - t_prev
-        if dt <= 0.0:
+        if f.t != t:  # the filter ignored this sample (not finite, or not after the last)
             return
+        dt = t - t_prev
         k = dt / (REST_TAU + dt)
         c = self._cand
         if _dist(p, c) > REST_RADIUS:

@@ -75,8 +75,11 @@ class HandFilter:
         self.restarted = True
 
     def update(self, t: float, x) -> None:
-        """Take one sample: time [s] (increasing) and position [m]."""
+        """Take one sample: time [s] (increasing) and position [m]; a non-finite one is
+        ignored (a tracking gap), so it can never poison the state."""
         self.restarted = False
+        if not (math.isfinite(t) and math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[2])):
+            return
         if self.t is None or t - self.t > self.p.max_gap or t < self.t:
             self._start(t, x)
             return
