@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import sys
 import time
 from pathlib import Path
@@ -61,6 +62,13 @@ def experiment() -> None:
     from afford.experiment.run import run_experiment
 
     report = run_experiment(out_dir=OUT / "experiment", quick=True, progress=sys.stderr.isatty())
+    summary = json.loads((report.parent / "summary.json").read_text())
+    times, rates = summary["task_time_s"], summary["success_rate"]
+    print(f"  picking the lid, {summary['trials']} paired trials: task time {times['no_fixture']['mean']:.2f} s without "
+          f"the fixture, {times['fixture']['mean']:.2f} s with it (paper: 6 s -> 3 s); success "
+          f"{rates['no_fixture']:.0%} / {rates['fixture']:.0%}")
+    print(f"  intention: {summary['intent']['segments']} segments of 1 s, paper's network "
+          f"{summary['intent']['accuracy']:.1%} correct (cross-validated)")
     print(f"  report: {report}")
 
 
