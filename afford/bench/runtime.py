@@ -65,11 +65,17 @@ def run(quick: bool = False) -> dict:
     row_of = np.clip(np.searchsorted([r[0] for r in raw], stream.t, side="right") - 1, 0, len(raw) - 1)
     sup = Supervisor(SCENE, profile=True)
     out: dict[str, list] = {k: [] for k in ("tick", "tracking", *STAGES, "err", "violations")}
+    # the same replay with the shipped intention classifier as the source (issue 4's trigger)
+    from afford.intent.source import ClassifierIntent
+
+    sup_c = Supervisor(SCENE, profile=True, intent=ClassifierIntent())
+    out_c: dict[str, list] = {k: [] for k in out}
     gc.collect()
     gc.disable()  # a collection inside a timed tick is the collector's cost, not the tick's
     try:
         for _ in range(1 if quick else 4):
             _replay(sup, stream, raw, row_of, out)
+            _replay(sup_c, stream, raw, row_of, out_c)
     finally:
         gc.enable()
     e = np.asarray(out["err"]) * 1e3
@@ -79,6 +85,8 @@ def run(quick: bool = False) -> dict:
         "tracking_error_mm": {"median": round(float(np.median(e)), 3),
                               "p95": round(float(np.percentile(e, 95)), 3)},
         "limit_violations": len(out["violations"]),
+        "tick_us_classifier": _pct(out_c["tick"]),
+        "intent_stage_us_classifier": _pct(out_c["intent"]),
         "runtime_ticks": len(out["tick"]),
     }
 
@@ -88,6 +96,9 @@ def table(result: dict) -> list[tuple[str, str]]:
              f"p50 {result['tick_us']['p50']:.1f} µs, p99 {result['tick_us']['p99']:.1f} µs")]
     for s, v in result["stages_us"].items():
         rows.append((f"  stage {s}", f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
+    tc, ic = result["tick_us_classifier"], result["intent_stage_us_classifier"]
+    rows.append(("tick with the intention classifier", f"p50 {tc['p50']:.1f} µs, p99 {tc['p99']:.1f} µs "
+                 f"(its intent stage p50 {ic['p50']:.1f} µs, p99 {ic['p99']:.1f} µs)"))
     te = result["tracking_error_mm"]
     rows.append(("tracking error |ee - cref|", f"median {te['median']:.2f} mm, p95 {te['p95']:.2f} mm"))
     rows.append(("joint limit/speed violations", str(result["limit_violations"])))
