@@ -61,9 +61,10 @@ class ClassifierIntent:
         """(owner names, positions (k, 3), node -> place index), cached while nothing moves."""
         names = tuple(sorted(objects))
         pts = np.array([objects[n] for n in names], dtype=float).reshape(-1, 3)
+        raw = pts.tobytes()  # comparing bytes is several µs cheaper per tick than array_equal
         if self._places_cache is not None:
-            c_names, c_pts, result = self._places_cache
-            if c_names == names and np.array_equal(c_pts, pts):
+            c_names, c_raw, result = self._places_cache
+            if c_names == names and c_raw == raw:
                 return result
         diff = pts[:, None, :] - pts[None, :, :]
         close = np.einsum("ijk,ijk->ij", diff, diff) < SAME_PLACE ** 2
@@ -72,7 +73,7 @@ class ClassifierIntent:
         index = {o: i for i, o in enumerate(owners)}
         group = {n: index[int(first[i])] for i, n in enumerate(names)}
         result = ([names[o] for o in owners], pts[owners], group)
-        self._places_cache = (names, pts, result)
+        self._places_cache = (names, raw, result)
         return result
 
     def update(self, t: float, position, objects: Mapping[str, np.ndarray],
