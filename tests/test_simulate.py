@@ -161,3 +161,23 @@ def test_a_spreadsheet_bom_is_accepted(tmp_path):
     p = tmp_path / "bom.csv"
     p.write_bytes("\ufefft,x,y,z,gripper\n0,0.6,0.2,0.1,0\n".encode("utf-8"))
     assert len(read_operator(p)) == 1
+
+
+def test_constraint_rows_in_the_qp_keep_the_same_task_and_limits():
+    """use_rows=True: the state's fixture also enters the QP as linear rows on the gripper."""
+    from afford.runtime.supervisor import Supervisor
+
+    sup = Supervisor(KITCHEN, use_rows=True)
+    step, with_rows = sup.ik.step, []
+
+    def counting_step(q, p, R=None, dt=0.01, rows=None, axis=None):
+        with_rows.append(rows is not None)
+        return step(q, p, R, dt, rows, axis=axis)
+
+    sup.ik.step = counting_step
+    result = simulate(KITCHEN, read_operator(OPERATOR), supervisor=sup)
+    assert sum(with_rows) > 100  # the fixture states did hand their rows to the QP
+    assert [s for _, s in result.entered] == TASK
+    assert result.limit_violations == 0 and result.holds == 0
+    assert result.err_median <= 0.002 and result.err_p95 <= 0.020
+    assert sup.ik.stats.fallbacks == 0
