@@ -5,7 +5,7 @@ filter + features + model evaluation, the worst case: at higher input rates the 
 evaluated at most 30 times a second), for 3 and 10 objects; intent_source_us the same
 through ClassifierIntent (model + trigger), as the run time calls it; mincost and paper for
 3 objects beside it; intent_source_us_100hz the source fed at 100 Hz (the supervisor's
-rate: two ticks in three only filter the hand).
+rate: ClassifierIntent passes at most 30 samples a second on to the model).
 """
 
 from __future__ import annotations
@@ -94,7 +94,7 @@ def table(result: dict) -> list[tuple[str, str]]:
         rows.append((f"intent source (model + trigger), {n} objects",
                      f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
     for n, v in result.get("intent_source_us_100hz", {}).items():
-        rows.append((f"intent source at 100 Hz input (scored at 30 Hz), {n} objects",
+        rows.append((f"intent source at 100 Hz input (model fed at 30 Hz), {n} objects",
                      f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))
     for k, v in result.get("intent_predict_us_by_model", {}).items():
         rows.append((f"intent predict {k}, 3 objects", f"p50 {v['p50']:.1f} µs, p99 {v['p99']:.1f} µs"))

@@ -7,6 +7,12 @@ filter, threshold with hysteresis, hold, recovery), telling it which targets the
 approaching (distance falling faster than APPROACH_SPEED, or within NEAR): only those
 may engage, so lifting away from everything after a release engages nothing.
 
+Samples closer together than 1 / `max_rate` (default 30 Hz, the Kinect's rate) are not fed to
+the model: at the supervisor's 100 Hz the in-between samples are interpolated from the
+tracker's, and feeding them as measurements would make the hand filter over-confident. The
+last decision is then returned (if the state still allows it), which keeps the per-tick cost
+of those ticks at a few µs.
+
 Graph nodes of one stateful object (a lock closed, a lock open) share a position: the model
 sees each distinct position once, and every node there gets that position's probability.
 """
@@ -36,16 +42,19 @@ class ClassifierIntent:
         release: probability below which an engaged target releases (< threshold).
         hold: time the target must stay above threshold before it engages [s].
         refractory: how long a target whose funnel was left stays blocked, at most [s].
+        max_rate: at most this many samples per second reach the model [Hz]; None: all.
     """
 
     def __init__(self, model: IntentModel | str | None = None, threshold: float = 0.8,
-                 release: float = 0.5, hold: float = 0.15, refractory: float = 1.0):
+                 release: float = 0.5, hold: float = 0.15, refractory: float = 1.0,
+                 max_rate: float | None = 30.0):
         if model is None:
             model = shipped_model()
         elif not isinstance(model, IntentModel):
             model = load_model(model)
         self.model = model
         self.trigger = Trigger(TriggerParams(threshold, release, hold, refractory))
+        self._min_dt = 0.0 if not max_rate else 1.0 / float(max_rate)
         self.reset()
 
     def reset(self) -> None:
@@ -56,6 +65,8 @@ class ClassifierIntent:
         self._last = None  # the predictor's last answer, and the approach set computed with it
         self._approaching: frozenset[str] = frozenset()
         self.probs: dict[str, float] = {}  # the last probabilities, per node (for logs)
+        self._t_in: float | None = None  # time of the last sample fed to the model
+        self._decision: str | None = None
 
     def _places(self, objects: Mapping[str, np.ndarray]):
         """(owner names, positions (k, 3), node -> place index), cached while nothing moves."""
@@ -78,6 +89,15 @@ class ClassifierIntent:
 
     def update(self, t: float, position, objects: Mapping[str, np.ndarray],
                allowed: frozenset[str]) -> str | None:
+        t_in = self._t_in
+        if t_in is not None and t_in <= t < t_in + self._min_dt - 1e-9:  # between tracker samples
+            return self._decision if self._decision in allowed else None
+        self._t_in = t
+        self._decision = self._update(t, position, objects, allowed)
+        return self._decision
+
+    def _update(self, t: float, position, objects: Mapping[str, np.ndarray],
+                allowed: frozenset[str]) -> str | None:
         if not objects:
             return self.trigger.update(t, {}, frozenset())
         owner, pts, group = self._places(objects)
