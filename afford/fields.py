@@ -49,6 +49,7 @@ class Reader:
 
     def __init__(self) -> None:
         self.diagnostics: list[Diagnostic] = []
+        # the file's units per SI unit (cm: 100); a plain number is divided by it
         self.length_scale = 1.0
         self.angle_scale = 1.0
 

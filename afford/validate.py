@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from afford.errors import Diagnostic, SceneError, Span
-from afford.fields import Reader
+from afford.fields import ANGLE_UNITS, LENGTH_UNITS, Reader, describe, suggest
 from afford.model import (
     DEFAULT_AXIS,
     DEFAULT_DEPTH,
@@ -49,7 +49,7 @@ class _SceneBuilder:
         if "afford" in f:
             v = f["afford"].value if f["afford"].kind == "scalar" else None
             if v != FORMAT_VERSION or isinstance(v, bool):
-                r.error(f["afford"].span, f"'afford' is the format version and must be {FORMAT_VERSION}; found {_found(f['afford'])}")
+                r.error(f["afford"].span, f"'afford' is the format version and must be {FORMAT_VERSION}; found {describe(f['afford'])}")
             else:
                 version = v
         if "units" in f:
@@ -66,8 +66,6 @@ class _SceneBuilder:
         f = self.r.fields(node, "units", ("length", "angle"))
         if not f:
             return
-        from afford.fields import ANGLE_UNITS, LENGTH_UNITS
-
         if "length" in f:
             unit = self.r.choice(f["length"], "units.length", tuple(LENGTH_UNITS))
             if unit:
@@ -101,7 +99,7 @@ class _SceneBuilder:
         if node.kind == "scalar" and node.value is None:
             return []
         if node.kind != "seq":
-            r.error(node.span, f"objects must be a list of objects (each with a name); found {_found(node)}")
+            r.error(node.span, f"objects must be a list of objects (each with a name); found {describe(node)}")
             return None
         out: list[SceneObject] = []
         seen: dict[str, Span] = {}
@@ -152,8 +150,6 @@ class _SceneBuilder:
                 initial = None
             elif states and initial is not None and initial not in {s.name for s in states}:
                 names = ", ".join(s.name for s in states)
-                from afford.fields import suggest
-
                 r.error(f["initial"].span, f"{where}: initial state '{initial}' is not one of its states ({names}){suggest(initial, [s.name for s in states])}")
                 initial = None
         if None in (name, pose, actions, slots, states) or ("initial" in f and initial is None):
@@ -228,7 +224,7 @@ class _SceneBuilder:
 
     def slot_list(self, node: Node, where: str) -> list[Slot] | None:
         if node.kind != "seq":
-            self.r.error(node.span, f"{where}: slots must be a list of labels or {{name, approach|region}} mappings; found {_found(node)}")
+            self.r.error(node.span, f"{where}: slots must be a list of labels or {{name, approach|region}} mappings; found {describe(node)}")
             return None
         slots = [self.slot(item, where) for item in node.value]
         return None if any(s is None for s in slots) else slots  # type: ignore[return-value]
@@ -339,11 +335,6 @@ def _spans_of(written: list[tuple[str, Span]], kept: list[str]) -> tuple[Span, .
         first.setdefault(label, span)
     return tuple(first[label] for label in kept)
 
-
-def _found(node: Node) -> str:
-    from afford.fields import describe
-
-    return describe(node)
 
 
 def build_scene(tree: Node, source: str, sha256: str | None = None) -> tuple[Scene, list[Diagnostic]]:
