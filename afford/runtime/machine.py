@@ -1,16 +1,14 @@
 """The supervisor's state machine, built from the compiled specification's data only.
 
 The spec is the dict of docs/artefacts.md (`supervisor.json`, `SupervisorSpec.to_dict()`, or
-a generated module's `SPEC`). Nothing in it is ever evaluated: the `intend` transitions'
-conditions are closures made here, comparing the intended node with the transition's target.
+a generated module's `SPEC`). `parse_spec` checks it and indexes it for the tick; the Machine
+itself is `afford.machine.build_machine`'s, the one the generated modules use too.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any, Mapping
-
-from transitions import Machine
 
 from afford.errors import DataError
 
@@ -106,26 +104,3 @@ def parse_spec(spec: Mapping[str, Any], source: str | None = None) -> MachineSpe
         intents={k: dict(v) for k, v in intents.items()},
         objects=tuple(spec.get("objects") or ()),
     )
-
-
-def _target_is(target: str):
-    def condition(target_node: str | None = None, **_: Any) -> bool:
-        return target_node == target
-    return condition
-
-
-def build_machine(spec: MachineSpec, model: object) -> Machine:
-    """A transitions Machine on `model` (its `state` attribute), auto transitions off.
-
-    `model.trigger("intend", target_node=NODE)` takes the first intend transition of the
-    current state whose target is NODE; any trigger the state lacks raises MachineError.
-    """
-    transitions = []
-    for trig, src, dst, tgt in spec.transitions:
-        t: dict[str, Any] = {"trigger": trig, "source": src, "dest": dst}
-        if tgt is not None:
-            t["conditions"] = [_target_is(tgt)]
-        transitions.append(t)
-    return Machine(model=model, states=list(spec.states), transitions=transitions,
-                   initial=spec.initial, auto_transitions=False,
-                   ignore_invalid_triggers=False)

@@ -23,7 +23,8 @@ from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
-from afford.runtime.machine import build_machine, parse_spec
+from afford.machine import build_machine
+from afford.runtime.machine import parse_spec
 from afford.runtime.result import StepResult
 
 STAGES = ("intent", "fsm", "constraint", "ik")
@@ -57,7 +58,8 @@ class Supervisor:
                  intent: IntentSource | None = None, fixtures: bool = True, dt: float = 0.01,
                  law: str = "paper", tolerances: Tolerances = Tolerances(),
                  use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
-        self.spec = parse_spec(load_spec(spec))
+        raw = load_spec(spec)
+        self.spec = parse_spec(raw)  # checked before the machine is built from the same data
         self.arm = arm or self.spec.arm
         if self.arm not in ("left", "right"):
             raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
@@ -81,7 +83,7 @@ class Supervisor:
         self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
         self.detector = EventDetector(tolerances)
         self.model = _Model()
-        self.machine = build_machine(self.spec, self.model)
+        self.machine = build_machine(raw, self.model)
         self._q0 = np.array(ik.q_neutral if q0 is None else q0, dtype=float)
         eps = 1e-9
         self._limits = (np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
@@ -242,7 +244,7 @@ class Supervisor:
         """Offer an event to the machine; apply it if the state allows it, else count it."""
         before = self.state
         try:
-            ok = self.model.trigger(ev.trigger, target_node=ev.target)
+            ok = self.model.trigger(ev.trigger, target=ev.target)
         except MachineError:
             ok = False
         if not ok:
