@@ -23,7 +23,7 @@ def _step(title: str) -> None:
 
 
 def compile_and_draw() -> None:
-    from afford import compile as pipeline
+    from afford.compiler import pipeline
     from afford.viz import export_fsm, export_graph
 
     _step(f"compile {SCENE}")
@@ -38,7 +38,7 @@ def compile_and_draw() -> None:
           f"{counts['interaction']} INTERACTION), {len(spec.transitions)} transitions")
     _step("pictures (paper Figs. 5 and 6)")
     OUT.mkdir(parents=True, exist_ok=True)
-    from afford.graph import build_graph
+    from afford.compiler.affordance_graph import build_graph
 
     for name, data in (("kitchen_graph.png", export_graph(build_graph(result.scene), "png")),
                        ("kitchen_fsm.png", export_fsm(spec.to_dict(), "png")),
@@ -49,17 +49,17 @@ def compile_and_draw() -> None:
 
 def replay() -> None:
     _step("replay the bundled operator recording (afford simulate)")
-    from afford.simulate.demo import run_demo
+    from afford.sim.demo_replay import run_demo
 
     result = run_demo(OUT / "kitchen_log.csv")
     print(result.summary())
 
 
 def experiment() -> None:
-    if importlib.util.find_spec("afford.experiment") is None:
+    if importlib.util.find_spec("afford.sim.experiment") is None:
         return
     _step("the paper's experiment, quick form (afford experiment --quick)")
-    from afford.experiment.run import run_experiment
+    from afford.sim.experiment.trials import run_experiment
 
     report = run_experiment(out_dir=OUT / "experiment", quick=True, progress=sys.stderr.isatty())
     summary = json.loads((report.parent / "summary.json").read_text())

@@ -1,6 +1,6 @@
 """Hypothesis strategies for random valid scene models, shared by the property tests.
 
-`scenes()` draws `afford.model.Scene` values that the validator would build from some
+`scenes()` draws `afford.scene.model.Scene` values that the validator would build from some
 file: identifiers (including DSL keywords and YAML's `yes`/`null` words, which writers must
 quote or place right), poses with rpy or quaternion, funnels with default and random
 fields, regions, stateful objects with `initial`. Action and slot labels come from one
@@ -17,7 +17,7 @@ import math
 
 from hypothesis import strategies as st
 
-from afford.model import (
+from afford.scene.model import (
     DEFAULT_AXIS,
     DEFAULT_DEPTH,
     DEFAULT_POINT,
@@ -61,7 +61,7 @@ vec3 = st.tuples(coordinates, coordinates, coordinates)
 
 
 def _normalise(v: tuple[float, ...]) -> tuple[float, ...]:
-    # The validator's normalisation (afford.validate, approach.axis).
+    # The validator's normalisation (afford.scene.validate, approach.axis).
     norm = math.sqrt(sum(a * a for a in v))
     return tuple(a / norm for a in v)
 
@@ -152,7 +152,7 @@ def scene_objects(draw, name: str, pool: list[str]) -> SceneObject:
 
 @st.composite
 def scenes(draw, max_objects: int = 4) -> Scene:
-    """A random valid scene model, as `afford.validate.build_scene` would return it."""
+    """A random valid scene model, as `afford.scene.validate.build_scene` would return it."""
     pool = draw(st.lists(identifiers, min_size=1, max_size=6, unique=True))
     robot = Robot(
         name=draw(identifiers),

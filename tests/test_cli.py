@@ -53,12 +53,12 @@ def test_check_stale_folder_exits_3_with_a_diff(tmp_path: Path, capsys) -> None:
 
 
 def test_internal_fault_exits_1(monkeypatch, capsys) -> None:
-    import afford.compile
+    import afford.compiler.pipeline
 
     def broken(*_a, **_k):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(afford.compile, "compile_scene", broken)
+    monkeypatch.setattr(afford.compiler.pipeline, "compile_scene", broken)
     code, _, err = run(["compile", "scenes/kitchen.yaml"], capsys)
     assert code == 1 and "internal error: RuntimeError: boom" in err
 
@@ -76,7 +76,7 @@ def test_fmt_converts_both_ways(tmp_path: Path, capsys) -> None:
     (tmp_path / "k.afford").write_text(text)
     code, back, _ = run(["fmt", str(tmp_path / "k.afford"), "--to", "yaml"], capsys)
     assert code == 0
-    from afford.source import load_scene, loads_scene
+    from afford.scene.reader import load_scene, loads_scene
 
     assert loads_scene(back, "k.yaml")[0] == load_scene("scenes/kitchen.yaml")
 

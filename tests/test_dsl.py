@@ -9,12 +9,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from afford.dsl import grammar_text, parse_tree, parser
+from afford.scene.dsl_parser import grammar_text, parse_tree, parser
 from afford.errors import SceneError
-from afford.limits import MAX_FILE_BYTES
-from afford.source import loads_scene
-from afford.tree import Node, Quantity
-from afford.yaml_source import parse_yaml
+from afford.scene.limits import MAX_FILE_BYTES
+from afford.scene.reader import loads_scene
+from afford.scene.spanned_tree import Node, Quantity
+from afford.scene.yaml_reader import parse_yaml
 
 INVALID = sorted((Path(__file__).parent / "dsl_invalid").glob("*.afford"))
 

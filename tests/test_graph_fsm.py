@@ -10,10 +10,10 @@ from hypothesis import HealthCheck, given, settings
 from strategies import scenes
 from transitions import MachineError
 
-from afford.emit import artefacts
-from afford.fsm import compile_supervisor
-from afford.graph import build_graph, facets
-from afford.machine import build_machine
+from afford.compiler.emit import artefacts
+from afford.compiler.supervisor_rules import compile_supervisor
+from afford.compiler.affordance_graph import build_graph, facets
+from afford.spec.machine import build_machine
 
 # (trigger, kind of source, kind of dest): the six kinds of transition the rules give.
 ALLOWED = {
@@ -107,7 +107,7 @@ def test_machine_has_no_auto_transitions_and_refuses_what_the_state_does_not_all
 
 
 def test_kitchen_is_the_papers_figure_6() -> None:
-    from afford.source import load_scene
+    from afford.scene.reader import load_scene
 
     scene = load_scene("scenes/kitchen.yaml")
     g = build_graph(scene)
@@ -128,7 +128,7 @@ def test_kitchen_is_the_papers_figure_6() -> None:
 
 
 def test_funnel_is_resolved_into_the_base_frame() -> None:
-    from afford.source import loads_scene
+    from afford.scene.reader import loads_scene
 
     text = """afford: 1
 scene: s
@@ -152,7 +152,7 @@ objects:
 
 
 def test_same_edge_kind_with_two_labels_keeps_names_unique() -> None:
-    from afford.source import loads_scene
+    from afford.scene.reader import loads_scene
 
     text = """afford: 1
 scene: s

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from afford.errors import SceneError
-from afford.source import loads_scene
+from afford.scene.reader import loads_scene
 
 KITCHEN = Path("scenes/kitchen.yaml").read_text()
 PROFILE = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])

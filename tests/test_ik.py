@@ -382,7 +382,7 @@ def test_last_step_info_reports_status_and_active_bounds():
 
 
 def test_bench_section_reports_the_interface_keys():
-    from afford.bench import ik as bench_ik
+    from afford.bench import ik_timing as bench_ik
 
     result = bench_ik.run(quick=True)
     for key in ("ik_step_us", "pink_step_us", "pink_ratio", "ik_solve", "trac_ik_reference"):

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from afford.intent.models.mincost import MinCost
 from afford.intent.source import ClassifierIntent
 from afford.intent.trigger import Trigger, TriggerParams
-from afford.runtime.intent import IntentSource
+from afford.runtime.geometric_intent import IntentSource
 
 NAMES = ("a", "b", "c", "d")
 

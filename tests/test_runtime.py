@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 import afford
 from afford.errors import InputError
 from afford.runtime import Event, GeometricIntent, IntentSource, Supervisor
-from afford.runtime.machine import parse_spec
+from afford.spec.supervisor_spec import parse_spec
 from afford.errors import DataError
 
 

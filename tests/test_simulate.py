@@ -9,10 +9,10 @@ import pytest
 from afford.cli import cli
 from afford.cli.common import run_guarded
 from afford.errors import DataError
-from afford.simulate import recording
-from afford.simulate.log import COLUMNS
-from afford.simulate.operator_csv import Recording, read_operator, read_skeleton, resample
-from afford.simulate.run import simulate
+from afford.sim import recording
+from afford.sim.replay_log import COLUMNS
+from afford.sim.operator_csv import Recording, read_operator, read_skeleton, resample
+from afford.sim.replay import simulate
 
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
 SKELETON = "scenes/recordings/kitchen_skeleton.csv"

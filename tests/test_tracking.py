@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from afford.tracking import BaseMapping, hand_in_base, torso_frame
+from afford.runtime.tracking import BaseMapping, hand_in_base, torso_frame
 
 angle = st.floats(-math.pi, math.pi)
 coord = st.floats(-3.0, 3.0)

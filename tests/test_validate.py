@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from afford.errors import SceneError
-from afford.source import load_scene, load_scene_with_warnings, loads_scene
+from afford.scene.reader import load_scene, load_scene_with_warnings, loads_scene
 
 INVALID = sorted((Path(__file__).parent / "invalid").glob("*.yaml"))
 SCENES = sorted((Path(__file__).parent.parent / "scenes").glob("*.yaml"))

@@ -9,9 +9,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from strategies import scenes
 
-from afford.model import Funnel, Pose, Robot, Scene, SceneObject, Slot
-from afford.source import load_scene, loads_scene
-from afford.writers import to_afford, to_yaml
+from afford.scene.model import Funnel, Pose, Robot, Scene, SceneObject, Slot
+from afford.scene.reader import load_scene, loads_scene
+from afford.scene.writers import to_afford, to_yaml
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 # lab.yaml has an approach axis that the validator's normalisation moves by one ulp when

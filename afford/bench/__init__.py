@@ -12,10 +12,10 @@ from typing import Callable
 
 # section name -> module; each module has run(quick: bool) -> dict and table(result) -> rows
 SECTIONS = {
-    "compile": "afford.bench.compile",
-    "runtime": "afford.bench.runtime",
-    "ik": "afford.bench.ik",
-    "intent": "afford.bench.intent",
+    "compile": "afford.bench.compile_timing",
+    "runtime": "afford.bench.runtime_timing",
+    "ik": "afford.bench.ik_timing",
+    "intent": "afford.bench.intent_timing",
 }
 
 # keys INTERFACES.md promises, present (null when a section could not run) in every result

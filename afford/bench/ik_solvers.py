@@ -65,7 +65,7 @@ def measure(plugin: str, n: int) -> dict:
         ref = _reference(qp.prep(*args))
         dist = max(dist, float(np.abs(qp.x[:7] - ref).max()))
     us = np.array(times) * 1e6
-    from afford.bench.ik import time_steps
+    from afford.bench.ik_timing import time_steps
 
     track_wall, _ = time_steps(ik, 2000)  # the realistic tick: tracking a slow circle at 100 Hz
     return {"plugin": plugin, "tracking_tick_p50_us": track_wall["p50"], "tracking_tick_p99_us": track_wall["p99"],

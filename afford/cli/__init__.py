@@ -15,15 +15,15 @@ from afford.cli.common import run_guarded
 
 # command name -> "module:attribute" of a click command; one line per command module.
 COMMANDS = {
-    "compile": "afford.cli.compile:compile_command",
-    "check": "afford.cli.compile:check_command",
-    "fmt": "afford.cli.fmt:fmt_command",
-    "schema": "afford.cli.fmt:schema_command",
-    "bench": "afford.cli.bench:bench_command",
-    "viz": "afford.cli.viz:viz_group",
-    "simulate": "afford.cli.simulate:simulate_command",
-    "intent": "afford.cli.intent:intent_group",
-    "experiment": "afford.cli.experiment:experiment_command",
+    "compile": "afford.cli.cmd_compile:compile_command",
+    "check": "afford.cli.cmd_compile:check_command",
+    "fmt": "afford.cli.cmd_fmt:fmt_command",
+    "schema": "afford.cli.cmd_fmt:schema_command",
+    "bench": "afford.cli.cmd_bench:bench_command",
+    "viz": "afford.cli.cmd_viz:viz_group",
+    "simulate": "afford.cli.cmd_simulate:simulate_command",
+    "intent": "afford.cli.cmd_intent:intent_group",
+    "experiment": "afford.cli.cmd_experiment:experiment_command",
 }
 
 HELP = {

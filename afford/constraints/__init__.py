@@ -10,7 +10,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from afford.constraints.base import Constraint, as_pose, complete_frame
+from afford.constraints.constraint_protocol import Constraint, as_pose, complete_frame
 from afford.constraints.funnel import Funnel, alpha_paper, alpha_rim
 from afford.constraints.region import Region
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from afford.constraints.base import complete_frame, mat3, vec3
+from afford.constraints.constraint_protocol import complete_frame, mat3, vec3
 
 LAWS = ("paper", "rim")
 RIM_BAND = 0.2  # the rim law blends α to 1 over the outer 20 % of the radius

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from afford.constraints.base import mat3, vec3
+from afford.constraints.constraint_protocol import mat3, vec3
 
 DEFAULT_LEAVE_MARGIN = 0.10  # [m]: as far as a default funnel's radius
 

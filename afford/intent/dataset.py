@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.errors import DataError
-from afford.limits import MAX_NAME_LENGTH
+from afford.scene.limits import MAX_NAME_LENGTH
 
 MAX_TRIAL_BYTES = 32 << 20  # 32 MiB: an hour at 1 kHz fits
 MAX_SAMPLES = 1_000_000

@@ -1,6 +1,6 @@
 """`ClassifierIntent`: the run-time IntentSource built from a classifier and the trigger.
 
-Implements afford.runtime.intent.IntentSource: `update(t, position, objects, allowed)` is
+Implements afford.runtime.geometric_intent.IntentSource: `update(t, position, objects, allowed)` is
 called once per tick whatever the state; it feeds the hand position to the model's
 predictor, gets probabilities over the objects, and passes them through the trigger (FSM
 filter, threshold with hysteresis, hold, recovery), telling it which targets the hand is

@@ -1,7 +1,7 @@
 """The run time: the supervisor's machine, its events, intention sources, and the tick."""
 
 from afford.runtime.events import Event, Tolerances
-from afford.runtime.intent import GeometricIntent, IntentSource
+from afford.runtime.geometric_intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
 from afford.runtime.supervisor import StepResult, Supervisor
 

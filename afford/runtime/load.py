@@ -15,7 +15,7 @@ def load_spec(source: Any) -> dict:
 
     Args:
         source: a spec dict; a `SupervisorSpec` (anything with `to_dict()`); an
-            `afford.model.Scene`; or a path to a `supervisor.json`, a generated
+            `afford.scene.model.Scene`; or a path to a `supervisor.json`, a generated
             `supervisor.py` (its `SPEC`), or a scene file (`.yaml`, `.yml`, `.afford`).
 
     Raises:
@@ -25,7 +25,7 @@ def load_spec(source: Any) -> dict:
         return dict(source)
     if hasattr(source, "to_dict"):
         return source.to_dict()
-    from afford.model import Scene
+    from afford.scene.model import Scene
 
     if isinstance(source, Scene):
         return _compile(source)

@@ -21,10 +21,10 @@ from transitions import MachineError
 from afford.constraints import Constraint, Funnel, as_pose, from_spec
 from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
-from afford.runtime.intent import GeometricIntent, IntentSource
+from afford.runtime.geometric_intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
-from afford.machine import build_machine
-from afford.runtime.machine import parse_spec
+from afford.spec.machine import build_machine
+from afford.spec.supervisor_spec import parse_spec
 from afford.runtime.result import StepResult
 
 STAGES = ("intent", "fsm", "constraint", "ik")

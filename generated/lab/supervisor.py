@@ -10,13 +10,13 @@ SPEC = json.loads('{\n  "arm": "left",\n  "auto_transitions": false,\n  "format"
 
 def machine(model=None):
     """The supervisor's transitions Machine (auto_transitions off)."""
-    from afford.machine import build_machine
+    from afford import build_machine
 
     return build_machine(SPEC, model)
 
 
 def supervisor(**options):
     """The run-time supervisor (afford.Supervisor) of this scene."""
-    from afford.runtime.supervisor import Supervisor
+    from afford import Supervisor
 
     return Supervisor(SPEC, **options)

@@ -68,5 +68,5 @@ def save_model(model: IntentModel, path: str | Path) -> None:
 
 def shipped_model() -> IntentModel:
     """The default model shipped in afford/data (trained once on simulated layouts)."""
-    text = resources.files("afford").joinpath("data", SHIPPED).read_text(encoding="utf-8")
+    text = resources.files("afford.data").joinpath(SHIPPED).read_text(encoding="utf-8")
     return model_from_dict(json.loads(text), f"afford/data/{SHIPPED}")

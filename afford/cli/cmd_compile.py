@@ -1,0 +1,82 @@
+"""`afford compile` and `afford check`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from afford.cli.common import print_warnings
+from afford.errors import SceneError
+
+
+@click.command("compile")
+@click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
+              help="Output folder (default: generated/<scene name>/).")
+@click.option("--check", is_flag=True, help="Write nothing; fail with a diff if the folder is not what compiling gives.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but warnings and errors.")
+def compile_command(scene: Path, out_dir: Path | None, check: bool, quiet: bool) -> None:
+    """Compile SCENE (.yaml or .afford) into graph.json, graph.dot, supervisor.json and supervisor.py.
+
+    \b
+    Exit codes: 0 compiled (warnings on stderr), 2 invalid scene (errors on stderr,
+    nothing written), 3 with --check when the folder is stale, 1 internal fault.
+    \b
+    Examples:
+      afford compile scenes/kitchen.yaml
+      afford compile scenes/workshop.afford -o /tmp/out
+      afford compile --check scenes/kitchen.yaml
+    """
+    from afford.compiler import pipeline
+
+    result = pipeline.compile_scene(scene, out_dir)
+    print_warnings(result.warnings)
+    if check:
+        pipeline.check(result)
+        if not quiet:
+            click.echo(f"{result.out_dir}: current")
+        return
+    paths = pipeline.write(result)
+    if not quiet:
+        spec = result.spec
+        click.echo(f"{scene}: {len(spec.states)} states, {len(spec.transitions)} transitions -> {result.out_dir}/")
+        for p in paths:
+            click.echo(f"  {p}")
+
+
+@click.command("check")
+@click.argument("scenes", nargs=-1, required=True, type=click.Path(dir_okay=False, path_type=Path))
+def check_command(scenes: tuple[Path, ...]) -> None:
+    """Validate SCENES; write nothing. Every problem of every file is reported.
+
+    \b
+    Exit codes: 0 all valid, 2 any invalid, 1 internal fault.
+    """
+    from afford.scene.reader import load_scene_with_warnings
+
+    failed: list[SceneError] = []
+    for path in scenes:
+        try:
+            scene, warnings = load_scene_with_warnings(path)
+        except SceneError as err:
+            failed.append(err)
+            for d in err.diagnostics:
+                click.echo(str(d), err=True)
+            continue
+        print_warnings(warnings)
+        n = sum(len(o.node_ids()) for o in scene.objects)
+        click.echo(f"{path}: OK ({len(scene.objects)} objects, {n} nodes)")
+    if failed:
+        count = sum(1 for e in failed for d in e.diagnostics if d.severity == "error")
+        raise _Failed(count, len(failed))
+
+
+class _Failed(click.ClickException):
+    exit_code = 2
+
+    def __init__(self, errors: int, files: int):
+        super().__init__(f"{errors} error{'s' if errors != 1 else ''} in {files} file{'s' if files != 1 else ''}")
+
+    def show(self, file=None) -> None:
+        click.echo(self.format_message(), err=True)

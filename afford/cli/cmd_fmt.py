@@ -1,0 +1,51 @@
+"""`afford fmt` and `afford schema`."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import click
+
+
+@click.command("fmt")
+@click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--to", "target", type=click.Choice(["yaml", "afford"]),
+              help="Syntax to print (default: the file's own, normalised).")
+@click.option("-o", "--out", type=click.Path(dir_okay=False, path_type=Path), help="Write to a file instead of stdout.")
+def fmt_command(scene: Path, target: str | None, out: Path | None) -> None:
+    """Print SCENE in YAML or the .afford syntax, without loss.
+
+    Lengths are written in metres and angles in radians; converting back gives an equal
+    scene. Comments are not carried over.
+
+    \b
+    Examples:
+      afford fmt scenes/kitchen.yaml --to afford > kitchen.afford
+      afford fmt scenes/workshop.afford --to yaml
+    """
+    from afford.scene.reader import load_scene
+    from afford.scene.writers import to_afford, to_yaml
+
+    model = load_scene(scene)
+    if target is None:
+        target = "afford" if scene.suffix == ".afford" else "yaml"
+    text = to_afford(model) if target == "afford" else to_yaml(model)
+    if out is None:
+        click.echo(text, nl=False)
+    else:
+        out.write_text(text, encoding="utf-8")
+        click.echo(f"wrote {out}", err=True)
+
+
+@click.command("schema")
+def schema_command() -> None:
+    """Print the JSON Schema of scene format 1 (for editors' completion and checks).
+
+    \b
+    Example (VS Code with the YAML extension):
+      afford schema > .vscode/afford-scene.schema.json
+    """
+    from afford.scene.schema import scene_schema
+
+    click.echo(json.dumps(scene_schema(), indent=2))

@@ -1,0 +1,85 @@
+"""`afford simulate`: replay an operator recording through supervisor, fixtures and IK."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+BAD_ROWS_PRINTED = 20
+
+
+@click.command("simulate")
+@click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--operator", "operator", type=click.Path(dir_okay=False, path_type=Path),
+              help="Operator CSV t,x,y,z,gripper: the hand in the robot base frame [m].")
+@click.option("--skeleton", "skeleton", type=click.Path(dir_okay=False, path_type=Path),
+              help="Skeleton CSV (camera frame): t, ls_*, rs_*, neck_*, torso_*, lhand_*, rhand_* "
+                   "[, gripper]; the torso frame is estimated first.")
+@click.option("--no-fixture", "no_fixture", is_flag=True,
+              help="Run the state machine but pass the operator's reference through.")
+@click.option("--arm", type=click.Choice(["left", "right"]),
+              help="The arm to drive (and, with --skeleton, the hand to follow); default the scene's.")
+@click.option("--offset", nargs=3, type=float, default=None, metavar="X Y Z",
+              help="With --skeleton: torso frame -> robot base offset [m] (default 0.35 0 0).")
+@click.option("--law", type=click.Choice(["paper", "rim"]), default="paper", show_default=True,
+              help="Funnel law: the paper's (eq. 3) or the variant continuous at the rim.")
+@click.option("--intent", "intent", default="geometric", show_default=True, metavar="SOURCE",
+              help="Intention source: 'geometric' (inside an allowed target's funnel and heading "
+                   "in), 'classifier' (the shipped model), or a model file from `afford intent train`.")
+@click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
+              help="The log CSV to write (one row per 10 ms tick).")
+@click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
+def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
+                     arm: str | None, offset: tuple[float, float, float] | None, law: str,
+                     intent: str, out: Path, quiet: bool) -> None:
+    """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
+
+    SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
+    generated supervisor.py). Each tick: intention (geometric default: inside an allowed
+    target's funnel and heading in), supervisor events, the state's fixture, one QP IK
+    step; the log has one row per tick (docs/runtime.md). Rows of the recording that are
+    malformed, non-finite or out of order are reported with their line numbers and
+    skipped; where samples are missing for more than 0.1 s the robot holds.
+
+    \b
+    Exit codes: 0 done, 2 bad input (scene, recording, options), 1 internal fault.
+    \b
+    Examples:
+      afford simulate scenes/kitchen.yaml --operator scenes/recordings/kitchen_operator.csv -o log.csv
+      afford simulate scenes/kitchen.yaml --skeleton scenes/recordings/kitchen_skeleton.csv -o log.csv
+      afford simulate generated/kitchen/supervisor.json --operator rec.csv --no-fixture -o log.csv
+    """
+    from afford.errors import InputError
+    from afford.runtime.load import load_spec
+    from afford.sim.operator_csv import read_operator, read_skeleton
+    from afford.sim.replay import simulate
+    from afford.runtime.tracking import BaseMapping
+
+    if (operator is None) == (skeleton is None):
+        raise click.UsageError("give exactly one of --operator FILE.csv or --skeleton FILE.csv")
+    if offset is not None and skeleton is None:
+        raise click.UsageError("--offset applies to --skeleton only")
+    spec = load_spec(scene)
+    arm = arm or str(spec.get("arm", "left"))
+    if operator is not None:
+        rec = read_operator(operator)
+    else:
+        try:
+            mapping = BaseMapping(offset) if offset is not None else BaseMapping()
+        except ValueError as e:
+            raise InputError(f"--offset: {e}") from None
+        rec = read_skeleton(skeleton, arm=arm, mapping=mapping)
+    for line, msg in rec.bad[:BAD_ROWS_PRINTED]:
+        click.echo(f"{rec.source}:{line}: skipped: {msg}", err=True)
+    if len(rec.bad) > BAD_ROWS_PRINTED:
+        click.echo(f"{rec.source}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
+    source = None
+    if intent != "geometric":
+        from afford.intent.source import ClassifierIntent
+
+        source = ClassifierIntent(None if intent == "classifier" else intent)
+    result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
+                      intent=source, progress=True)
+    if not quiet:
+        click.echo(result.summary())

@@ -1,0 +1,167 @@
+"""The supervisor specification, generated from the affordance graph by the paper's rules.
+
+FREE_MOTION (initial); ACTION(X) per robot -> X edge; FREE_MOTION(X) per X the robot can act
+on; INTERACTION(X, Y) per X -> Y edge with X held. Transitions of six kinds only:
+intend (FREE_MOTION -> ACTION, FREE_MOTION(X) -> INTERACTION), grasp, leave, release, done.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import networkx as nx
+
+from afford.compiler.fixtures import constraint_spec, mat, vec
+from afford.compiler.gcpause import gc_paused
+from afford.compiler.affordance_graph import facets, holdable
+from afford.scene.model import Scene
+
+FREE_MOTION = "FREE_MOTION"
+KINDS = ("free_motion", "action", "holding", "interaction")
+TRIGGERS = ("intend", "grasp", "leave", "release", "done")
+
+
+@dataclass(frozen=True, slots=True)
+class StateSpec:
+    name: str
+    kind: str
+    object: str | None = None
+    target: str | None = None
+    label: str | None = None
+    constraint: dict | None = field(default=None, compare=True, hash=False)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "kind": self.kind, "object": self.object, "target": self.target,
+                "label": self.label, "constraint": self.constraint}
+
+
+@dataclass(frozen=True, slots=True)
+class TransitionSpec:
+    trigger: str
+    source: str
+    dest: str
+    target: str | None = None
+    label: str | None = None
+
+    def to_dict(self) -> dict:
+        d = {"trigger": self.trigger, "source": self.source, "dest": self.dest}
+        if self.trigger == "intend":
+            d["target"] = self.target
+            d["label"] = self.label
+        return d
+
+
+@dataclass(frozen=True, slots=True)
+class SupervisorSpec:
+    """The whole supervisor as data: the shape of supervisor.json (see docs/artefacts.md)."""
+
+    scene: str
+    robot: str
+    arm: str
+    states: tuple[StateSpec, ...]
+    transitions: tuple[TransitionSpec, ...]
+    objects: tuple[dict, ...] = field(default=(), hash=False)
+    initial: str = FREE_MOTION
+    source: str | None = None
+    sha256: str | None = None
+
+    def state(self, name: str) -> StateSpec:
+        for s in self.states:
+            if s.name == name:
+                return s
+        raise KeyError(name)
+
+    def to_dict(self) -> dict:
+        return {
+            "format": 1,
+            "scene": self.scene,
+            "source": self.source,
+            "sha256": self.sha256,
+            "robot": self.robot,
+            "arm": self.arm,
+            "initial": self.initial,
+            "auto_transitions": False,
+            "objects": list(self.objects),
+            "states": [s.to_dict() for s in self.states],
+            "transitions": [t.to_dict() for t in self.transitions],
+        }
+
+
+def _names(kind: str, pairs: list[tuple[str, str | None, str]]) -> list[str]:
+    """State names for (held, target, label) triples; the label joins only where needed."""
+    base = [_base_name(kind, held, target) for held, target, _ in pairs]
+    counts = Counter(base)
+    out = []
+    for name, (_, _, label) in zip(base, pairs):
+        out.append(name if counts[name] == 1 else f"{name[:-1]}:{label})")
+    return out
+
+
+def _base_name(kind: str, held: str | None, target: str | None) -> str:
+    if kind == "action":
+        return f"ACTION({target})"
+    if kind == "holding":
+        return f"FREE_MOTION({held})"
+    return f"INTERACTION({held}, {target})"
+
+
+def compile_supervisor(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
+    """Generate the supervisor specification of a scene from its affordance graph."""
+    with gc_paused():
+        return _compile(graph, scene)
+
+
+def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
+    by_id = {f.id: f for f in facets(scene)}
+    poses = {obj.name: obj.pose for obj in scene.objects}
+    robot = scene.robot.name
+    states = [StateSpec(FREE_MOTION, "free_motion")]
+    transitions: list[TransitionSpec] = []
+
+    fixtures: dict[tuple[str, str], dict] = {}  # many states share a target's slot: resolve once
+
+    def fixture(target: str, label: str) -> dict:
+        key = (target, label)
+        if key not in fixtures:
+            facet = by_id[target]
+            slot = facet.slot(label)
+            assert slot is not None, key
+            fixtures[key] = constraint_spec(target, label, slot.constraint, poses[facet.object])
+        return fixtures[key]
+
+    robot_edges = [(None, v, k) for _, v, k in graph.out_edges(robot, keys=True)]
+    for name, (_, x, label) in zip(_names("action", robot_edges), robot_edges):
+        states.append(StateSpec(name, "action", None, x, label, fixture(x, label)))
+        transitions.append(TransitionSpec("intend", FREE_MOTION, name, x, label))
+    held = holdable(scene, graph)
+    holding = {x: _base_name("holding", x, None) for x in held}
+    action_names = {s.target: [] for s in states if s.kind == "action"}
+    for s in states[1:]:
+        action_names[s.target].append(s.name)
+    for x in held:
+        states.append(StateSpec(holding[x], "holding", x))
+        for a in action_names[x]:
+            transitions.append(TransitionSpec("grasp", a, holding[x]))
+            transitions.append(TransitionSpec("leave", a, FREE_MOTION))
+        transitions.append(TransitionSpec("release", holding[x], FREE_MOTION))
+    for x in held:
+        edges = [(x, y, k) for _, y, k in graph.out_edges(x, keys=True)]
+        for name, (_, y, label) in zip(_names("interaction", edges), edges):
+            states.append(StateSpec(name, "interaction", x, y, label, fixture(y, label)))
+            transitions.append(TransitionSpec("intend", holding[x], name, y, label))
+            transitions.append(TransitionSpec("done", name, holding[x]))
+    objects = tuple(
+        {"id": f.id, "object": f.object, "state": f.state, "position": vec(poses[f.object].position),
+         "rotation": mat(poses[f.object].rotation())}
+        for f in by_id.values()
+    )
+    transitions = _ordered(states, transitions)
+    return SupervisorSpec(scene.name, robot, scene.robot.arm, tuple(states), tuple(transitions), objects,
+                          source=scene.source, sha256=scene.sha256)
+
+
+def _ordered(states: list[StateSpec], transitions: list[TransitionSpec]) -> list[TransitionSpec]:
+    """Transitions grouped by source state in state order, so a reader sees each state's exits together."""
+    rank = {s.name: i for i, s in enumerate(states)}
+    return sorted(transitions, key=lambda t: rank[t.source])  # stable: keeps rule order within a state

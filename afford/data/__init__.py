@@ -1,0 +1,38 @@
+"""Files shipped inside the package, found wherever afford is installed.
+
+The trained intention model lives here; the paper's kitchen scene and its operator
+recordings are the repository's `scenes/` folder, shipped as the package `afford.scenes`
+(pyproject.toml maps it), so a wheel run from any folder has them.
+"""
+
+from __future__ import annotations
+
+from importlib.resources import files
+from pathlib import Path
+
+KITCHEN = "kitchen.yaml"
+_CHECKOUT_SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+def _scenes() -> Path:
+    # An installed wheel has afford.scenes; an editable install or a checkout has only the
+    # repository's scenes/ beside the package (setuptools' editable finder maps top-level names).
+    try:
+        return Path(str(files("afford.scenes")))
+    except ModuleNotFoundError:
+        return _CHECKOUT_SCENES
+
+
+def data_file(name: str) -> Path:
+    """A file of `afford/data/` (the shipped intention model)."""
+    return Path(str(files("afford.data").joinpath(name)))
+
+
+def bundled_scene(name: str = KITCHEN) -> Path:
+    """A scene of the repository's `scenes/` folder, as installed."""
+    return _scenes() / name
+
+
+def bundled_recording(name: str) -> Path:
+    """An operator or skeleton recording of `scenes/recordings/`, as installed."""
+    return _scenes() / "recordings" / name

@@ -1,0 +1,92 @@
+"""Reading scene files: pick the front end by suffix, bound the size, then validate."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from afford.errors import Diagnostic, SceneError, Span
+from afford.compiler.gcpause import gc_paused
+from afford.scene.limits import MAX_FILE_BYTES
+from afford.scene.model import Scene
+from afford.scene.spanned_tree import Node
+
+YAML_SUFFIXES = (".yaml", ".yml")
+DSL_SUFFIXES = (".afford",)
+
+
+def read_text(path: str | Path) -> tuple[str, str]:
+    """The file's text and its sha256; SceneError if unreadable, too large or not UTF-8."""
+    name = str(path)
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise SceneError([Diagnostic(Span(name, 1, 1), f"file is {size} bytes; a scene may be at most {MAX_FILE_BYTES} bytes")])
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise SceneError([Diagnostic(None, f"{name}: no such file")]) from None
+    except IsADirectoryError:
+        raise SceneError([Diagnostic(None, f"{name}: is a folder, not a scene file")]) from None
+    except OSError as err:
+        raise SceneError([Diagnostic(None, f"{name}: cannot read ({err.strerror})")]) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise SceneError([Diagnostic(Span(name, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data[: err.start].count(b"\n") + 1
+        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        raise SceneError([Diagnostic(Span(name, line, col), "not UTF-8 text; save the scene as UTF-8")]) from None
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    return text, hashlib.sha256(data).hexdigest()
+
+
+def parse_text(text: str, filename: str) -> Node:
+    """Text -> spanned tree by the file name's suffix (YAML unless it ends in .afford)."""
+    if filename.endswith(DSL_SUFFIXES):
+        from afford.scene.dsl_parser import parse_tree
+
+        return parse_tree(text, filename)
+    from afford.scene.yaml_reader import parse_yaml
+
+    return parse_yaml(text, filename)
+
+
+def read_tree(path: str | Path) -> Node:
+    text, _ = read_text(path)
+    return parse_text(text, str(path))
+
+
+def check_suffix(path: str | Path) -> None:
+    name = str(path)
+    if not name.endswith(YAML_SUFFIXES + DSL_SUFFIXES):
+        raise SceneError([Diagnostic(None, f"{name}: unknown scene file type; use .yaml, .yml or .afford")])
+
+
+def load_scene_with_warnings(path: str | Path) -> tuple[Scene, list[Diagnostic]]:
+    """Parse and validate a scene file; return the model and the warnings."""
+    from afford.scene.validate import build_scene
+
+    check_suffix(path)
+    text, digest = read_text(path)
+    with gc_paused():
+        tree = parse_text(text, str(path))
+        return build_scene(tree, source=str(path), sha256=digest)
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Parse and validate a scene file (YAML or .afford). Raises SceneError with every problem."""
+    return load_scene_with_warnings(path)[0]
+
+
+def loads_scene(text: str, filename: str = "<string>") -> tuple[Scene, list[Diagnostic]]:
+    """Parse and validate scene text; the file name's suffix picks the front end."""
+    from afford.scene.validate import build_scene
+
+    if len(text.encode("utf-8")) > MAX_FILE_BYTES:
+        raise SceneError([Diagnostic(Span(filename, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
+    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    with gc_paused():
+        return build_scene(parse_text(text, filename), source=filename, sha256=digest)

@@ -1,0 +1,209 @@
+"""The validated model -> scene text: `to_afford` (the DSL) and `to_yaml`, for `afford fmt`.
+
+Both writers are deterministic and lossless: the text re-reads to a model equal to the one
+written. They write SI units (metres, radians; the model has resolved any `units`), floats
+by `repr` so they round-trip exactly, and only what differs from the defaults, except
+that a slot with an all-default funnel stays `approach` (it differs from a bare slot).
+Names are data: each is checked to be an identifier before it is written, so no name can
+change the structure of the text.
+"""
+
+from __future__ import annotations
+
+import re
+
+import yaml
+
+from afford.scene.model import DEFAULT_AXIS, DEFAULT_DEPTH, DEFAULT_POINT, DEFAULT_RADIUS, Pose, Scene, SceneObject, Slot
+
+_IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}\Z")
+_INDENT = "  "
+
+
+def _name(value: str) -> str:
+    """The name itself, after checking it cannot be read as anything but one name."""
+    if not isinstance(value, str) or not _IDENT.match(value):
+        raise ValueError(f"not an identifier, cannot be written: {value!r}")
+    return value
+
+
+def _number(x: float) -> int | float:
+    """An int for integral values (easier to read, re-reads equal), else the float itself."""
+    x = float(x)
+    if x.is_integer() and abs(x) < 1e15:
+        return int(x)  # -0.0 becomes 0, which compares equal
+    return x
+
+
+def _num(x: float) -> str:
+    return repr(_number(x))
+
+
+def _vec(v) -> str:
+    return "(" + ", ".join(_num(x) for x in v) + ")"
+
+
+def _labels(labels) -> str:
+    return "[" + ", ".join(_name(s) for s in labels) + "]"
+
+
+def _funnel_fields(f) -> list[tuple[str, object]]:
+    """The funnel's (field, value) pairs that differ from the defaults, in format order."""
+    out: list[tuple[str, object]] = []
+    if tuple(f.point) != DEFAULT_POINT:
+        out.append(("point", f.point))
+    if tuple(f.axis) != DEFAULT_AXIS:
+        out.append(("axis", f.axis))
+    if f.radius != DEFAULT_RADIUS:
+        out.append(("radius", f.radius))
+    if f.depth != DEFAULT_DEPTH:
+        out.append(("depth", f.depth))
+    return out
+
+
+# -- the DSL -----------------------------------------------------------------------------
+
+
+def _slot_line(slot: Slot) -> str:
+    text = f"slot {_name(slot.label)}"
+    if slot.region is not None:
+        text += f" region center {_vec(slot.region.center)} size {_vec(slot.region.size)}"
+    elif slot.approach is not None:
+        text += " approach"
+        for key, value in _funnel_fields(slot.approach):
+            text += f" {key} {_vec(value) if isinstance(value, tuple) else _num(value)}"
+    return text
+
+
+def _body_lines(actions, slots) -> list[str]:
+    lines = [f"actions {_labels(actions)}"] if actions else []
+    return lines + [_slot_line(s) for s in slots]
+
+
+def _pose_text(pose: Pose) -> str:
+    if pose == Pose():
+        return ""
+    text = f" at {_vec(pose.position)}"
+    if pose.rpy is not None:
+        text += f" rpy {_vec(pose.rpy)}"
+    if pose.quaternion is not None:
+        text += f" quaternion {_vec(pose.quaternion)}"
+    return text
+
+
+def _object_dsl(obj: SceneObject) -> list[str]:
+    lines = _body_lines(obj.actions, obj.slots)
+    if obj.states:
+        lines.append(f"initial {_name(obj.initial)}")
+        for state in obj.states:
+            inner = _body_lines(state.actions, state.slots)
+            head = f"state {_name(state.name)}"
+            if len(inner) <= 1:
+                lines.append(f"{head} {{ {inner[0]} }}" if inner else f"{head} {{}}")
+            else:
+                lines += [f"{head} {{"] + [_INDENT + line for line in inner] + ["}"]
+    head = f"object {_name(obj.name)}{_pose_text(obj.pose)}"
+    if not lines:
+        return [f"{head} {{}}"]
+    return [f"{head} {{"] + [_INDENT + line for line in lines] + ["}"]
+
+
+def to_afford(scene: Scene) -> str:
+    """The scene in the textual DSL (`*.afford`), lengths in metres and angles in radians."""
+    robot = scene.robot
+    arm = f"arm {_name(robot.arm)}  " if robot.arm != "left" else ""
+    lines = [
+        f"afford {int(scene.version)}",
+        f"scene {_name(scene.name)}",
+        "",
+        f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)} }}",
+    ]
+    for obj in scene.objects:
+        lines.append("")
+        lines += _object_dsl(obj)
+    return "\n".join(lines) + "\n"
+
+
+# -- YAML --------------------------------------------------------------------------------
+
+
+class _FlowList(list):
+    """A list written inline: `[0.8, 0.25, -0.05]`."""
+
+
+class _FlowMap(dict):
+    """A mapping written inline: `{position: [0, 0, 1]}`."""
+
+
+class _Dumper(yaml.SafeDumper):
+    """Safe dumper that indents block lists under their key, as SCENE-FORMAT.md does."""
+
+    def increase_indent(self, flow: bool = False, indentless: bool = False):
+        return super().increase_indent(flow, False)
+
+
+_Dumper.add_representer(
+    _FlowList, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", list(v), flow_style=True)
+)
+_Dumper.add_representer(
+    _FlowMap, lambda d, v: d.represent_mapping("tag:yaml.org,2002:map", dict(v), flow_style=True)
+)
+
+
+def _fvec(v) -> _FlowList:
+    return _FlowList(_number(x) for x in v)
+
+
+def _slot_yaml(slot: Slot):
+    if slot.region is not None:
+        return {"name": _name(slot.label), "region": _FlowMap(center=_fvec(slot.region.center), size=_fvec(slot.region.size))}
+    if slot.approach is not None:
+        fields = {k: (_fvec(v) if isinstance(v, tuple) else _number(v)) for k, v in _funnel_fields(slot.approach)}
+        return {"name": _name(slot.label), "approach": _FlowMap(fields)}
+    return _name(slot.label)
+
+
+def _facet_yaml(actions, slots) -> dict:
+    out: dict = {}
+    if actions:
+        out["actions"] = _FlowList(_name(a) for a in actions)
+    if slots:
+        items = [_slot_yaml(s) for s in slots]
+        out["slots"] = _FlowList(items) if all(isinstance(i, str) for i in items) else items
+    return out
+
+
+def _inline_if_simple(fields: dict) -> dict:
+    """A state's fields inline (`closed: {slots: [unlock]}`) unless a slot needs a block."""
+    return _FlowMap(fields) if all(isinstance(v, _FlowList) for v in fields.values()) else fields
+
+
+def _object_yaml(obj: SceneObject) -> dict:
+    out: dict = {"name": _name(obj.name)}
+    if obj.pose != Pose():
+        pose = _FlowMap(position=_fvec(obj.pose.position))
+        if obj.pose.rpy is not None:
+            pose["rpy"] = _fvec(obj.pose.rpy)
+        if obj.pose.quaternion is not None:
+            pose["quaternion"] = _fvec(obj.pose.quaternion)
+        out["pose"] = pose
+    out.update(_facet_yaml(obj.actions, obj.slots))
+    if obj.states:
+        out["initial"] = _name(obj.initial)
+        out["states"] = {_name(s.name): _inline_if_simple(_facet_yaml(s.actions, s.slots)) for s in obj.states}
+    return out
+
+
+def to_yaml(scene: Scene) -> str:
+    """The scene as plain block YAML, in the key order of SCENE-FORMAT.md's example."""
+    robot: dict = {"name": _name(scene.robot.name)}
+    if scene.robot.arm != "left":
+        robot["arm"] = _name(scene.robot.arm)
+    robot["actions"] = _FlowList(_name(a) for a in scene.robot.actions)
+    doc = {
+        "afford": int(scene.version),
+        "scene": _name(scene.name),
+        "robot": robot,
+        "objects": [_object_yaml(o) for o in scene.objects],
+    }
+    return yaml.dump(doc, Dumper=_Dumper, sort_keys=False, default_flow_style=False, allow_unicode=False, width=100)

@@ -1,0 +1,164 @@
+"""The replay: operator stream -> supervisor (intention, events, fixtures) -> IK -> log.
+
+The robot is a kinematic Baxter arm: the joint command is the next joint state, as in
+Baxter's joint position mode at 100 Hz. The simulated world moves a held object with the
+gripper and puts it down where the gripper let it go, so later fixtures on it follow it.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from afford.runtime.supervisor import Supervisor
+from afford.sim.replay_log import LogWriter
+from afford.sim.operator_csv import Recording, Stream, resample
+
+GAP = np.full(3, math.nan)
+BAD_ROWS_SHOWN = 5
+
+
+@dataclass(frozen=True, eq=False)
+class SimResult:
+    """What a replay did.
+
+    Attributes:
+        scene: the scene's name; arm the arm driven; fixtures whether they were on.
+        ticks: control ticks run; duration [s].
+        entered: (time [s], state) of each state entered, the initial one first.
+        events: (time [s], event text) of every event, refused ones marked `!`.
+        err_median, err_p95, err_max: |ee − constrained reference| over ticks not held [m].
+        limit_violations: ticks whose command broke a joint position or speed limit.
+        holds: ticks that held the last command (gaps and unsafe IK outputs); gaps the
+            tracking-gap ticks among them; refused the events the states refused.
+        bad: (line, message) of the recording's skipped rows; source its file.
+        log: the log file written, or None.
+        trace: per-tick arrays (t, ref, cref, ee, q, state index) when asked for.
+    """
+
+    scene: str
+    arm: str
+    fixtures: bool
+    ticks: int
+    duration: float
+    entered: tuple[tuple[float, str], ...]
+    events: tuple[tuple[float, str], ...]
+    err_median: float
+    err_p95: float
+    err_max: float
+    limit_violations: int
+    holds: int
+    gaps: int
+    refused: int
+    bad: tuple[tuple[int, str], ...] = ()
+    source: str = ""
+    log: str | None = None
+    trace: dict[str, Any] | None = field(default=None, repr=False)
+
+    def summary(self) -> str:
+        """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
+        out = [f"scene {self.scene}, {self.arm} arm, fixtures {'on' if self.fixtures else 'off'}: "
+               f"{self.ticks} ticks, {self.duration:.2f} s"
+               + (f" from {self.source}" if self.source else "")]
+        out.append("states entered:")
+        out += [f"  {t:7.2f} s  {s}" for t, s in self.entered]
+        out.append(f"tracking error |ee - cref|: median {self.err_median * 1e3:.2f} mm, "
+                   f"p95 {self.err_p95 * 1e3:.2f} mm, max {self.err_max * 1e3:.2f} mm")
+        out.append(f"joint limit or speed violations: {self.limit_violations}")
+        out.append(f"held ticks: {self.holds} ({self.gaps} in tracking gaps); "
+                   f"refused events: {self.refused}")
+        if self.bad:
+            out.append(f"bad rows skipped: {len(self.bad)} (lines "
+                       + ", ".join(str(line) for line, _ in self.bad[:BAD_ROWS_SHOWN])
+                       + (", ..." if len(self.bad) > BAD_ROWS_SHOWN else "") + ")")
+        if self.log:
+            out.append(f"log: {self.log}")
+        return "\n".join(out)
+
+
+def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool = True,
+             arm: str | None = None, log: str | Path | None = None, ik: Any = None,
+             intent: Any = None, dt: float = 0.01, max_gap: float = 0.1, law: str = "paper",
+             move_objects: bool = True, keep_trace: bool = False, progress: bool = False,
+             supervisor: Supervisor | None = None) -> SimResult:
+    """Replay an operator recording on a kinematic Baxter.
+
+    Args:
+        scene_or_spec: a scene path or Scene, a spec dict, or compiled artefacts' path.
+        samples: a Recording (resampled to dt here) or an already resampled Stream.
+        fixtures: False passes the operator's reference through (the machine still runs).
+        arm: "left" or "right"; default the scene's.
+        log: the CSV log to write, or None.
+        ik, intent: passed to the Supervisor (default: Baxter's ArmIK, the geometric intent).
+        dt: control period [s]; max_gap: longest hole between samples that is interpolated [s].
+        law: the funnel law ("paper" or "rim").
+        move_objects: move a held object with the gripper and put it down where released.
+        keep_trace: keep per-tick arrays in `SimResult.trace`.
+        progress: report progress on stderr (only when it is a terminal).
+        supervisor: an existing Supervisor to use instead of building one (it is reset).
+    """
+    stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap)
+    sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
+                                   fixtures=fixtures, dt=dt, law=law)
+    sup.reset()
+    lower, upper, vmax = sup.ik.lower, sup.ik.upper, sup.ik.vmax
+    n = len(stream.t)
+    errs, events, violations, gaps = [], [], 0, 0
+    names = {name: i for i, name in enumerate(sup.spec.states)}
+    trace = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
+    if trace is not None:
+        trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
+                     gripper=stream.gripper.copy(), states=list(sup.spec.states))
+    writer = LogWriter(log) if log is not None else None
+    show = progress and sys.stderr.isatty()
+    try:
+        q_prev = sup.q.copy()
+        for k in range(n):
+            t, g = float(stream.t[k]), float(stream.gripper[k])
+            held = sup.spec.states[sup.state].object
+            offset = sup.held_offset.copy()
+            if stream.valid[k]:
+                r = sup.step(t, stream.x[k], g)
+            else:
+                gaps += 1
+                r = sup.step(t, GAP, g)
+            if move_objects and held and sup.spec.states[sup.state].object is None:
+                sup.update_poses({held: r.ee - offset})  # put down where it was let go
+            dq = np.abs(r.q - q_prev)
+            qd_max = float(dq.max()) / dt
+            qd_frac = float((dq / (vmax * dt)).max())
+            if (np.any(r.q < lower - 1e-9) or np.any(r.q > upper + 1e-9)
+                    or qd_frac > 1.0 + 1e-6):
+                violations += 1
+            q_prev = r.q
+            err = float(np.linalg.norm(r.ee - r.constrained))
+            if not r.hold:
+                errs.append(err)
+            events += [(t, str(e)) for e in r.events if e.trigger != "gap"]
+            if writer is not None:
+                writer.write(t, r, g, err, qd_max, qd_frac)
+            if trace is not None:
+                trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
+                trace["q"][k], trace["state"][k] = r.q, names[r.state]
+            if show and k % max(1, n // 20) == 0:
+                print(f"\rsimulating {100 * k // n:3d} %", end="", file=sys.stderr, flush=True)
+    finally:
+        if writer is not None:
+            writer.close()
+        if show:
+            print("\r" + " " * 20 + "\r", end="", file=sys.stderr, flush=True)
+    e = np.array(errs) if errs else np.zeros(1)
+    return SimResult(
+        scene=sup.spec.scene, arm=sup.arm, fixtures=sup.fixtures, ticks=n,
+        duration=float(stream.t[-1] - stream.t[0]) if n else 0.0,
+        entered=tuple(sup.entered), events=tuple(events),
+        err_median=float(np.median(e)), err_p95=float(np.percentile(e, 95)),
+        err_max=float(e.max()), limit_violations=violations, holds=sup.holds, gaps=gaps,
+        refused=sup.refused, bad=getattr(samples, "bad", ()), source=getattr(samples, "source", ""),
+        log=None if log is None else str(log), trace=trace,
+    )
