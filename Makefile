@@ -13,15 +13,15 @@ $(BIN)/python:
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 
-$(STAMP): $(BIN)/python pyproject.toml setup.py
+$(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/pip install -q -e .
 	@touch $@
 
-$(STAMP_TEST): $(BIN)/python pyproject.toml setup.py
+$(STAMP_TEST): $(BIN)/python pyproject.toml
 	$(BIN)/pip install -q -e '.[test]'
 	@touch $@ $(STAMP)
 
-$(STAMP_BENCH): $(BIN)/python pyproject.toml setup.py
+$(STAMP_BENCH): $(BIN)/python pyproject.toml
 	$(BIN)/pip install -q -e '.[bench]'
 	@touch $@ $(STAMP)
 
