@@ -21,7 +21,7 @@ _EXPORTS = {
     "load_scene_with_warnings": "afford.scene.reader",
     "build_graph": "afford.compiler.affordance_graph",
     "compile_supervisor": "afford.compiler.supervisor_rules",
-    "SupervisorSpec": "afford.compiler.supervisor_rules",
+    "SupervisorSpec": "afford.spec.supervisor_spec",
     "compile_scene": "afford.compiler.pipeline",
     "artefacts": "afford.compiler.emit",
     "graph_json": "afford.compiler.emit",

@@ -93,10 +93,13 @@ def test_kitchen_sequence_with_the_geometric_intent(kitchen):
 
 def test_constraint_acts_in_action_states_only(kitchen):
     sup = Supervisor(kitchen, ik=PointIK())
-    for r in map(lambda s: s, run(sup, kitchen_task())[0]):
-        kind = sup.spec.states[r.state].kind
-        if kind in ("free_motion", "holding"):
-            assert np.array_equal(r.constrained, r.reference)
+    shaped = {"free_motion": 0, "holding": 0, "action": 0, "interaction": 0}
+    for r in run(sup, kitchen_task())[0]:
+        shaped[sup.spec.kind_of(r.state)] += not np.array_equal(r.constrained, r.reference)
+    # the "only": free motion passes the reference through untouched...
+    assert shaped["free_motion"] == 0 and shaped["holding"] == 0
+    # ...and the funnel does shape it (the task enters ACTION(lid) off its axis)
+    assert shaped["action"] > 0
 
 
 def test_no_fixture_runs_the_machine_but_passes_the_reference(kitchen):

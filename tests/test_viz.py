@@ -19,7 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from afford.errors import InputError
-from afford.viz import FSM_FORMATS, GRAPH_FORMATS, export_fsm, export_graph, samples
+import viz_samples as samples
+from afford.viz import FSM_FORMATS, GRAPH_FORMATS, export_fsm, export_graph
 from afford.viz.escape import dot_quote, mermaid_text
 from afford.viz.fsm_layout import fsm_diagram
 from afford.viz.geometry import measure
@@ -61,7 +62,7 @@ def hostile_spec() -> dict:
 
 
 GRAPHS = {"kitchen": samples.kitchen, "lock": samples.lock_scene, "twenty": samples.twenty, "hostile": hostile_graph}
-SPECS = {"kitchen": samples.kitchen_spec, "lock": lambda: samples.make_spec(samples.lock_scene()),
+SPECS = {"kitchen": samples.kitchen_spec, "lock": samples.lock_spec,
          "thirty": samples.thirty_spec, "hostile": hostile_spec}
 
 

@@ -7,7 +7,7 @@ import json
 import networkx as nx
 
 from afford import __version__
-from afford.compiler.supervisor_rules import SupervisorSpec
+from afford.spec.supervisor_spec import SupervisorSpec
 from afford.compiler.gcpause import gc_paused
 from afford.scene.model import Scene
 

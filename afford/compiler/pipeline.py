@@ -10,7 +10,8 @@ from pathlib import Path
 
 from afford.compiler.emit import ARTEFACTS, artefacts
 from afford.errors import CheckFailed, Diagnostic
-from afford.compiler.supervisor_rules import SupervisorSpec, compile_supervisor
+from afford.compiler.supervisor_rules import compile_supervisor
+from afford.spec.supervisor_spec import SupervisorSpec
 from afford.compiler.affordance_graph import build_graph
 from afford.scene.model import Scene
 from afford.scene.reader import load_scene_with_warnings

@@ -8,7 +8,6 @@ intend (FREE_MOTION -> ACTION, FREE_MOTION(X) -> INTERACTION), grasp, leave, rel
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
 
 import networkx as nx
 
@@ -16,76 +15,7 @@ from afford.compiler.fixtures import constraint_spec, mat, vec
 from afford.compiler.gcpause import gc_paused
 from afford.compiler.affordance_graph import facets, holdable
 from afford.scene.model import Scene
-
-FREE_MOTION = "FREE_MOTION"
-KINDS = ("free_motion", "action", "holding", "interaction")
-TRIGGERS = ("intend", "grasp", "leave", "release", "done")
-
-
-@dataclass(frozen=True, slots=True)
-class StateSpec:
-    name: str
-    kind: str
-    object: str | None = None
-    target: str | None = None
-    label: str | None = None
-    constraint: dict | None = field(default=None, compare=True, hash=False)
-
-    def to_dict(self) -> dict:
-        return {"name": self.name, "kind": self.kind, "object": self.object, "target": self.target,
-                "label": self.label, "constraint": self.constraint}
-
-
-@dataclass(frozen=True, slots=True)
-class TransitionSpec:
-    trigger: str
-    source: str
-    dest: str
-    target: str | None = None
-    label: str | None = None
-
-    def to_dict(self) -> dict:
-        d = {"trigger": self.trigger, "source": self.source, "dest": self.dest}
-        if self.trigger == "intend":
-            d["target"] = self.target
-            d["label"] = self.label
-        return d
-
-
-@dataclass(frozen=True, slots=True)
-class SupervisorSpec:
-    """The whole supervisor as data: the shape of supervisor.json (see docs/artefacts.md)."""
-
-    scene: str
-    robot: str
-    arm: str
-    states: tuple[StateSpec, ...]
-    transitions: tuple[TransitionSpec, ...]
-    objects: tuple[dict, ...] = field(default=(), hash=False)
-    initial: str = FREE_MOTION
-    source: str | None = None
-    sha256: str | None = None
-
-    def state(self, name: str) -> StateSpec:
-        for s in self.states:
-            if s.name == name:
-                return s
-        raise KeyError(name)
-
-    def to_dict(self) -> dict:
-        return {
-            "format": 1,
-            "scene": self.scene,
-            "source": self.source,
-            "sha256": self.sha256,
-            "robot": self.robot,
-            "arm": self.arm,
-            "initial": self.initial,
-            "auto_transitions": False,
-            "objects": list(self.objects),
-            "states": [s.to_dict() for s in self.states],
-            "transitions": [t.to_dict() for t in self.transitions],
-        }
+from afford.spec.supervisor_spec import FREE_MOTION, StateSpec, SupervisorSpec, TransitionSpec
 
 
 def _names(kind: str, pairs: list[tuple[str, str | None, str]]) -> list[str]:

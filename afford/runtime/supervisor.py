@@ -77,7 +77,7 @@ class Supervisor:
             self._nominal[str(o["id"])] = pose
         self._base: dict[str, Constraint] = {
             name: from_spec(s.constraint, law=law)
-            for name, s in self.spec.states.items() if s.constraint is not None
+            for name, s in self.spec.by_name.items() if s.constraint is not None
         }
         self._allowed = {n: frozenset(v) for n, v in self.spec.intents.items()}
         self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
@@ -128,7 +128,7 @@ class Supervisor:
 
     def _effective(self, name: str) -> Constraint | None:
         c = self._placed.get(name)
-        if c is not None and self.spec.states[name].kind == "interaction":
+        if c is not None and self.spec.by_name[name].kind == "interaction":
             # The controlled point is the held object's frame origin: the fixture acts on
             # (gripper - held_offset), i.e. it is translated by held_offset for the gripper.
             c = c.shifted(self.held_offset)
@@ -228,12 +228,12 @@ class Supervisor:
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
-        kind = self.spec.states[self.state].kind
+        kind = self.spec.by_name[self.state].kind
         ev = self.detector.detect(kind, self._current, x, self.ee, closed, self._was_closed)
         if ev is None and want is not None:
             if want in allowed:
                 ev = Event("intend", want)
-            elif want != self.spec.states[self.state].target:
+            elif want != self.spec.by_name[self.state].target:
                 self.refused += 1
                 return (Event("intend", want, "not allowed in " + self.state, applied=False),)
         if ev is None:
@@ -250,7 +250,7 @@ class Supervisor:
         if not ok:
             self.refused += 1
             return Event(ev.trigger, ev.target, ev.reason or "not allowed in " + before, False)
-        info = self.spec.states[self.state]
+        info = self.spec.by_name[self.state]
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]
         elif ev.trigger == "release":

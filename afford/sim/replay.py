@@ -109,25 +109,25 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     lower, upper, vmax = sup.ik.lower, sup.ik.upper, sup.ik.vmax
     n = len(stream.t)
     errs, events, violations, gaps = [], [], 0, 0
-    names = {name: i for i, name in enumerate(sup.spec.states)}
+    names = {name: i for i, name in enumerate(sup.spec.by_name)}
     trace = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
     if trace is not None:
         trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
-                     gripper=stream.gripper.copy(), states=list(sup.spec.states))
+                     gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
     writer = LogWriter(log) if log is not None else None
     show = progress and sys.stderr.isatty()
     try:
         q_prev = sup.q.copy()
         for k in range(n):
             t, g = float(stream.t[k]), float(stream.gripper[k])
-            held = sup.spec.states[sup.state].object
+            held = sup.spec.by_name[sup.state].object
             offset = sup.held_offset.copy()
             if stream.valid[k]:
                 r = sup.step(t, stream.x[k], g)
             else:
                 gaps += 1
                 r = sup.step(t, GAP, g)
-            if move_objects and held and sup.spec.states[sup.state].object is None:
+            if move_objects and held and sup.spec.by_name[sup.state].object is None:
                 sup.update_poses({held: r.ee - offset})  # put down where it was let go
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt

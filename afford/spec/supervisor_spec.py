@@ -1,61 +1,138 @@
-"""The supervisor's state machine, built from the compiled specification's data only.
+"""The supervisor specification: one type, built by the compiler, loaded and checked by the run time.
 
-The spec is the dict of docs/artefacts.md (`supervisor.json`, `SupervisorSpec.to_dict()`, or
-a generated module's `SPEC`). `parse_spec` checks it and indexes it for the tick; the Machine
-itself is `afford.spec.machine.build_machine`'s, the one the generated modules use too.
+`SupervisorSpec` is the content of `supervisor.json` (docs/artefacts.md). The compiler builds
+it from the affordance graph (`afford.compiler.supervisor_rules`); the run time, the
+experiment and the diagrams read it back with `SupervisorSpec.from_dict`, which checks every
+field, and then ask it questions (`kind_of`, `target_of`, `intents`), never parse state names.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Mapping
 
 from afford.errors import DataError
 
+FREE_MOTION = "FREE_MOTION"
 KINDS = ("free_motion", "action", "holding", "interaction")
 TRIGGERS = ("intend", "grasp", "leave", "release", "done")
 
 
-@dataclass(frozen=True)
-class StateInfo:
-    """One supervisor state: its name, kind, held object, target node, label, constraint dict."""
+@dataclass(frozen=True, slots=True)
+class StateSpec:
+    """One state: its name, kind, held object node, target node, affordance label, fixture dict."""
 
     name: str
     kind: str
-    object: str | None
-    target: str | None
-    label: str | None
-    constraint: Mapping[str, Any] | None
+    object: str | None = None
+    target: str | None = None
+    label: str | None = None
+    constraint: Mapping[str, Any] | None = field(default=None, compare=True, hash=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "kind": self.kind, "object": self.object, "target": self.target,
+                "label": self.label, "constraint": None if self.constraint is None else dict(self.constraint)}
+
+
+@dataclass(frozen=True, slots=True)
+class TransitionSpec:
+    """One transition; `target` and `label` only for `intend`."""
+
+    trigger: str
+    source: str
+    dest: str
+    target: str | None = None
+    label: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"trigger": self.trigger, "source": self.source, "dest": self.dest}
+        if self.trigger == "intend":
+            d["target"] = self.target
+            d["label"] = self.label
+        return d
 
 
 @dataclass(frozen=True)
-class MachineSpec:
-    """The checked content of a spec dict, with the tables the run time looks up per tick.
-
-    Attributes:
-        states: name -> StateInfo, in file order.
-        transitions: (trigger, source, dest, target) tuples, in file order.
-        initial: the initial state's name.
-        triggers: state name -> the triggers it allows.
-        intents: state name -> {target node: destination state}, first in file order.
-    """
+class SupervisorSpec:
+    """The whole supervisor as data: the shape of supervisor.json (see docs/artefacts.md)."""
 
     scene: str
+    robot: str
     arm: str
-    initial: str
-    states: Mapping[str, StateInfo]
-    transitions: tuple[tuple[str, str, str, str | None], ...]
-    triggers: Mapping[str, frozenset[str]]
-    intents: Mapping[str, Mapping[str, str]]
-    objects: tuple[Mapping[str, Any], ...]
+    states: tuple[StateSpec, ...]
+    transitions: tuple[TransitionSpec, ...]
+    objects: tuple[Mapping[str, Any], ...] = field(default=(), hash=False)
+    initial: str = FREE_MOTION
+    source: str | None = None
+    sha256: str | None = None
+
+    @cached_property
+    def by_name(self) -> Mapping[str, StateSpec]:
+        """State name -> state, in file order."""
+        return {s.name: s for s in self.states}
+
+    def state(self, name: str) -> StateSpec:
+        return self.by_name[name]
+
+    def kind_of(self, name: str) -> str:
+        return self.by_name[name].kind
+
+    def target_of(self, name: str) -> str | None:
+        return self.by_name[name].target
+
+    @cached_property
+    def triggers(self) -> Mapping[str, frozenset[str]]:
+        """State name -> the triggers it allows."""
+        out: dict[str, set[str]] = {s.name: set() for s in self.states}
+        for t in self.transitions:
+            out[t.source].add(t.trigger)
+        return {k: frozenset(v) for k, v in out.items()}
+
+    @cached_property
+    def intents(self) -> Mapping[str, Mapping[str, str]]:
+        """State name -> {target node: destination state}; the first in file order wins."""
+        out: dict[str, dict[str, str]] = {s.name: {} for s in self.states}
+        for t in self.transitions:
+            if t.trigger == "intend" and t.target is not None:
+                out[t.source].setdefault(t.target, t.dest)
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": 1,
+            "scene": self.scene,
+            "source": self.source,
+            "sha256": self.sha256,
+            "robot": self.robot,
+            "arm": self.arm,
+            "initial": self.initial,
+            "auto_transitions": False,
+            "objects": [dict(o) for o in self.objects],
+            "states": [s.to_dict() for s in self.states],
+            "transitions": [t.to_dict() for t in self.transitions],
+        }
+
+    @classmethod
+    def from_dict(cls, spec: Mapping[str, Any], source: str | None = None) -> SupervisorSpec:
+        """Check a spec dict (supervisor.json, a generated module's SPEC) and build the spec.
+
+        Raises:
+            DataError: a missing or wrong field, an unknown state, kind or trigger.
+        """
+        return _from_dict(spec, source)
 
 
-def parse_spec(spec: Mapping[str, Any], source: str | None = None) -> MachineSpec:
-    """Check a spec dict and index it.
+def parse_spec(spec: Mapping[str, Any], source: str | None = None) -> SupervisorSpec:
+    """`SupervisorSpec.from_dict`, the name the run time has used."""
+    return _from_dict(spec, source)
 
-    Raises:
-        DataError: a missing or wrong field, an unknown state, kind or trigger.
-    """
+
+def _opt_str(v: Any) -> str | None:
+    return None if v is None else str(v)
+
+
+def _from_dict(spec: Mapping[str, Any], source: str | None) -> SupervisorSpec:
     def bad(msg: str) -> DataError:
         return DataError(f"supervisor spec: {msg}", file=source)
 
@@ -63,44 +140,40 @@ def parse_spec(spec: Mapping[str, Any], source: str | None = None) -> MachineSpe
         raise bad("expected a JSON object")
     if spec.get("format", 1) != 1:
         raise bad(f"format {spec.get('format')!r} is not supported (expected 1)")
-    states: dict[str, StateInfo] = {}
+    states: list[StateSpec] = []
+    names: set[str] = set()
     for s in spec.get("states") or ():
         try:
-            info = StateInfo(str(s["name"]), str(s["kind"]), s.get("object"), s.get("target"),
-                             s.get("label"), s.get("constraint"))
-        except (KeyError, TypeError) as e:
+            info = StateSpec(str(s["name"]), str(s["kind"]), _opt_str(s.get("object")),
+                             _opt_str(s.get("target")), _opt_str(s.get("label")), s.get("constraint"))
+        except (KeyError, TypeError, AttributeError) as e:
             raise bad(f"a state lacks {e}") from None
         if info.kind not in KINDS:
             raise bad(f"state {info.name!r} has unknown kind {info.kind!r}")
-        if info.name in states:
+        if info.name in names:
             raise bad(f"state {info.name!r} is defined twice")
-        states[info.name] = info
+        names.add(info.name)
+        states.append(info)
     initial = spec.get("initial")
-    if initial not in states:
+    if initial not in names:
         raise bad(f"initial state {initial!r} is not among the states")
-    transitions = []
-    triggers: dict[str, set[str]] = {n: set() for n in states}
-    intents: dict[str, dict[str, str]] = {n: {} for n in states}
+    transitions: list[TransitionSpec] = []
     for tr in spec.get("transitions") or ():
         try:
             trig, src, dst, tgt = str(tr["trigger"]), tr["source"], tr["dest"], tr.get("target")
-        except (KeyError, TypeError) as e:
+        except (KeyError, TypeError, AttributeError) as e:
             raise bad(f"a transition lacks {e}") from None
         if trig not in TRIGGERS:
             raise bad(f"unknown trigger {trig!r}")
         for name in (src, dst):
-            if name not in states:
+            if name not in names:
                 raise bad(f"transition {trig!r} names unknown state {name!r}")
-        if trig == "intend":
-            if tgt is None:
-                raise bad(f"intend transition {src!r} -> {dst!r} has no target")
-            intents[src].setdefault(str(tgt), dst)  # the first in file order wins
-        transitions.append((trig, src, dst, None if tgt is None else str(tgt)))
-        triggers[src].add(trig)
-    return MachineSpec(
-        scene=str(spec.get("scene", "")), arm=str(spec.get("arm", "left")), initial=initial,
-        states=states, transitions=tuple(transitions),
-        triggers={k: frozenset(v) for k, v in triggers.items()},
-        intents={k: dict(v) for k, v in intents.items()},
-        objects=tuple(spec.get("objects") or ()),
+        if trig == "intend" and tgt is None:
+            raise bad(f"intend transition {src!r} -> {dst!r} has no target")
+        label = tr.get("label") if trig == "intend" else None
+        transitions.append(TransitionSpec(trig, str(src), str(dst), _opt_str(tgt), _opt_str(label)))
+    return SupervisorSpec(
+        scene=str(spec.get("scene", "")), robot=str(spec.get("robot", "")), arm=str(spec.get("arm", "left")),
+        states=tuple(states), transitions=tuple(transitions), objects=tuple(spec.get("objects") or ()),
+        initial=str(initial), source=_opt_str(spec.get("source")), sha256=_opt_str(spec.get("sha256")),
     )

@@ -19,6 +19,7 @@ import numpy as np
 
 from afford.data import bundled_scene
 from afford.errors import InputError
+from afford.spec.supervisor_spec import SupervisorSpec
 from afford.sim.experiment import figures, intent_study, protocol, stats
 from afford.sim.experiment.params import ExperimentParams
 from afford.sim.experiment.progress import Progress
@@ -43,7 +44,7 @@ def _round(v):
     return v
 
 
-def _condition_summary(rs) -> dict:
+def _condition_summary(rs, spec: SupervisorSpec) -> dict:
     return {"task_time_s": stats.describe([r.time for r in rs]),
             "success_rate": float(np.mean([r.success for r in rs])),
             "final_error_m": stats.describe([r.lateral for r in rs]),
@@ -52,27 +53,33 @@ def _condition_summary(rs) -> dict:
             "trials_with_exit": int(sum(r.exits > 0 for r in rs)),
             "corrections_mean": float(np.mean([r.corrections for r in rs])),
             "grasp_applied": int(sum(r.grasped for r in rs)),
-            "time_in_wrong_action_s": float(np.mean([_wrong_time(r) for r in rs])),
-            "wrong_first": int(sum(_wrong_first(r) for r in rs)),
-            "engaged_s": stats.describe([_engaged(r) for r in rs])}
+            "time_in_wrong_action_s": float(np.mean([_wrong_time(r, spec) for r in rs])),
+            "wrong_first": int(sum(_wrong_first(r, spec) for r in rs)),
+            "engaged_s": stats.describe([_engaged(r, spec) for r in rs])}
 
 
-def _engaged(r) -> float:
+def _action_target(spec: SupervisorSpec, name: str) -> str | None:
+    """The target of an ACTION state; None for a state of another kind."""
+    return spec.target_of(name) if spec.kind_of(name) == "action" else None
+
+
+def _engaged(r, spec: SupervisorSpec) -> float:
     """When the task's ACTION state was first entered [s] (the trial's end if never)."""
-    return next((t for t, name in r.entered if name == f"ACTION({protocol.TASK_TARGET})"), r.time)
+    return next((t for t, name in r.entered if _action_target(spec, name) == protocol.TASK_TARGET), r.time)
 
 
-def _wrong_first(r) -> bool:
+def _wrong_first(r, spec: SupervisorSpec) -> bool:
     """The first ACTION state entered was another target's than the task's."""
-    first = next((name for _, name in r.entered if name.startswith("ACTION(")), None)
-    return first is not None and first != f"ACTION({protocol.TASK_TARGET})"
+    first = next((target for _, name in r.entered if (target := _action_target(spec, name)) is not None), None)
+    return first is not None and first != protocol.TASK_TARGET
 
 
-def _wrong_time(r) -> float:
+def _wrong_time(r, spec: SupervisorSpec) -> float:
     """Time spent in ACTION states of another target than the task's [s]."""
-    total, entered = 0.0, list(r.entered) + [(r.time, "")]
+    total, entered = 0.0, list(r.entered) + [(r.time, None)]
     for (t0, name), (t1, _) in zip(entered, entered[1:]):
-        if name.startswith("ACTION(") and name != f"ACTION({protocol.TASK_TARGET})":
+        target = _action_target(spec, name)
+        if target is not None and target != protocol.TASK_TARGET:
             total += t1 - t0
     return total
 
@@ -135,7 +142,8 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
         figs = _figures(out, scene, spec, study, results, rows, params)
     finally:
         bar.close()
-    summary = _summary(seed, n, quick, scene, study, results, rows, params, figs)
+    summary = _summary(seed, n, quick, scene, study, results, rows, params, figs,
+                       SupervisorSpec.from_dict(spec))
     summary["geometry"] = _round(_geometry(spec, others[0] if others else None))
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     from afford.sim.experiment.experiment_report import write_report
@@ -169,7 +177,7 @@ def _figures(out, scene, spec, study, results, rows, params) -> list[str]:
     return [p.name for p in paths]
 
 
-def _summary(seed, n, quick, scene, study, results, rows, params, figs) -> dict:
+def _summary(seed, n, quick, scene, study, results, rows, params, figs, typed: SupervisorSpec) -> dict:
     fix, nof = results["fixture"], results["no_fixture"]
     t = lambda rs: [r.time for r in rs]  # noqa: E731
     paper = study["models"]["paper"]
@@ -193,7 +201,7 @@ def _summary(seed, n, quick, scene, study, results, rows, params, figs) -> dict:
         "success_rate": {"fixture": float(np.mean([r.success for r in fix])),
                          "no_fixture": float(np.mean([r.success for r in nof]))},
         "time_near_s": {k: stats.describe(v) for k, v in near.items()},
-        "conditions": {k: _condition_summary(rs) for k, rs in results.items()},
+        "conditions": {k: _condition_summary(rs, typed) for k, rs in results.items()},
         "intent": {"trajectories": study["trajectories"], "segments": study["segments"],
                    "segments_per_trajectory": study["segments_per_trajectory"],
                    "folds": study["folds"], "model": "paper",
