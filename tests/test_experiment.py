@@ -195,8 +195,17 @@ def test_report_and_figures(quick_run):
     out, report = quick_run
     text = report.read_text()
     s = json.loads((out / "summary.json").read_text())
-    assert report.name == "report.md" and "6 s" in text and "93" in text
-    assert f"{s['task_time_s']['fixture']['mean']:.2f} s" in text
+    assert report.name == "report.md"
+    # each row of the results table shows this run's computed figures in its last column
+    rows = {line.split("|")[1].strip(): line.split("|")[-2].strip() for line in text.splitlines()
+            if line.startswith("| ") and line.count("|") == 4}
+    T, it = s["task_time_s"], s["intent"]
+    assert rows["task time without fixture, mean (median)"] == (
+        f"{T['no_fixture']['mean']:.2f} s ({T['no_fixture']['median']:.2f} s)")
+    assert rows["task time with fixture, mean (median)"] == f"{T['fixture']['mean']:.2f} s ({T['fixture']['median']:.2f} s)"
+    assert rows["intention segments"] == str(it["segments"])
+    assert rows["intention accuracy, paper's network"].startswith(f"{100 * it['accuracy']:.1f} %")
+    assert rows["success rate without / with"].startswith(f"{100 * s['success_rate']['no_fixture']:.1f} %")
     for name in s["figures"]:
         p = out / name
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size < 200_000

@@ -168,3 +168,32 @@ objects:
     names = [s.name for s in compile_supervisor(build_graph(scene), scene).states]
     assert names == ["FREE_MOTION", "ACTION(cup:grasp)", "ACTION(cup:pinch)", "FREE_MOTION(cup)",
                      "INTERACTION(cup, bowl:pour)", "INTERACTION(cup, bowl:tip)"]
+
+
+def test_the_same_bytes_whatever_the_hash_seed(tmp_path) -> None:
+    """Set and dict orders that follow str hashes would differ between processes: compile and
+    draw each shipped scene under three hash seeds and compare every byte."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("import sys, afford, pathlib\n"
+            "from afford.compiler.pipeline import compile_scene\n"
+            "out = pathlib.Path(sys.argv[1]); out.mkdir()\n"
+            "for s in sorted(p for p in pathlib.Path('scenes').iterdir() if p.suffix in ('.yaml', '.afford')):\n"
+            "    r = compile_scene(s)\n"
+            "    files = dict(r.files)\n"
+            "    files['fsm.svg'] = afford.export_fsm(r.spec.to_dict(), 'svg').decode()\n"
+            "    files['graph.svg'] = afford.export_graph(afford.build_graph(r.scene), 'svg').decode()\n"
+            "    for name, text in files.items():\n"
+            "        (out / f'{s.stem}-{name}').write_text(text)\n")
+    outs = []
+    for seed in ("0", "1", "12345"):
+        out = tmp_path / f"seed{seed}"
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        done = subprocess.run([sys.executable, "-c", code, str(out)], env=env, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        outs.append({p.name: p.read_bytes() for p in sorted(Path(out).iterdir())})
+    assert len(outs[0]) >= 4 * 6
+    assert outs[0] == outs[1] == outs[2]
