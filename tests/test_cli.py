@@ -109,3 +109,25 @@ def test_console_script_from_another_folder(tmp_path: Path) -> None:
     assert (tmp_path / "out" / "supervisor.py").exists()
     res = subprocess.run([exe, "check", "nope.yaml"], cwd=tmp_path, capture_output=True, text=True)
     assert res.returncode == 2 and "Traceback" not in res.stderr
+
+
+@pytest.mark.parametrize("args, suggestion", [(["compil"], "'compile'"), (["viz", "grph"], "'graph'"),
+                                              (["intent", "evl"], "'eval'"), (["simulate", "--operater", "x"], "--operator")])
+def test_a_misspelt_command_or_option_gets_the_nearest_names(args, suggestion):
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        code = run_guarded(cli, args)
+    assert code == 2 and suggestion in err.getvalue()
+
+
+def test_every_closing_error_line_has_one_form(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("afford: 1\nscene: x\n")
+    for args in (["check", str(bad)], ["compile", str(bad), "-o", str(tmp_path / "o")]):
+        out = subprocess.run([sys.executable, "-m", "afford", *args], capture_output=True, text=True)
+        assert out.returncode == 2
+        assert out.stderr.splitlines()[-1] == "2 errors in 1 file; nothing written"
+        assert all(line.startswith(str(bad) + ":1:1: ") for line in out.stderr.splitlines()[:-1])

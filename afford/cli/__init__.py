@@ -11,7 +11,7 @@ import sys
 
 import click
 
-from afford.cli.common import run_guarded
+from afford.cli.common import SuggestingGroup, run_guarded
 
 # command name -> "module:attribute" of a click command; one line per command module.
 COMMANDS = {
@@ -39,7 +39,7 @@ HELP = {
 }
 
 
-class LazyGroup(click.Group):
+class LazyGroup(SuggestingGroup):
     def list_commands(self, ctx: click.Context) -> list[str]:
         return list(COMMANDS)
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from afford.cli.common import print_warnings
+from afford.cli.common import count_line, print_warnings
 from afford.errors import SceneError
 
 
@@ -76,7 +76,10 @@ class _Failed(click.ClickException):
     exit_code = 2
 
     def __init__(self, errors: int, files: int):
-        super().__init__(f"{errors} error{'s' if errors != 1 else ''} in {files} file{'s' if files != 1 else ''}")
+        super().__init__(count_line(errors, files))
+
+    def show(self, file=None) -> None:  # the plain closing line, not click's "Error: "
+        click.echo(self.message, err=True)
 
     def show(self, file=None) -> None:
         click.echo(self.format_message(), err=True)

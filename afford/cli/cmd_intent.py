@@ -8,6 +8,8 @@ from pathlib import Path
 
 import click
 
+from afford.cli.common import SuggestingGroup
+
 from afford.errors import InputError
 
 
@@ -33,7 +35,7 @@ def _objects(value: str):
     return parts[0] if len(parts) == 1 else (parts[0], parts[1])
 
 
-@click.group("intent")
+@click.group("intent", cls=SuggestingGroup)
 def intent_group() -> None:
     """Make datasets, train and evaluate intention classifiers.
 

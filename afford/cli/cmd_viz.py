@@ -7,6 +7,8 @@ from pathlib import Path
 
 import click
 
+from afford.cli.common import SuggestingGroup
+
 from afford.viz import FSM_FORMATS, GRAPH_FORMATS, TEXT_FORMATS
 
 SUFFIXES = {
@@ -57,7 +59,7 @@ def _options(valid: tuple[str, ...]):
     return wrap
 
 
-@click.group("viz")
+@click.group("viz", cls=SuggestingGroup)
 def viz_group() -> None:
     """Export the affordance graph or the supervisor FSM as a picture or as data.
 

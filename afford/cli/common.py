@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import sys
 import traceback
 
@@ -10,6 +11,26 @@ import click
 from afford.errors import AffordError, CheckFailed, InputError, SceneError
 
 EXIT_OK, EXIT_FAULT, EXIT_INPUT, EXIT_STALE = 0, 1, 2, 3
+
+
+def count_line(errors: int, files: int, written: bool = False) -> str:
+    """The closing line of a run that found errors: the same words for every command."""
+    line = f"{errors} error{'s' if errors != 1 else ''} in {files} file{'s' if files != 1 else ''}"
+    return line if written else f"{line}; nothing written"
+
+
+class SuggestingGroup(click.Group):
+    """A click group that answers a misspelt subcommand with the nearest names."""
+
+    def resolve_command(self, ctx: click.Context, args: list[str]):  # type: ignore[override]
+        name = args[0] if args else None
+        if name is not None and not name.startswith("-") and self.get_command(ctx, name) is None:
+            known = self.list_commands(ctx)
+            close = difflib.get_close_matches(name, known, n=3, cutoff=0.5)
+            hint = (f"did you mean {' or '.join(repr(c) for c in close)}?" if close
+                    else f"the commands are {', '.join(known)}")
+            ctx.fail(f"No such command {name!r}; {hint}")
+        return super().resolve_command(ctx, args)
 
 
 def print_warnings(diagnostics) -> None:
@@ -33,13 +54,13 @@ def run_guarded(cli: click.Command, argv: list[str] | None) -> int:
         for d in e.diagnostics:
             click.echo(str(d), err=True)
         n = sum(1 for d in e.diagnostics if d.severity == "error")
-        click.echo(f"{n} error{'s' if n != 1 else ''}; nothing written", err=True)
+        click.echo(count_line(n, 1), err=True)
         return EXIT_INPUT
     except CheckFailed as e:
         click.echo(str(e), err=True)
         return EXIT_STALE
     except InputError as e:
-        click.echo(f"error: {e}", err=True)
+        click.echo(str(e), err=True)
         return EXIT_INPUT
     except BrokenPipeError:
         return EXIT_OK

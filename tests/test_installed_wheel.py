@@ -1,0 +1,98 @@
+"""The wheel, installed into a fresh venv, runs the main jobs from a folder outside the checkout.
+
+This is what a new user does: `pip install afford-*.whl`, then the commands of the README from
+wherever they are. Everything the commands need (grammar, shipped model, the kitchen scene and
+its recordings) must come from the installed package, never from the repository.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import venv
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+pytestmark = pytest.mark.slow
+
+
+def _packages_in_tree() -> set[str]:
+    return {str(p.parent.relative_to(ROOT)).replace(os.sep, ".") for p in (ROOT / "afford").rglob("*.py")
+            if "__pycache__" not in p.parts}
+
+
+def test_every_code_folder_is_a_listed_package() -> None:
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    missing = _packages_in_tree() - listed
+    assert not missing, f"folders of code not in pyproject.toml's packages: {sorted(missing)}"
+    for pkg in _packages_in_tree():
+        assert (ROOT / pkg.replace(".", os.sep) / "__init__.py").is_file(), f"{pkg} has no __init__.py"
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A fresh venv with the wheel (and its dependencies) installed; returns its bin folder."""
+    base = tmp_path_factory.mktemp("wheel")
+    wheels = base / "wheels"
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-w", str(wheels), str(ROOT)],
+                           capture_output=True, text=True, cwd=base)
+    assert build.returncode == 0, build.stderr
+    assert "warning" not in build.stderr.lower().replace("location 'file", ""), build.stderr
+    wheel = next(wheels.glob("afford-*.whl"))
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for data in ("afford/grammar/afford.lark", "afford/data/intent_default.json", "afford/scenes/kitchen.yaml",
+                 "afford/scenes/recordings/kitchen_operator.csv", "afford/sim/__init__.py"):
+        assert data in names, data
+    assert not any(n.startswith(("tests/", "generated/")) for n in names)
+    env_dir = base / "venv"
+    venv.create(env_dir, with_pip=True)
+    bin_dir = env_dir / "bin"
+    install = subprocess.run([str(bin_dir / "python"), "-m", "pip", "install", "-q", str(wheel)],
+                             capture_output=True, text=True, cwd=base)
+    assert install.returncode == 0, install.stderr
+    return bin_dir
+
+
+def _run(bin_dir: Path, cwd: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env["MPLBACKEND"] = "Agg"
+    out = subprocess.run([str(bin_dir / "afford"), *args], cwd=cwd, env=env, capture_output=True, text=True,
+                         timeout=timeout)
+    assert out.returncode == 0, f"afford {' '.join(args)}:\n{out.stdout}\n{out.stderr}"
+    assert "Traceback" not in out.stderr
+    return out
+
+
+def test_the_installed_commands_run_from_another_folder(installed: Path, tmp_path: Path) -> None:
+    work = tmp_path / "elsewhere"
+    work.mkdir()
+    (work / "afford").mkdir()  # a folder named like the package must not shadow it
+    shutil.copy(ROOT / "scenes" / "kitchen.yaml", work / "kitchen.yaml")
+    shutil.copy(ROOT / "scenes" / "recordings" / "kitchen_operator.csv", work / "op.csv")
+
+    _run(installed, work, "compile", "kitchen.yaml", "-o", "out")
+    assert json.loads((work / "out" / "supervisor.json").read_text())["initial"] == "FREE_MOTION"
+    _run(installed, work, "simulate", "kitchen.yaml", "--operator", "op.csv", "-o", "log.csv")
+    assert (work / "log.csv").read_text().count("\n") > 100
+    _run(installed, work, "intent", "dataset", "--layouts", "3", "--trials", "3", "-o", "data")
+    ev = json.loads(_run(installed, work, "intent", "eval", "default", "data", "--json").stdout)
+    assert 0.0 <= ev["accuracy"] <= 1.0
+    _run(installed, work, "experiment", "--quick", "-o", "exp")
+    assert (work / "exp" / "summary.json").is_file()
+    bench = json.loads(_run(installed, work, "bench", "--quick", "--json", "--only", "compile", "--only",
+                            "runtime").stdout)
+    assert bench["tick_us"]["p50"] > 0
+    # the module form too, with the package-named folder in the working directory
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    out = subprocess.run([str(installed / "python"), "-m", "afford", "intent", "eval", "default", "data"],
+                         cwd=work, env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
