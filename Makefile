@@ -6,22 +6,30 @@ STAMP := $(VENV)/.installed
 STAMP_TEST := $(VENV)/.installed-test
 STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
+SHELL := /bin/bash
 
 .PHONY: demo test quick generated check-generated bench clean
 
 $(BIN)/python:
+	@echo "== creating $(VENV) (a Python virtual environment for afford)"
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 
+# pip's own progress is hidden (-q); these lines say what is happening and for how long
 $(STAMP): $(BIN)/python pyproject.toml
-	$(BIN)/pip install -q -e .
+	@echo "== installing afford and its dependencies into $(VENV): numpy, networkx, transitions, lark,"
+	@echo "   CasADi, pinocchio with Baxter's model, scikit-learn, matplotlib (about 2 minutes the first time)"
+	@SECONDS=0; $(BIN)/pip install -q -e . && echo "   installed in $${SECONDS} s"
 	@touch $@
 
 $(STAMP_TEST): $(BIN)/python pyproject.toml
-	$(BIN)/pip install -q -e '.[test]'
+	@echo "== installing afford with its test tools into $(VENV): pytest, hypothesis, jsonschema, mypy, ruff"
+	@echo "   (about 2 minutes the first time)"
+	@SECONDS=0; $(BIN)/pip install -q -e '.[test]' && echo "   installed in $${SECONDS} s"
 	@touch $@ $(STAMP)
 
 $(STAMP_BENCH): $(BIN)/python pyproject.toml
+	@echo "== installing the bench extra into $(VENV): pink and daqp, to compare the IK step with"
 	$(BIN)/pip install -q -e '.[bench]'
 	@touch $@ $(STAMP)
 
