@@ -1,5 +1,5 @@
 """The paper's experiment (section V) on a simulated operator in closed loop.
 
-`run.run_experiment(out_dir, ...)` runs it end to end; docs/experiment.md describes the
+`trials.run_experiment(out_dir, ...)` runs it end to end; docs/experiment.md describes the
 operator model, the protocol and the results.
 """
