@@ -91,7 +91,7 @@ def test_the_log_is_complete_and_finite(kitchen_run):
     with open(log, newline="") as f:
         rows = list(csv.DictReader(f))
     assert list(rows[0]) == COLUMNS and len(rows) == result.ticks
-    numeric = [c for c in COLUMNS if c not in ("state", "intent", "event")]
+    numeric = [c for c in COLUMNS if c not in ("state", "intent", "event", "why", "probs")]
     assert all(math.isfinite(float(r[c])) for r in rows for c in numeric)
     assert {r["state"] for r in rows} == set(TASK)
     events = [r["event"] for r in rows if r["event"]]

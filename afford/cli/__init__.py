@@ -24,6 +24,8 @@ COMMANDS = {
     "simulate": "afford.cli.simulate:simulate_command",
     "intent": "afford.cli.intent:intent_group",
     "experiment": "afford.cli.experiment:experiment_command",
+    "view": "afford.cli.view:view_command",
+    "plot": "afford.cli.plot:plot_command",
 }
 
 HELP = {
@@ -36,6 +38,8 @@ HELP = {
     "intent": "Make datasets, train and evaluate intention classifiers.",
     "experiment": "Reproduce the paper's experiment on the simulated operator.",
     "bench": "Measure compile, tick, IK and intention timings.",
+    "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
+    "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
 }
 
 

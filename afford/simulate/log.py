@@ -3,8 +3,10 @@
 Columns: t, state, ref_x..z (operator reference), cref_x..z (constrained reference), ee_x..z
 (end effector after IK), q0..q6 (joint command), intent, and beyond the contract: gripper,
 event (this tick's events, `!` marking a refused one, `;`-separated), hold (1 when the tick
-held the last command), err (|ee − cref| [m]), qd_max (largest joint speed [rad/s]) and
-qd_frac (largest joint speed over its limit). A non-finite number is never written.
+held the last command), err (|ee − cref| [m]), qd_max (largest joint speed [rad/s]),
+qd_frac (largest joint speed over its limit), why (the events' reasons, in the order of
+`event`) and probs (the intention source's probabilities, `lid=0.700;pot=0.100`, empty for a
+source without them, such as the geometric default). A non-finite number is never written.
 """
 
 from __future__ import annotations
@@ -12,13 +14,14 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
+from typing import Mapping
 
 from afford.errors import AffordError, DataError
 
 COLUMNS = (
     ["t", "state", "ref_x", "ref_y", "ref_z", "cref_x", "cref_y", "cref_z", "ee_x", "ee_y", "ee_z"]
     + [f"q{i}" for i in range(7)]
-    + ["intent", "gripper", "event", "hold", "err", "qd_max", "qd_frac"]
+    + ["intent", "gripper", "event", "hold", "err", "qd_max", "qd_frac", "why", "probs"]
 )
 
 
@@ -42,12 +45,16 @@ class LogWriter:
         self._w.writerow(COLUMNS)
         self.rows = 0
 
-    def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float) -> None:
-        """One tick: r is the tick's StepResult."""
+    def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float,
+              probs: Mapping[str, float] | None = None) -> None:
+        """One tick: r is the tick's StepResult; probs the intention probabilities, if any."""
         row = [_num(t, 4), r.state]
         row += [_num(v, 6) for v in (*r.reference, *r.constrained, *r.ee, *r.q)]
         row += [r.intent or "", _num(gripper, 3), ";".join(str(e) for e in r.events),
-                "1" if r.hold else "0", _num(err, 6), _num(qd_max, 4), _num(qd_frac, 4)]
+                "1" if r.hold else "0", _num(err, 6), _num(qd_max, 4), _num(qd_frac, 4),
+                ";".join(e.reason.replace(";", ",") for e in r.events),
+                ";".join(f"{k}={min(1.0, max(0.0, v)):.3f}" for k, v in sorted((probs or {}).items())
+                         if math.isfinite(v))]
         self._w.writerow(row)
         self.rows += 1
 

@@ -141,7 +141,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                 errs.append(err)
             events += [(t, str(e)) for e in r.events if e.trigger != "gap"]
             if writer is not None:
-                writer.write(t, r, g, err, qd_max, qd_frac)
+                writer.write(t, r, g, err, qd_max, qd_frac, getattr(sup.intent_source, "probs", None))
             if trace is not None:
                 trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]

@@ -1,0 +1,79 @@
+"""`afford view`: the 3D browser viewer of a scene, a simulate log's replay, or an export."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+
+@click.command("view")
+@click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--log", "log", type=click.Path(dir_okay=False, path_type=Path),
+              help="A log from `afford simulate` to replay (timeline slider, play, speed).")
+@click.option("--port", type=click.IntRange(1, 65535), default=8080, show_default=True,
+              help="The port on the loopback address (the next free one if taken).")
+@click.option("--export", "export", type=click.Path(dir_okay=False, path_type=Path),
+              help="Write the replay to FILE.html (a page that opens in any browser) or "
+                   "FILE.viser (viser's recording) and exit.")
+@click.option("--fps", type=click.FloatRange(1, 60), default=20.0, show_default=True,
+              help="With --export: frames per second recorded.")
+@click.option("--no-robot", "no_robot", is_flag=True, help="Do not draw Baxter's meshes.")
+def view_command(scene: Path, log: Path | None, port: int, export: Path | None, fps: float,
+                 no_robot: bool) -> None:
+    """Show SCENE in the browser: Baxter, the objects, every fixture, and with --log a replay.
+
+    Open the printed address in a browser. The panel shows the supervisor's state machine
+    with the current state, the intention probabilities, the objects and the last events.
+    Ctrl-C stops the viewer. SCENE is a scene file (.yaml, .afford).
+
+    \b
+    Exit codes: 0 done, 2 bad input (scene, log, options), 1 internal fault.
+    \b
+    Examples:
+      afford simulate scenes/kitchen.yaml --operator scenes/recordings/kitchen_operator.csv -o log.csv
+      afford view scenes/kitchen.yaml --log log.csv
+      afford view scenes/kitchen.yaml --log log.csv --export kitchen.html
+    """
+    import time
+
+    from afford.runtime.load import load_spec
+    from afford.viewer.app import Replay, Viewer, scene_shapes
+    from afford.viewer.log_track import read_log
+    from afford.viewer.world import Frame, World
+
+    spec = load_spec(scene)
+    world = World(spec)
+    shapes, base = scene_shapes(scene)
+    track = read_log(log) if log is not None else None
+    if track is not None:
+        unknown = sorted(set(track.state) - set(world.states))
+        if unknown:
+            raise click.BadParameter(f"{log}: states {', '.join(unknown)} are not in {scene}; "
+                                     "give the scene the log was made with", param_hint="--log")
+    if export is not None and track is None:
+        raise click.UsageError("--export records a replay: give --log LOG.csv too")
+    viewer = Viewer(world, f"{world.spec.scene}" + (f" · {log.name}" if log else ""), shapes,
+                    base, world.spec.arm, not no_robot, port=port)
+    try:
+        if track is None:
+            from afford.ik.arm import MIRROR, Q_NEUTRAL_LEFT
+
+            q = Q_NEUTRAL_LEFT * (1.0 if world.spec.arm == "left" else MIRROR)
+            p = {n: v[:3, 3] for n, v in world.nominal.items()}
+            zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else [0, 0, 0]
+            viewer.show(Frame(0.0, world.spec.initial, zero, zero, zero, q, objects=p))
+        frames = world.frames(track) if track is not None else []
+        if export is not None:
+            from afford.viewer.export import export_replay
+
+            n = export_replay(viewer, frames, export, fps)
+            click.echo(f"wrote {export} ({n / 1e6:.1f} MB, {len(frames)} ticks at {fps:g} fps)")
+            return
+        if frames:
+            Replay(viewer, frames).start()
+        click.echo(f"viewer at {viewer.url} (Ctrl-C stops it)", err=False)
+        while True:
+            time.sleep(3600)
+    finally:
+        viewer.stop()

@@ -1,0 +1,225 @@
+"""The viewer: a viser server with the 3D scene and the panel, in replay or in live mode.
+
+Replay (`Replay`) shows a simulate log with a timeline slider, play/pause and speed. Live
+(`LiveView`) shows a running Supervisor: `publish` only stores the tick (no drawing, no
+locks, no allocation beyond one tuple), and the viewer's own thread draws the latest tick
+at most `rate` times a second, so the 100 Hz control loop never waits for a browser.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from afford.viewer.panel import Panel
+from afford.viewer.scene_view import TRAIL, SceneView
+from afford.viewer.world import Frame, World
+
+HOST = "127.0.0.1"  # loopback only: the viewer is for the operator's own machine
+SPEEDS = ("0.25", "0.5", "1", "2", "4")
+CAMERA = ((1.75, -1.05, 0.85), (0.45, 0.1, 0.0))  # (position, look-at) [m, base]
+
+
+class Viewer:
+    """A viser server showing one scene.
+
+    Args:
+        world: the scene's World; title: a line for the panel.
+        shapes: object name -> scene shape (or None); base_dir: the scene file's folder.
+        arm: the teleoperated arm; robot: draw Baxter's meshes.
+        host, port: where the server listens (loopback by default; a busy port is
+            replaced by the next free one, see `url`).
+    """
+
+    def __init__(self, world: World, title: str = "", shapes: Mapping[str, Any] | None = None,
+                 base_dir: Path | None = None, arm: str = "left", robot: bool = True,
+                 host: str = HOST, port: int = 8080):
+        import viser
+
+        self.world = world
+        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.server.initial_camera.position, self.server.initial_camera.look_at = CAMERA
+        self.view = SceneView(self.server, world, shapes, base_dir, arm, robot)
+        self.state_label = self.server.scene.add_label(
+            "/hud/state", "", position=(0.2, 0.0, 0.75), font_screen_scale=1.3)
+        self.panel = Panel(self.server, world, title)
+        self._lock = threading.Lock()  # one drawer at a time (slider callback, player thread)
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.server.get_host()}:{self.server.get_port()}/"
+
+    def show(self, frame: Frame, trails: Mapping[str, np.ndarray] | None = None) -> None:
+        """Draw one frame (trails: name -> points, to replace the running trails)."""
+        with self._lock:
+            if trails is not None:
+                self.view.clear_trails()
+                for name, pts in trails.items():
+                    self.view._trails[name].extend(np.asarray(pts, dtype=np.float32))
+            self.view.show(frame)
+            self.state_label.text = f"{frame.state}   t = {frame.t:.2f} s"
+            self.panel.show(frame)
+
+    def stop(self) -> None:
+        self.server.stop()
+
+
+class Replay:
+    """A log on the viewer: timeline slider, play/pause, speed.
+
+    Args:
+        viewer: the Viewer; frames: the log's frames (World.frames).
+        fps: redraws per second while playing.
+    """
+
+    def __init__(self, viewer: Viewer, frames: list[Frame], fps: float = 30.0):
+        self.viewer, self.frames, self.fps = viewer, frames, fps
+        self.t = np.array([f.t for f in frames])
+        self.k = 0
+        gui = viewer.server.gui
+        with gui.add_folder("replay"):
+            self.slider = gui.add_slider("time [s]", min=float(self.t[0]), max=float(self.t[-1]),
+                                         step=0.01, initial_value=float(self.t[0]))
+            self.play = gui.add_checkbox("play", initial_value=False)
+            self.speed = gui.add_dropdown("speed", SPEEDS, initial_value="1")
+        self._setting = False
+        self.slider.on_update(lambda _: None if self._setting else self.goto(self.slider.value))
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="afford-replay", daemon=True)
+        self.goto(float(self.t[0]))
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def goto(self, t: float) -> None:
+        """Show the last tick at or before t, the trails of the ticks before it, and its events."""
+        k = max(0, int(np.searchsorted(self.t, t, side="right")) - 1)
+        a = max(0, k - TRAIL + 1)
+        trails = {"ref": [f.ref for f in self.frames[a:k + 1]],
+                  "cref": [f.cref for f in self.frames[a:k + 1]],
+                  "ee": [f.ee for f in self.frames[a:k + 1]]}
+        panel = self.viewer.panel
+        panel.clear_events()
+        for f in self.frames[: k + 1]:
+            if f.events:
+                panel.note_events(f)
+        self.k = k
+        self.viewer.show(self.frames[k], trails)
+
+    def _run(self) -> None:
+        last = time.monotonic()
+        while not self._stop.wait(1.0 / self.fps):
+            now = time.monotonic()
+            if self.play.value:
+                t = float(self.slider.value) + (now - last) * float(self.speed.value)
+                if t >= self.t[-1]:
+                    t = float(self.t[-1])
+                    self.play.value = False
+                self._setting = True
+                try:
+                    self.slider.value = round(t, 2)
+                finally:
+                    self._setting = False
+                self.goto(t)
+            last = now
+
+    def stop(self) -> None:
+        self._stop.set()
+
+
+class LiveView:
+    """A running Supervisor on the viewer (the live loop's `afford run --view`).
+
+    >>> sup = afford.Supervisor("scenes/kitchen.yaml")           # doctest: +SKIP
+    >>> live = LiveView(sup, scene="scenes/kitchen.yaml")         # doctest: +SKIP
+    >>> r = sup.step(t, hand, gripper); live.publish(r, t)        # doctest: +SKIP
+    >>> live.close()                                              # doctest: +SKIP
+
+    `publish` is the only call for the control thread: it keeps the latest tick and its
+    events and returns at once; the viewer thread draws at most `rate` times a second.
+
+    Args:
+        supervisor: the running afford.Supervisor (its spec, object poses, held offset and
+            intention probabilities are read by the viewer thread).
+        scene: the scene file, for the objects' shapes (optional).
+        rate: redraws per second, at most.
+        host, port: where the viewer listens; robot: draw Baxter's meshes.
+    """
+
+    def __init__(self, supervisor: Any, scene: str | Path | None = None, rate: float = 20.0,
+                 host: str = HOST, port: int = 8080, robot: bool = True):
+        self.sup = supervisor
+        self.world = World(supervisor.spec)
+        shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
+        self.viewer = Viewer(self.world, f"live · {supervisor.spec.scene}", shapes, base,
+                             supervisor.arm, robot, host, port)
+        self.rate = float(rate)
+        self._latest: tuple[float, Any, float] | None = None
+        self._events: deque[tuple[float, Any]] = deque(maxlen=64)
+        self._stop = threading.Event()
+        self.drawn = 0  # frames drawn (for tests and the bench)
+        self._thread = threading.Thread(target=self._run, name="afford-live-view", daemon=True)
+        self._thread.start()
+
+    @property
+    def url(self) -> str:
+        return self.viewer.url
+
+    def publish(self, result: Any, t: float | None = None, gripper: float = 0.0) -> None:
+        """Hand one tick's StepResult to the viewer; never blocks, never draws."""
+        when = time.monotonic() if t is None else t
+        self._latest = (when, result, gripper)  # one reference store: atomic under the GIL
+        if result.events:
+            self._events.append((when, result))
+
+    def _frame(self, t: float, r: Any, gripper: float) -> Frame:
+        sup = self.sup
+        objects = {k: np.array(v, dtype=float) for k, v in dict(sup.objects).items()}
+        offset = np.array(sup.held_offset, dtype=float)
+        held = self.world.held(r.state)
+        if held is not None:  # the held object rides with the gripper
+            for node, obj in self.world.object_of.items():
+                if obj == self.world.object_of.get(held):
+                    objects[node] = np.asarray(r.ee) - offset
+        probs = dict(getattr(sup.intent_source, "probs", None) or {})
+        return Frame(t=t, state=r.state, ref=np.array(r.reference, dtype=float),
+                     cref=np.array(r.constrained, dtype=float), ee=np.array(r.ee, dtype=float),
+                     q=np.array(r.q, dtype=float), gripper=float(gripper), intent=r.intent,
+                     probs=probs, events=tuple(str(e) for e in r.events),
+                     why=tuple(e.reason for e in r.events), objects=objects, held_offset=offset)
+
+    def _run(self) -> None:
+        shown = None
+        while not self._stop.wait(1.0 / self.rate):
+            latest = self._latest
+            if latest is None or latest is shown:
+                continue
+            while self._events:
+                t, r = self._events.popleft()
+                self.viewer.panel.note_events(self._frame(t, r, 0.0))
+            try:
+                self.viewer.show(self._frame(*latest))
+            except Exception:  # a drawing fault must never reach the control loop
+                continue
+            shown = latest
+            self.drawn += 1
+
+    def close(self) -> None:
+        """Stop drawing and the server."""
+        self._stop.set()
+        self._thread.join(timeout=2.0)
+        self.viewer.stop()
+
+
+def scene_shapes(scene: str | Path) -> tuple[dict[str, Any], Path]:
+    """Object name -> shape of a scene file (objects without one left out), and its folder."""
+    import afford
+
+    s = afford.load_scene(str(scene))
+    shapes = {o.name: o.shape for o in s.objects if getattr(o, "shape", None) is not None}
+    return shapes, Path(scene).resolve().parent

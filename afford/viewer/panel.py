@@ -1,0 +1,108 @@
+"""The viewer's side panel: the supervisor's state machine with the current state marked, the
+intention probabilities, the object states, and the last events with their reasons.
+
+Everything shown comes from the scene's identifiers (checked by the validator) or from the
+log; it is still HTML-escaped, since a log is untrusted input.
+"""
+
+from __future__ import annotations
+
+import html
+from collections import deque
+from typing import Any
+
+from afford.viewer.world import Frame, World
+
+EVENTS_SHOWN = 8
+KIND_COLOUR = {"free_motion": "#9e9e9e", "action": "#1e78ff", "holding": "#2ca02c",
+               "interaction": "#d62728"}
+CURRENT = "#ff8c00"
+
+
+def fsm_html(world: World, current: str) -> str:
+    """The states as a table, the current one highlighted, with where it can go from here."""
+    rows = []
+    for name, s in world.spec.states.items():
+        on = name == current
+        style = (f"background:{CURRENT};color:#fff;font-weight:bold" if on
+                 else f"border-left:4px solid {KIND_COLOUR.get(s.kind, '#999')}")
+        mark = ' data-current="1"' if on else ""
+        rows.append(f'<tr><td style="{style};padding:1px 6px" data-state="{html.escape(name)}"'
+                    f'{mark}>{html.escape(name)}</td></tr>')
+    out = [t for t in world.spec.transitions if t[1] == current]
+    nxt = ", ".join(f"{html.escape(tr)}{':' + html.escape(tg) if tg else ''} → {html.escape(d)}"
+                    for tr, _, d, tg in out) or "none"
+    return (f'<div id="afford-state" style="font-size:0.85em">'
+            f'<b>state</b>: <span id="afford-state-name">{html.escape(current)}</span>'
+            f'<table style="border-collapse:collapse;margin:4px 0">{"".join(rows)}</table>'
+            f'<div style="color:#666">next: {nxt}</div></div>')
+
+
+def probs_html(frame: Frame) -> str:
+    """Bars of the intention probabilities, the intended target named."""
+    if not frame.probs:
+        who = html.escape(frame.intent) if frame.intent else "none"
+        return (f'<div style="font-size:0.85em"><b>intention</b>: {who}'
+                '<div style="color:#666">(this source gives no probabilities)</div></div>')
+    bars = []
+    for name, p in sorted(frame.probs.items(), key=lambda kv: -kv[1]):
+        w = max(0.0, min(1.0, p)) * 100
+        colour = CURRENT if name == frame.intent else "#1e78ff"
+        bars.append(f'<div>{html.escape(name)} {p:.2f}<div style="background:#eee;height:6px">'
+                    f'<div style="width:{w:.0f}%;background:{colour};height:6px"></div></div></div>')
+    who = html.escape(frame.intent) if frame.intent else "none"
+    return f'<div style="font-size:0.85em"><b>intention</b>: {who}{"".join(bars)}</div>'
+
+
+def objects_html(world: World, frame: Frame) -> str:
+    """Each object: where it is, whether it is held, and its state for a stateful object."""
+    held = world.held(frame.state)
+    held_obj = world.object_of.get(held) if held else None
+    rows = []
+    for obj in world.objects():
+        nodes = [n for n, o in world.object_of.items() if o == obj]
+        p = frame.objects.get(nodes[0])
+        where = "" if p is None else f"({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f})"
+        states = [str(world.node_state[n]) for n in nodes if world.node_state.get(n)]
+        state = f" · state {html.escape('/'.join(states))}" if states else ""
+        tag = " · <b>held</b>" if obj == held_obj else ""
+        rows.append(f"<div>{html.escape(obj)} {where}{state}{tag}</div>")
+    return f'<div style="font-size:0.85em"><b>objects</b>{"".join(rows)}</div>'
+
+
+class Panel:
+    """The GUI panel of one viewer; `show(frame)` refreshes it (from the viewer's thread)."""
+
+    def __init__(self, server: Any, world: World, title: str):
+        self.world = world
+        gui = server.gui
+        gui.add_markdown(f"**afford** · {html.escape(title)}")
+        self._time = gui.add_html("")
+        self._fsm = gui.add_html("")
+        self._probs = gui.add_html("")
+        self._objects = gui.add_html("")
+        self._events_html = gui.add_html("")
+        self._events: deque[tuple[float, str, str]] = deque(maxlen=EVENTS_SHOWN)
+        self._last_state: str | None = None
+
+    def note_events(self, frame: Frame) -> None:
+        """Remember this frame's events (call for every frame, also the ones not shown)."""
+        for k, e in enumerate(frame.events):
+            why = frame.why[k] if k < len(frame.why) else ""
+            if e != "gap" and e != "!gap":
+                self._events.append((frame.t, e, why))
+
+    def clear_events(self) -> None:
+        self._events.clear()
+
+    def show(self, frame: Frame) -> None:
+        self._time.content = (f'<div style="font-size:0.85em">t = {frame.t:7.2f} s · gripper '
+                              f'{"closed" if frame.gripper >= 0.5 else "open"}</div>')
+        if frame.state != self._last_state:
+            self._fsm.content = fsm_html(self.world, frame.state)
+            self._last_state = frame.state
+        self._probs.content = probs_html(frame)
+        self._objects.content = objects_html(self.world, frame)
+        rows = "".join(f"<div>{t:6.2f} s <b>{html.escape(e)}</b> {html.escape(w)}</div>"
+                       for t, e, w in reversed(self._events)) or "<div>none yet</div>"
+        self._events_html.content = f'<div style="font-size:0.85em"><b>events</b>{rows}</div>'
