@@ -7,7 +7,7 @@ STAMP_TEST := $(VENV)/.installed-test
 STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 
-.PHONY: demo test quick generated check-generated bench clean
+.PHONY: demo test quick debian-packages generated check-generated bench clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -28,7 +28,18 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml setup.py
 demo: $(STAMP)
 	$(BIN)/python -m afford.demo
 
-test: $(STAMP_TEST)
+# Debian's chromium (the viewer's browser tests) and graphviz (graph layout), where apt-get
+# is available and we are root (CI); elsewhere the tests that need them skip and say why.
+debian-packages:
+	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	  if ! command -v chromium >/dev/null 2>&1 || ! command -v dot >/dev/null 2>&1; then \
+	    { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q \
+	      --no-install-recommends chromium graphviz fonts-dejavu-core; } \
+	    || echo "apt-get could not install chromium/graphviz: their tests will skip"; \
+	  fi; \
+	fi
+
+test: $(STAMP_TEST) debian-packages
 	$(BIN)/python -m pytest -q -p no:cacheprovider
 
 quick: $(STAMP_TEST)

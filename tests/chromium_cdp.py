@@ -33,14 +33,14 @@ def find_chromium() -> str | None:
 class Browser:
     """One headless Chromium with one page; use as a context manager."""
 
-    def __init__(self, timeout: float = 30.0):
+    def __init__(self, url: str = "about:blank", timeout: float = 30.0):
         exe = find_chromium()
         if exe is None:
             raise RuntimeError("chromium is not installed")
         self.profile = tempfile.mkdtemp(prefix="afford-chromium-")
         self.proc = subprocess.Popen(
             [exe, *FLAGS, f"--user-data-dir={self.profile}", "--remote-debugging-port=0",
-             "--remote-debugging-address=127.0.0.1", "about:blank"],
+             "--remote-debugging-address=127.0.0.1", url],
             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         deadline = time.monotonic() + timeout
         port = None
@@ -66,7 +66,7 @@ class Browser:
         self._id += 1
         self.ws.send(json.dumps({"id": self._id, "method": method, "params": params}))
         while True:
-            msg = json.loads(self.ws.recv(timeout=60))
+            msg = json.loads(self.ws.recv(timeout=240))  # software WebGL's first frame is slow
             if msg.get("id") == self._id:
                 if "error" in msg:
                     raise RuntimeError(f"{method}: {msg['error']}")

@@ -22,7 +22,7 @@ from afford.viewer.world import Frame, World
 
 HOST = "127.0.0.1"  # loopback only: the viewer is for the operator's own machine
 SPEEDS = ("0.25", "0.5", "1", "2", "4")
-CAMERA = ((1.75, -1.05, 0.85), (0.45, 0.1, 0.0))  # (position, look-at) [m, base]
+CAMERA = ((2.05, -1.25, 1.05), (0.4, 0.1, 0.1))  # (position, look-at) [m, base]
 
 
 class Viewer:

@@ -27,9 +27,7 @@ from afford.ik.robot import ARMS, JOINTS, find_urdf
 from afford.model import rpy_matrix
 
 PACKAGE = "package://"
-# Faces per mesh: Baxter ships 410k; decimated to ~150k the browser (even in software
-# WebGL) draws it several times faster, and it looks the same at arm's length.
-MAX_FACES = 8000
+DEFAULT_RGBA = (0.25, 0.25, 0.25, 1.0)  # parts the URDF gives no colour (the pedestal)
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,8 +108,9 @@ def _parts() -> tuple[VisualPart, ...]:
             rgba = None
             if mat is not None:
                 rgba = _rgba(mat) if mat.find("color") is not None else colours.get(mat.get("name"))
-            if rgba is not None:
-                mesh.visual.face_colors = (np.asarray(rgba) * 255).astype(np.uint8)
+            if rgba is None:
+                rgba = DEFAULT_RGBA
+            mesh.visual.face_colors = (np.asarray(rgba) * 255).astype(np.uint8)
             parts.append(VisualPart(f"{name}_{k}", mesh, model.getFrameId(name), _origin(vis)))
     return tuple(parts)
 
@@ -163,7 +162,7 @@ def _geometry(geom: ET.Element | None, share: Path):
 
 @functools.lru_cache(maxsize=64)
 def _load(path: str):
-    """A mesh file, decimated to MAX_FACES; kept in the user's cache after the first read."""
+    """A mesh file's triangles; kept in the user's cache after the first read (pycollada is slow)."""
     import trimesh
 
     cached = _cache_file(path)
@@ -178,11 +177,6 @@ def _load(path: str):
     except Exception as e:  # trimesh raises many kinds; a missing DAE reader is the usual one
         raise IKError(f"cannot load the mesh {path} ({type(e).__name__}: {e}); "
                       "`.DAE` meshes need pycollada") from None
-    if len(mesh.faces) > MAX_FACES:
-        try:
-            mesh = mesh.simplify_quadric_decimation(face_count=MAX_FACES)
-        except Exception:  # the decimator (fast-simplification) is missing: draw it all
-            pass
     if cached is not None:
         try:
             cached.parent.mkdir(parents=True, exist_ok=True)
@@ -199,6 +193,6 @@ def _cache_file(path: str) -> Path | None:
         st = os.stat(path)
     except OSError:
         return None
-    key = hashlib.sha256(f"{path}|{st.st_size}|{st.st_mtime_ns}|{MAX_FACES}".encode()).hexdigest()
+    key = hashlib.sha256(f"{path}|{st.st_size}|{st.st_mtime_ns}".encode()).hexdigest()
     root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     return root / "afford" / "meshes" / f"{key[:32]}.npz"

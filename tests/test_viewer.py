@@ -1,0 +1,271 @@
+"""The viewer: the log reader, the fixtures' drawn geometry against the law, the replay's
+world, the panel, the live view's publish, and the viewer in a real headless Chromium."""
+
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from afford.constraints import Funnel
+from afford.errors import DataError
+from afford.runtime.load import load_spec
+from afford.simulate.operator_csv import read_operator
+from afford.simulate.run import simulate
+from afford.viewer.fixture_mesh import funnel_surface, rotation_wxyz
+from afford.viewer.log_track import parse_probs, read_log
+from afford.viewer.panel import fsm_html, probs_html
+from afford.viewer.world import Frame, World
+
+KITCHEN = "scenes/kitchen.yaml"
+OPERATOR = "scenes/recordings/kitchen_operator.csv"
+
+
+@pytest.fixture(scope="module")
+def kitchen_log(tmp_path_factory) -> Path:
+    log = tmp_path_factory.mktemp("view") / "kitchen.csv"
+    simulate(KITCHEN, read_operator(OPERATOR), log=log)
+    return log
+
+
+@pytest.fixture(scope="module")
+def world() -> World:
+    return World(load_spec(KITCHEN))
+
+
+# -- the log ---------------------------------------------------------------------------------
+
+def test_the_kitchen_log_reads_back(kitchen_log):
+    track = read_log(kitchen_log)
+    assert len(track) > 500 and track.q.shape == (len(track), 7)
+    assert track.states()[:3] == ["FREE_MOTION", "ACTION(lid)", "FREE_MOTION(lid)"]
+    events = [e for evs in track.events for e in evs]
+    assert events == ["intend:lid", "grasp", "intend:pot", "done", "release"]
+    why = [w for ws in track.why for w in ws]
+    assert "closed at the grasp point" in why
+    assert track.index_at(track.t[10] + 1e-6) == 10 and track.index_at(-1.0) == 0
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda rows: [rows[0].replace("ee_x", "eex")] + rows[1:], "missing column(s) ee_x"),
+    (lambda rows: rows[:3] + [rows[3].replace(rows[3].split(",")[2], "nan", 1)] + rows[4:],
+     ":4:1: a non-finite number"),
+    (lambda rows: rows[:5] + [rows[2]] + rows[6:], ":6:1: time"),
+    (lambda rows: rows[:1], "no rows"),
+])
+def test_a_bad_log_is_refused_with_its_line(kitchen_log, tmp_path, edit, message):
+    rows = kitchen_log.read_text().splitlines()
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join(edit(rows)) + "\n")
+    with pytest.raises(DataError, match=re.escape(message)):
+        read_log(bad)
+
+
+def test_probabilities_parse_and_refuse_nonsense():
+    assert parse_probs("lid=0.700;pot=0.300") == {"lid": 0.7, "pot": 0.3}
+    for bad in ("lid", "lid=2", "=0.5", "lid=x"):
+        with pytest.raises(ValueError):
+            parse_probs(bad)
+
+
+# -- the fixtures' geometry ------------------------------------------------------------------
+
+unit = st.floats(-1, 1)
+
+
+@settings(max_examples=60, deadline=None)
+@given(radius=st.floats(0.02, 0.3), depth=st.floats(0.05, 0.8),
+       axis=st.tuples(unit, unit, unit).filter(lambda a: math.hypot(*a) > 0.1),
+       x=st.tuples(unit, unit, st.floats(0, 1)))
+def test_the_drawn_funnel_bounds_what_the_law_does(radius, depth, axis, x):
+    """Every constrained reference the law gives inside the funnel lies within the drawn horn."""
+    f = Funnel.from_axis((0.5, 0.1, 0.0), axis, radius, depth)
+    verts, faces = funnel_surface(f)
+    a = np.asarray(verts, dtype=float) - f.point
+    local = a @ f.frame
+    assert faces.max() < len(verts) and np.all(local[:, 2] >= -1e-6)
+    assert np.all(local[:, 2] <= depth + 1e-5)
+    lateral = np.hypot(local[:, 0], local[:, 1])
+    assert np.allclose(lateral, np.log1p(local[:, 2]) * radius, atol=1e-5)
+    # a reference inside the capture volume, and the law's output for it
+    p = f.point + f.frame @ np.array([x[0] * radius * 0.99, x[1] * radius * 0.99, x[2] * depth])
+    if not f.inside(p):
+        return
+    c = f.local(f.apply(p))
+    assert math.hypot(c[0], c[1]) <= math.log1p(max(c[2], 0.0)) * radius + 1e-9
+
+
+def test_quaternions_of_rotations():
+    for rot in (np.eye(3), np.diag([1.0, -1.0, -1.0]), np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1.0]])):
+        w, x, y, z = rotation_wxyz(rot)
+        back = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        assert np.allclose(back, rot)
+
+
+# -- the replay's world ----------------------------------------------------------------------
+
+def test_a_held_object_rides_with_the_gripper_and_stays_where_released(world, kitchen_log):
+    track = read_log(kitchen_log)
+    frames = world.frames(track)
+    lid0 = world.nominal["lid"][:3, 3]
+    held = [f for f in frames if f.state == "FREE_MOTION(lid)"]
+    assert held and np.allclose(frames[0].objects["lid"], lid0)
+    offsets = [f.ee - f.objects["lid"] for f in held]
+    assert np.allclose(offsets, offsets[0]) and not np.allclose(held[-1].objects["lid"], lid0)
+    last = frames[-1]
+    assert last.state == "FREE_MOTION" and np.allclose(frames[-1].objects["lid"],
+                                                       frames[-5].objects["lid"])
+    assert np.allclose(last.objects["pot"], world.nominal["pot"][:3, 3])  # never held
+
+
+def test_each_state_switches_on_its_slot(world):
+    assert set(world.slots) == {"lid/grasp/funnel", "scoop/grasp/funnel", "pot/cover/funnel",
+                                "pot/fill/region"}
+    assert world.slot_of_state["INTERACTION(scoop, pot)"] == "pot/fill/region"
+    f = Frame(0.0, "INTERACTION(lid, pot)", *(np.zeros(3),) * 3, np.zeros(7),
+              objects={n: v[:3, 3] for n, v in world.nominal.items()},
+              held_offset=np.array([0.0, 0.0, 0.05]))
+    c = world.active_fixture(f)
+    cover = world.slots["pot/cover/funnel"].constraint
+    assert np.allclose(c.goal, cover.goal + [0.0, 0.0, 0.05])  # shifted to the held point
+
+
+def test_the_panel_marks_the_current_state_and_escapes(world):
+    out = fsm_html(world, "ACTION(lid)")
+    assert out.count('data-current="1"') == 1
+    assert re.search(r'data-current="1">ACTION\(lid\)<', out)
+    assert "grasp → FREE_MOTION(lid)" in out
+    f = Frame(0.0, "FREE_MOTION", *(np.zeros(3),) * 3, np.zeros(7), intent="<b>x",
+              probs={"<script>": 0.5})
+    assert "<script>" not in probs_html(f) and "&lt;script&gt;" in probs_html(f)
+
+
+# -- live --------------------------------------------------------------------------------------
+
+def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
+    import afford
+    from afford.viewer import LiveView
+
+    sup = afford.Supervisor(KITCHEN)
+    live = LiveView(sup, scene=KITCHEN, rate=50, port=8190, robot=False)
+    try:
+        rec = read_operator(OPERATOR)
+        costs = []
+        for k in range(0, 300):
+            r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
+            t0 = time.perf_counter()
+            live.publish(r, float(rec.t[k]), float(rec.gripper[k]))
+            costs.append(time.perf_counter() - t0)
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and live.viewer.state_label.text.split()[0] != sup.state:
+            time.sleep(0.05)
+        assert live.viewer.state_label.text.split()[0] == sup.state
+        assert live.drawn >= 1
+        assert float(np.median(costs)) < 1e-4  # a stored reference, no drawing
+    finally:
+        live.close()
+
+
+# -- in a real browser ---------------------------------------------------------------------------
+
+def _chromium_or_skip():
+    from chromium_cdp import find_chromium
+
+    if find_chromium() is None:
+        pytest.skip("Debian's chromium is not installed (`make test` installs it as root with "
+                    "apt-get); the viewer's browser test needs a real browser")
+
+
+def _pixels(path: Path) -> np.ndarray:
+    import matplotlib.image as mpimg
+
+    return (mpimg.imread(str(path))[..., :3] * 255).astype(int)
+
+
+def _robot_pixels(img: np.ndarray) -> int:
+    """Pixels of Baxter's red shell (red well above green and blue) in the 3D view.
+
+    The panel (right 30 % of the window, with its own red and orange marks) and the
+    notification corner at the top left are left out.
+    """
+    h, w, _ = img.shape
+    view = img[:, : int(0.7 * w)].copy()
+    view[: int(0.3 * h), : int(0.25 * w)] = 255
+    r, g, b = view[..., 0], view[..., 1], view[..., 2]
+    return int(np.count_nonzero((r > 120) & (r > g + 50) & (r > b + 50)))
+
+
+@pytest.fixture
+def served(kitchen_log):
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "afford", "view", KITCHEN, "--log", str(kitchen_log),
+         "--port", "8191"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    url = None
+    deadline = time.monotonic() + 60
+    assert proc.stdout is not None
+    while url is None and time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line and proc.poll() is not None:
+            pytest.fail(f"afford view exited: {proc.stderr.read() if proc.stderr else ''}")
+        m = re.search(r"viewer at (http://127\.0\.0\.1:\d+/)", line)
+        url = m.group(1) if m else None
+    try:
+        assert url, "afford view printed no address"
+        yield url
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+@pytest.mark.slow  # software WebGL's first frames on a shared 2-core machine: 1-3 min
+def test_the_viewer_shows_the_robot_and_the_state_in_chromium(served, tmp_path):
+    _chromium_or_skip()
+    from chromium_cdp import Browser
+
+    with Browser(served) as b:
+        assert b.wait_for("document.getElementById('afford-state-name') !== null", 40)
+        assert b.eval("document.getElementById('afford-state-name').textContent") == "FREE_MOTION"
+        # the robot's meshes arrive after the panel: wait until its red shell is drawn
+        shot = tmp_path / "replay.png"
+        deadline = time.monotonic() + 200
+        while True:
+            img = _pixels(b.screenshot(shot))
+            if _robot_pixels(img) > 2000 or time.monotonic() > deadline:
+                break
+            time.sleep(2.0)
+        dom = b.dom()
+    assert img.std() > 10, "the screenshot is blank"
+    assert _robot_pixels(img) > 2000, "no robot in the picture"
+    assert "afford-state-name" in dom and "INTERACTION(lid, pot)" in dom
+
+
+@pytest.mark.slow
+def test_the_export_opens_in_chromium_without_afford(kitchen_log, tmp_path):
+    _chromium_or_skip()
+    from chromium_cdp import Browser
+
+    out = tmp_path / "kitchen.html"
+    subprocess.run([sys.executable, "-m", "afford", "view", KITCHEN, "--log", str(kitchen_log),
+                    "--export", str(out), "--fps", "5", "--port", "8192"], check=True,
+                   capture_output=True, text=True, timeout=180)
+    text = out.read_text()
+    assert "__VISER_EMBED_DATA__" in text and "http://" not in text.split("__VISER_EMBED")[1][:200]
+    with Browser(out.as_uri()) as b:
+        shot = tmp_path / "export.png"
+        deadline = time.monotonic() + 200
+        while True:
+            img = _pixels(b.screenshot(shot))
+            if _robot_pixels(img) > 2000 or time.monotonic() > deadline:
+                break
+            time.sleep(2.0)
+    assert img.std() > 10 and _robot_pixels(img) > 2000
