@@ -52,6 +52,10 @@ def _options(valid: tuple[str, ...]):
                          help="Output file, or - for stdout.")(f)
         f = click.option("--format", "-f", "fmt", metavar="FMT", default=None,
                          help=f"One of: {', '.join(valid)}. Default: from the suffix of -o.")(f)
+        f = click.option("--layout", type=click.Choice(["auto", "dot", "builtin"]), default="auto",
+                         show_default=True,
+                         help="Pictures: Graphviz's dot (auto: when installed) or the built-in "
+                              "matplotlib drawing.")(f)
         f = click.argument("scene", type=click.Path(exists=True, dir_okay=False))(f)
         return f
     return wrap
@@ -81,23 +85,24 @@ def fsm_group() -> None:
 
 @graph_group.command("export")
 @_options(GRAPH_FORMATS)
-def graph_export(scene: str, fmt: str | None, out: str) -> None:
+def graph_export(scene: str, fmt: str | None, out: str, layout: str) -> None:
     """Write the affordance graph of SCENE: dot, graphml, json (node-link), mermaid, svg or png.
 
-    Pictures are drawn with matplotlib (no Graphviz needed): the robot on the left, objects in
-    layers by their distance from it, the states of a stateful object framed together.
+    Pictures are laid out by Graphviz's dot when it is installed (readable at ten objects and
+    more; SVG with a <title> per node and edge), else drawn with matplotlib: the robot on the
+    left, objects in layers by their distance from it, a stateful object's states framed together.
     """
     import afford
     from afford.viz import export_graph
 
     fmt = _resolve_format(fmt, out, GRAPH_FORMATS)
     graph = afford.build_graph(afford.load_scene(scene))
-    _write(export_graph(graph, fmt), out, fmt, TEXT_FORMATS)
+    _write(export_graph(graph, fmt, layout), out, fmt, TEXT_FORMATS)
 
 
 @fsm_group.command("export")
 @_options(FSM_FORMATS)
-def fsm_export(scene: str, fmt: str | None, out: str) -> None:
+def fsm_export(scene: str, fmt: str | None, out: str, layout: str) -> None:
     """Write the supervisor of SCENE: dot, graphml, json (supervisor.json), mermaid, svg or png.
 
     Pictures show one column per state kind (FREE_MOTION, ACTION(X), FREE_MOTION(X),
@@ -109,4 +114,5 @@ def fsm_export(scene: str, fmt: str | None, out: str) -> None:
     fmt = _resolve_format(fmt, out, FSM_FORMATS)
     scene_model = afford.load_scene(scene)
     spec = afford.compile_supervisor(afford.build_graph(scene_model), scene_model)
-    _write(export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt), out, fmt, TEXT_FORMATS)
+    _write(export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt, layout), out, fmt,
+           TEXT_FORMATS)

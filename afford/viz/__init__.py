@@ -4,8 +4,9 @@
 >>> png = export_fsm(spec, "png")            # doctest: +SKIP
 
 Text formats: `dot` (Graphviz), `graphml`, `json`, `mermaid`; pictures: `svg`, `png`
-(matplotlib only: Graphviz is not needed). Every export is deterministic: the same input
-gives the same bytes.
+laid out by Graphviz's `dot` when it is installed (layout "auto", the default, or "dot"),
+else drawn with matplotlib (layout "builtin"; Graphviz is not needed). Every export is
+deterministic: the same input gives the same bytes on the same machine.
 """
 
 from __future__ import annotations
@@ -35,14 +36,34 @@ def _check_format(fmt: str, valid: tuple[str, ...]) -> str:
     return fmt
 
 
-def export_graph(graph: nx.MultiDiGraph, fmt: str) -> bytes:
+LAYOUTS = ("auto", "dot", "builtin")
+
+
+def _picture(dot: Any, builtin: Any, fmt: str, layout: str) -> bytes:
+    """A picture by Graphviz (layout auto/dot) or by the matplotlib drawing (builtin, or no dot)."""
+    if layout not in LAYOUTS:
+        raise InputError(f"unknown layout {layout!r}; one of {', '.join(LAYOUTS)}")
+    if layout != "builtin":
+        from afford.viz.graphviz_render import dot_render
+
+        data = dot_render(dot(), fmt)
+        if data is not None:
+            return data
+        if layout == "dot":
+            raise InputError("Graphviz's dot is not installed (Debian: apt-get install graphviz); "
+                             "use the layout 'builtin' or 'auto'")
+    return builtin()
+
+
+def export_graph(graph: nx.MultiDiGraph, fmt: str, layout: str = "auto") -> bytes:
     """The affordance graph in format `fmt` (one of GRAPH_FORMATS) as bytes."""
     fmt = _check_format(fmt, GRAPH_FORMATS)
     if fmt in ("svg", "png"):
         from afford.viz.draw import render
         from afford.viz.layout import graph_diagram
 
-        return render(graph_diagram(graph), fmt)
+        return _picture(lambda: formats.graph_dot(graph),
+                        lambda: render(graph_diagram(graph), fmt), fmt, layout)
     return {"dot": formats.graph_dot, "graphml": formats.graph_graphml, "json": formats.graph_json,
             "mermaid": formats.graph_mermaid}[fmt](graph)
 
@@ -69,7 +90,7 @@ def check_spec(spec: Any) -> dict:
     return spec
 
 
-def export_fsm(spec: dict, fmt: str) -> bytes:
+def export_fsm(spec: dict, fmt: str, layout: str = "auto") -> bytes:
     """The supervisor (the dict of supervisor.json, or an object with `to_dict()`) in format `fmt`."""
     fmt = _check_format(fmt, FSM_FORMATS)
     spec = check_spec(spec)
@@ -77,6 +98,7 @@ def export_fsm(spec: dict, fmt: str) -> bytes:
         from afford.viz.draw import render
         from afford.viz.fsm_layout import fsm_diagram
 
-        return render(fsm_diagram(spec), fmt)
+        return _picture(lambda: formats.fsm_dot(spec), lambda: render(fsm_diagram(spec), fmt),
+                        fmt, layout)
     return {"dot": formats.fsm_dot, "graphml": formats.fsm_graphml, "json": formats.fsm_json,
             "mermaid": formats.fsm_mermaid}[fmt](spec)

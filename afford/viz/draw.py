@@ -26,7 +26,7 @@ MAX_PIXELS = 16000  # the longer side of a PNG at most; larger figures get a low
 
 _RC = {
     "svg.hashsalt": "afford",
-    "svg.fonttype": "path",
+    "svg.fonttype": "none",  # real <text>: searchable, selectable, readable by screen readers
     "font.family": FONT,
     "text.usetex": False,
     "path.simplify": False,
@@ -78,8 +78,8 @@ def _draw(fig: Figure, d: Diagram) -> None:
         x += SWATCH[0] + 0.08 + measure(text, EDGE_PT)[0] + 0.25
 
 
-def render(d: Diagram, fmt: str) -> bytes:
-    """The diagram as `svg` or `png` bytes."""
+def render(d: Diagram, fmt: str, title: str | None = None) -> bytes:
+    """The diagram as `svg` or `png` bytes; an SVG gets a `<title>` (title, or its boxes' names)."""
     if fmt not in ("svg", "png"):
         raise ValueError(f"render: unknown picture format {fmt!r}")
     with matplotlib.rc_context(_RC), warnings.catch_warnings():
@@ -93,4 +93,17 @@ def render(d: Diagram, fmt: str) -> bytes:
         else:
             dpi = min(DPI, MAX_PIXELS / max(d.width, d.height))
             fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
-    return buf.getvalue()
+    data = buf.getvalue()
+    if fmt == "svg":
+        data = _with_title(data, title or ", ".join(b.id for b in d.boxes)[:500])
+    return data
+
+
+def _with_title(svg: bytes, title: str) -> bytes:
+    """Insert `<title>` as the first child of the root `<svg>` element."""
+    from xml.sax.saxutils import escape
+
+    end = svg.find(b">", svg.find(b"<svg"))
+    if end < 0:
+        return svg
+    return svg[: end + 1] + f"\n <title>{escape(title)}</title>".encode("utf-8") + svg[end + 1:]
