@@ -24,6 +24,7 @@ COMMANDS = {
     "simulate": "afford.cli.simulate:simulate_command",
     "intent": "afford.cli.intent:intent_group",
     "experiment": "afford.cli.experiment:experiment_command",
+    "run": "afford.cli.run_live:run_command",
 }
 
 HELP = {
@@ -36,6 +37,7 @@ HELP = {
     "intent": "Make datasets, train and evaluate intention classifiers.",
     "experiment": "Reproduce the paper's experiment on the simulated operator.",
     "bench": "Measure compile, tick, IK and intention timings.",
+    "run": "Drive a robot live at 100 Hz from a tracker, a recording or the viewer.",
 }
 
 

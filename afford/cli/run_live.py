@@ -1,0 +1,140 @@
+"""`afford run`: the live 100 Hz loop from an operator input to a robot (afford/live/)."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import click
+
+EXIT_ROBOT_LOST = 1
+
+
+@click.command("run")
+@click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--input", "source", required=True, metavar="SRC",
+              help="The operator: udp://HOST:PORT (JSON datagrams, docs/live.md), replay:FILE.csv "
+                   "(an operator or skeleton recording in real time), viewer[:PORT] (a draggable hand "
+                   "in the browser) or spacemouse (needs pyspacemouse).")
+@click.option("--robot", "robot", default="sim", show_default=True, metavar="DST",
+              help="sim (the kinematic Baxter of `simulate`) or rosbridge://HOST:PORT (a Baxter "
+                   "through rosbridge).")
+@click.option("--view", is_flag=True, help="Show the arm, the hand and the fixture in the browser (viser).")
+@click.option("--dry-run", "dry_run", is_flag=True,
+              help="Run everything (state, input, supervisor, log) but send nothing to the robot.")
+@click.option("--arm", type=click.Choice(["left", "right"]), help="The arm to drive; default the scene's.")
+@click.option("--intent", "intent", default="geometric", show_default=True, metavar="SOURCE",
+              help="Intention source: geometric, classifier, or a model file.")
+@click.option("--no-fixture", "no_fixture", is_flag=True, help="Pass the operator's reference through.")
+@click.option("--law", type=click.Choice(["paper", "rim"]), default="paper", show_default=True,
+              help="Funnel law.")
+@click.option("--offset", nargs=3, type=float, default=None, metavar="X Y Z",
+              help="Skeleton inputs: torso frame -> robot base offset [m] (default 0.35 0 0).")
+@click.option("--seconds", type=click.FloatRange(min=0.01), default=None,
+              help="End after this long [s] (default: until the input ends or Ctrl-C).")
+@click.option("--stale-after", "stale_after", type=click.FloatRange(min=0.02, max=5.0), default=0.25,
+              show_default=True, help="Hold the arm when the newest sample is older than this [s].")
+@click.option("--state-timeout", "state_timeout", type=click.FloatRange(min=0.02, max=5.0), default=0.25,
+              show_default=True, help="Stop sending when the robot's joint state is older than this [s].")
+@click.option("--speed-ratio", "speed_ratio", type=click.FloatRange(0.0, 1.0, min_open=True), default=0.3,
+              show_default=True, help="rosbridge: Baxter's joint speed ratio.")
+@click.option("--command-timeout", "command_timeout", type=click.FloatRange(min=0.02, max=2.0), default=0.2,
+              show_default=True, help="rosbridge: Baxter stops following after this long without a command [s].")
+@click.option("-o", "--log", "log", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="The session log (default afford-live-YYYYmmdd-HHMMSS.csv here).")
+@click.option("-q", "--quiet", is_flag=True, help="No live status line (notices and the summary stay).")
+@click.pass_context
+def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: bool, dry_run: bool,
+                arm: str | None, intent: str, no_fixture: bool, law: str,
+                offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
+                state_timeout: float, speed_ratio: float, command_timeout: float, log: Path | None,
+                quiet: bool) -> None:
+    """Drive a robot live from an operator input at 100 Hz, through SCENE's supervisor.
+
+    Each 10 ms tick (absolute deadlines: no drift) takes the input's newest sample, steps
+    the supervisor (intention, events, fixture, IK, limit check) and sends the joint
+    command. A stale input holds the arm; a lost robot state or connection stops sending;
+    Ctrl-C or SIGTERM ends with the arm holding. The session log has simulate's columns
+    plus the loop's (docs/live.md) and is flushed every second.
+
+    \b
+    Exit codes: 0 done, 2 bad input (scene, options, input, robot unreachable), 1 the robot
+    was lost during the session (or an internal fault).
+    \b
+    Examples:
+      afford run scenes/kitchen.yaml --input viewer --robot sim --view
+      afford run scenes/kitchen.yaml --input udp://0.0.0.0:5005 --robot rosbridge://baxter:9090
+      afford run scenes/kitchen.yaml --input replay:scenes/recordings/kitchen_operator.csv --dry-run
+    """
+    from afford.errors import InputError
+    from afford.ik import ArmIK
+    from afford.live.live_loop import run_live
+    from afford.live.operator_source import open_input
+    from afford.live.robot_link import open_robot
+    from afford.runtime.load import load_spec
+    from afford.runtime.supervisor import Supervisor
+    from afford.tracking import BaseMapping
+
+    spec = load_spec(scene)
+    arm = arm or str(spec.get("arm", "left"))
+    try:
+        mapping = BaseMapping(offset) if offset is not None else BaseMapping()
+    except ValueError as e:
+        raise InputError(f"--offset: {e}") from None
+    intent_source = None
+    if intent != "geometric":
+        from afford.intent.source import ClassifierIntent
+
+        intent_source = ClassifierIntent(None if intent == "classifier" else intent)
+    if log is None:
+        log = Path(time.strftime("afford-live-%Y%m%d-%H%M%S.csv"))
+    ik = ArmIK(arm=arm)
+    link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
+                      command_timeout=command_timeout)
+    closers = [link.close]
+    try:
+        state = link.read_state()
+        if state is None:
+            raise InputError(f"--robot {robot}: no joint state")
+        out = [f"{n} = {v:.3f}" for n, v, lo, hi in zip(ik.joint_names, state.q, ik.lower, ik.upper)
+               if not lo - 1e-6 <= v <= hi + 1e-6]
+        if out:
+            raise InputError(f"--robot {robot}: the arm is outside its joint limits ({', '.join(out)}); "
+                             "move it inside them before starting")
+        sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
+                         q0=state.q)
+        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee)
+        closers.append(inp.close)
+        on_tick = None
+        if view:
+            from afford.live.live_view import LiveView
+
+            shown = LiveView(sup, server=getattr(inp, "server", None))
+            closers.append(shown.close)
+            on_tick = shown.update
+            click.echo(f"view: {shown.url}", err=True)
+        click.echo(f"afford run: {sup.spec.scene}, {arm} arm, {inp.description} -> {link.description}"
+                   + (" (dry run: nothing is sent)" if dry_run else "")
+                   + f" at {1 / sup.dt:.0f} Hz; log {log}; Ctrl-C stops (the arm holds)", err=True)
+        tty = sys.stderr.isatty()
+        status = None if quiet else (
+            (lambda m: click.echo("\r" + m[:160].ljust(160), nl=False, err=True)) if tty
+            else (lambda m: click.echo(m, err=True)))
+        every = 1.0 if tty else 5.0
+
+        def notice(m: str) -> None:
+            click.echo(("\n" if tty and status else "") + m, err=True)
+
+        result = run_live(sup, inp, link, dry_run=dry_run, seconds=seconds, stale_after=stale_after,
+                          state_timeout=state_timeout, log=log, report=notice, status=status,
+                          status_every=every, on_tick=on_tick)
+        closers.remove(link.close)  # run_live closed it, holding
+        if tty and status:
+            click.echo("", err=True)
+    finally:
+        for close in reversed(closers):
+            close()
+    click.echo(result.summary())
+    if result.robot_lost:
+        ctx.exit(EXIT_ROBOT_LOST)

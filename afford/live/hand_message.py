@@ -1,0 +1,91 @@
+"""The live input message: one JSON object per UDP datagram (docs/live.md "The message").
+
+Two shapes, told apart by their keys:
+
+- the hand, already in the robot base frame [m]: ``{"t": 1.25, "x": 0.65, "y": 0.2,
+  "z": 0.15, "gripper": 0}``;
+- a skeleton in the camera frame [m], the columns of the skeleton CSV: ``t``, ``ls_x``
+  ... ``rhand_z`` and optionally ``gripper`` (open when absent); the torso frame is
+  estimated as `afford simulate --skeleton` does.
+
+A message is untrusted: at most MAX_BYTES, UTF-8 JSON, an object with exactly the keys of
+one shape, every value a finite number (``t`` >= 0, ``gripper`` in [0, 1]). Anything else
+is refused with a reason and changes nothing (the loop then holds when samples stop).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from afford.tracking import BaseMapping, hand_in_base
+
+MAX_BYTES = 4096  # a skeleton message is ~600 bytes
+HAND_KEYS = frozenset(("t", "x", "y", "z", "gripper"))
+JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")  # the skeleton CSV's joints
+SKELETON_KEYS = frozenset(("t",) + tuple(f"{j}_{a}" for j in JOINTS for a in "xyz"))
+
+
+class MessageError(ValueError):
+    """A message the loop does not understand: the reason, for the operator."""
+
+
+@dataclass(frozen=True, eq=False)
+class HandSample:
+    """One operator sample: source time [s], hand in the base frame (3,) [m], gripper 0..1."""
+
+    t: float
+    x: np.ndarray
+    gripper: float
+
+
+def _number(d: dict, key: str) -> float:
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise MessageError(f"{key} must be a number, not {type(v).__name__}")
+    f = float(v)
+    if not math.isfinite(f):
+        raise MessageError(f"{key} is not finite")
+    return f
+
+
+def parse_message(data: bytes, arm: str = "left", mapping: BaseMapping = BaseMapping()) -> HandSample:
+    """A datagram -> HandSample, or MessageError saying what is wrong and what would be right."""
+    if len(data) > MAX_BYTES:
+        raise MessageError(f"{len(data)} bytes, more than {MAX_BYTES}")
+    try:
+        obj = json.loads(data.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise MessageError("not UTF-8 text") from None
+    except (ValueError, RecursionError):
+        raise MessageError('not JSON; send one object like {"t": 0.0, "x": 0.6, "y": 0.2, '
+                           '"z": 0.1, "gripper": 0}') from None
+    if not isinstance(obj, dict):
+        raise MessageError(f"a JSON {type(obj).__name__}, expected an object with t, x, y, z, gripper")
+    keys = set(obj)
+    if keys == HAND_KEYS:
+        t, x, y, z, g = (_number(obj, k) for k in ("t", "x", "y", "z", "gripper"))
+        hand = np.array([x, y, z])
+    elif keys - {"gripper"} == SKELETON_KEYS:
+        t = _number(obj, "t")
+        g = _number(obj, "gripper") if "gripper" in keys else 0.0
+        side = "lhand" if arm == "left" else "rhand"
+        p = [tuple(_number(obj, f"{j}_{a}") for a in "xyz") for j in ("ls", "rs", "neck", "torso", side)]
+        got = hand_in_base(p[0], p[1], p[2], p[3], p[4], mapping)
+        if got is None:
+            raise MessageError("the skeleton gives no torso frame (shoulders or neck and torso coincide)")
+        hand = np.asarray(got, dtype=float)
+    else:
+        extra = sorted(k for k in keys if k not in HAND_KEYS | SKELETON_KEYS)[:3]
+        missing = sorted(HAND_KEYS - keys) if keys & {"x", "y", "z"} else sorted(SKELETON_KEYS - keys)[:3]
+        raise MessageError("keys do not make a hand (t, x, y, z, gripper) or a skeleton message"
+                           + (f"; unknown: {', '.join(map(str, extra))}" if extra else "")
+                           + (f"; missing: {', '.join(missing)}" if missing else ""))
+    if t < 0:
+        raise MessageError(f"t = {t} is negative")
+    if not 0.0 <= g <= 1.0:
+        raise MessageError(f"gripper = {g} is outside [0, 1]")
+    return HandSample(t, hand, g)

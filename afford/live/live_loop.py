@@ -1,0 +1,207 @@
+"""The live loop: newest operator sample -> Supervisor.step -> robot, once per 10 ms deadline.
+
+Per tick, on an absolute schedule (DeadlineClock): read the robot's state (too old, or the
+link down: stop sending, say so, end); take the input's newest sample (none for longer
+than `stale_after`: hold the last command and say so); step the supervisor, whose limit
+check every command passes; send; then log and count. SIGINT and SIGTERM end the session
+between ticks with the arm holding its last command. The figures (ticks, deadline misses,
+tick time p50/p99/max, input age, command age) are reported every second and at the end.
+"""
+
+from __future__ import annotations
+
+import math
+import signal
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from afford.live.deadline_clock import DeadlineClock
+from afford.live.loop_stats import Figures, LoopStats
+from afford.live.operator_source import OperatorInput
+from afford.live.robot_link import Robot
+from afford.live.session_log import SessionLog
+from afford.runtime.supervisor import Supervisor
+
+GAP = np.full(3, math.nan)  # the supervisor holds on a non-finite hand (a tracking gap)
+STALE_AFTER = 0.25  # [s] without a new sample: hold (a 30 Hz tracker is 33 ms a sample)
+STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (Baxter publishes at 100 Hz)
+
+
+@dataclass
+class LiveResult:
+    """What a live session did, and why it ended."""
+
+    scene: str
+    arm: str
+    input: str
+    robot: str
+    dry_run: bool
+    ended: str  # "input finished", "time limit", "SIGINT", "SIGTERM", or "robot lost: ..."
+    figures: Figures
+    duration: float
+    entered: tuple[tuple[float, str], ...]
+    holds: int
+    refused: int
+    limit_violations: int
+    bad_input: int
+    notices: list[str] = field(default_factory=list)
+    log: str | None = None
+
+    @property
+    def robot_lost(self) -> bool:
+        return self.ended.startswith("robot lost")
+
+    def summary(self) -> str:
+        f = self.figures
+        out = [f"scene {self.scene}, {self.arm} arm, {self.input} -> {self.robot}"
+               + (" (dry run: nothing sent)" if self.dry_run else "")
+               + f": {self.duration:.2f} s, ended: {self.ended}",
+               f.line(),
+               f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}; periods skipped: {f.skipped}; "
+               f"wake-up late p99 {f.late_p99_us:.0f} µs",
+               f"commands sent: {f.sent}; held ticks: {self.holds} ({f.stale_ticks} with stale input); "
+               f"refused events: {self.refused}; limit violations: {self.limit_violations}; "
+               f"input refused: {self.bad_input}",
+               "states entered:"]
+        out += [f"  {t:7.2f} s  {s}" for t, s in self.entered]
+        if self.log:
+            out.append(f"log: {self.log}")
+        return "\n".join(out)
+
+
+class _Stop:
+    """SIGINT/SIGTERM set a flag the loop reads between ticks (a tick is never cut in half)."""
+
+    def __init__(self) -> None:
+        self.why = ""
+        self._old: dict[int, Any] = {}
+
+    def __enter__(self) -> "_Stop":
+        if threading.current_thread() is threading.main_thread():
+            for s in (signal.SIGINT, signal.SIGTERM):
+                self._old[s] = signal.signal(s, self._on)
+        return self
+
+    def _on(self, signum: int, _frame: Any) -> None:
+        self.why = signal.Signals(signum).name
+
+    def __exit__(self, *exc: Any) -> None:
+        for s, h in self._old.items():
+            signal.signal(s, h)
+
+
+def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: bool = False,
+             seconds: float | None = None, stale_after: float = STALE_AFTER,
+             state_timeout: float = STATE_TIMEOUT, log: str | Path | None = None,
+             report: Callable[[str], None] | None = None, status: Callable[[str], None] | None = None,
+             status_every: float = 1.0, move_objects: bool = True,
+             on_tick: Callable[[Any], None] | None = None) -> LiveResult:
+    """Run the loop until the input finishes, `seconds` pass, a signal comes or the robot is lost.
+
+    Args:
+        sup: the supervisor, its q at the robot's measured joints (Supervisor(q0=...)).
+        source, robot: the input and the robot (operator_source, robot_link).
+        dry_run: step everything but never call robot.send.
+        stale_after: input age [s] from which the arm holds; state_timeout: robot state age
+            [s] from which sending stops and the session ends.
+        log: the session log to write (session_log), or None.
+        report: called with each notice (stale input, input back, refused messages, robot lost).
+        status: called every `status_every` seconds with the live figures.
+        on_tick: called with each tick's StepResult after it is logged (e.g. a viewer).
+    """
+    dt = sup.dt
+    stats, notices = LoopStats(), []
+    say = (lambda m: (notices.append(m), report(m))) if report else notices.append
+    writer = SessionLog(log) if log is not None else None
+    lower, upper, vmax = sup.ik.lower - 1e-9, sup.ik.upper + 1e-9, sup.ik.vmax
+    violations, stale_since, bad_seen = 0, None, source.bad
+    gripper, ended = 0.0, ""
+    q_prev = sup.q.copy()
+    t_status = time.monotonic() + status_every
+    clock = DeadlineClock(dt)
+    try:
+        with _Stop() as stop:
+            while True:
+                k, sched, wake = clock.wait()
+                wake_ns = time.perf_counter_ns()
+                if stop.why:
+                    ended = stop.why
+                    break
+                t = k * dt
+                st = robot.read_state()
+                if not robot.connected or st is None or wake - st.received > state_timeout:
+                    why = getattr(robot, "lost", "") or (
+                        "no joint state yet" if st is None else
+                        f"no joint state for {1e3 * (wake - st.received):.0f} ms")
+                    ended = f"robot lost: {why}"
+                    say(f"{ended}: stopped sending; the arm holds its last command")
+                    break
+                s = source.poll(wake)
+                age = wake - s.received if s is not None else math.inf
+                stale = age > stale_after
+                held = sup.spec.states[sup.state].object
+                offset = sup.held_offset
+                if stale:
+                    r = sup.step(t, GAP, gripper)
+                    if stale_since is None:
+                        stale_since = wake
+                        say(f"{t:7.2f} s  input stale: " + ("no sample yet" if s is None else
+                            f"no sample for {1e3 * age:.0f} ms") + ": holding the arm")
+                else:
+                    gripper = s.gripper
+                    r = sup.step(t, s.x, gripper)
+                    if stale_since is not None:
+                        say(f"{t:7.2f} s  input back after {wake - stale_since:.2f} s")
+                        stale_since = None
+                if move_objects and held and sup.spec.states[sup.state].object is None:
+                    sup.update_poses({held: r.ee - offset})  # put down where it was let go
+                if not dry_run:
+                    robot.send(r.q, gripper)
+                sent_at = time.monotonic()
+                tick_ns = time.perf_counter_ns() - wake_ns
+                miss = sent_at > sched + dt
+                stats.add(tick_ns, int((wake - sched) * 1e9), age if s is not None else math.nan,
+                          sent_at - sched, miss, stale, not dry_run)
+                dq = np.abs(r.q - q_prev)
+                qd_frac = float((dq / (vmax * dt)).max())
+                if np.any(r.q < lower) or np.any(r.q > upper) or qd_frac > 1.0 + 1e-6:
+                    violations += 1
+                q_prev = r.q
+                if writer is not None:
+                    writer.write(t, r, gripper, float(np.linalg.norm(r.ee - r.constrained)),
+                                 float(dq.max()) / dt, qd_frac,
+                                 (time.time(), wake - sched, tick_ns / 1e9, age if s is not None else math.nan,
+                                  sent_at - sched, stale, not dry_run, miss))
+                if on_tick is not None:
+                    on_tick(r)
+                if source.bad != bad_seen:
+                    say(f"{t:7.2f} s  {source.description}: {source.bad - bad_seen} input(s) refused "
+                        f"(last: {source.last_problem})")
+                    bad_seen = source.bad
+                if source.finished:
+                    ended = "input finished"
+                    break
+                if seconds is not None and t + dt >= seconds - 1e-9:
+                    ended = "time limit"
+                    break
+                if status is not None and sent_at >= t_status:
+                    t_status = sent_at + status_every
+                    f = stats.figures(clock.skipped, last=int(round(status_every / dt)))
+                    status(f"{t:7.1f} s  {sup.state}: ticks {len(stats.tick_ns)}, deadline misses "
+                           f"{stats.misses + clock.skipped}; last {status_every:g} s: {f.times()}")
+    finally:
+        if writer is not None:
+            writer.close()
+        robot.close()
+    figures = stats.figures(clock.skipped)
+    return LiveResult(
+        scene=sup.spec.scene, arm=sup.arm, input=source.description, robot=robot.description,
+        dry_run=dry_run, ended=ended, figures=figures, duration=len(stats.tick_ns) * dt,
+        entered=tuple(sup.entered), holds=sup.holds, refused=sup.refused,
+        limit_violations=violations, bad_input=source.bad, notices=notices,
+        log=None if log is None else str(log))

@@ -1,0 +1,81 @@
+"""The live loop's figures: ticks, deadline misses, tick time percentiles, input and command age.
+
+Times are kept per tick in preallocated blocks (8 bytes a figure, 100 ticks a second), so
+the end-of-session percentiles are over every tick, and the live line over the last second.
+"""
+
+from __future__ import annotations
+
+from array import array
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Figures:
+    """A summary: counts and times [µs for the tick, ms for ages]."""
+
+    ticks: int
+    misses: int
+    skipped: int
+    tick_p50_us: float
+    tick_p99_us: float
+    tick_max_us: float
+    late_p99_us: float
+    input_age_ms: float
+    input_age_max_ms: float
+    command_age_ms: float
+    command_age_max_ms: float
+    stale_ticks: int
+    sent: int
+
+    def misses_per_10k(self) -> float:
+        return 1e4 * (self.misses + self.skipped) / max(1, self.ticks + self.skipped)
+
+    def line(self) -> str:
+        return f"ticks {self.ticks}, deadline misses {self.misses + self.skipped}, {self.times()}"
+
+    def times(self) -> str:
+        return (f"tick p50 {self.tick_p50_us:.0f} µs p99 {self.tick_p99_us:.0f} µs max {self.tick_max_us:.0f} µs, "
+                f"input age {self.input_age_ms:.0f} ms (max {self.input_age_max_ms:.0f}), "
+                f"command age {self.command_age_ms:.2f} ms (max {self.command_age_max_ms:.2f})")
+
+
+class LoopStats:
+    """Per-tick records; `figures()` over all ticks, `figures(last=n)` over the last n."""
+
+    def __init__(self) -> None:
+        self.tick_ns = array("q")  # wake -> command sent
+        self.late_ns = array("q")  # scheduled start -> wake
+        self.input_age = array("d")  # [s] the newest sample's age at the tick (nan: none yet)
+        self.cmd_age = array("d")  # [s] scheduled start -> command sent
+        self.misses = self.stale = self.sent = 0
+
+    def add(self, tick_ns: int, late_ns: int, input_age: float, cmd_age: float, miss: bool,
+            stale: bool, sent: bool) -> None:
+        self.tick_ns.append(tick_ns)
+        self.late_ns.append(late_ns)
+        self.input_age.append(input_age)
+        self.cmd_age.append(cmd_age)
+        self.misses += miss
+        self.stale += stale
+        self.sent += sent
+
+    def figures(self, skipped: int = 0, last: int | None = None) -> Figures:
+        n = len(self.tick_ns)
+        lo = 0 if last is None else max(0, n - last)
+        tick = np.frombuffer(self.tick_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
+        late = np.frombuffer(self.late_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
+        age = np.frombuffer(self.input_age, dtype=float)[lo:] * 1e3 if n else np.zeros(1)
+        age = age[np.isfinite(age)]
+        if not age.size:
+            age = np.full(1, np.nan)
+        cmd = np.frombuffer(self.cmd_age, dtype=float)[lo:] * 1e3 if n else np.zeros(1)
+        return Figures(
+            ticks=n, misses=self.misses, skipped=skipped,
+            tick_p50_us=float(np.percentile(tick, 50)), tick_p99_us=float(np.percentile(tick, 99)),
+            tick_max_us=float(tick.max()), late_p99_us=float(np.percentile(late, 99)),
+            input_age_ms=float(np.median(age)), input_age_max_ms=float(age.max()),
+            command_age_ms=float(np.median(cmd)), command_age_max_ms=float(cmd.max()),
+            stale_ticks=self.stale, sent=self.sent)

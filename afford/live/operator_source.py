@@ -1,0 +1,88 @@
+"""The operator input of the live loop: one interface, one adapter per source.
+
+`open_input(spec)` reads the `--input` text: ``udp://HOST:PORT``, ``replay:FILE.csv``,
+``viewer`` or ``spacemouse``. Every adapter answers `poll(now)` with its newest sample and
+the monotonic time it arrived; the loop decides from that age whether the input is stale.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from afford.errors import InputError
+from afford.tracking import BaseMapping
+
+
+@dataclass(frozen=True, eq=False)
+class Sample:
+    """The newest operator sample: hand (3,) [m, base], gripper 0..1, arrival [s, monotonic]."""
+
+    x: np.ndarray
+    gripper: float
+    received: float
+    t: float = 0.0  # the source's own time stamp [s]
+
+
+class OperatorInput(Protocol):
+    """What the loop needs from an input."""
+
+    description: str
+    bad: int  # messages or rows refused so far
+    last_problem: str  # why the last one was refused ("" when none was)
+
+    def poll(self, now: float) -> Sample | None:
+        """The newest good sample arrived by `now` (monotonic [s]), or None before the first."""
+        ...
+
+    @property
+    def finished(self) -> bool:
+        """True once no sample will ever come again (a replay's end)."""
+        ...
+
+    def close(self) -> None: ...
+
+
+INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
+
+
+def open_input(spec: str, arm: str = "left", mapping: BaseMapping = BaseMapping(),
+               start: np.ndarray | None = None) -> OperatorInput:
+    """The input that `spec` names; InputError (exit 2) for a bad one.
+
+    `start` is where the arm's gripper is now [m, base]: the viewer's target and the 3D
+    mouse start there, so that the arm does not jump.
+    """
+    if spec.startswith("udp://"):
+        from afford.live.udp_input import UdpInput, parse_udp
+
+        host, port = parse_udp(spec)
+        return UdpInput(host, port, arm=arm, mapping=mapping)
+    if spec.startswith("replay:"):
+        from afford.live.replay_input import ReplayInput
+
+        return ReplayInput(spec[len("replay:"):], arm=arm, mapping=mapping)
+    if spec == "viewer" or spec.startswith("viewer:"):
+        from afford.live.viewer_input import ViewerInput
+
+        return ViewerInput(start=start, port=_port(spec, "viewer", 8080))
+    if spec == "spacemouse":
+        from afford.live.spacemouse_input import SpaceMouseInput
+
+        return SpaceMouseInput(start=start)
+    raise InputError(f"--input {spec!r}: unknown input; give {INPUTS_HELP}")
+
+
+def _port(spec: str, name: str, default: int) -> int:
+    rest = spec[len(name):]
+    if not rest:
+        return default
+    try:
+        port = int(rest[1:])
+    except ValueError:
+        port = -1
+    if not 0 < port < 65536:
+        raise InputError(f"--input {spec!r}: the port must be a number 1..65535, e.g. {name}:{default}")
+    return port
