@@ -20,7 +20,9 @@ def print_warnings(diagnostics) -> None:
 def run_guarded(cli: click.Command, argv: list[str] | None) -> int:
     """Run the click app; map afford's errors to exit codes and never show a traceback for input."""
     try:
-        cli.main(args=argv, prog_name="afford", standalone_mode=False)
+        code = cli.main(args=argv, prog_name="afford", standalone_mode=False)
+        if isinstance(code, int) and code:  # ctx.exit(N) without standalone mode returns N
+            return code
     except click.exceptions.Exit as e:
         return e.exit_code
     except click.Abort:

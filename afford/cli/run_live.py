@@ -43,13 +43,15 @@ EXIT_ROBOT_LOST = 1
               show_default=True, help="rosbridge: Baxter stops following after this long without a command [s].")
 @click.option("-o", "--log", "log", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="The session log (default afford-live-YYYYmmdd-HHMMSS.csv here).")
+@click.option("--realtime/--no-realtime", default=True, show_default=True,
+              help="Ask for SCHED_FIFO scheduling (or a lower niceness) for the loop where allowed.")
 @click.option("-q", "--quiet", is_flag=True, help="No live status line (notices and the summary stay).")
 @click.pass_context
 def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: bool, dry_run: bool,
                 arm: str | None, intent: str, no_fixture: bool, law: str,
                 offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
                 state_timeout: float, speed_ratio: float, command_timeout: float, log: Path | None,
-                quiet: bool) -> None:
+                realtime: bool, quiet: bool) -> None:
     """Drive a robot live from an operator input at 100 Hz, through SCENE's supervisor.
 
     Each 10 ms tick (absolute deadlines: no drift) takes the input's newest sample, steps
@@ -71,6 +73,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     from afford.ik import ArmIK
     from afford.live.live_loop import run_live
     from afford.live.operator_source import open_input
+    from afford.live.realtime import make_realtime
     from afford.live.robot_link import open_robot
     from afford.runtime.load import load_spec
     from afford.runtime.supervisor import Supervisor
@@ -90,6 +93,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     if log is None:
         log = Path(time.strftime("afford-live-%Y%m%d-%H%M%S.csv"))
     ik = ArmIK(arm=arm)
+    sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
                       command_timeout=command_timeout)
     closers = [link.close]
@@ -116,7 +120,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
             click.echo(f"view: {shown.url}", err=True)
         click.echo(f"afford run: {sup.spec.scene}, {arm} arm, {inp.description} -> {link.description}"
                    + (" (dry run: nothing is sent)" if dry_run else "")
-                   + f" at {1 / sup.dt:.0f} Hz; log {log}; Ctrl-C stops (the arm holds)", err=True)
+                   + f" at {1 / sup.dt:.0f} Hz ({sched}); log {log}; Ctrl-C stops (the arm holds)", err=True)
         tty = sys.stderr.isatty()
         status = None if quiet else (
             (lambda m: click.echo("\r" + m[:160].ljust(160), nl=False, err=True)) if tty

@@ -63,7 +63,8 @@ class LiveResult:
                + f": {self.duration:.2f} s, ended: {self.ended}",
                f.line(),
                f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}; periods skipped: {f.skipped}; "
-               f"wake-up late p99 {f.late_p99_us:.0f} µs",
+               f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work per tick p50 {f.own_p50_us:.0f} µs "
+               f"p99 {f.own_p99_us:.0f} µs (the supervisor's step p50 {f.step_p50_us:.0f} µs)",
                f"commands sent: {f.sent}; held ticks: {self.holds} ({f.stale_ticks} with stale input); "
                f"refused events: {self.refused}; limit violations: {self.limit_violations}; "
                f"input refused: {self.bad_input}",
@@ -146,6 +147,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 stale = age > stale_after
                 held = sup.spec.states[sup.state].object
                 offset = sup.held_offset
+                step_ns = time.perf_counter_ns()
                 if stale:
                     r = sup.step(t, GAP, gripper)
                     if stale_since is None:
@@ -158,6 +160,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                     if stale_since is not None:
                         say(f"{t:7.2f} s  input back after {wake - stale_since:.2f} s")
                         stale_since = None
+                step_ns = time.perf_counter_ns() - step_ns
                 if move_objects and held and sup.spec.states[sup.state].object is None:
                     sup.update_poses({held: r.ee - offset})  # put down where it was let go
                 if not dry_run:
@@ -165,7 +168,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 sent_at = time.monotonic()
                 tick_ns = time.perf_counter_ns() - wake_ns
                 miss = sent_at > sched + dt
-                stats.add(tick_ns, int((wake - sched) * 1e9), age if s is not None else math.nan,
+                stats.add(tick_ns, step_ns, int((wake - sched) * 1e9), age if s is not None else math.nan,
                           sent_at - sched, miss, stale, not dry_run)
                 dq = np.abs(r.q - q_prev)
                 qd_frac = float((dq / (vmax * dt)).max())

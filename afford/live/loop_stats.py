@@ -22,6 +22,9 @@ class Figures:
     tick_p50_us: float
     tick_p99_us: float
     tick_max_us: float
+    own_p50_us: float  # the loop's own work per tick (input, robot, counting): tick - step
+    own_p99_us: float
+    step_p50_us: float
     late_p99_us: float
     input_age_ms: float
     input_age_max_ms: float
@@ -47,14 +50,16 @@ class LoopStats:
 
     def __init__(self) -> None:
         self.tick_ns = array("q")  # wake -> command sent
+        self.step_ns = array("q")  # the supervisor's step within it (the rest is the loop's own)
         self.late_ns = array("q")  # scheduled start -> wake
         self.input_age = array("d")  # [s] the newest sample's age at the tick (nan: none yet)
         self.cmd_age = array("d")  # [s] scheduled start -> command sent
         self.misses = self.stale = self.sent = 0
 
-    def add(self, tick_ns: int, late_ns: int, input_age: float, cmd_age: float, miss: bool,
+    def add(self, tick_ns: int, step_ns: int, late_ns: int, input_age: float, cmd_age: float, miss: bool,
             stale: bool, sent: bool) -> None:
         self.tick_ns.append(tick_ns)
+        self.step_ns.append(step_ns)
         self.late_ns.append(late_ns)
         self.input_age.append(input_age)
         self.cmd_age.append(cmd_age)
@@ -66,6 +71,8 @@ class LoopStats:
         n = len(self.tick_ns)
         lo = 0 if last is None else max(0, n - last)
         tick = np.frombuffer(self.tick_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
+        step = np.frombuffer(self.step_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
+        own = tick - step
         late = np.frombuffer(self.late_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
         age = np.frombuffer(self.input_age, dtype=float)[lo:] * 1e3 if n else np.zeros(1)
         age = age[np.isfinite(age)]
@@ -75,7 +82,9 @@ class LoopStats:
         return Figures(
             ticks=n, misses=self.misses, skipped=skipped,
             tick_p50_us=float(np.percentile(tick, 50)), tick_p99_us=float(np.percentile(tick, 99)),
-            tick_max_us=float(tick.max()), late_p99_us=float(np.percentile(late, 99)),
+            tick_max_us=float(tick.max()), own_p50_us=float(np.percentile(own, 50)),
+            own_p99_us=float(np.percentile(own, 99)), step_p50_us=float(np.percentile(step, 50)),
+            late_p99_us=float(np.percentile(late, 99)),
             input_age_ms=float(np.median(age)), input_age_max_ms=float(age.max()),
             command_age_ms=float(np.median(cmd)), command_age_max_ms=float(cmd.max()),
             stale_ticks=self.stale, sent=self.sent)

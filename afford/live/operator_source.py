@@ -65,9 +65,10 @@ def open_input(spec: str, arm: str = "left", mapping: BaseMapping = BaseMapping(
 
         return ReplayInput(spec[len("replay:"):], arm=arm, mapping=mapping)
     if spec == "viewer" or spec.startswith("viewer:"):
+        port = _port(spec, "viewer", 8080)
         from afford.live.viewer_input import ViewerInput
 
-        return ViewerInput(start=start, port=_port(spec, "viewer", 8080))
+        return ViewerInput(start=start, port=port)
     if spec == "spacemouse":
         from afford.live.spacemouse_input import SpaceMouseInput
 

@@ -32,7 +32,7 @@ from afford.runtime.events import CLOSED
 JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 MAX_JOINTS = 64  # Baxter publishes 17 (head, torso, both arms and grippers)
 GRIPPER_ID = 65538  # Baxter's electric gripper; replaced by the id its state reports
-STATE_WAIT = 3.0  # [s] for the first joint state
+STATE_WAIT = 5.0  # [s] for the first joint state
 
 
 def parse_rosbridge(spec: str) -> tuple[str, int]:

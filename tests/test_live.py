@@ -1,0 +1,318 @@
+"""`afford run` without ROS: the message, the schedule, the loop's safety rules, UDP from
+another process, signals and the session log."""
+
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from afford.live import deadline_clock
+from afford.live.deadline_clock import DeadlineClock
+from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
+from afford.live.live_loop import run_live
+from afford.live.operator_source import Sample, open_input
+from afford.live.robot_link import RobotState, SimRobot
+from afford.live.session_log import LOOP_COLUMNS
+from afford.runtime.supervisor import Supervisor
+from afford.simulate.log import COLUMNS
+
+KITCHEN = "scenes/kitchen.yaml"
+OPERATOR = "scenes/recordings/kitchen_operator.csv"
+SKELETON = "scenes/recordings/kitchen_skeleton.csv"
+EXE = shutil.which("afford", path=str(Path(sys.executable).parent))
+
+
+@pytest.fixture(scope="module")
+def sup():
+    return Supervisor(KITCHEN)
+
+
+# -- the message ---------------------------------------------------------------------------
+
+def test_hand_and_skeleton_messages_give_the_hand_in_the_base_frame():
+    m = parse_message(b'{"t": 1.5, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 1}')
+    assert m.t == 1.5 and np.allclose(m.x, [0.6, 0.2, 0.1]) and m.gripper == 1.0
+    with open(SKELETON) as f:  # a skeleton row, as a tracker would send it, gives the operator's hand
+        row = next(csv.DictReader(f))
+    with open(OPERATOR) as f:
+        hand = next(csv.DictReader(f))
+    m = parse_message(json.dumps({k: float(v) for k, v in row.items()}).encode())
+    assert np.abs(m.x - [float(hand[a]) for a in "xyz"]).max() < 1e-4
+
+
+@pytest.mark.parametrize("data, why", [
+    (b"x" * (MAX_BYTES + 1), "more than"),
+    (b"\xff\xfe", "not UTF-8"),
+    (b"{", "not JSON"),
+    (b"[" * 3000 + b"]" * 3000, "more than"),
+    (b"[" * 1500 + b"]" * 1500, "not JSON"),  # deep nesting: refused, not a crash
+    (b"[1, 2]", "expected an object"),
+    (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1}', "missing: gripper"),
+    (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0, "w": 1}', "unknown: w"),
+    (b'{"t": 0, "x": NaN, "y": 0.2, "z": 0.1, "gripper": 0}', "x is not finite"),
+    (b'{"t": 0, "x": true, "y": 0.2, "z": 0.1, "gripper": 0}', "x must be a number"),
+    (b'{"t": 0, "x": "0.6", "y": 0.2, "z": 0.1, "gripper": 0}', "x must be a number"),
+    (b'{"t": -1, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0}', "negative"),
+    (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 2}', "outside [0, 1]"),
+])
+def test_bad_messages_are_refused_with_a_reason(data, why):
+    with pytest.raises(MessageError, match=".*" + __import__("re").escape(why)):
+        parse_message(data)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(st.binary(max_size=200), st.recursive(
+    st.none() | st.booleans() | st.floats() | st.integers() | st.text(max_size=5),
+    lambda c: st.lists(c, max_size=4) | st.dictionaries(st.sampled_from(["t", "x", "y", "z", "gripper", "ls_x"]), c, max_size=6),
+    max_leaves=12).map(lambda v: json.dumps(v).encode())))
+def test_any_datagram_is_a_finite_sample_or_a_message_error(data):
+    try:
+        m = parse_message(data)
+    except MessageError:
+        return
+    assert np.all(np.isfinite(m.x)) and m.x.shape == (3,) and 0 <= m.gripper <= 1 and m.t >= 0
+
+
+# -- the schedule --------------------------------------------------------------------------
+
+class FakeTime:
+    """time.monotonic / time.sleep of deadline_clock, driven by the test."""
+
+    def __init__(self):
+        self.now = 100.0
+
+    def monotonic(self):
+        return self.now
+
+    def sleep(self, s):
+        assert s >= 0
+        self.now += s + 0.0002  # every wake-up is 0.2 ms late
+
+
+def test_the_schedule_is_absolute_and_skips_overrun_periods(monkeypatch):
+    fake = FakeTime()
+    monkeypatch.setattr(deadline_clock, "time", fake)
+    clock = DeadlineClock(0.01)
+    starts = []
+    for k in range(200):
+        kk, sched, wake = clock.wait()
+        starts.append((kk, sched))
+        fake.now += 0.003 if kk != 50 else 0.025  # the work; tick 50 overruns by 1.8 periods
+    ks = [k for k, _ in starts]
+    # period 51 never starts; 52, already begun when tick 50 ends, starts at once (late)
+    assert ks[:51] == list(range(51)) and ks[51] == 52 and ks[52] == 53 and clock.skipped == 1
+    # no drift: the 200th start is on the grid, not 200 x (late + work) later
+    assert all(abs(s - (100.0 + k * 0.01)) < 1e-9 for k, s in starts)
+
+
+# -- the loop ------------------------------------------------------------------------------
+
+class ScriptedInput:
+    """Samples until `stop_after` [s] from the first poll, then nothing (a tracker gone quiet)."""
+
+    description = "scripted"
+
+    def __init__(self, x, stop_after):
+        self.x, self.stop_after, self.start, self.bad, self.last_problem = np.asarray(x), stop_after, None, 0, ""
+        self.last = None
+
+    def poll(self, now):
+        self.start = self.start or now
+        if now - self.start <= self.stop_after:
+            self.last = Sample(self.x + [0.0, 0.1 * (now - self.start), 0.0], 0.0, now)
+        return self.last
+
+    finished = False
+
+    def close(self):
+        pass
+
+
+class FlakyRobot(SimRobot):
+    """A sim robot whose state stops after `lose_after` reads (a lost connection)."""
+
+    description = "flaky"
+
+    def __init__(self, q0, lose_after):
+        super().__init__(q0)
+        self.reads, self.lose_after, self.sent_after_loss = 0, lose_after, 0
+
+    def read_state(self):
+        self.reads += 1
+        return super().read_state() if self.reads <= self.lose_after else None
+
+    def send(self, q, gripper):
+        self.sent_after_loss += self.reads > self.lose_after
+        super().send(q, gripper)
+
+
+def read_log(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path):
+    sup.reset()
+    robot = SimRobot(sup.q)
+    said = []
+    res = run_live(sup, ScriptedInput(sup.ee, stop_after=0.3), robot, seconds=0.9, stale_after=0.1,
+                   log=tmp_path / "log.csv", report=said.append)
+    rows = read_log(tmp_path / "log.csv")
+    assert list(rows[0]) == list(COLUMNS) + list(LOOP_COLUMNS)
+    f = res.figures  # a busy machine may skip a period: the schedule stays on its grid
+    assert res.ended == "time limit" and len(rows) == f.ticks and f.ticks + f.skipped == 90
+    stale = [r for r in rows if r["stale"] == "1"]
+    assert stale and all(r["hold"] == "1" for r in stale) and float(stale[0]["t"]) > 0.35
+    q = np.array([[float(r[f"q{i}"]) for i in range(7)] for r in stale])
+    assert np.abs(q - q[0]).max() == 0.0  # the same command every held tick
+    moving = np.array([[float(r[f"q{i}"]) for i in range(7)] for r in rows if r["stale"] == "0"])
+    assert np.abs(np.diff(moving, axis=0)).max() > 1e-4  # it did follow before the input stopped
+    assert any("input stale" in m and "holding" in m for m in said)
+    assert f.sent == robot.sent == f.ticks and res.limit_violations == 0
+
+
+def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup):
+    sup.reset()
+    robot = FlakyRobot(sup.q, lose_after=20)
+    said = []
+    res = run_live(sup, ScriptedInput(sup.ee, 5.0), robot, seconds=2.0, report=said.append)
+    assert res.robot_lost and "no joint state" in res.ended
+    assert robot.sent == 20 and robot.sent_after_loss == 0
+    assert any("stopped sending" in m for m in said)
+
+
+def test_dry_run_sends_nothing(sup):
+    sup.reset()
+    robot = SimRobot(sup.q)
+    res = run_live(sup, ScriptedInput(sup.ee, 5.0), robot, seconds=0.3, dry_run=True)
+    assert robot.sent == 0 and res.figures.sent == 0 and res.figures.ticks + res.figures.skipped == 30
+
+
+def test_replay_input_plays_the_recording_in_real_time(tmp_path):
+    p = tmp_path / "rec.csv"
+    p.write_text("t,x,y,z,gripper\n0,0.6,0.2,0.1,0\n0.1,0.61,0.2,0.1,0\nbad,row\n0.2,0.62,0.2,0.1,1\n")
+    inp = open_input(f"replay:{p}")
+    assert inp.bad == 1 and "rec.csv:4" in inp.last_problem
+    assert inp.poll(10.0).x[0] == 0.6 and inp.poll(10.05).x[0] == 0.6
+    s = inp.poll(10.15)
+    assert s.x[0] == 0.61 and abs(s.received - 10.1) < 1e-9 and not inp.finished
+    assert inp.poll(10.21).gripper == 1.0 and inp.finished
+
+
+def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
+    log = tmp_path / "live.csv"
+    res = subprocess.run([EXE, "run", KITCHEN, "--input", f"replay:{OPERATOR}", "--robot", "sim",
+                          "--seconds", "3.5", "-o", str(log)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "ended: time limit" in res.stdout and "deadline misses" in res.stdout
+    assert "ACTION(lid)" in res.stdout  # the supervisor ran: the grasp funnel was entered
+    rows = read_log(log)
+    assert 300 <= len(rows) <= 350 and {r["sent"] for r in rows} == {"1"}
+    assert abs(float(rows[-1]["t"]) - 3.49) < 1e-9  # on the 10 ms grid to the end
+    q = np.array([[float(r[f"q{i}"]) for i in range(7)] for r in rows])
+    assert np.isfinite(q).all() and max(float(r["qd_frac"]) for r in rows) <= 1.0 + 1e-6
+
+
+@pytest.mark.parametrize("args, why", [
+    (["--input", "tcp://x"], "unknown input"),
+    (["--input", "udp://127.0.0.1"], "expected udp://HOST:PORT"),
+    (["--input", "replay:nope.csv"], "nope.csv: cannot read"),
+    (["--input", "viewer:http"], "port must be a number"),
+    (["--input", f"replay:{OPERATOR}", "--robot", "ur5"], "unknown robot"),
+    (["--input", f"replay:{OPERATOR}", "--robot", "rosbridge://127.0.0.1"], "expected rosbridge://HOST:PORT"),
+])
+def test_bad_inputs_and_robots_exit_2_with_what_would_be_right(args, why, tmp_path):
+    res = subprocess.run([EXE, "run", KITCHEN, *args, "-o", str(tmp_path / "l.csv")],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and why in res.stderr and "Traceback" not in res.stderr
+
+
+def test_an_unreachable_rosbridge_exits_2(tmp_path):
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    res = subprocess.run([EXE, "run", KITCHEN, "--input", f"replay:{OPERATOR}", "--robot",
+                          f"rosbridge://127.0.0.1:{port}", "-o", str(tmp_path / "l.csv")],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and "cannot reach rosbridge" in res.stderr, res.stderr
+
+
+# -- UDP from another process, signals, the log on a kill ----------------------------------
+
+def free_udp_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_run(tmp_path, *args):
+    return subprocess.Popen([EXE, "run", KITCHEN, *args, "-o", str(tmp_path / "live.csv")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_log(path, rows, timeout=60.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if path.exists() and len(path.read_text().splitlines()) > rows:
+            return
+        time.sleep(0.1)
+    raise AssertionError(f"{path} never had {rows} rows")
+
+
+def test_udp_hand_stream_from_another_process_drives_the_arm(tmp_path):
+    port = free_udp_port()
+    run = start_run(tmp_path, "--input", f"udp://127.0.0.1:{port}", "--robot", "sim", "--seconds", "6")
+    wait_for_log(tmp_path / "live.csv", 20)  # the loop is up (holding: no sample yet)
+    junk = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    junk.sendto(b'{"t": 0, "x": "left"}', ("127.0.0.1", port))
+    sender = subprocess.run([sys.executable, "-m", "afford.live.udp_sender", "--to", f"udp://127.0.0.1:{port}",
+                             "--replay", OPERATOR, "--seconds", "2.5"], capture_output=True, text=True, timeout=60)
+    assert sender.returncode == 0 and "sent 7" in sender.stdout  # 76 samples at 30 Hz
+    out, err = run.communicate(timeout=60)
+    assert run.returncode == 0, err
+    rows = read_log(tmp_path / "live.csv")
+    live = [r for r in rows if r["stale"] == "0"]
+    assert 200 <= len(live) <= 300  # 2.5 s of samples (+ stale_after) drove the arm
+    sent = np.loadtxt(OPERATOR, delimiter=",", skiprows=1)[:76, 1:4]
+    ref = np.array([[float(r[f"ref_{a}"]) for a in "xyz"] for r in live])
+    # every reference the loop used is one of the sender's samples (to the log's 6 decimals)
+    assert np.abs(ref[:, None, :] - sent[None]).max(axis=2).min(axis=1).max() < 2e-6
+    assert "refused (last: keys do not make" in err  # the junk datagram, reported
+    assert "input stale" in err  # before the first sample and after the sender stopped
+    tail = [r for r in rows if float(r["t"]) > float(live[-1]["t"]) + 0.3]
+    assert tail and {r["hold"] for r in tail} == {"1"}
+
+
+@pytest.mark.parametrize("sig, ended", [(signal.SIGTERM, "SIGTERM"), (signal.SIGINT, "SIGINT")])
+def test_sigterm_and_ctrl_c_end_the_session_cleanly(tmp_path, sig, ended):
+    run = start_run(tmp_path, "--input", f"udp://127.0.0.1:{free_udp_port()}", "--robot", "sim")
+    wait_for_log(tmp_path / "live.csv", 50)
+    run.send_signal(sig)
+    out, err = run.communicate(timeout=30)
+    assert run.returncode == 0, err
+    assert f"ended: {ended}" in out and "Traceback" not in err
+    assert len(read_log(tmp_path / "live.csv")) >= 50
+
+
+def test_a_killed_session_loses_at_most_the_last_second_of_its_log(tmp_path):
+    run = start_run(tmp_path, "--input", f"replay:{OPERATOR}", "--robot", "sim")
+    wait_for_log(tmp_path / "live.csv", 1)
+    time.sleep(3.0)
+    run.send_signal(signal.SIGKILL)
+    run.communicate(timeout=30)
+    rows = read_log(tmp_path / "live.csv")
+    last_wall = float(rows[-1]["wall"])
+    assert time.time() - last_wall < 1.0 + 0.5 + 0.5  # flushed every second (+ the kill's delay)
+    assert len(rows) >= 150
