@@ -1,0 +1,239 @@
+"""`afford run` against the real middleware: a ROS 1 master and rosbridge (../shared/ros), a
+rospy node playing Baxter's arm (tests/ros_fake_baxter.py), and checks from the robot side.
+
+The machinery needs Debian's ROS 1 packages (the shared script installs them as root with
+apt-get) and the message manifests rosbridge loads types by (libstd-msgs-dev,
+libsensor-msgs-dev; `make test` installs them). Where any of that cannot be had, the tests
+skip and say which.
+"""
+
+import csv
+import os
+import random
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afford.ik import ArmIK
+
+pytestmark = pytest.mark.slow
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = Path(os.environ.get("AFFORD_SHARED_DIR", ROOT.parent / "shared"))  # CI: ../shared
+SCRIPT = SHARED / "ros" / "rosbridge"
+FAKE = Path(__file__).with_name("ros_fake_baxter.py")
+EXE = shutil.which("afford", path=str(Path(sys.executable).parent))
+KITCHEN = "scenes/kitchen.yaml"
+OPERATOR = "scenes/recordings/kitchen_operator.csv"
+MANIFESTS = ("/usr/share/std_msgs/package.xml", "/usr/share/sensor_msgs/package.xml")
+
+
+def _why_not() -> str:
+    if not SCRIPT.exists():
+        return f"no {SCRIPT} (the repository's ../shared/ros, laid beside it in CI)"
+    have_ros = shutil.which("roscore") is not None
+    if not have_ros and (os.geteuid() != 0 or shutil.which("apt-get") is None):
+        return "ROS 1 is not installed and cannot be (needs root and apt-get)"
+    if not all(Path(m).exists() for m in MANIFESTS):
+        return ("rosbridge cannot load std_msgs and sensor_msgs without their package.xml: install "
+                "libstd-msgs-dev libsensor-msgs-dev (`make test` does, as root)")
+    return ""
+
+
+def _free_port() -> int:
+    for _ in range(50):
+        p = random.randrange(20000, 40000)
+        try:
+            for q in (p, p + 2000):  # rosbridge and its master
+                with socket.socket() as s:
+                    s.bind(("127.0.0.1", q))
+            return p
+        except OSError:
+            continue
+    raise RuntimeError("no free port pair")
+
+
+@pytest.fixture(scope="module")
+def bridge(tmp_path_factory):
+    why = _why_not()
+    if why:
+        pytest.skip(why)
+    d = tmp_path_factory.mktemp("ros")
+    port = _free_port()
+    res = subprocess.run([str(SCRIPT), "start", str(d), str(port)], capture_output=True, text=True, timeout=900)
+    if res.returncode != 0:
+        subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60)
+        pytest.skip(f"the ROS master and rosbridge did not start: {res.stderr.strip()[-300:]}")
+    # The robot's side runs on its own computer in real life; on this shared machine it gets a
+    # real-time priority where allowed, so that the test sees afford's timing, not starvation.
+    for name in ("rosbridge", "roscore"):
+        _realtime_pid((d / f"{name}.pid").read_text().strip())
+    yield {"dir": d, "port": port, "url": f"rosbridge://127.0.0.1:{port}"}
+    subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60)
+
+
+@pytest.fixture
+def robot(bridge, tmp_path):
+    """The fake Baxter node, at the IK's neutral pose; yields its output folder."""
+    out = tmp_path / "robot"
+    out.mkdir()
+    q0 = " ".join(f"{v:.6f}" for v in ArmIK("left").q_neutral)
+    node = subprocess.Popen(["bash", "-c", f"source {bridge['dir']}/env.sh && exec {_realtime_prefix()} /usr/bin/python3 {FAKE} "
+                             f"--q0 {q0} --out {out}"], stdout=subprocess.DEVNULL, stderr=open(tmp_path / "node.log", "w"))
+    end = time.monotonic() + 30
+    while time.monotonic() < end and len(_lines(out / "states.csv")) < 20:
+        time.sleep(0.1)
+    if len(_lines(out / "states.csv")) < 20:
+        node.kill()
+        pytest.fail("the fake Baxter node did not publish: " + (tmp_path / "node.log").read_text()[-500:])
+    yield out
+    node.send_signal(signal.SIGINT)
+    try:
+        node.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        node.kill()
+
+
+def _may_chrt() -> bool:
+    return shutil.which("chrt") is not None and os.geteuid() == 0
+
+
+def _realtime_pid(pid: str) -> None:
+    """SCHED_FIFO 5 for every thread of a running process, where allowed."""
+    if _may_chrt():
+        subprocess.run(["chrt", "-a", "-f", "-p", "5", pid], capture_output=True, timeout=10)
+
+
+def _realtime_prefix() -> str:
+    return "chrt -f 5" if _may_chrt() else ""
+
+
+def _lines(p: Path) -> list[str]:
+    return p.read_text().splitlines() if p.exists() else []
+
+
+def _table(p: Path) -> list[dict]:
+    with p.open() as f:
+        return list(csv.DictReader(f))
+
+
+def _run(bridge, tmp_path, *args, timeout=120):
+    return subprocess.run([EXE, "run", KITCHEN, "--robot", bridge["url"], "-o", str(tmp_path / "live.csv"), *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def _q(rows, key="q"):
+    return np.array([[float(r[f"{key}{i}"]) for i in range(7)] for r in rows])
+
+
+def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, robot, tmp_path):
+    res = _run(bridge, tmp_path, "--input", f"replay:{OPERATOR}", "--seconds", "7", "--speed-ratio", "1")
+    assert res.returncode == 0, res.stderr
+    assert "ended: time limit" in res.stdout
+    done = time.time()
+    time.sleep(0.8)  # the robot's command timeout passes: it must be holding now
+    settings = {(r["topic"], r["value"]) for r in _table(robot / "settings.csv")}
+    assert {("enable", "1"), ("speed_ratio", "1.0"), ("timeout", "0.2")} <= settings
+    log = [r for r in _table(tmp_path / "live.csv") if r["sent"] == "1"]
+    cmds = _table(robot / "commands.csv")
+    # every command arrived, as position mode with the arm's seven names, in the order sent
+    assert {(c["mode"], c["names_ok"]) for c in cmds} == {("1", "1")}
+    assert len(cmds) >= 0.97 * len(log) + 1  # + the hold sent on close
+    qc, ql = _q(cmds, "c"), _q(log)
+    j = 0
+    for i, c in enumerate(qc[:-1]):  # each received command is the next logged one (6 decimals)
+        while j < len(ql) and np.abs(ql[j] - c).max() > 2e-6:
+            j += 1
+        assert j < len(ql), f"received command {i} was never sent"
+    assert np.abs(qc[-1] - ql[-1]).max() < 2e-6  # the last one: hold where it was
+    # at the loop rate: 100 Hz over the session, no long silence
+    wall = np.array([float(c["wall"]) for c in cmds])
+    rate = (len(wall) - 1) / (wall[-1] - wall[0])
+    assert 95 <= rate <= 102 and np.median(np.diff(wall)) == pytest.approx(0.01, abs=0.002)
+    assert np.diff(wall).max() < 0.1
+    # within the limits of position and speed
+    ik = ArmIK("left")
+    assert (qc >= ik.lower - 1e-9).all() and (qc <= ik.upper + 1e-9).all()
+    assert (np.abs(np.diff(qc, axis=0)) <= ik.vmax * 0.01 * 2 + 1e-9).all()  # one tick (two if one was lost)
+    # the robot followed the constrained reference: its measured joints, through FK, near cref
+    states = _table(robot / "states.csv")
+    sw, sq = np.array([float(s["wall"]) for s in states]), _q(states)
+    lw = np.array([float(r["wall"]) for r in log])
+    cref = np.array([[float(r[f"cref_{a}"]) for a in "xyz"] for r in log])
+    idx = np.clip(np.searchsorted(sw, lw + 0.03), 0, len(sw) - 1)  # 3 ticks of transport and motion
+    err = np.array([np.linalg.norm(ik.fk(sq[k])[0] - c) for k, c in zip(idx, cref)])
+    assert np.median(err) < 0.005 and np.percentile(err, 95) < 0.02, (np.median(err), np.percentile(err, 95))
+    # the gripper closed on the lid (the recording closes it at 3.2 s) through EndEffectorCommand
+    grips = [r for r in _table(robot / "settings.csv") if r["topic"] == "gripper"]
+    assert any('"position": 0.0' in g["value"] and g["value"].startswith("go") for g in grips)
+    # and after the session the arm holds: no joint moves once the command timeout has passed
+    after = sq[sw > done + 0.3]
+    assert len(after) > 20 and np.abs(after - after[0]).max() < 1e-9
+    assert np.abs(after[0] - qc[-1]).max() < 1e-3
+
+
+def test_stopping_the_input_leaves_the_arm_holding(bridge, robot, tmp_path):
+    port = _free_port()
+    run = subprocess.Popen([EXE, "run", KITCHEN, "--robot", bridge["url"], "--input", f"udp://127.0.0.1:{port}",
+                            "--seconds", "5", "--speed-ratio", "1", "-o", str(tmp_path / "live.csv")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 60
+    while time.monotonic() < end and len(_lines(tmp_path / "live.csv")) < 50:
+        time.sleep(0.05)  # the loop is up, holding (no sample yet)
+    sender = subprocess.run([sys.executable, "-m", "afford.live.udp_sender", "--to", f"udp://127.0.0.1:{port}",
+                             "--circle", "--seconds", "1.5"], capture_output=True, text=True, timeout=60)
+    assert sender.returncode == 0, sender.stderr
+    stopped = time.time()
+    out, err = run.communicate(timeout=60)
+    assert run.returncode == 0, err
+    assert "input stale" in err and "input back" in err
+    cmds = _table(robot / "commands.csv")
+    wall, qc = np.array([float(c["wall"]) for c in cmds]), _q(cmds, "c")
+    moving = qc[(wall > stopped - 1.0) & (wall < stopped)]
+    assert np.abs(np.diff(moving, axis=0)).max() > 1e-4  # the circle moved the arm
+    held = qc[wall > stopped + 0.4]  # stale after 0.25 s: the same command, still at the loop rate
+    assert len(held) > 100 and np.abs(held - held[0]).max() == 0.0
+    states = _table(robot / "states.csv")
+    sw, sq = np.array([float(s["wall"]) for s in states]), _q(states)
+    still = sq[(sw > stopped + 0.5) & (sw < wall[-1])]
+    assert len(still) > 50 and np.abs(still - still[0]).max() < 1e-9
+
+
+def test_dry_run_reads_the_robot_and_sends_nothing(bridge, robot, tmp_path):
+    began = time.time()
+    res = _run(bridge, tmp_path, "--input", f"replay:{OPERATOR}", "--seconds", "2", "--dry-run")
+    assert res.returncode == 0, res.stderr
+    assert "dry run: nothing sent" in res.stdout
+    time.sleep(0.3)
+    assert _table(robot / "commands.csv") == []
+    # (the bridge may still hold an earlier session's latched settings; none may come from this one)
+    assert [r for r in _table(robot / "settings.csv") if float(r["wall"]) > began] == []
+    assert len(_table(tmp_path / "live.csv")) > 150
+
+
+def test_killing_the_bridge_stops_the_loop_and_leaves_the_arm_holding(bridge, robot, tmp_path):
+    run = subprocess.Popen([EXE, "run", KITCHEN, "--robot", bridge["url"], "--input", f"replay:{OPERATOR}",
+                            "--seconds", "30", "--speed-ratio", "1", "-o", str(tmp_path / "live.csv")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 60
+    while time.monotonic() < end and len(_lines(robot / "commands.csv")) < 300:
+        time.sleep(0.05)
+    pid = int((bridge["dir"] / "rosbridge.pid").read_text())
+    os.killpg(pid, signal.SIGKILL)  # the bridge dies at once (it runs in its own session)
+    killed = time.time()
+    out, err = run.communicate(timeout=30)
+    took = time.time() - killed
+    assert run.returncode == 1 and "robot lost" in err and "stopped sending" in err, err
+    assert took < 5.0 and "Traceback" not in err
+    time.sleep(0.6)
+    states = _table(robot / "states.csv")
+    sw, sq = np.array([float(s["wall"]) for s in states]), _q(states)
+    still = sq[sw > killed + 0.3]  # after the command timeout the robot holds where it was
+    assert len(still) > 20 and np.abs(still - still[0]).max() < 1e-9
