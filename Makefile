@@ -7,7 +7,7 @@ STAMP_TEST := $(VENV)/.installed-test
 STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 
-.PHONY: demo test quick generated check-generated bench clean
+.PHONY: demo test quick generated check-generated bench clean ros-apt
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -28,8 +28,19 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml setup.py
 demo: $(STAMP)
 	$(BIN)/python -m afford.demo
 
-test: $(STAMP_TEST)
+test: $(STAMP_TEST) ros-apt
 	$(BIN)/python -m pytest -q -p no:cacheprovider
+
+# The live tests' ROS side: ../shared/ros installs ROS 1 itself on first use; rosbridge also
+# needs the package.xml of std_msgs and sensor_msgs to load their types, which Debian ships in
+# the -dev packages. Installed only as root with apt-get and ../shared beside (as in CI).
+ROS_APT := libstd-msgs-dev libsensor-msgs-dev
+ros-apt:
+	@if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null && [ -d ../shared/ros ] \
+	    && ! [ -f /usr/share/sensor_msgs/package.xml ]; then \
+	  apt-get update -q >/dev/null 2>&1 || true; \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $(ROS_APT) >/dev/null; \
+	fi
 
 quick: $(STAMP_TEST)
 	$(BIN)/python -m pytest -q -x -m "not slow" -p no:cacheprovider

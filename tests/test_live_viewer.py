@@ -1,0 +1,64 @@
+"""`afford run --input viewer`: the viser hand target with a real browser (Debian's chromium).
+
+The browser's connection is what makes the target a live input (no browser: the arm holds).
+Dragging the gizmo is viser's own; here the target is moved on the server side, as a drag
+updates it, and the gripper button's handler is called as a click calls it.
+"""
+
+import shutil
+import socket
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from afford.live.live_loop import run_live
+from afford.live.robot_link import SimRobot
+from afford.runtime.supervisor import Supervisor
+
+pytestmark = pytest.mark.slow
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def _port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="no chromium (Debian's package) to open the viewer with")
+def test_the_viewer_hand_drives_the_arm_while_a_browser_is_connected(tmp_path):
+    pytest.importorskip("viser", reason="viser is not installed")
+    from afford.live.viewer_input import ViewerInput
+
+    sup = Supervisor("scenes/kitchen.yaml")
+    inp = ViewerInput(start=sup.ee, port=_port())
+    browser = None
+    try:
+        assert inp.poll(0.0) is None  # no browser yet: no sample, the loop would hold
+        browser = subprocess.Popen([CHROMIUM, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+                                    f"--user-data-dir={tmp_path / 'profile'}", inp.url],
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        end = time.monotonic() + 90
+        while time.monotonic() < end and not inp._clients:
+            time.sleep(0.2)
+        assert inp._clients, "chromium never connected to the viewer"
+        target = sup.ee + np.array([0.0, 0.05, 0.03])
+        inp.hand.position = tuple(target)  # as a drag of the gizmo sets it
+        inp._toggle(None)  # as a click on the button
+        assert inp.button.label == "Open the gripper"
+        res = run_live(sup, inp, SimRobot(sup.q), seconds=1.5)
+        assert res.figures.stale_ticks == 0 and res.ended == "time limit"
+        assert np.linalg.norm(sup.ee - target) < 0.005  # the arm went to the target
+        browser.terminate()
+        browser.wait(timeout=30)
+        end = time.monotonic() + 30
+        while time.monotonic() < end and inp._clients:
+            time.sleep(0.1)
+        res = run_live(sup, inp, SimRobot(sup.q), seconds=0.6, stale_after=0.2)
+        assert res.figures.stale_ticks > 0  # the browser is gone: the samples age, the arm holds
+    finally:
+        if browser is not None and browser.poll() is None:
+            browser.kill()
+        inp.close()
