@@ -33,7 +33,8 @@ def main():
     other = [f"{'right' if a.arm == 'left' else 'left'}_{j}" for j in JOINTS]
     lock = threading.Lock()
     s = {"q": list(a.q0), "target": list(a.q0), "last": None, "ratio": 0.3, "timeout": 0.2, "enabled": False}
-    files = {k: open(f"{a.out}/{k}.csv", "w", buffering=1) for k in ("commands", "states", "settings")}
+    files = {k: open(f"{a.out}/{k}.csv", "w", buffering=1)  # noqa: SIM115 -- open for the node's life
+             for k in ("commands", "states", "settings")}
     files["commands"].write("wall,mode,names_ok," + ",".join(f"c{i}" for i in range(7)) + "\n")
     files["states"].write("wall," + ",".join(f"q{i}" for i in range(7)) + "\n")
     files["settings"].write("wall,topic,value\n")

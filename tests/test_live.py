@@ -3,8 +3,6 @@ another process, signals and the session log."""
 
 import csv
 import json
-import math
-import os
 import shutil
 import signal
 import socket
@@ -23,7 +21,7 @@ from afford.live.deadline_clock import DeadlineClock
 from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
 from afford.live.live_loop import run_live
 from afford.live.operator_source import Sample, open_input
-from afford.live.robot_link import RobotState, SimRobot
+from afford.live.robot_link import SimRobot
 from afford.live.session_log import LOOP_COLUMNS
 from afford.runtime.supervisor import Supervisor
 from afford.simulate.log import COLUMNS
@@ -107,7 +105,7 @@ def test_the_schedule_is_absolute_and_skips_overrun_periods(monkeypatch):
     clock = DeadlineClock(0.01)
     starts = []
     for k in range(200):
-        kk, sched, wake = clock.wait()
+        kk, sched, _wake = clock.wait()
         starts.append((kk, sched))
         fake.now += 0.003 if kk != 50 else 0.025  # the work; tick 50 overruns by 1.8 periods
     ks = [k for k, _ in starts]
@@ -214,7 +212,7 @@ def test_replay_input_plays_the_recording_in_real_time(tmp_path):
 def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
     log = tmp_path / "live.csv"
     res = subprocess.run([EXE, "run", KITCHEN, "--input", f"replay:{OPERATOR}", "--robot", "sim",
-                          "--seconds", "3.5", "-o", str(log)], capture_output=True, text=True, timeout=120)
+                          "--seconds", "3.5", "-o", str(log)], capture_output=True, text=True, timeout=120, check=False)
     assert res.returncode == 0, res.stderr
     assert "ended: time limit" in res.stdout and "deadline misses" in res.stdout
     assert "ACTION(lid)" in res.stdout  # the supervisor ran: the grasp funnel was entered
@@ -235,7 +233,7 @@ def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
 ])
 def test_bad_inputs_and_robots_exit_2_with_what_would_be_right(args, why, tmp_path):
     res = subprocess.run([EXE, "run", KITCHEN, *args, "-o", str(tmp_path / "l.csv")],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=120, check=False)
     assert res.returncode == 2 and why in res.stderr and "Traceback" not in res.stderr
 
 
@@ -245,7 +243,7 @@ def test_an_unreachable_rosbridge_exits_2(tmp_path):
         port = s.getsockname()[1]
     res = subprocess.run([EXE, "run", KITCHEN, "--input", f"replay:{OPERATOR}", "--robot",
                           f"rosbridge://127.0.0.1:{port}", "-o", str(tmp_path / "l.csv")],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=120, check=False)
     assert res.returncode == 2 and "cannot reach rosbridge" in res.stderr, res.stderr
 
 
@@ -278,9 +276,9 @@ def test_udp_hand_stream_from_another_process_drives_the_arm(tmp_path):
     junk = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     junk.sendto(b'{"t": 0, "x": "left"}', ("127.0.0.1", port))
     sender = subprocess.run([sys.executable, "-m", "afford.live.udp_sender", "--to", f"udp://127.0.0.1:{port}",
-                             "--replay", OPERATOR, "--seconds", "2.5"], capture_output=True, text=True, timeout=60)
+                             "--replay", OPERATOR, "--seconds", "2.5"], capture_output=True, text=True, timeout=60, check=False)
     assert sender.returncode == 0 and "sent 7" in sender.stdout  # 76 samples at 30 Hz
-    out, err = run.communicate(timeout=60)
+    _out, err = run.communicate(timeout=60)
     assert run.returncode == 0, err
     rows = read_log(tmp_path / "live.csv")
     live = [r for r in rows if r["stale"] == "0"]

@@ -67,16 +67,16 @@ def bridge(tmp_path_factory):
         pytest.skip(why)
     d = tmp_path_factory.mktemp("ros")
     port = _free_port()
-    res = subprocess.run([str(SCRIPT), "start", str(d), str(port)], capture_output=True, text=True, timeout=900)
+    res = subprocess.run([str(SCRIPT), "start", str(d), str(port)], capture_output=True, text=True, timeout=900, check=False)
     if res.returncode != 0:
-        subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60)
+        subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60, check=False)
         pytest.skip(f"the ROS master and rosbridge did not start: {res.stderr.strip()[-300:]}")
     # The robot's side runs on its own computer in real life; on this shared machine it gets a
     # real-time priority where allowed, so that the test sees afford's timing, not starvation.
     for name in ("rosbridge", "roscore"):
         _realtime_pid((d / f"{name}.pid").read_text().strip())
     yield {"dir": d, "port": port, "url": f"rosbridge://127.0.0.1:{port}"}
-    subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60)
+    subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60, check=False)
 
 
 @pytest.fixture
@@ -85,8 +85,9 @@ def robot(bridge, tmp_path):
     out = tmp_path / "robot"
     out.mkdir()
     q0 = " ".join(f"{v:.6f}" for v in ArmIK("left").q_neutral)
-    node = subprocess.Popen(["bash", "-c", f"source {bridge['dir']}/env.sh && exec {_realtime_prefix()} /usr/bin/python3 {FAKE} "
-                             f"--q0 {q0} --out {out}"], stdout=subprocess.DEVNULL, stderr=open(tmp_path / "node.log", "w"))
+    cmd = f"source {bridge['dir']}/env.sh && exec {_realtime_prefix()} /usr/bin/python3 {FAKE} --q0 {q0} --out {out}"
+    with (tmp_path / "node.log").open("w") as log:  # the child keeps its own copy of the descriptor
+        node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=log)
     end = time.monotonic() + 30
     while time.monotonic() < end and len(_lines(out / "states.csv")) < 20:
         time.sleep(0.1)
@@ -108,7 +109,7 @@ def _may_chrt() -> bool:
 def _realtime_pid(pid: str) -> None:
     """SCHED_FIFO 5 for every thread of a running process, where allowed."""
     if _may_chrt():
-        subprocess.run(["chrt", "-a", "-f", "-p", "5", pid], capture_output=True, timeout=10)
+        subprocess.run(["chrt", "-a", "-f", "-p", "5", pid], capture_output=True, timeout=10, check=False)
 
 
 def _realtime_prefix() -> str:
@@ -126,7 +127,7 @@ def _table(p: Path) -> list[dict]:
 
 def _run(bridge, tmp_path, *args, timeout=120):
     return subprocess.run([EXE, "run", KITCHEN, "--robot", bridge["url"], "-o", str(tmp_path / "live.csv"), *args],
-                          capture_output=True, text=True, timeout=timeout)
+                          capture_output=True, text=True, timeout=timeout, check=False)
 
 
 def _q(rows, key="q"):
@@ -188,10 +189,10 @@ def test_stopping_the_input_leaves_the_arm_holding(bridge, robot, tmp_path):
     while time.monotonic() < end and len(_lines(tmp_path / "live.csv")) < 50:
         time.sleep(0.05)  # the loop is up, holding (no sample yet)
     sender = subprocess.run([sys.executable, "-m", "afford.live.udp_sender", "--to", f"udp://127.0.0.1:{port}",
-                             "--circle", "--seconds", "1.5"], capture_output=True, text=True, timeout=60)
+                             "--circle", "--seconds", "1.5"], capture_output=True, text=True, timeout=60, check=False)
     assert sender.returncode == 0, sender.stderr
     stopped = time.time()
-    out, err = run.communicate(timeout=60)
+    _out, err = run.communicate(timeout=60)
     assert run.returncode == 0, err
     assert "input stale" in err and "input back" in err
     cmds = _table(robot / "commands.csv")
@@ -228,7 +229,7 @@ def test_killing_the_bridge_stops_the_loop_and_leaves_the_arm_holding(bridge, ro
     pid = int((bridge["dir"] / "rosbridge.pid").read_text())
     os.killpg(pid, signal.SIGKILL)  # the bridge dies at once (it runs in its own session)
     killed = time.time()
-    out, err = run.communicate(timeout=30)
+    _out, err = run.communicate(timeout=30)
     took = time.time() - killed
     assert run.returncode == 1 and "robot lost" in err and "stopped sending" in err, err
     assert took < 5.0 and "Traceback" not in err

@@ -27,6 +27,7 @@ MAX_BYTES = 4096  # a skeleton message is ~600 bytes
 HAND_KEYS = frozenset(("t", "x", "y", "z", "gripper"))
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")  # the skeleton CSV's joints
 SKELETON_KEYS = frozenset(("t",) + tuple(f"{j}_{a}" for j in JOINTS for a in "xyz"))
+DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 
 
 class MessageError(ValueError):
@@ -52,7 +53,7 @@ def _number(d: dict, key: str) -> float:
     return f
 
 
-def parse_message(data: bytes, arm: str = "left", mapping: BaseMapping = BaseMapping()) -> HandSample:
+def parse_message(data: bytes, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING) -> HandSample:
     """A datagram -> HandSample, or MessageError saying what is wrong and what would be right."""
     if len(data) > MAX_BYTES:
         raise MessageError(f"{len(data)} bytes, more than {MAX_BYTES}")

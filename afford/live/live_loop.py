@@ -14,11 +14,13 @@ import math
 import signal
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
+from typing_extensions import Self
 
 from afford.live.deadline_clock import DeadlineClock
 from afford.live.loop_stats import Figures, LoopStats
@@ -58,16 +60,16 @@ class LiveResult:
 
     def summary(self) -> str:
         f = self.figures
-        out = [f"scene {self.scene}, {self.arm} arm, {self.input} -> {self.robot}"
-               + (" (dry run: nothing sent)" if self.dry_run else "")
-               + f": {self.duration:.2f} s, ended: {self.ended}",
-               f.line(),
-               f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}; periods skipped: {f.skipped}; "
-               f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work per tick p50 {f.own_p50_us:.0f} µs "
-               f"p99 {f.own_p99_us:.0f} µs (the supervisor's step p50 {f.step_p50_us:.0f} µs)",
-               f"commands sent: {f.sent}; held ticks: {self.holds} ({f.stale_ticks} with stale input); "
-               f"refused events: {self.refused}; limit violations: {self.limit_violations}; "
-               f"input refused: {self.bad_input}",
+        head = (f"scene {self.scene}, {self.arm} arm, {self.input} -> {self.robot}"
+                + (" (dry run: nothing sent)" if self.dry_run else "")
+                + f": {self.duration:.2f} s, ended: {self.ended}")
+        out = [head, f.line(),
+               (f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}; periods skipped: {f.skipped}; "
+                f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work per tick p50 {f.own_p50_us:.0f} µs "
+                f"p99 {f.own_p99_us:.0f} µs (the supervisor's step p50 {f.step_p50_us:.0f} µs)"),
+               (f"commands sent: {f.sent}; held ticks: {self.holds} ({f.stale_ticks} with stale input); "
+                f"refused events: {self.refused}; limit violations: {self.limit_violations}; "
+                f"input refused: {self.bad_input}"),
                "states entered:"]
         out += [f"  {t:7.2f} s  {s}" for t, s in self.entered]
         if self.log:
@@ -82,7 +84,7 @@ class _Stop:
         self.why = ""
         self._old: dict[int, Any] = {}
 
-    def __enter__(self) -> "_Stop":
+    def __enter__(self) -> Self:
         if threading.current_thread() is threading.main_thread():
             for s in (signal.SIGINT, signal.SIGTERM):
                 self._old[s] = signal.signal(s, self._on)
@@ -91,7 +93,7 @@ class _Stop:
     def _on(self, signum: int, _frame: Any) -> None:
         self.why = signal.Signals(signum).name
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         for s, h in self._old.items():
             signal.signal(s, h)
 
@@ -194,7 +196,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                     break
                 if status is not None and sent_at >= t_status:
                     t_status = sent_at + status_every
-                    f = stats.figures(clock.skipped, last=int(round(status_every / dt)))
+                    f = stats.figures(clock.skipped, last=round(status_every / dt))
                     status(f"{t:7.1f} s  {sup.state}: ticks {len(stats.tick_ns)}, deadline misses "
                            f"{stats.misses + clock.skipped}; last {status_every:g} s: {f.times()}")
     finally:

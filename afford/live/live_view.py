@@ -12,6 +12,7 @@ from __future__ import annotations
 import threading
 from typing import Any
 
+from afford.live.realtime import demote_thread
 from afford.live.viewer_input import HOST, start_server
 
 RATE = 30.0  # [Hz] browser updates
@@ -42,6 +43,7 @@ class LiveView:
         self._latest = r
 
     def _push(self) -> None:
+        demote_thread()  # ordinary scheduling: the browser waits, the loop does not
         shown = None
         while not self._stop.wait(1.0 / RATE):
             r = self._latest

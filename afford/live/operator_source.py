@@ -15,6 +15,8 @@ import numpy as np
 from afford.errors import InputError
 from afford.tracking import BaseMapping
 
+DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
+
 
 @dataclass(frozen=True, eq=False)
 class Sample:
@@ -48,7 +50,7 @@ class OperatorInput(Protocol):
 INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
 
 
-def open_input(spec: str, arm: str = "left", mapping: BaseMapping = BaseMapping(),
+def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
                start: np.ndarray | None = None) -> OperatorInput:
     """The input that `spec` names; InputError (exit 2) for a bad one.
 

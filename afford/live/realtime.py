@@ -32,3 +32,22 @@ def make_realtime() -> str:
         return "niceness -10 (SCHED_FIFO not permitted)"
     except (OSError, PermissionError, AttributeError):
         return "ordinary scheduling (no right to raise it; deadline misses are likelier on a busy machine)"
+
+
+def make_ordinary() -> None:
+    """Back to ordinary scheduling (after a measurement inside a longer process)."""
+    sys.setswitchinterval(0.005)
+    if hasattr(os, "sched_setscheduler") and hasattr(os, "SCHED_OTHER"):
+        try:
+            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+        except (OSError, PermissionError):
+            pass
+
+
+def demote_thread(native_id: int | None = None) -> None:
+    """Ordinary scheduling for one thread (default: the caller): a viewer's work must wait for the loop."""
+    if hasattr(os, "sched_setscheduler") and hasattr(os, "SCHED_OTHER"):
+        try:
+            os.sched_setscheduler(native_id or 0, os.SCHED_OTHER, os.sched_param(0))
+        except (OSError, PermissionError):
+            pass

@@ -17,6 +17,8 @@ from afford.live.operator_source import Sample
 from afford.simulate.operator_csv import read_operator, read_skeleton
 from afford.tracking import BaseMapping
 
+DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
+
 
 def _is_skeleton(path: Path) -> bool:
     try:
@@ -30,7 +32,7 @@ def _is_skeleton(path: Path) -> bool:
 class ReplayInput:
     """Plays a recording from the first `poll` on; `finished` after its last row."""
 
-    def __init__(self, path: str | Path, arm: str = "left", mapping: BaseMapping = BaseMapping()):
+    def __init__(self, path: str | Path, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING):
         p = Path(path)
         if not str(path):
             raise DataError("replay: needs a file, e.g. replay:scenes/recordings/kitchen_operator.csv")

@@ -10,6 +10,8 @@ from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
 from afford.live.operator_source import Sample
 from afford.tracking import BaseMapping
 
+DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
+
 DRAIN = 256  # datagrams read per poll at most: a flood cannot stall the tick
 
 
@@ -32,7 +34,7 @@ class UdpInput:
     counted in `bad` with its reason in `last_problem` and ignored.
     """
 
-    def __init__(self, host: str, port: int, arm: str = "left", mapping: BaseMapping = BaseMapping()):
+    def __init__(self, host: str, port: int, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING):
         self.description = f"udp://{host}:{port}"
         self.arm, self.mapping = arm, mapping
         self.bad, self.last_problem, self.received = 0, "", 0

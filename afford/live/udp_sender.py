@@ -16,7 +16,7 @@ import json
 import math
 import socket
 import time
-from typing import Iterator
+from collections.abc import Iterator
 from urllib.parse import urlsplit
 
 

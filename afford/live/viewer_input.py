@@ -16,6 +16,7 @@ import numpy as np
 
 from afford.errors import InputError
 from afford.live.operator_source import Sample
+from afford.live.realtime import demote_thread
 
 HOST = "127.0.0.1"
 
@@ -26,11 +27,15 @@ def start_server(port: int) -> Any:
         import viser
     except ImportError:
         raise InputError("the viewer needs viser: pip install viser") from None
+    before = set(threading.enumerate())
     try:
-        return viser.ViserServer(host=HOST, port=port, verbose=False)
+        server = viser.ViserServer(host=HOST, port=port, verbose=False)
     except OSError as e:
         raise InputError(f"cannot serve the viewer on {HOST}:{port} ({e}); give another port, "
                          "e.g. --input viewer:8090") from None
+    for t in set(threading.enumerate()) - before:  # the server's threads never preempt the loop
+        demote_thread(t.native_id)
+    return server
 
 
 class ViewerInput:

@@ -1,0 +1,220 @@
+"""Bench section "live": the 100 Hz loop of `afford run`, beside the offline tick.
+
+- offline: the supervisor's tick on the kitchen recording, back to back (no schedule);
+- sim: the live loop (real time, absolute deadlines, SCHED_FIFO where allowed) from a
+  replay of the recording to the kinematic robot;
+- rosbridge: the same to the rospy Baxter arm of tests/ through a real ROS master and
+  rosbridge (../shared/ros), skipped with the reason when they cannot start;
+- viewer: the sim loop with `--view`'s viewer and a headless chromium connected.
+
+Figures: deadline misses per 10 000 ticks, tick p50/p99/max (wake -> command sent), and
+the loop's own work per tick (tick minus the supervisor's step) as a share of the offline
+tick. Targets: no deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from afford.live.live_loop import run_live
+from afford.live.realtime import make_ordinary, make_realtime
+from afford.live.replay_input import ReplayInput
+from afford.live.robot_link import SimRobot
+from afford.runtime.supervisor import Supervisor
+from afford.simulate.operator_csv import read_operator, resample
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENE = ROOT / "scenes" / "kitchen.yaml"
+OPERATOR = ROOT / "scenes" / "recordings" / "kitchen_operator.csv"
+FAKE_BAXTER = ROOT / "tests" / "ros_fake_baxter.py"
+SHARED = Path(os.environ.get("AFFORD_SHARED_DIR", ROOT.parent / "shared"))
+
+
+class LoopedReplay:
+    """The recording again and again (it starts and ends at the same rest pose)."""
+
+    description = "replay (looped)"
+
+    def __init__(self) -> None:
+        self._r = ReplayInput(OPERATOR)
+        self.bad, self.last_problem = 0, ""
+
+    def poll(self, now: float) -> Any:
+        if self._r.finished:
+            self._r = ReplayInput(OPERATOR)
+        return self._r.poll(now)
+
+    finished = False
+
+    def close(self) -> None:
+        pass
+
+
+def _offline(quick: bool) -> dict:
+    sup = Supervisor(SCENE)
+    st = resample(read_operator(OPERATOR))
+    ts = []
+    for _ in range(1 if quick else 3):
+        sup.reset()
+        for k in range(len(st.t)):
+            t0 = time.perf_counter_ns()
+            sup.step(float(st.t[k]), st.x[k], float(st.gripper[k]))
+            ts.append(time.perf_counter_ns() - t0)
+    a = np.asarray(ts) / 1e3
+    return {"p50": round(float(np.percentile(a, 50)), 1), "p99": round(float(np.percentile(a, 99)), 1)}
+
+
+def _figures(res: Any) -> dict:
+    f = res.figures
+    return {"ticks": f.ticks + f.skipped, "misses": f.misses + f.skipped,
+            "misses_per_10k": round(f.misses_per_10k(), 2), "tick_p50_us": round(f.tick_p50_us, 1),
+            "tick_p99_us": round(f.tick_p99_us, 1), "tick_max_us": round(f.tick_max_us, 1),
+            "own_p50_us": round(f.own_p50_us, 1), "own_p99_us": round(f.own_p99_us, 1),
+            "step_p50_us": round(f.step_p50_us, 1)}
+
+
+def _sim(seconds: float, view: bool = False) -> dict:
+    sup = Supervisor(SCENE)
+    on_tick, closers = None, []
+    if view:
+        from afford.live.live_view import LiveView
+
+        shown = LiveView(sup, port=_free_port())
+        closers.append(shown.close)
+        browser = _browser(shown.url)
+        closers.insert(0, lambda: _end(browser))
+        end = time.monotonic() + 90
+        while time.monotonic() < end and not shown.server.get_clients():
+            time.sleep(0.2)
+        if not shown.server.get_clients():
+            for c in closers:
+                c()
+            return {"skipped": "chromium did not connect to the viewer within 90 s"}
+        on_tick = shown.update
+    try:
+        return _figures(run_live(sup, LoopedReplay(), SimRobot(sup.q), seconds=seconds, on_tick=on_tick))
+    finally:
+        for c in closers:
+            c()
+
+
+def _browser(url: str) -> subprocess.Popen:
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    profile = tempfile.mkdtemp(prefix="afford-bench-chromium-")
+    return subprocess.Popen([chromium or "chromium", "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+                             f"--user-data-dir={profile}", url],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def _end(p: subprocess.Popen) -> None:
+    p.kill()
+    p.wait()
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _rosbridge(seconds: float) -> dict:
+    script = SHARED / "ros" / "rosbridge"
+    if not script.exists():
+        return {"skipped": f"no {script} (../shared/ros beside the repository)"}
+    if not FAKE_BAXTER.exists():
+        return {"skipped": f"no {FAKE_BAXTER} (the robot node; run the bench from a source checkout)"}
+    d = Path(tempfile.mkdtemp(prefix="afford-bench-ros-"))
+    port = _free_port()
+    res = subprocess.run([str(script), "start", str(d), str(port)], capture_output=True, text=True, timeout=900, check=False)
+    if res.returncode != 0:
+        return {"skipped": f"the ROS master and rosbridge did not start: {res.stderr.strip()[-200:]}"}
+    node = None
+    try:
+        chrt = "chrt -f 5" if shutil.which("chrt") and os.geteuid() == 0 else ""
+        if chrt:  # the robot's side has its own computer in real life
+            subprocess.run(["chrt", "-a", "-f", "-p", "5", (d / "rosbridge.pid").read_text().strip()],
+                           capture_output=True, timeout=10, check=False)
+        sup = Supervisor(SCENE)
+        (d / "robot").mkdir()
+        q0 = " ".join(f"{v:.6f}" for v in sup.q)
+        cmd = f"source {d}/env.sh && exec {chrt} /usr/bin/python3 {FAKE_BAXTER} --q0 {q0} --out {d}/robot"
+        node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        from afford.errors import InputError
+        from afford.live.rosbridge_robot import RosbridgeRobot
+
+        robot = None
+        for _ in range(10):  # the node needs a moment to register and publish
+            try:
+                robot = RosbridgeRobot("127.0.0.1", port, "left", speed_ratio=1.0)
+                break
+            except InputError:
+                time.sleep(1.0)
+        if robot is None:
+            return {"skipped": "the robot node's joint states never reached rosbridge"}
+        st = robot.read_state()
+        sup = Supervisor(SCENE, q0=st.q if st is not None else None)
+        out = run_live(sup, LoopedReplay(), robot, seconds=seconds)
+        fig = _figures(out)
+        if out.robot_lost:
+            fig["ended"] = out.ended
+        return fig
+    finally:
+        if node is not None:
+            node.terminate()
+            node.wait(timeout=10)
+        subprocess.run([str(script), "stop", str(d)], capture_output=True, timeout=60, check=False)
+
+
+def run(quick: bool = False) -> dict:
+    """The offline tick, then the live loop for 3 s (quick) or 30 s with sim, rosbridge, viewer."""
+    offline = _offline(quick)
+    got = make_realtime()
+    try:
+        sim = _sim(3.0 if quick else 30.0)
+        if quick:
+            ros = {"skipped": "--quick: rosbridge is measured by the full bench"}
+            view = {"skipped": "--quick: the viewer is measured by the full bench"}
+        else:
+            ros = _rosbridge(30.0)
+            if shutil.which("chromium") or shutil.which("chromium-browser"):
+                view = _sim(15.0, view=True)
+            else:
+                view = {"skipped": "no chromium to connect to the viewer"}
+    finally:
+        make_ordinary()
+    share = None
+    if "own_p50_us" in sim and offline["p50"]:
+        share = round(100.0 * sim["own_p50_us"] / offline["p50"], 1)
+    return {"live": {"offline_tick_us": offline, "scheduling": got, "sim": sim, "rosbridge": ros,
+                     "viewer": view, "own_share_pct": share}}
+
+
+def table(result: dict) -> list[tuple[str, str]]:
+    live = result.get("live")
+    if not live:
+        return []
+    o = live["offline_tick_us"]
+    rows = [("live: offline tick (back to back)", f"p50 {o['p50']:.1f} µs, p99 {o['p99']:.1f} µs"),
+            ("live: scheduling", live["scheduling"])]
+    for name in ("sim", "rosbridge", "viewer"):
+        f = live[name]
+        if "skipped" in f:
+            rows.append((f"live loop, {name}", f"skipped: {f['skipped']}"))
+            continue
+        rows.append((f"live loop, {name}",
+                     f"{f['misses_per_10k']:.1f} deadline misses / 10 000 ticks ({f['misses']} in {f['ticks']}), "
+                     f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max {f['tick_max_us']:.0f} µs; "
+                     f"own work p50 {f['own_p50_us']:.0f} µs p99 {f['own_p99_us']:.0f} µs"
+                     + (f"; {f['ended']}" if "ended" in f else "")))
+    if live["own_share_pct"] is not None:
+        rows.append(("live: loop's own work / offline tick (sim, p50)", f"{live['own_share_pct']:.0f} % (target <= 20 %)"))
+    return rows
