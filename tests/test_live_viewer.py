@@ -31,6 +31,7 @@ def _port():
 def test_the_viewer_hand_drives_the_arm_while_a_browser_is_connected(tmp_path):
     pytest.importorskip("viser", reason="viser is not installed")
     from afford.live.viewer_input import ViewerInput
+    from afford.live.viewer_process import wait_for_browser
 
     sup = Supervisor("scenes/kitchen.yaml")
     inp = ViewerInput(start=sup.ee, port=_port())
@@ -40,21 +41,19 @@ def test_the_viewer_hand_drives_the_arm_while_a_browser_is_connected(tmp_path):
         browser = subprocess.Popen([CHROMIUM, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
                                     f"--user-data-dir={tmp_path / 'profile'}", inp.url],
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        end = time.monotonic() + 90
-        while time.monotonic() < end and not inp._clients:
-            time.sleep(0.2)
-        assert inp._clients, "chromium never connected to the viewer"
+        assert wait_for_browser(inp.viewer, 90.0), "chromium never connected to the viewer"
         target = sup.ee + np.array([0.0, 0.05, 0.03])
-        inp.hand.position = tuple(target)  # as a drag of the gizmo sets it
-        inp._toggle(None)  # as a click on the button
-        assert inp.button.label == "Open the gripper"
-        res = run_live(sup, inp, SimRobot(sup.q), seconds=1.5)
+        inp.viewer.command("hand", tuple(target))  # as a drag of the gizmo sets it
+        inp.viewer.command("click")  # as a click on the button
+        time.sleep(0.2)
+        res = run_live(sup, inp, SimRobot(sup.q), seconds=1.5, on_tick=inp.show)
         assert res.figures.stale_ticks == 0 and res.ended == "time limit"
         assert np.linalg.norm(sup.ee - target) < 0.005  # the arm went to the target
+        assert inp.poll(0.0).gripper == 1.0
         browser.terminate()
         browser.wait(timeout=30)
         end = time.monotonic() + 30
-        while time.monotonic() < end and inp._clients:
+        while time.monotonic() < end and (inp.viewer.hand() or (0, 0, 1))[2]:
             time.sleep(0.1)
         res = run_live(sup, inp, SimRobot(sup.q), seconds=0.6, stale_after=0.2)
         assert res.figures.stale_ticks > 0  # the browser is gone: the samples age, the arm holds

@@ -26,9 +26,10 @@ from typing import Any
 import numpy as np
 
 from afford.live.live_loop import run_live
-from afford.live.realtime import make_ordinary, make_realtime
+from afford.live.realtime import demote_thread, make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
 from afford.live.robot_link import SimRobot
+from afford.live.viewer_process import wait_for_browser
 from afford.runtime.supervisor import Supervisor
 from afford.simulate.operator_csv import read_operator, resample
 
@@ -92,10 +93,7 @@ def _sim(seconds: float, view: bool = False) -> dict:
         closers.append(shown.close)
         browser = _browser(shown.url)
         closers.insert(0, lambda: _end(browser))
-        end = time.monotonic() + 90
-        while time.monotonic() < end and not shown.server.get_clients():
-            time.sleep(0.2)
-        if not shown.server.get_clients():
+        if not wait_for_browser(shown.viewer, 90.0):
             for c in closers:
                 c()
             return {"skipped": "chromium did not connect to the viewer within 90 s"}
@@ -112,7 +110,13 @@ def _browser(url: str) -> subprocess.Popen:
     profile = tempfile.mkdtemp(prefix="afford-bench-chromium-")
     return subprocess.Popen([chromium or "chromium", "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
                              f"--user-data-dir={profile}", url],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            preexec_fn=_ordinary_child)
+
+
+def _ordinary_child() -> None:
+    """For a child of this (SCHED_FIFO) process: ordinary scheduling, so it cannot starve the loop."""
+    demote_thread()
 
 
 def _end(p: subprocess.Popen) -> None:
@@ -134,7 +138,8 @@ def _rosbridge(seconds: float) -> dict:
         return {"skipped": f"no {FAKE_BAXTER} (the robot node; run the bench from a source checkout)"}
     d = Path(tempfile.mkdtemp(prefix="afford-bench-ros-"))
     port = _free_port()
-    res = subprocess.run([str(script), "start", str(d), str(port)], capture_output=True, text=True, timeout=900, check=False)
+    res = subprocess.run([str(script), "start", str(d), str(port)], capture_output=True, text=True, timeout=900,
+                         check=False, preexec_fn=_ordinary_child)
     if res.returncode != 0:
         return {"skipped": f"the ROS master and rosbridge did not start: {res.stderr.strip()[-200:]}"}
     node = None
@@ -147,7 +152,8 @@ def _rosbridge(seconds: float) -> dict:
         (d / "robot").mkdir()
         q0 = " ".join(f"{v:.6f}" for v in sup.q)
         cmd = f"source {d}/env.sh && exec {chrt} /usr/bin/python3 {FAKE_BAXTER} --q0 {q0} --out {d}/robot"
-        node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            preexec_fn=_ordinary_child)
         from afford.errors import InputError
         from afford.live.rosbridge_robot import RosbridgeRobot
 

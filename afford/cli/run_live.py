@@ -108,13 +108,14 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
                              "move it inside them before starting")
         sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
                          q0=state.q)
-        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee)
+        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, objects=dict(sup.objects),
+                         states=list(sup.spec.states))
         closers.append(inp.close)
         on_tick = None
         if view:
             from afford.live.live_view import LiveView
 
-            shown = LiveView(sup, server=getattr(inp, "server", None))
+            shown = LiveView(sup, viewer=getattr(inp, "viewer", None))
             closers.append(shown.close)
             on_tick = shown.update
             click.echo(f"view: {shown.url}", err=True)

@@ -51,11 +51,13 @@ INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
 
 
 def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
-               start: np.ndarray | None = None) -> OperatorInput:
+               start: np.ndarray | None = None, objects: dict | None = None,
+               states: list | None = None) -> OperatorInput:
     """The input that `spec` names; InputError (exit 2) for a bad one.
 
     `start` is where the arm's gripper is now [m, base]: the viewer's target and the 3D
-    mouse start there, so that the arm does not jump.
+    mouse start there, so that the arm does not jump; the viewer also shows `objects`
+    (node -> position) and names the supervisor's `states`.
     """
     if spec.startswith("udp://"):
         from afford.live.udp_input import UdpInput, parse_udp
@@ -70,7 +72,7 @@ def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPP
         port = _port(spec, "viewer", 8080)
         from afford.live.viewer_input import ViewerInput
 
-        return ViewerInput(start=start, port=port)
+        return ViewerInput(start=start, port=port, objects=objects, states=states)
     if spec == "spacemouse":
         from afford.live.spacemouse_input import SpaceMouseInput
 

@@ -3,74 +3,38 @@
 Open http://127.0.0.1:PORT (default 8080): the gizmo is the operator's hand in the robot
 base frame (x forward, y left, z up [m]), starting where the gripper is; the button opens
 and closes the gripper. While no browser is connected the samples age and the loop holds
-the arm, so closing the tab is a safe stop. The server listens on the loopback address
-only. The same server also shows the arm when `--view` is given (live_view).
+the arm, so closing the tab is a safe stop. The server runs in its own process
+(viewer_process) on the loopback address only; `--view` shows the arm on the same page.
 """
 
 from __future__ import annotations
 
-import threading
 from typing import Any
 
 import numpy as np
 
-from afford.errors import InputError
 from afford.live.operator_source import Sample
-from afford.live.realtime import demote_thread
-
-HOST = "127.0.0.1"
-
-
-def start_server(port: int) -> Any:
-    """A viser server on the loopback address, or InputError naming the port."""
-    try:
-        import viser
-    except ImportError:
-        raise InputError("the viewer needs viser: pip install viser") from None
-    before = set(threading.enumerate())
-    try:
-        server = viser.ViserServer(host=HOST, port=port, verbose=False)
-    except OSError as e:
-        raise InputError(f"cannot serve the viewer on {HOST}:{port} ({e}); give another port, "
-                         "e.g. --input viewer:8090") from None
-    for t in set(threading.enumerate()) - before:  # the server's threads never preempt the loop
-        demote_thread(t.native_id)
-    return server
+from afford.live.viewer_process import ViewerProcess
 
 
 class ViewerInput:
     """The gizmo's position and the button's state, fresh while a browser is connected."""
 
-    def __init__(self, start: np.ndarray | None = None, port: int = 8080, server: Any = None):
-        self.server = server or start_server(port)
-        self.url = f"http://{HOST}:{self.server.get_port()}"
+    def __init__(self, start: np.ndarray | None = None, port: int = 8080, objects: dict | None = None,
+                 states: list | None = None):
+        x0 = np.array(start if start is not None else (0.65, 0.2, 0.15), dtype=float)
+        self.viewer = ViewerProcess(x0, objects or {}, states or [], port=port, hand=True)
+        self.url = self.viewer.url
         self.description = f"viewer ({self.url})"
         self.bad, self.last_problem = 0, ""
-        x0 = np.array(start if start is not None else (0.65, 0.2, 0.15), dtype=float)
-        self._lock = threading.Lock()
-        self._clients = 0
-        self._gripper = 0.0
         self._last: Sample | None = None
-        self.hand = self.server.scene.add_transform_controls(
-            "/operator/hand", scale=0.15, disable_rotations=True, position=tuple(x0))
-        self.button = self.server.gui.add_button("Close the gripper")
-        self.button.on_click(self._toggle)
-        self.server.on_client_connect(lambda _c: self._count(+1))
-        self.server.on_client_disconnect(lambda _c: self._count(-1))
-
-    def _count(self, d: int) -> None:
-        with self._lock:
-            self._clients = max(0, self._clients + d)
-
-    def _toggle(self, _event: Any) -> None:
-        self._gripper = 1.0 - self._gripper
-        self.button.label = "Open the gripper" if self._gripper else "Close the gripper"
 
     def poll(self, now: float) -> Sample | None:
-        if self._clients:
-            x = np.asarray(self.hand.position, dtype=float)
-            if x.shape == (3,) and np.all(np.isfinite(x)):
-                self._last = Sample(x.copy(), self._gripper, now)
+        h = self.viewer.hand()
+        if h is not None and h[2] > 0:
+            x, g, _ = h
+            if np.all(np.isfinite(x)) and 0.0 <= g <= 1.0:
+                self._last = Sample(x, g, now)
             else:
                 self.bad += 1
                 self.last_problem = "the viewer gave a non-finite hand position"
@@ -78,7 +42,10 @@ class ViewerInput:
 
     @property
     def finished(self) -> bool:
-        return False
+        return not self.viewer.alive and self._last is None
 
     def close(self) -> None:
-        self.server.stop()
+        self.viewer.close()
+
+    def show(self, r: Any) -> None:
+        self.viewer.show(r)
