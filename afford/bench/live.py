@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from afford.live.live_loop import run_live
-from afford.live.realtime import demote_thread, make_ordinary, make_realtime
+from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
 from afford.live.robot_link import SimRobot
 from afford.live.viewer_process import wait_for_browser
@@ -108,15 +108,14 @@ def _sim(seconds: float, view: bool = False) -> dict:
 def _browser(url: str) -> subprocess.Popen:
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     profile = tempfile.mkdtemp(prefix="afford-bench-chromium-")
-    return subprocess.Popen([chromium or "chromium", "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
-                             f"--user-data-dir={profile}", url],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            preexec_fn=_ordinary_child)
+    return subprocess.Popen(_ordinary([chromium or "chromium", "--headless=new", "--no-sandbox",
+                                       "--use-angle=swiftshader", f"--user-data-dir={profile}", url]),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
-def _ordinary_child() -> None:
-    """For a child of this (SCHED_FIFO) process: ordinary scheduling, so it cannot starve the loop."""
-    demote_thread()
+def _ordinary(cmd: list[str]) -> list[str]:
+    """A child of this (SCHED_FIFO) process would inherit it: start it at ordinary scheduling."""
+    return ["chrt", "-o", "0", *cmd] if shutil.which("chrt") else cmd
 
 
 def _end(p: subprocess.Popen) -> None:
@@ -138,8 +137,8 @@ def _rosbridge(seconds: float) -> dict:
         return {"skipped": f"no {FAKE_BAXTER} (the robot node; run the bench from a source checkout)"}
     d = Path(tempfile.mkdtemp(prefix="afford-bench-ros-"))
     port = _free_port()
-    res = subprocess.run([str(script), "start", str(d), str(port)], capture_output=True, text=True, timeout=900,
-                         check=False, preexec_fn=_ordinary_child)
+    res = subprocess.run(_ordinary([str(script), "start", str(d), str(port)]), capture_output=True, text=True,
+                         timeout=900, check=False)
     if res.returncode != 0:
         return {"skipped": f"the ROS master and rosbridge did not start: {res.stderr.strip()[-200:]}"}
     node = None
@@ -152,8 +151,7 @@ def _rosbridge(seconds: float) -> dict:
         (d / "robot").mkdir()
         q0 = " ".join(f"{v:.6f}" for v in sup.q)
         cmd = f"source {d}/env.sh && exec {chrt} /usr/bin/python3 {FAKE_BAXTER} --q0 {q0} --out {d}/robot"
-        node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            preexec_fn=_ordinary_child)
+        node = subprocess.Popen(_ordinary(["bash", "-c", cmd]), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         from afford.errors import InputError
         from afford.live.rosbridge_robot import RosbridgeRobot
 
