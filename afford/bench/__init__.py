@@ -16,6 +16,7 @@ SECTIONS = {
     "runtime": "afford.bench.runtime_timing",
     "ik": "afford.bench.ik_timing",
     "intent": "afford.bench.intent_timing",
+    "live": "afford.bench.live_timing",
 }
 
 # keys INTERFACES.md promises, present (null when a section could not run) in every result

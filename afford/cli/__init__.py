@@ -26,6 +26,7 @@ COMMANDS = {
     "experiment": "afford.cli.cmd_experiment:experiment_command",
     "view": "afford.cli.cmd_view:view_command",
     "plot": "afford.cli.cmd_plot:plot_command",
+    "run": "afford.cli.cmd_run:run_command",
 }
 
 HELP = {
@@ -40,6 +41,9 @@ HELP = {
     "bench": "Measure compile, tick, IK and intention timings.",
     "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
     "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
+    "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
+    "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
+    "run": "Drive a robot live at 100 Hz from a tracker, a recording or the viewer.",
 }
 
 
