@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afford.intent.source import ClassifierIntent
+from afford.intent.classifier_source import ClassifierIntent
 
 OBJECTS = {"lid": np.array([0.70, -0.05, -0.05]), "pot": np.array([0.80, 0.25, -0.05]),
            "scoop": np.array([0.65, 0.35, -0.05])}

@@ -45,7 +45,7 @@ def _time_predictor(model, n: int, samples: int) -> dict:
 
 
 def _time_source(model, n: int, samples: int, rate: float = 30.0) -> dict:
-    from afford.intent.source import ClassifierIntent
+    from afford.intent.classifier_source import ClassifierIntent
 
     t, x, objs = _stream(n, n, samples, rate)
     objects = {f"o{i}": objs[i] for i in range(n)}

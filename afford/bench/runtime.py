@@ -66,7 +66,7 @@ def run(quick: bool = False) -> dict:
     sup = Supervisor(SCENE, profile=True)
     out: dict[str, list] = {k: [] for k in ("tick", "tracking", *STAGES, "err", "violations")}
     # the same replay with the shipped intention classifier as the source (issue 4's trigger)
-    from afford.intent.source import ClassifierIntent
+    from afford.intent.classifier_source import ClassifierIntent
 
     sup_c = Supervisor(SCENE, profile=True, intent=ClassifierIntent())
     out_c: dict[str, list] = {k: [] for k in out}

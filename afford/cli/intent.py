@@ -40,14 +40,18 @@ def intent_group() -> None:
     \b
     A dataset is a folder of trial files (*.json, see INTERFACES.md). Models:
       paper    the paper's network (one hidden layer of 30, 1 s segments, fixed object count)
-      mincost  the training-free minimum-cost goal predictor (Dragan & Srinivasa), beta fitted
-      default  a shared per-object scorer: any number of objects, any names
+      mincost  the minimum-cost goal predictor (Dragan & Srinivasa): training-free (name it
+               `mincost` in eval and simulate --intent), or beta fitted by `train`
+      default  a shared per-object scorer: any number of objects, any names (`default`:
+               the shipped one)
     \b
     Example:
       afford intent dataset --layouts 200 --trials 6 --seed 1 -o data/train
       afford intent dataset --layouts 50 --trials 6 --seed 2 -o data/test
       afford intent train data/train --model default -o model.json
       afford intent eval model.json data/test --json
+      afford intent eval default data/test --against mincost
+      afford intent import recordings/ --objects objects.csv -o data/lab
     """
 
 
@@ -100,51 +104,116 @@ def train_command(dataset, kind, seed, out) -> None:
     click.echo(f"{kind} model trained on {len(trials)} trials -> {out}")
 
 
-def _run_eval(models, dataset):
+def _fractions(value: str) -> tuple[float, ...]:
+    try:
+        out = tuple(float(p) for p in value.split(",") if p.strip())
+    except ValueError:
+        raise click.BadParameter("comma-separated fractions of the reach, e.g. 0.1,0.25,0.5") from None
+    if not out or len(out) > 20 or any(not 0 < f <= 1 for f in out):
+        raise click.BadParameter("1-20 fractions, each in (0, 1]")
+    return out
+
+
+def _run_eval(models, dataset, fractions=None):
+    """Per-trial scores of each model on DATASET (the onsets found once for all)."""
     from afford.intent.dataset import read_dataset
-    from afford.intent.evaluate import evaluate
+    from afford.intent.evaluate import FRACTIONS, score_trials
     from afford.intent.models import load_model
+    from afford.intent.onset import trial_onset
 
     trials = read_dataset(dataset)
+    loaded = [load_model(m) for m in models]  # every model file checked before any work
     progress = _progress()
-    results = []
-    for m in models:
-        r = evaluate(load_model(m), trials, progress)
-        r["model_file"] = str(m)
-        results.append(r)
+    onsets = [trial_onset(tr.t, tr.x) for tr in trials]
+    try:
+        scores = [score_trials(m, trials, fractions or FRACTIONS, progress, onsets) for m in loaded]
+    except InputError as e:
+        raise InputError(f"{dataset}: {e}") from None
     _done(progress)
-    return results
+    return scores
+
+
+def _summary(score, model_name):
+    from afford.intent.evaluate import summarise
+
+    r = summarise(score)
+    r["model_file"] = str(model_name)
+    return r
 
 
 @intent_group.command("eval")
 @click.argument("model")
 @click.argument("dataset", type=click.Path(path_type=Path))
+@click.option("--fractions", default="0.1,0.25,0.5,0.75", show_default=True,
+              help="Fractions of the reach (by time and by path length) to report accuracy at.")
+@click.option("--against", "against", metavar="MODEL",
+              help="A second model scored on the same trials: a paired comparison (exact McNemar).")
 @click.option("--json", "as_json", is_flag=True, help="Print the metrics as one JSON object.")
 @click.option("--plot", type=click.Path(dir_okay=False, path_type=Path),
               help="Also draw accuracy against time since onset (PNG).")
 @click.option("--confusion", type=click.Path(dir_okay=False, path_type=Path),
               help="Also draw the confusion matrix (PNG).")
-def eval_command(model, dataset, as_json, plot, confusion) -> None:
-    """Evaluate MODEL (a model file, or `default`: the shipped one) on DATASET.
+def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -> None:
+    """Evaluate MODEL on DATASET: a model file, `default` (the shipped model) or `mincost`
+    (training-free).
 
-    Accuracy at 0.25, 0.5 and 1.0 s after the motion's onset (found from the data), overall
-    accuracy, the confusion matrix and 95 % Wilson intervals (docs/intent.md).
+    Accuracy at 0.25, 0.5 and 1.0 s after the motion's onset (found from the data) and at
+    fractions of the reach by time and by path length, overall accuracy, the confusion
+    matrix and 95 % Wilson intervals; how many trials are too short for each horizon and
+    how each onset was found (cut trials: estimated from the speed profile, or unknown).
+    With --against, the paired comparison of the two models trial by trial (docs/intent.md).
     """
-    r = _run_eval([model], dataset)[0]
+    from afford.intent.paired import compare
+
+    fr = _fractions(fractions)
+    scores = _run_eval([model] + ([against] if against else []), dataset, fr)
+    r = _summary(scores[0], model)
+    if against:
+        r["against"] = _summary(scores[1], against)
+        r["paired"] = compare(scores[0], scores[1])
     if plot or confusion:
         from afford.intent import plots
         if plot:
-            plots.accuracy_curve([r], plot)
+            plots.accuracy_curve([r] + ([r["against"]] if against else []), plot)
         if confusion:
             plots.confusion(r, confusion)
     if as_json:
         click.echo(json.dumps(r, indent=1))
         return
-    at = r["accuracy_at"]
-    ci = r["accuracy_at_ci"]
-    click.echo(f"{r['model']} on {r['trials']} trials of {dataset}")
+    _print_result(r, dataset)
+    if against:
+        click.echo("")
+        _print_result(r["against"], dataset)
+        click.echo("")
+        _print_paired(r["paired"], model, against)
+
+
+def _print_result(r, dataset) -> None:
+    n = r["trials"]
+    click.echo(f"{r['model']} ({r['model_file']}) on {n} trials of {dataset}")
+    on = r["onset"]
+    click.echo(f"  onset: {on['detected']} detected after the first sample, {on['first_sample']} at "
+               f"the first sample from rest, {on['estimated']} cut while moving (onset estimated "
+               f"from the speed profile), {on['unknown']} cut while moving (onset unknown: first "
+               f"sample used), {on['none']} without motion; end of motion not found in "
+               f"{r['end_not_found']}")
+    at, ci, short, early = (r["accuracy_at"], r["accuracy_at_ci"], r["short_trials"],
+                            r["before_first_sample"])
     for s in at:
-        click.echo(f"  accuracy {s:>4} s after onset: {at[s]:.3f}  [{ci[s][0]:.3f}, {ci[s][1]:.3f}]")
+        note = []
+        if short[s]:
+            note.append(f"{short[s]} trials end before it (scored at their last sample)")
+        if early["seconds"][s]:
+            note.append(f"{early['seconds'][s]} before their first sample")
+        click.echo(f"  accuracy {s:>4} s after onset: {at[s]:.3f}  [{ci[s][0]:.3f}, {ci[s][1]:.3f}]"
+                   + (f"  ({'; '.join(note)})" if note else ""))
+    for kind, what in (("time", "of the reach's time"), ("path", "of its path length")):
+        acc, aci = r["accuracy_at_fraction"][kind], r["accuracy_at_fraction_ci"][kind]
+        for f in acc:
+            e = early[kind][f]
+            click.echo(f"  accuracy at {100 * float(f):>4.0f} % {what}: {acc[f]:.3f}  "
+                       f"[{aci[f][0]:.3f}, {aci[f][1]:.3f}]" + (f"  ({e} before their first sample)" if e else ""))
+    click.echo(f"  (rounding: {r['rounding']})")
     click.echo(f"  accuracy over the first 1.5 s: {r['accuracy']:.3f}")
     labels, mat = r["confusion"]["labels"], r["confusion"]["matrix"]
     w = max(6, max(len(n) for n in labels) + 1)
@@ -152,6 +221,16 @@ def eval_command(model, dataset, as_json, plot, confusion) -> None:
     click.echo("  " + " " * w + "".join(f"{n:>{w}}" for n in labels))
     for n, row in zip(labels, mat):
         click.echo(f"  {n:>{w}}" + "".join(f"{v:>{w}}" for v in row))
+
+
+def _print_paired(p, a, b) -> None:
+    click.echo(f"paired, A = {a}, B = {b}, {p['trials']} trials ({p['test']}):")
+    click.echo("  horizon            A-B    95 % CI           A only  B only  p")
+    for kind, unit in (("seconds", " s"), ("time", " of time"), ("path", " of path")):
+        for h, c in p[kind].items():
+            name = f"{h}{unit}" if kind == "seconds" else f"{100 * float(h):.0f} %{unit}"
+            click.echo(f"  {name:<17} {c['diff']:+.3f}  [{c['diff_ci'][0]:+.3f}, {c['diff_ci'][1]:+.3f}]"
+                       f"  {c['a_only']:>6}  {c['b_only']:>6}  {c['p']:.3g}")
 
 
 @intent_group.command("plot")
@@ -164,6 +243,6 @@ def plot_command(dataset, models, out, title) -> None:
     """Accuracy against time since onset of several MODELS on DATASET, on one plot."""
     from afford.intent import plots
 
-    results = _run_eval(models, dataset)
+    results = [_summary(sc, m) for sc, m in zip(_run_eval(models, dataset), models)]
     plots.accuracy_curve(results, out, title=title)
     click.echo(f"{out}")

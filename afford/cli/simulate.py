@@ -76,7 +76,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         click.echo(f"{rec.source}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
     source = None
     if intent != "geometric":
-        from afford.intent.source import ClassifierIntent
+        from afford.intent.classifier_source import ClassifierIntent
 
         source = ClassifierIntent(None if intent == "classifier" else intent)
     result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,

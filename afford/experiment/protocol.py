@@ -53,7 +53,7 @@ def supervisor_for(spec: dict, cond: Condition, ik=None, models=None):
 
     intent = None
     if cond.intent is not None:
-        from afford.intent.source import ClassifierIntent
+        from afford.intent.classifier_source import ClassifierIntent
 
         intent = ClassifierIntent((models or {})[cond.intent])
     sup = Supervisor(spec, ik=ik, intent=intent, fixtures=cond.fixtures)

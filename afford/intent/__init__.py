@@ -1,7 +1,27 @@
 """Intention classification: which object is the operator's hand heading for?
 
-features (eq. 5 and history), velocity (filter and onset), operator (the simulated
-operator), layouts and dataset (simulated and stored trials), models (paper, mincost,
-default), trigger (FSM filter, threshold with hysteresis), evaluate, plots, and source
-(the run-time IntentSource).
+features (eq. 5 and history), velocity (filter and onset), onset (cut trials), operator and
+operator_styles (the simulated operators), layouts and dataset (simulated and stored
+trials), trial_import (other layouts -> the dataset format), models (paper, mincost,
+default), trigger (FSM filter, threshold with hysteresis), evaluate and paired (metrics and
+paired comparisons), plots, intent_report (the measured results), and classifier_source
+(the run-time IntentSource `ClassifierIntent`, exported here lazily so that
+`import afford.intent` stays light).
 """
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from afford.intent.classifier_source import ClassifierIntent
+
+__all__ = ["ClassifierIntent"]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "ClassifierIntent":
+        from afford.intent.classifier_source import ClassifierIntent
+
+        return ClassifierIntent
+    raise AttributeError(f"module 'afford.intent' has no attribute {name!r}")

@@ -13,6 +13,8 @@ the rest point S where the current movement started, and the path length L since
 S is a running mean of the hand while it rests (speed is too noisy to tell rest from
 motion with Kinect noise; displacement is not): the hand moves once it leaves REST_RADIUS
 of that mean, and comes to a new rest once it has stayed within REST_RADIUS for REST_TIME.
+At such a new rest S and L keep describing the movement that ended there (so a hand resting
+at its goal still points at it) until the hand leaves the rest for its next movement.
 """
 
 from __future__ import annotations
@@ -68,6 +70,7 @@ class Kinematics:
         self.start = np.zeros(3)
         self.path = 0.0  # [m] travelled since S
         self.resting = True
+        self.settled = False  # resting after a movement: S and L still describe that movement
         self._anchor = [0.0, 0.0, 0.0]  # running mean of the resting hand: S while it rests
         self._cand = [0.0, 0.0, 0.0]  # where the hand may be coming to rest
         self._cand_since = 0.0
@@ -82,7 +85,7 @@ class Kinematics:
             return
         if f.restarted:  # (re)started: the hand is the start
             self._anchor, self._cand, self._cand_since = list(p), list(p), t
-            self.start, self.path, self.resting = np.array(p), 0.0, True
+            self.start, self.path, self.resting, self.settled = np.array(p), 0.0, True, False
             return
         if f.t != t:  # the filter ignored this sample (not finite, or not after the last)
             return
@@ -96,17 +99,19 @@ class Kinematics:
         if self.resting:
             a = self._anchor
             if _dist(p, a) > REST_RADIUS:
-                self.resting = False  # the movement starts from the rest's mean
+                self.resting = self.settled = False  # the movement starts from the rest's mean
             else:
                 self._anchor = a = [a[i] + k * (p[i] - a[i]) for i in range(3)]
-            self.start = np.array(a)
-            self.path = _dist(p, a)
+            if not self.settled:
+                self.start = np.array(a)
+                self.path = _dist(p, a)
             return
         self.path += f.speed * dt
         if t - self._cand_since >= REST_TIME:  # stayed within REST_RADIUS: a new rest
+            # S and L stay those of the movement that just ended (a hand resting at its goal
+            # still says where it went) until the next movement leaves this rest
             self._anchor = list(self._cand)
-            self.start, self.resting = np.array(self._anchor), True
-            self.path = _dist(p, self._anchor)
+            self.resting = self.settled = True
 
     @property
     def pos(self) -> np.ndarray:

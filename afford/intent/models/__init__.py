@@ -1,6 +1,7 @@
 """The intention classifiers behind one interface (base.IntentModel), and their files.
 
-A model file is JSON: {"kind": "paper" | "mincost" | "default", "format": 1, "filter": {...},
+A model is named by a file, or by a word: `default` (the shipped model) or a training-free
+kind (`mincost`, with its default β), so those need no training run. A model file is JSON: {"kind": "paper" | "mincost" | "default", "format": 1, "filter": {...},
 ...the model's arrays}. Loading validates every field and raises DataError on a bad file.
 """
 
@@ -11,7 +12,7 @@ from importlib import resources
 from pathlib import Path
 
 from afford.errors import DataError
-from afford.intent.models.base import FORMAT, IntentModel, Predictor, bad_model, filter_from_dict
+from afford.intent.models.model_base import FORMAT, IntentModel, Predictor, bad_model, filter_from_dict
 from afford.intent.models.default import DefaultModel
 from afford.intent.models.mincost import MinCost
 from afford.intent.models.paper import PaperModel
@@ -19,8 +20,9 @@ from afford.intent.models.paper import PaperModel
 KINDS: dict[str, type[IntentModel]] = {"paper": PaperModel, "mincost": MinCost, "default": DefaultModel}
 MAX_MODEL_BYTES = 64 << 20
 SHIPPED = "intent_default.json"  # in afford/data: the shipped default model
+TRAINING_FREE = ("mincost",)  # kinds usable untrained: `load_model("mincost")`
 
-__all__ = ["KINDS", "IntentModel", "Predictor", "load_model", "make_model", "model_from_dict",
+__all__ = ["KINDS", "TRAINING_FREE", "IntentModel", "Predictor", "load_model", "make_model", "model_from_dict",
            "save_model", "shipped_model"]
 
 
@@ -47,9 +49,15 @@ def model_from_dict(d, path: str = "<model>") -> IntentModel:
 
 
 def load_model(path: str | Path) -> IntentModel:
-    """Read a model file (or the word `default`: the shipped model); DataError if it is bad."""
+    """Read a model file, or name one: `default` (the shipped model) or a training-free kind
+    (`mincost`); DataError if the file is bad."""
     if str(path) == "default":
         return shipped_model()
+    if str(path) in TRAINING_FREE and not Path(path).exists():
+        return make_model(str(path))
+    if str(path) == "paper" and not Path(path).exists():
+        raise DataError("the paper model has no training-free form: train one with "
+                        "`afford intent train DATA --model paper -o paper.json` and name that file")
     p = Path(path)
     try:
         if p.stat().st_size > MAX_MODEL_BYTES:

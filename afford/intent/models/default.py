@@ -14,7 +14,7 @@ import numpy as np
 from scipy.optimize import minimize, minimize_scalar
 
 from afford.intent.features import FEATURES, object_features
-from afford.intent.models.base import IntentModel, Predictor, check_array, motion_window, softmax
+from afford.intent.models.model_base import IntentModel, Predictor, check_array, motion_window, softmax
 
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from afford.intent.models.base import IntentModel, Predictor, softmax, training_mask
+from afford.intent.models.model_base import IntentModel, Predictor, softmax, training_mask
 
 
 def excess(kin, objects: np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 
 from afford.errors import InputError
 from afford.intent.features import eq5
-from afford.intent.models.base import IntentModel, Predictor, check_array, softmax, training_mask
+from afford.intent.models.model_base import IntentModel, Predictor, check_array, softmax, training_mask
 
 SEGMENT = 1.0  # [s] the paper's segment length
 STEPS = 10  # instants per segment

@@ -25,7 +25,7 @@ import numpy as np
 
 from afford.intent.features import eq5
 from afford.intent.models import load_model, shipped_model
-from afford.intent.models.base import IntentModel
+from afford.intent.models.model_base import IntentModel
 from afford.intent.trigger import Trigger, TriggerParams
 
 SAME_PLACE = 1e-3  # [m] nodes closer than this are one place for the model

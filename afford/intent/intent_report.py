@@ -1,4 +1,4 @@
-"""The measured results of docs/intent.md, reproducible: `python -m afford.intent.report DIR`.
+"""The measured results of docs/intent.md, reproducible: `python -m afford.intent.intent_report DIR`.
 
 Generates the datasets (fixed seeds, layouts never shared between training and testing),
 trains paper, mincost and default on three-object layouts of the default operator, and
