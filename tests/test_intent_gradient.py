@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from afford.intent.features import FEATURES
 from afford.intent.models.default import DefaultModel
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_loss_gradient_matches_finite_differences(seed):
+@pytest.mark.parametrize("feature_set", ["scale_free", "v1"])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_loss_gradient_matches_finite_differences(seed, feature_set):
     rng = np.random.default_rng(seed)
-    m = DefaultModel(hidden=5, l2=1e-2)
-    f, h = len(FEATURES), m.hidden
+    m = DefaultModel(hidden=5, l2=1e-2, feature_set=feature_set)
+    f, h = m.n_features, m.hidden
     # two groups of rows with different object counts, unequal sample weights
     data = []
     for n_obj, rows in ((3, 7), (5, 4)):

@@ -246,3 +246,44 @@ def plot_command(dataset, models, out, title) -> None:
     results = [_summary(sc, m) for sc, m in zip(_run_eval(models, dataset), models)]
     plots.accuracy_curve(results, out, title=title)
     click.echo(f"{out}")
+
+
+@intent_group.command("import")
+@click.argument("sources", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.option("--objects", "object_table", required=True, type=click.Path(dir_okay=False, path_type=Path),
+              help="Object table CSV: name,x,y,z[,trial] (trial: a trial file's stem; empty: every trial).")
+@click.option("--time", "time_col", default="t", show_default=True, help="Time column.")
+@click.option("--position", "position", default="x,y,z", show_default=True,
+              help="The three position columns, comma-separated.")
+@click.option("--target", "target_col", default="target", show_default=True,
+              help="Column holding the trial's target object (one name per trial).")
+@click.option("--units", type=click.Choice(["m", "cm", "mm"]), default="m", show_default=True,
+              help="Units of the trials' positions (and of the object table, unless --object-units).")
+@click.option("--time-units", type=click.Choice(["s", "ms"]), default="s", show_default=True,
+              help="Units of the time column.")
+@click.option("--object-units", type=click.Choice(["m", "cm", "mm"]), default=None,
+              help="Units of the object table's positions [default: --units].")
+@click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),
+              help="Dataset folder to write trial_NNNNN.json files into.")
+def import_command(sources, object_table, time_col, position, target_col, units, time_units,
+                   object_units, out) -> None:
+    """Import recordings: one CSV per trial (SOURCES: files or folders of *.csv) -> a dataset.
+
+    \b
+    Each trial CSV has a header with a time column, three position columns (the hand, in the
+    robot base frame) and a target column naming the object reached for; the object table
+    places the objects, for every trial or per trial. Then evaluate on it:
+      afford intent import lab/trials --objects lab/objects.csv --units mm -o data/lab
+      afford intent eval default data/lab --against mincost
+    """
+    from afford.intent.dataset import write_dataset
+    from afford.intent.trial_import import ImportSpec, import_trials
+
+    cols = tuple(c.strip() for c in position.split(","))
+    if len(cols) != 3 or not all(cols):
+        raise click.BadParameter("three column names, e.g. x,y,z", param_hint="--position")
+    spec = ImportSpec(time_col, (cols[0], cols[1], cols[2]), target_col, units, time_units, object_units)
+    res = import_trials(list(sources), object_table, spec)
+    write_dataset(out, res.trials)
+    click.echo(f"{len(res.trials)} trials -> {out}/"
+               + (f" ({res.skipped_rows} rows without a position skipped)" if res.skipped_rows else ""))

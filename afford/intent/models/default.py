@@ -1,23 +1,33 @@
 """`default`: one scorer with shared weights, applied to each object, softmax across them.
 
-Each object's row of features (features.object_features: eq. 5, the minimum-cost excess,
-the miss distance of the velocity ray, a running mean of the heading, and contrasts with the
-best other object) goes through the same small network, score = a·f + w·tanh(W f + b);
+Each object's row of features goes through the same small network, score = a·f + w·tanh(W f + b);
 the probabilities are softmax(score / T) over however many objects the scene has, whatever
 their names. Trained once by maximum likelihood (L-BFGS, L2 penalty); the temperature T is
 then fitted on held-out trials so that the probabilities are calibrated.
+
+Two feature sets (the file names its features, so either loads):
+- `scale_free` (features_scale_free; the default since issue 13): no metres or seconds of
+  the person; training samples of the first EARLY_FRACTION of each reach (onset to end of
+  motion, onset.trial_onset) weigh `early_weight`;
+- `v1` (features.object_features: eq. 5, the excess, the miss distance, a 0.25 s heading,
+  speed, contrasts; issue 4's model): samples of the first EARLY seconds weigh `early_weight`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import minimize, minimize_scalar
+from threadpoolctl import threadpool_limits
 
 from afford.intent.features import FEATURES, object_features
+from afford.intent.features_scale_free import FEATURES_SCALE_FREE, ScaleFreeState, scale_free_features
 from afford.intent.models.model_base import IntentModel, Predictor, check_array, motion_window, softmax
+from afford.intent.onset import trial_onset
 
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
-EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training
+EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training (v1)
+EARLY_FRACTION = 0.4  # of the reach's time: samples this early weigh `early_weight` (scale_free)
+FEATURE_SETS = {"v1": FEATURES, "scale_free": FEATURES_SCALE_FREE}
 
 
 class DefaultPredictor(Predictor):
@@ -27,8 +37,11 @@ class DefaultPredictor(Predictor):
 
     def _reset_state(self):
         self.heading: np.ndarray | None = None
+        self.sf = ScaleFreeState()
 
     def features(self, dt: float, objects: np.ndarray) -> np.ndarray:
+        if self.m.feature_set == "scale_free":
+            return scale_free_features(self.kin, objects, self.sf)
         fresh = self.heading is None or dt <= 0
         k = dt / (HEADING_TAU + dt) if dt > 0 else 1.0
         feats, self.heading = object_features(self.kin, objects, None if fresh else self.heading, k)
@@ -54,14 +67,21 @@ class DefaultModel(IntentModel):
     kind = "default"
 
     def __init__(self, hidden: int = 12, l2: float = 1e-3, filter_params=None,
-                 early_weight: float = 2.0):
+                 early_weight: float = 2.0, feature_set: str = "scale_free"):
         super().__init__(filter_params)
+        if feature_set not in FEATURE_SETS:
+            raise ValueError(f"unknown feature set {feature_set!r} (expected one of {', '.join(FEATURE_SETS)})")
         self.hidden, self.l2, self.early_weight = hidden, l2, early_weight
-        f = len(FEATURES)
+        self.feature_set = feature_set
+        f = self.n_features
         self.mu, self.sd = np.zeros(f), np.ones(f)
         self.a, self.W = np.zeros(f), np.zeros((f, hidden))
         self.b, self.w = np.zeros(hidden), np.zeros(hidden)
         self.temperature = 1.0
+
+    @property
+    def n_features(self) -> int:
+        return len(FEATURE_SETS[self.feature_set])
 
     def predictor(self, names):
         return DefaultPredictor(self)
@@ -77,20 +97,28 @@ class DefaultModel(IntentModel):
             rec = _Recorder(self)
             for t, x in zip(tr.t, tr.x):
                 rec.update(float(t), x, tr.objects)
-            mask, onset = motion_window(tr)
+            if self.feature_set == "v1":
+                mask, onset = motion_window(tr)
+                early = onset + EARLY if onset is not None else -np.inf
+            else:  # onset and end from the speed profile, cut trials included
+                on = trial_onset(tr.t, tr.x)
+                onset = on.time if on.status != "none" else None
+                end = on.end if on.end is not None else float(tr.t[-1])
+                mask = (tr.t >= on.time - 0.1) & (tr.t <= on.time + 2.0) if onset is not None else tr.t < -np.inf
+                early = on.time + EARLY_FRACTION * (end - on.time)
             keep = set(np.asarray(tr.t)[mask].tolist())
             g = groups.setdefault(len(tr.names), ([], [], []))
             for t, f in rec.rows:
                 if t in keep:
                     g[0].append(f)
                     g[1].append(tr.label)
-                    g[2].append(self.early_weight if t - onset <= EARLY else 1.0)
+                    g[2].append(self.early_weight if t <= early else 1.0)
             if progress and i % 100 == 0:
                 progress(f"features {i}/{len(trials)}")
         return [(np.array(X), np.array(y), np.array(w)) for X, y, w in groups.values() if X]
 
     def _unpack(self, th):
-        f, h = len(FEATURES), self.hidden
+        f, h = self.n_features, self.hidden
         a = th[:f]
         W = th[f:f + f * h].reshape(f, h)
         b = th[f + f * h:f + f * h + h]
@@ -109,11 +137,13 @@ class DefaultModel(IntentModel):
             G = np.exp(s - lse[:, None])
             G[np.arange(len(y)), y] -= 1.0
             G *= sw[:, None]
-            ga += np.einsum("snf,sn->f", Z, G)
-            gw += np.einsum("snh,sn->h", A, G)
-            dZ = (G[:, :, None] * w) * (1 - A * A)
-            gW += np.einsum("snf,snh->fh", Z, dZ)
-            gb += dZ.sum(axis=(0, 1))
+            # flattened to (rows x objects, ·) so that the sums are matrix products (BLAS)
+            Z2, A2, G2 = Z.reshape(-1, Z.shape[-1]), A.reshape(-1, A.shape[-1]), G.reshape(-1)
+            ga += Z2.T @ G2
+            gw += A2.T @ G2
+            dZ = (G2[:, None] * w) * (1 - A2 * A2)
+            gW += Z2.T @ dZ
+            gb += dZ.sum(axis=0)
         grad = np.concatenate([ga, gW.ravel(), gb, gw]) / n_rows + 2 * self.l2 * th
         return loss / n_rows + self.l2 * float(th @ th), grad
 
@@ -136,11 +166,13 @@ class DefaultModel(IntentModel):
         data = [((X - self.mu) / self.sd, y, w) for X, y, w in data]
         n_rows = float(sum(w.sum() for _, _, w in data))
         rng = np.random.default_rng(seed)
-        f, h = len(FEATURES), self.hidden
+        f, h = self.n_features, self.hidden
         th0 = rng.normal(0.0, 0.3, f + f * h + h + h)
         th0[:f] = 0.0
-        res = minimize(self._loss, th0, args=(data, n_rows), jac=True, method="L-BFGS-B",
-                       options={"maxiter": 400})
+        # one BLAS thread: the matrices are small, and threads only contend on a shared machine
+        with threadpool_limits(1):
+            res = minimize(self._loss, th0, args=(data, n_rows), jac=True, method="L-BFGS-B",
+                           options={"maxiter": 400})
         self.a, self.W, self.b, self.w = (np.array(v) for v in self._unpack(res.x))
         if progress:
             progress(f"fitted: loss {res.fun:.4f} after {res.nit} iterations")
@@ -167,7 +199,7 @@ class DefaultModel(IntentModel):
 
     # serialisation ----------------------------------------------------------------
     def _params(self):
-        return {"features": list(FEATURES), "hidden": self.hidden, "l2": self.l2,
+        return {"features": list(FEATURE_SETS[self.feature_set]), "hidden": self.hidden, "l2": self.l2,
                 "early_weight": self.early_weight,
                 "mu": self.mu.tolist(), "sd": self.sd.tolist(), "a": self.a.tolist(),
                 "W": self.W.tolist(), "b": self.b.tolist(), "w": self.w.tolist(),
@@ -175,11 +207,13 @@ class DefaultModel(IntentModel):
 
     @classmethod
     def _from_params(cls, d, filter_params):
-        if list(d["features"]) != list(FEATURES):
+        names = list(d["features"])
+        sets = [k for k, v in FEATURE_SETS.items() if list(v) == names]
+        if not sets:
             raise ValueError("its features are not this version's")
         h = int(d["hidden"])
-        f = len(FEATURES)
-        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)))
+        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)), sets[0])
+        f = m.n_features
         m.mu = check_array(d["mu"], (f,), "mu")
         m.sd = check_array(d["sd"], (f,), "sd")
         if np.any(m.sd <= 0):

@@ -1,0 +1,117 @@
+"""Leave one operator style out: does a model generalise to a person it has not seen?
+
+`python -m afford.intent.style_study DIR [--ship] [MODEL.json ...]`: for each style of
+operator_styles.STYLES, trains the default model on the other styles only (both layout
+spaces, 2-6 objects) and evaluates it, `mincost` (training-free) and any extra model files
+on new layouts of the held-out style: accuracy at 0.25/0.5/1.0 s and at 10/25/50/75 % of
+the reach (by time and by path length), and the paired exact McNemar test of default
+against mincost. Never validated within one style. With --ship it first trains the shipped
+model on every style (afford/data/intent_default.json) and times it. Writes
+style_study.json and style_study.md into DIR.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from afford.intent.evaluate import FRACTIONS, score_trials, summarise
+from afford.intent.models import load_model, make_model, save_model
+from afford.intent.models.default import DefaultModel
+from afford.intent.onset import trial_onset
+from afford.intent.operator_styles import STYLES, simulate_style
+from afford.intent.paired import compare
+
+TRAIN_PER_SPACE = dict(layouts=20, trials=5, n_objects=(2, 6))  # per style and layout space
+TEST = dict(layouts=60, trials=5, n_objects=(2, 6))  # per held-out style
+SPACES = ("default", "wide")
+
+
+def _log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def style_data(style: str, seed: int, spec: dict) -> list:
+    return [tr for k, sp in enumerate(SPACES)
+            for tr in simulate_style(style, seed=seed + 17 * k, space=sp, **spec)]
+
+
+def training_set(styles, seed: int = 3000) -> list:
+    names = list(STYLES)
+    return [tr for s in styles for tr in style_data(s, seed + 100 * names.index(s), TRAIN_PER_SPACE)]
+
+
+def ship(path: Path) -> float:
+    """Train the shipped default model on every style; returns the training time [s]."""
+    data = training_set(list(STYLES))
+    t0 = time.perf_counter()
+    m = make_model("default").fit(data, seed=0)
+    dt = time.perf_counter() - t0
+    save_model(m, path)
+    return dt
+
+
+def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = ()) -> dict:
+    out.mkdir(parents=True, exist_ok=True)
+    res: dict = {"train_per_space": TRAIN_PER_SPACE, "test": TEST, "spaces": SPACES,
+                 "styles": {k: v.note for k, v in STYLES.items()}, "folds": {}}
+    if do_ship:
+        target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
+        res["ship_train_s"] = round(ship(target), 1)
+        _log(f"shipped model trained in {res['ship_train_s']} s")
+    names = list(STYLES)
+    for i, held in enumerate(names):
+        train = training_set([s for s in names if s != held])
+        t0 = time.perf_counter()
+        model = DefaultModel().fit(train, seed=0)
+        fit_s = round(time.perf_counter() - t0, 1)
+        test = style_data(held, 5000 + 100 * i, TEST)
+        onsets = [trial_onset(tr.t, tr.x) for tr in test]
+        models = {"default": model, "mincost": load_model("mincost")}
+        models.update({Path(e).stem: load_model(e) for e in extra})
+        scores = {k: score_trials(m, test, FRACTIONS, onsets=onsets) for k, m in models.items()}
+        fold = {"train_trials": len(train), "fit_s": fit_s,
+                "results": {k: summarise(s) for k, s in scores.items()},
+                "paired": compare(scores["default"], scores["mincost"])}
+        for k in models:
+            fold["results"][k].pop("curve")
+            fold["results"][k].pop("confusion")
+        res["folds"][held] = fold
+        r = fold["results"]
+        _log(f"{held}: default {r['default']['accuracy_at_fraction']} mincost "
+             f"{r['mincost']['accuracy_at_fraction']} ({fit_s} s)")
+    (out / "style_study.json").write_text(json.dumps(res, indent=1) + "\n")
+    (out / "style_study.md").write_text(markdown(res))
+    return res
+
+
+def markdown(res: dict) -> str:
+    """The leave-one-style-out table of docs/intent.md."""
+    head = ("| held-out style (trials) | model | 0.25 s | 0.5 s | 1.0 s | 10 % time | 25 % | 50 % "
+            "| 75 % | 10 % path | 25 % | 50 % | 75 % |")
+    rows = [head, "|" + "---|" * 13]
+    pair = ["| held-out style | horizon | default − mincost [95 % CI] | default only / mincost only | p |",
+            "|---|---|---|---|---|"]
+    for held, fold in res["folds"].items():
+        for j, (k, r) in enumerate(fold["results"].items()):
+            a, fr = r["accuracy_at"], r["accuracy_at_fraction"]
+            cells = [f"{v:.2f}" for v in a.values()] + [f"{v:.2f}" for v in fr["time"].values()] \
+                + [f"{v:.2f}" for v in fr["path"].values()]
+            name = f"{held} ({r['trials']})" if j == 0 else ""
+            rows.append(f"| {name} | {k} | " + " | ".join(cells) + " |")
+        p = fold["paired"]
+        for kind, label in (("time", "time"), ("path", "path")):
+            for f in ("0.1", "0.25", "0.5"):
+                c = p[kind][f]
+                pair.append(f"| {held} | {100 * float(f):.0f} % {label} | {c['diff']:+.3f} "
+                            f"[{c['diff_ci'][0]:+.2f}, {c['diff_ci'][1]:+.2f}] | {c['a_only']} / "
+                            f"{c['b_only']} | {c['p']:.2g} |")
+    return "\n".join(rows) + "\n\n" + "\n".join(pair) + "\n"
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    pos = [a for a in args if not a.startswith("-")]
+    main(Path(pos[0] if pos else "style-study"), "--ship" in args, tuple(pos[1:]))
