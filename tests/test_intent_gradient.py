@@ -18,8 +18,8 @@ def test_loss_gradient_matches_finite_differences(seed, feature_set):
         Z = rng.normal(size=(rows, n_obj, f))
         y = rng.integers(n_obj, size=rows)
         w = rng.uniform(0.5, 2.0, rows)
-        data.append((Z, y, w))
-    n_rows = float(sum(w.sum() for _, _, w in data))
+        data.append((Z, y, w, rng.normal(size=(rows, n_obj))))
+    n_rows = float(sum(w.sum() for _, _, w, _ in data))
     th = rng.normal(0.0, 0.5, f + f * h + h + h)
     loss, grad = m._loss(th, data, n_rows)
     eps = 1e-6

@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from afford.intent.models.mincost import MinCost
 from afford.intent.classifier_source import ClassifierIntent
+from afford.intent.models.mincost import MinCost
 from afford.intent.trigger import Trigger, TriggerParams
 from afford.runtime.intent import IntentSource
 

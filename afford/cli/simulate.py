@@ -26,7 +26,8 @@ BAD_ROWS_PRINTED = 20
               help="Funnel law: the paper's (eq. 3) or the variant continuous at the rim.")
 @click.option("--intent", "intent", default="geometric", show_default=True, metavar="SOURCE",
               help="Intention source: 'geometric' (inside an allowed target's funnel and heading "
-                   "in), 'classifier' (the shipped model), or a model file from `afford intent train`.")
+                   "in), 'classifier' (the shipped model), 'mincost' (training-free), or a model file "
+                   "from `afford intent train`.")
 @click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
               help="The log CSV to write (one row per 10 ms tick).")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")

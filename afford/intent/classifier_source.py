@@ -19,7 +19,7 @@ sees each distinct position once, and every node there gets that position's prob
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 

@@ -31,8 +31,8 @@ compared trial by trial on the same trials (paired.compare).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -147,8 +147,8 @@ def score_trials(model, trials: Sequence[Trial], fractions: Sequence[float] = FR
         sc["time"][i] = right[h.time]
         sc["path"][i] = right[h.path]
         short[i] = h.short
-        for k in early:
-            early[k][i] = h.early[k]
+        for kind, flags in early.items():
+            flags[i] = h.early[kind]
         span = float(tr.t[-1]) - on.time
         used = []
         for j, s in enumerate(CURVE):

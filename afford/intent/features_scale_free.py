@@ -2,8 +2,8 @@
 
 A model that sees metres and metres per second learns how far and how fast the people it
 was trained on reach. Here every length is divided by the reach's own scale R = the mean
-distance from the movement's start S to the objects (at least 5 cm), every speed enters
-only as a direction or relative to the movement's own peak so far, and the running mean
+distance from the movement's start S to the objects (at least 5 cm), the velocity enters
+only as a direction, and the running mean
 of the heading is taken over path length (k = ΔL / (ΔL + 0.1 R)), not time, so it is the
 same for a fast and a slow reach. The velocity's direction is still shrunk at low speed
 (w = |v|² / (|v|² + V0²), features.eq5): that is the tracker's noise, not the person.
@@ -22,8 +22,12 @@ Per object i (n objects; "_rel" = the contrast with the best other object):
   ahead, ahead_rel       the excess at the hand moved 0.1 R along its heading, / R
   bow_cos, bow_rel       w cos between the velocity and a single-bow path S → g_i through Q
   logp                   log softmax_i(−BETA_R · excess_i): min-cost's goal log-likelihood
-  phase, travelled       |v| / the movement's peak speed so far; L / R (the same for every i:
-                         context for the hidden units)
+                         (the default model adds its learned score to this one)
+  travelled              L / R (the same for every i: context for the hidden units)
+
+Left out on purpose: the speed relative to the movement's peak so far, a personal speed
+profile; it can teach "slowing down means arriving", which is wrong for a person who
+hesitates mid-reach.
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ from afford.intent.features import V0, Kinematics, _bow_cos, eq5
 FEATURES_SCALE_FREE = (
     "cos", "cos_rel", "d", "d_rel", "excess", "excess_rel", "excess_norm", "excess_norm_rel",
     "progress", "disp_cos", "disp_rel", "miss", "miss_rel", "heading", "heading_rel",
-    "ahead", "ahead_rel", "bow_cos", "bow_rel", "logp", "phase", "travelled",
+    "ahead", "ahead_rel", "bow_cos", "bow_rel", "logp", "travelled",
 )
 MIN_SCALE = 0.05  # [m] smallest reach scale R
 DISP0 = 0.015  # [m] displacement within the tracking noise
@@ -52,7 +56,6 @@ class ScaleFreeState:
     def __init__(self) -> None:
         self.heading: np.ndarray | None = None
         self.path = 0.0
-        self.peak = 0.0
 
 
 def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeState) -> np.ndarray:
@@ -67,8 +70,6 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     cos = np.cos(theta)
     L = kin.path
     new_movement = L < state.path - 1e-9  # the path restarted: a new movement from a new S
-    if new_movement:
-        state.peak = 0.0
     dl = max(L - state.path, 0.0)
     state.path = L
     if state.heading is None or len(state.heading) != len(d) or new_movement:
@@ -77,7 +78,6 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
         k = dl / (dl + HEADING_PATH * R) if dl > 0 else 0.0
         state.heading = state.heading + k * (cos - state.heading)
     heading = state.heading
-    state.peak = max(state.peak, u)
     excess = (L + d - d0) / R
     disp = p - S
     r2 = float(disp @ disp)
@@ -97,6 +97,5 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     cols = (cos, cos.max() - cos, d / R, (d - d.min()) / R, excess, excess - excess.min(),
             norm, norm - norm.min(), (d0 - d) / np.maximum(d0, 1e-3), disp_cos,
             disp_cos.max() - disp_cos, miss, miss - miss.min(), heading, heading.max() - heading,
-            ahead, ahead - ahead.min(), bow, bow.max() - bow, logp,
-            np.full(len(d), u / state.peak if state.peak > 0 else 0.0), np.full(len(d), L / R))
+            ahead, ahead - ahead.min(), bow, bow.max() - bow, logp, np.full(len(d), L / R))
     return np.stack(cols, axis=1)

@@ -6,10 +6,9 @@ evaluates every model on: new layouts of the same operator (in distribution), th
 operator (faster, more curved, noisier, 50 Hz), and five-object layouts; the shipped model
 too. Writes results.json, the trained models (paper.json, mincost.json, default.json), the
 accuracy-against-time plots and a confusion matrix into DIR.
-With --ship it also trains the shipped model into afford/data: 2-6 objects per layout, from
-the default, other and broad operators and the default and wide layout spaces (so for it
-the "other operator" and "wide" rows are not out of distribution; for the `default` row,
-trained on the default operator and space only, they are).
+With --ship it first trains the shipped model into afford/data (style_study.ship: every
+operator style of operator_styles, both layout spaces, 2-6 objects; none of these test
+sets' operators is among those styles, though "smooth" is close to the default operator).
 """
 
 from __future__ import annotations
@@ -23,13 +22,8 @@ from pathlib import Path
 from afford.intent.evaluate import evaluate, evaluate_trigger
 from afford.intent.layouts import simulate_trials
 from afford.intent.models import make_model, save_model, shipped_model
+from afford.intent.style_study import ship
 
-# the shipped model: 2-6 objects per layout, three operator models (seeds unused elsewhere)
-SHIP_DATA = (dict(layouts=100, trials=6, seed=1000, n_objects=(2, 6)),
-             dict(layouts=50, trials=6, seed=1001, n_objects=(2, 6), operator="other"),
-             dict(layouts=50, trials=6, seed=1002, n_objects=(2, 6), operator="broad"),
-             dict(layouts=50, trials=6, seed=1003, n_objects=(2, 6), space="wide"),
-             dict(layouts=50, trials=6, seed=1004, n_objects=(2, 6), operator="broad", space="wide"))
 TRAIN = dict(layouts=200, trials=6, seed=1, n_objects=3)
 TESTS = {
     "in-distribution (3 objects)": dict(layouts=100, trials=6, seed=2, n_objects=3),
@@ -44,16 +38,6 @@ def _log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
-def ship(path: Path) -> float:
-    """Train the shipped default model; returns the training time [s]."""
-    data = [tr for spec in SHIP_DATA for tr in simulate_trials(**spec)]
-    t0 = time.perf_counter()
-    m = make_model("default").fit(data, seed=0)
-    dt = time.perf_counter() - t0
-    save_model(m, path)
-    return dt
-
-
 def main(out: Path, do_ship: bool = False) -> dict:
     from afford.intent import plots
 
@@ -61,8 +45,8 @@ def main(out: Path, do_ship: bool = False) -> dict:
     res: dict = {"train": TRAIN, "tests": TESTS, "train_s": {}, "results": {}}
     if do_ship:
         target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
-        res["ship_train_s"] = ship(target)
-        _log(f"shipped model trained in {res['ship_train_s']:.1f} s")
+        res["ship_train_s"], res["ship_train_cpu_s"] = ship(target)
+        _log(f"shipped model trained in {res['ship_train_s']:.1f} s ({res['ship_train_cpu_s']:.1f} s CPU)")
     train = simulate_trials(**TRAIN)
     models = {}
     for kind in ("paper", "mincost", "default"):

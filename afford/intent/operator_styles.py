@@ -26,6 +26,7 @@ import numpy as np
 from afford.intent.dataset import Trial
 from afford.intent.layouts import SPACES, Space, sample_layout
 from afford.intent.operator import OperatorParams, Reach, observe, plan_reach
+from afford.intent.velocity import smoothed_speed
 
 Range = tuple[float, float]
 GRID = 0.002  # [s] resolution of the time warp
@@ -157,4 +158,30 @@ def simulate_style(style: Style | str, layouts: int, trials: int, seed: int, n_o
                     "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
                     "style": style if isinstance(style, str) else "", "cut": shift > 0}
             out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
+    return out
+
+
+def augment(trials: list[Trial], seed: int, cut: float = 0.25, decimate: float = 0.25) -> list[Trial]:
+    """Training copies that no single person teaches: a fraction `cut` of the trials cut
+    once the (offline smoothed) speed reaches 15-35 % of its peak, as if the recording
+    started with the hand under way, and a fraction `decimate` at half their sampling rate
+    (those above 25 Hz). The originals are replaced, so training takes no longer."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for tr in trials:
+        t, x = tr.t, tr.x
+        if rng.uniform() < decimate and len(t) > 4 and 1.0 / float(np.median(np.diff(t))) > 25.0:
+            t, x = t[::2], x[::2]
+        if rng.uniform() < cut:
+            sp = smoothed_speed(t, x)
+            k = int(np.argmax(sp))
+            first = int(np.argmax(sp[:k + 1] >= rng.uniform(0.15, 0.35) * sp[k])) if k > 0 else 0
+            if len(t) - first >= 4:
+                shift = float(t[first])
+                t, x = t[first:] - shift, x[first:]
+        if t is not tr.t:  # the true onset no longer holds in the new clock: dropped
+            meta = {k: v for k, v in tr.meta.items() if k != "onset"}
+            meta["augmented"] = True
+            tr = Trial(tr.target, tr.names, tr.objects, np.array(t), np.array(x), meta, tr.source)
+        out.append(tr)
     return out

@@ -45,9 +45,8 @@ def _newcombe(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     if den == 0:
         phi = 0.0
     else:
-        num = r * u_ - s_ * t_
-        num = max(abs(num) - n / 2, 0.0) * (1 if num >= 0 else -1)
-        phi = num / math.sqrt(den)
+        cross = r * u_ - s_ * t_
+        phi = max(abs(cross) - n / 2, 0.0) * (1 if cross >= 0 else -1) / math.sqrt(den)
     d = p1 - p2
     lo = d - math.sqrt(max((p1 - l1) ** 2 - 2 * phi * (p1 - l1) * (u2 - p2) + (u2 - p2) ** 2, 0.0))
     hi = d + math.sqrt(max((u1 - p1) ** 2 - 2 * phi * (u1 - p1) * (p2 - l2) + (p2 - l2) ** 2, 0.0))

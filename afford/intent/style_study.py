@@ -21,11 +21,11 @@ from afford.intent.evaluate import FRACTIONS, score_trials, summarise
 from afford.intent.models import load_model, make_model, save_model
 from afford.intent.models.default import DefaultModel
 from afford.intent.onset import trial_onset
-from afford.intent.operator_styles import STYLES, simulate_style
+from afford.intent.operator_styles import STYLES, augment, simulate_style
 from afford.intent.paired import compare
 
-TRAIN_PER_SPACE = dict(layouts=20, trials=5, n_objects=(2, 6))  # per style and layout space
-TEST = dict(layouts=60, trials=5, n_objects=(2, 6))  # per held-out style
+TRAIN_PER_SPACE = {"layouts": 15, "trials": 5, "n_objects": (2, 6)}  # per style and layout space
+TEST = {"layouts": 60, "trials": 5, "n_objects": (2, 6)}  # per held-out style
 SPACES = ("default", "wide")
 
 
@@ -39,18 +39,21 @@ def style_data(style: str, seed: int, spec: dict) -> list:
 
 
 def training_set(styles, seed: int = 3000) -> list:
+    """The styles' trials, augmented (operator_styles.augment: cut starts, halved rates)."""
     names = list(STYLES)
-    return [tr for s in styles for tr in style_data(s, seed + 100 * names.index(s), TRAIN_PER_SPACE)]
+    data = [tr for s in styles for tr in style_data(s, seed + 100 * names.index(s), TRAIN_PER_SPACE)]
+    return augment(data, seed + 1)
 
 
-def ship(path: Path) -> float:
-    """Train the shipped default model on every style; returns the training time [s]."""
+def ship(path: Path) -> tuple[float, float]:
+    """Train the shipped default model on every style; returns the training time [s], wall
+    clock and this process's CPU (on a shared machine the two differ by the load)."""
     data = training_set(list(STYLES))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     m = make_model("default").fit(data, seed=0)
-    dt = time.perf_counter() - t0
+    dt, dc = time.perf_counter() - t0, time.process_time() - c0
     save_model(m, path)
-    return dt
+    return dt, dc
 
 
 def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = ()) -> dict:
@@ -59,27 +62,27 @@ def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = ()) -> dict:
                  "styles": {k: v.note for k, v in STYLES.items()}, "folds": {}}
     if do_ship:
         target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
-        res["ship_train_s"] = round(ship(target), 1)
-        _log(f"shipped model trained in {res['ship_train_s']} s")
+        wall, cpu = ship(target)
+        res["ship_train_s"], res["ship_train_cpu_s"] = round(wall, 1), round(cpu, 1)
+        _log(f"shipped model trained in {wall:.1f} s ({cpu:.1f} s CPU)")
     names = list(STYLES)
     for i, held in enumerate(names):
         train = training_set([s for s in names if s != held])
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         model = DefaultModel().fit(train, seed=0)
         fit_s = round(time.perf_counter() - t0, 1)
+        fit_cpu_s = round(time.process_time() - c0, 1)
         test = style_data(held, 5000 + 100 * i, TEST)
         onsets = [trial_onset(tr.t, tr.x) for tr in test]
         models = {"default": model, "mincost": load_model("mincost")}
         models.update({Path(e).stem: load_model(e) for e in extra})
         scores = {k: score_trials(m, test, FRACTIONS, onsets=onsets) for k, m in models.items()}
-        fold = {"train_trials": len(train), "fit_s": fit_s,
-                "results": {k: summarise(s) for k, s in scores.items()},
-                "paired": compare(scores["default"], scores["mincost"])}
+        r = {k: summarise(s) for k, s in scores.items()}
         for k in models:
-            fold["results"][k].pop("curve")
-            fold["results"][k].pop("confusion")
-        res["folds"][held] = fold
-        r = fold["results"]
+            r[k].pop("curve")
+            r[k].pop("confusion")
+        res["folds"][held] = {"train_trials": len(train), "fit_s": fit_s, "fit_cpu_s": fit_cpu_s, "results": r,
+                              "paired": compare(scores["default"], scores["mincost"])}
         _log(f"{held}: default {r['default']['accuracy_at_fraction']} mincost "
              f"{r['mincost']['accuracy_at_fraction']} ({fit_s} s)")
     (out / "style_study.json").write_text(json.dumps(res, indent=1) + "\n")

@@ -26,7 +26,14 @@ from pathlib import Path
 import numpy as np
 
 from afford.errors import DataError
-from afford.intent.dataset import MAX_COORD, MAX_OBJECTS, MAX_SAMPLES, MAX_TRIAL_BYTES, MAX_TRIALS, Trial
+from afford.intent.dataset import (
+    MAX_COORD,
+    MAX_OBJECTS,
+    MAX_SAMPLES,
+    MAX_TRIAL_BYTES,
+    MAX_TRIALS,
+    Trial,
+)
 from afford.limits import MAX_NAME_LENGTH
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
@@ -67,7 +74,7 @@ def _read_csv(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
         raise DataError("empty file; expected a header line", file=str(path), line=1) from None
     except csv.Error as e:
         raise DataError(f"not CSV: {e}", file=str(path), line=1) from None
-    rows = []
+    rows: list[tuple[int, list[str]]] = []
     try:
         for cells in reader:
             if len(rows) >= MAX_SAMPLES:
@@ -130,7 +137,10 @@ def read_trial_csv(path: Path, spec: ImportSpec, objects: dict[str, np.ndarray])
     header, rows = _read_csv(path)
     ti, xi, yi, zi, gi = _columns(header, (spec.time, *spec.position, spec.target), path)
     tscale, pscale = TIME_UNITS[spec.time_units], UNITS[spec.units]
-    t, x, target, skipped = [], [], None, 0
+    t: list[float] = []
+    x: list[list[float]] = []
+    target: str | None = None
+    skipped = 0
     for line, cells in rows:
         g = cells[gi] if gi < len(cells) else ""
         if g:

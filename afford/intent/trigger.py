@@ -18,8 +18,8 @@ an allowed neighbour must not inherit its mass and lock a fixture.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,15 @@ from importlib import resources
 from pathlib import Path
 
 from afford.errors import DataError
-from afford.intent.models.model_base import FORMAT, IntentModel, Predictor, bad_model, filter_from_dict
 from afford.intent.models.default import DefaultModel
 from afford.intent.models.mincost import MinCost
+from afford.intent.models.model_base import (
+    FORMAT,
+    IntentModel,
+    Predictor,
+    bad_model,
+    filter_from_dict,
+)
 from afford.intent.models.paper import PaperModel
 
 KINDS: dict[str, type[IntentModel]] = {"paper": PaperModel, "mincost": MinCost, "default": DefaultModel}

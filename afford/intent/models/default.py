@@ -20,18 +20,29 @@ from scipy.optimize import minimize, minimize_scalar
 from threadpoolctl import threadpool_limits
 
 from afford.intent.features import FEATURES, object_features
-from afford.intent.features_scale_free import FEATURES_SCALE_FREE, ScaleFreeState, scale_free_features
-from afford.intent.models.model_base import IntentModel, Predictor, check_array, motion_window, softmax
+from afford.intent.features_scale_free import (
+    FEATURES_SCALE_FREE,
+    ScaleFreeState,
+    scale_free_features,
+)
+from afford.intent.models.model_base import (
+    IntentModel,
+    Predictor,
+    check_array,
+    motion_window,
+    softmax,
+)
 from afford.intent.onset import trial_onset
 
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training (v1)
 EARLY_FRACTION = 0.4  # of the reach's time: samples this early weigh `early_weight` (scale_free)
 FEATURE_SETS = {"v1": FEATURES, "scale_free": FEATURES_SCALE_FREE}
+TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time scores at 30 Hz)
 
 
 class DefaultPredictor(Predictor):
-    def __init__(self, model: "DefaultModel"):
+    def __init__(self, model: DefaultModel):
         self.m = model
         super().__init__(model.filter_params)
 
@@ -52,7 +63,17 @@ class DefaultPredictor(Predictor):
 
 
 class _Recorder(DefaultPredictor):
-    """Runs the same pipeline over a trial and keeps the features at each scoring step."""
+    """Runs the same pipeline over a trial and keeps the features at each scoring step.
+
+    For the scale-free features it scores at TRAIN_RATE, half the run time's rate: the
+    filter still sees every sample, the heading's mean runs over path length (so it does
+    not depend on the step rate), neighbouring steps are nearly the same example, and the
+    features are most of the training time."""
+
+    def __init__(self, model: DefaultModel):
+        if model.feature_set == "scale_free":
+            self.score_rate = TRAIN_RATE
+        super().__init__(model)
 
     def _reset_state(self):
         super()._reset_state()
@@ -86,9 +107,19 @@ class DefaultModel(IntentModel):
     def predictor(self, names):
         return DefaultPredictor(self)
 
+    def prior(self, feats: np.ndarray) -> np.ndarray:
+        """The fixed part of the score: min-cost's goal log-likelihood (scale_free), or 0.
+
+        The learned part adds to it, so the L2 penalty pulls the model towards `mincost`,
+        not towards uniform: where the training people say nothing, min-cost's answer stands.
+        """
+        if self.feature_set != "scale_free":
+            return np.zeros(feats.shape[:-1])
+        return feats[..., FEATURES_SCALE_FREE.index("logp")]
+
     def scores(self, feats: np.ndarray) -> np.ndarray:
         z = (feats - self.mu) / self.sd
-        return z @ self.a + np.tanh(z @ self.W + self.b) @ self.w
+        return self.prior(feats) + z @ self.a + np.tanh(z @ self.W + self.b) @ self.w
 
     # training ---------------------------------------------------------------------
     def _examples(self, trials, progress):
@@ -128,9 +159,9 @@ class DefaultModel(IntentModel):
     def _loss(self, th, data, n_rows):
         a, W, b, w = self._unpack(th)
         loss, ga, gW, gb, gw = 0.0, 0 * a, 0 * W, 0 * b, 0 * w
-        for Z, y, sw in data:
+        for Z, y, sw, base in data:
             A = np.tanh(Z @ W + b)
-            s = Z @ a + A @ w
+            s = base + Z @ a + A @ w
             s = s - s.max(axis=1, keepdims=True)
             lse = np.log(np.exp(s).sum(axis=1))
             loss -= float(np.sum(sw * (s[np.arange(len(y)), y] - lse)))
@@ -163,8 +194,8 @@ class DefaultModel(IntentModel):
         allrows = np.concatenate([X.reshape(-1, X.shape[-1]) for X, _, _ in data])
         self.mu = allrows.mean(axis=0)
         self.sd = np.maximum(allrows.std(axis=0), 1e-6)
-        data = [((X - self.mu) / self.sd, y, w) for X, y, w in data]
-        n_rows = float(sum(w.sum() for _, _, w in data))
+        data = [((X - self.mu) / self.sd, y, w, self.prior(X)) for X, y, w in data]
+        n_rows = float(sum(w.sum() for _, _, w, _ in data))
         rng = np.random.default_rng(seed)
         f, h = self.n_features, self.hidden
         th0 = rng.normal(0.0, 0.3, f + f * h + h + h)
@@ -172,7 +203,7 @@ class DefaultModel(IntentModel):
         # one BLAS thread: the matrices are small, and threads only contend on a shared machine
         with threadpool_limits(1):
             res = minimize(self._loss, th0, args=(data, n_rows), jac=True, method="L-BFGS-B",
-                           options={"maxiter": 400})
+                           options={"maxiter": 300 if self.feature_set == "scale_free" else 400})
         self.a, self.W, self.b, self.w = (np.array(v) for v in self._unpack(res.x))
         if progress:
             progress(f"fitted: loss {res.fun:.4f} after {res.nit} iterations")
@@ -182,8 +213,7 @@ class DefaultModel(IntentModel):
 
     def _fit_temperature(self, held, progress):
         self.temperature = 1.0
-        data = [((X - self.mu) / self.sd, y) for X, y, _ in self._examples(held, None)]
-        S = [(Z @ self.a + np.tanh(Z @ self.W + self.b) @ self.w, y) for Z, y in data]
+        S = [(self.scores(X), y) for X, y, _ in self._examples(held, None)]
 
         def nll(T):
             tot = 0.0

@@ -12,7 +12,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from afford.intent.models.model_base import IntentModel, Predictor, softmax, training_mask
+from afford.intent.models.model_base import (
+    IntentModel,
+    Predictor,
+    softmax,
+    training_mask,
+)
 
 
 def excess(kin, objects: np.ndarray) -> np.ndarray:
@@ -23,7 +28,7 @@ def excess(kin, objects: np.ndarray) -> np.ndarray:
 
 
 class MinCostPredictor(Predictor):
-    def __init__(self, model: "MinCost"):
+    def __init__(self, model: MinCost):
         self.beta = model.beta
         super().__init__(model.filter_params)
 

@@ -11,7 +11,8 @@ whatever the input rate.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Callable, ClassVar, Sequence
+from collections.abc import Callable, Sequence
+from typing import ClassVar
 
 import numpy as np
 
@@ -27,6 +28,8 @@ Progress = Callable[[str], None] | None
 
 class Predictor(ABC):
     """Per-tick prediction for one stream of samples; `reset` between streams."""
+
+    score_rate: float = SCORE_RATE  # [Hz] model evaluations per second at most
 
     def __init__(self, filter_params: FilterParams):
         self.kin = Kinematics(filter_params)
@@ -49,7 +52,7 @@ class Predictor(ABC):
             if self._probs is not None and len(self._probs) != n:
                 self._reset_state()
             self._t_score = -np.inf
-        if t - self._t_score >= 1.0 / SCORE_RATE - 1e-9:
+        if t - self._t_score >= 1.0 / self.score_rate - 1e-9:
             dt = t - self._t_score if np.isfinite(self._t_score) else 0.0
             self._t_score = t
             self._probs = self._score(t, dt, np.asarray(objects, float))
@@ -69,7 +72,7 @@ class IntentModel(ABC):
         self.filter_params = filter_params or FilterParams()
 
     @abstractmethod
-    def fit(self, trials: Sequence[Trial], seed: int = 0, progress: Progress = None) -> "IntentModel":
+    def fit(self, trials: Sequence[Trial], seed: int = 0, progress: Progress = None) -> IntentModel:
         """Fit on labelled trials; returns self."""
 
     @abstractmethod
@@ -82,7 +85,7 @@ class IntentModel(ABC):
 
     @classmethod
     @abstractmethod
-    def _from_params(cls, d: dict, filter_params: FilterParams) -> "IntentModel":
+    def _from_params(cls, d: dict, filter_params: FilterParams) -> IntentModel:
         """Rebuild from _params' dict; raise KeyError/ValueError/TypeError on a bad one."""
 
     def to_dict(self) -> dict:

@@ -14,14 +14,20 @@ import numpy as np
 
 from afford.errors import InputError
 from afford.intent.features import eq5
-from afford.intent.models.model_base import IntentModel, Predictor, check_array, softmax, training_mask
+from afford.intent.models.model_base import (
+    IntentModel,
+    Predictor,
+    check_array,
+    softmax,
+    training_mask,
+)
 
 SEGMENT = 1.0  # [s] the paper's segment length
 STEPS = 10  # instants per segment
 
 
 class PaperPredictor(Predictor):
-    def __init__(self, model: "PaperModel", names):
+    def __init__(self, model: PaperModel, names):
         if len(names) != model.n_objects:
             raise InputError(f"the paper model was trained on {model.n_objects} objects; "
                              f"this scene has {len(names)}")
