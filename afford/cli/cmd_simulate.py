@@ -26,7 +26,8 @@ BAD_ROWS_PRINTED = 20
               help="Funnel law: the paper's (eq. 3) or the variant continuous at the rim.")
 @click.option("--intent", "intent", default="geometric", show_default=True, metavar="SOURCE",
               help="Intention source: 'geometric' (inside an allowed target's funnel and heading "
-                   "in), 'classifier' (the shipped model), or a model file from `afford intent train`.")
+                   "in), 'classifier' (the shipped model), 'mincost' (training-free), or a model file "
+                   "from `afford intent train`.")
 @click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
               help="The log CSV to write (one row per 10 ms tick).")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
@@ -76,7 +77,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         click.echo(f"{rec.source}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
     source = None
     if intent != "geometric":
-        from afford.intent.source import ClassifierIntent
+        from afford.intent.classifier_source import ClassifierIntent
 
         source = ClassifierIntent(None if intent == "classifier" else intent)
     result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
