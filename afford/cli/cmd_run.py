@@ -87,7 +87,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
         raise InputError(f"--offset: {e}") from None
     intent_source = None
     if intent != "geometric":
-        from afford.intent.source import ClassifierIntent
+        from afford.intent.classifier_source import ClassifierIntent
 
         intent_source = ClassifierIntent(None if intent == "classifier" else intent)
     if log is None:

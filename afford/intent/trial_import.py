@@ -34,7 +34,7 @@ from afford.intent.dataset import (
     MAX_TRIALS,
     Trial,
 )
-from afford.limits import MAX_NAME_LENGTH
+from afford.scene.limits import MAX_NAME_LENGTH
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 TIME_UNITS = {"s": 1.0, "ms": 0.001}
