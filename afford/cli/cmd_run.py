@@ -109,7 +109,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
         sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
                          q0=state.q)
         inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, objects=dict(sup.objects),
-                         states=list(sup.spec.states))
+                         states=list(sup.spec.by_name))
         closers.append(inp.close)
         on_tick = None
         if view:

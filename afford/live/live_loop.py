@@ -147,7 +147,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 s = source.poll(wake)
                 age = wake - s.received if s is not None else math.inf
                 stale = age > stale_after
-                held = sup.spec.states[sup.state].object
+                held = sup.spec.by_name[sup.state].object
                 offset = sup.held_offset
                 step_ns = time.perf_counter_ns()
                 if stale:
@@ -163,7 +163,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                         say(f"{t:7.2f} s  input back after {wake - stale_since:.2f} s")
                         stale_since = None
                 step_ns = time.perf_counter_ns() - step_ns
-                if move_objects and held and sup.spec.states[sup.state].object is None:
+                if move_objects and held and sup.spec.by_name[sup.state].object is None:
                     sup.update_poses({held: r.ee - offset})  # put down where it was let go
                 if not dry_run:
                     robot.send(r.q, gripper)

@@ -21,7 +21,7 @@ class LiveView:
 
     def __init__(self, sup: Any, viewer: ViewerProcess | None = None, port: int = PORT):
         self._own = viewer is None
-        self.viewer = viewer or ViewerProcess(sup.ee, dict(sup.objects), list(sup.spec.states), port=port)
+        self.viewer = viewer or ViewerProcess(sup.ee, dict(sup.objects), list(sup.spec.by_name), port=port)
         self.url = self.viewer.url
 
     def update(self, r: Any) -> None:

@@ -22,7 +22,7 @@ CURRENT = "#ff8c00"
 def fsm_html(world: World, current: str) -> str:
     """The states as a table, the current one highlighted, with where it can go from here."""
     rows = []
-    for name, s in world.spec.states.items():
+    for name, s in world.spec.by_name.items():
         on = name == current
         style = (f"background:{CURRENT};color:#fff;font-weight:bold" if on
                  else f"border-left:4px solid {KIND_COLOUR.get(s.kind, '#999')}")

@@ -16,7 +16,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from afford.constraints import Constraint, from_spec
-from afford.spec.supervisor_spec import MachineSpec, parse_spec
+from afford.spec.supervisor_spec import SupervisorSpec, parse_spec
 from afford.viewer.log_track import LogTrack
 
 
@@ -66,8 +66,8 @@ class World:
         spec: the compiled supervisor dict (docs/artefacts.md), or a Supervisor's parsed `spec`.
     """
 
-    def __init__(self, spec: Mapping[str, Any] | MachineSpec):
-        self.spec: MachineSpec = spec if isinstance(spec, MachineSpec) else parse_spec(spec)
+    def __init__(self, spec: Mapping[str, Any] | SupervisorSpec):
+        self.spec: SupervisorSpec = spec if isinstance(spec, SupervisorSpec) else parse_spec(spec)
         self.nominal: dict[str, np.ndarray] = {}
         self.object_of: dict[str, str] = {}  # node id -> object name
         self.node_state: dict[str, str | None] = {}
@@ -82,7 +82,7 @@ class World:
         # one fixture per slot (node, label, kind), and which slot each state switches on
         self.slots: dict[str, Slot] = {}
         self.slot_of_state: dict[str, str] = {}
-        for name, s in self.spec.states.items():
+        for name, s in self.spec.by_name.items():
             if s.constraint is None:
                 continue
             c = from_spec(s.constraint)
@@ -93,7 +93,7 @@ class World:
 
     @property
     def states(self) -> list[str]:
-        return list(self.spec.states)
+        return list(self.spec.by_name)
 
     def objects(self) -> list[str]:
         """Object names, in scene order (a stateful object's nodes share one)."""
@@ -121,13 +121,13 @@ class World:
         if key is None:
             return None
         c = self.fixture(key, frame.objects)
-        if self.spec.states[frame.state].kind == "interaction":
+        if self.spec.by_name[frame.state].kind == "interaction":
             c = c.shifted(np.asarray(frame.held_offset, dtype=float))
         return c
 
     def held(self, state: str) -> str | None:
         """The node held in `state` (holding and interaction states), else None."""
-        s = self.spec.states.get(state)
+        s = self.spec.by_name.get(state)
         return s.object if s is not None and s.kind in ("holding", "interaction") else None
 
     def frames(self, track: LogTrack) -> list[Frame]:
@@ -138,7 +138,7 @@ class World:
         out = []
         for k in range(len(track)):
             state = track.state[k]
-            now = self.held(state) if state in self.spec.states else None
+            now = self.held(state) if state in self.spec.by_name else None
             if now is not None and now != held and now in pos:
                 ee_before = track.ee[k - 1] if k else track.ee[k]
                 offset = ee_before - pos[now]  # the supervisor takes it at the grasp tick

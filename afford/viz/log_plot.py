@@ -37,7 +37,7 @@ def fixture_distance(track: LogTrack, world: Any) -> np.ndarray:
     """|ee − the active fixture's point| per tick [m]; NaN where the state has no fixture."""
     out = np.full(len(track), np.nan)
     for k, f in enumerate(world.frames(track)):
-        c = world.active_fixture(f) if f.state in world.spec.states else None
+        c = world.active_fixture(f) if f.state in world.spec.by_name else None
         if c is not None:
             out[k] = float(np.linalg.norm(f.ee - c.goal))
     return out
@@ -45,8 +45,8 @@ def fixture_distance(track: LogTrack, world: Any) -> np.ndarray:
 
 def _colours(track: LogTrack, world: Any | None) -> dict[str, str]:
     if world is not None:
-        return {s: KIND_COLOUR.get(world.spec.states[s].kind, "#eeeeee")
-                if s in world.spec.states else "#eeeeee" for s in track.states()}
+        return {s: KIND_COLOUR.get(world.spec.by_name[s].kind, "#eeeeee")
+                if s in world.spec.by_name else "#eeeeee" for s in track.states()}
     return {s: PALETTE[i % len(PALETTE)] for i, s in enumerate(track.states())}
 
 
