@@ -9,7 +9,8 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from afford.errors import InputError
-from afford.viz import export_fsm, export_graph, samples
+import viz_samples as samples
+from afford.viz import export_fsm, export_graph
 from afford.viz.graphviz_render import have_dot
 
 SVG = "{http://www.w3.org/2000/svg}"
