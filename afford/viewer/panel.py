@@ -29,9 +29,9 @@ def fsm_html(world: World, current: str) -> str:
         mark = ' data-current="1"' if on else ""
         rows.append(f'<tr><td style="{style};padding:1px 6px" data-state="{html.escape(name)}"'
                     f'{mark}>{html.escape(name)}</td></tr>')
-    out = [t for t in world.spec.transitions if t[1] == current]
-    nxt = ", ".join(f"{html.escape(tr)}{':' + html.escape(tg) if tg else ''} → {html.escape(d)}"
-                    for tr, _, d, tg in out) or "none"
+    out = [t for t in world.spec.transitions if t.source == current]
+    nxt = ", ".join(f"{html.escape(t.trigger)}{':' + html.escape(t.target) if t.target else ''} → "
+                    f"{html.escape(t.dest)}" for t in out) or "none"
     return (f'<div id="afford-state" style="font-size:0.85em">'
             f'<b>state</b>: <span id="afford-state-name">{html.escape(current)}</span>'
             f'<table style="border-collapse:collapse;margin:4px 0">{"".join(rows)}</table>'
