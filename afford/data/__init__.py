@@ -7,6 +7,7 @@ recordings are the repository's `scenes/` folder, shipped as the package `afford
 
 from __future__ import annotations
 
+import importlib.util
 from importlib.resources import files
 from pathlib import Path
 
@@ -17,10 +18,14 @@ _CHECKOUT_SCENES = Path(__file__).resolve().parents[2] / "scenes"
 def _scenes() -> Path:
     # An installed wheel has afford.scenes; an editable install or a checkout has only the
     # repository's scenes/ beside the package (setuptools' editable finder maps top-level names).
+    # afford.scenes holds only data (no __init__.py): its folder is the spec's search location.
     try:
-        return Path(str(files("afford.scenes")))
+        spec = importlib.util.find_spec("afford.scenes")
     except ModuleNotFoundError:
+        spec = None
+    if spec is None or not spec.submodule_search_locations:
         return _CHECKOUT_SCENES
+    return Path(next(iter(spec.submodule_search_locations)))
 
 
 def data_file(name: str) -> Path:

@@ -118,7 +118,7 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
         scene = SCENE if SCENE.is_file() else PACKAGED_SCENE
     scene = Path(scene)
     if not scene.is_file():
-        raise InputError(f"{scene}: no such scene file (run from the repository's root)")
+        raise InputError(f"{scene}: no such scene file; give the path of a scene, or none for the bundled kitchen")
     params = ExperimentParams()
     spec, names, positions = _scene_parts(scene)
     try:
