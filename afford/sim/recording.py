@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.spec.supervisor_spec import SupervisorSpec
+
 from afford.runtime.tracking import BaseMapping
 
 RATE = 30.0  # [Hz] the Kinect's
@@ -33,12 +35,18 @@ def min_jerk(a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
     return a + (b - a) * h[:, None]
 
 
-def kitchen_plan(spec: dict) -> list[tuple[np.ndarray, float, float]]:
+def _fixture_point(spec: SupervisorSpec, kind: str, target: str, held: str | None = None) -> np.ndarray:
+    """The fixture point of the state of this kind, target (and held object)."""
+    state = next(s for s in spec.states if s.kind == kind and s.target == target and s.object == held)
+    assert state.constraint is not None, state.name
+    return np.array(state.constraint["point"], float)
+
+
+def kitchen_plan(spec: SupervisorSpec) -> list[tuple[np.ndarray, float, float]]:
     """Waypoints (hand position [m], duration of the move to it [s], gripper) for the task."""
-    states = {s["name"]: s for s in spec["states"]}
-    objects = {o["id"]: np.array(o["position"]) for o in spec["objects"]}
-    grasp = np.array(states["ACTION(lid)"]["constraint"]["point"])
-    cover = np.array(states["INTERACTION(lid, pot)"]["constraint"]["point"])
+    objects = {o["id"]: np.array(o["position"]) for o in spec.objects}
+    grasp = _fixture_point(spec, "action", "lid")
+    cover = _fixture_point(spec, "interaction", "pot", held="lid")
     held = grasp - objects["lid"]  # the lid's origin sits this far under the gripper
     cover_g = cover + held  # where the gripper is when the lid's origin is on the cover point
     return [
@@ -123,7 +131,7 @@ def main(out: str = "scenes/recordings", scene: str = "scenes/kitchen.yaml") -> 
     from afford.runtime.load import load_spec
     from afford.sim.operator_csv import OPERATOR_COLUMNS, SKELETON_COLUMNS
 
-    t, x, g = operator_samples(kitchen_plan(load_spec(scene)))
+    t, x, g = operator_samples(kitchen_plan(SupervisorSpec.from_dict(load_spec(scene))))
     write_csv(Path(out) / "kitchen_operator.csv", list(OPERATOR_COLUMNS),
               [[t[k], *x[k], g[k]] for k in range(len(t))])
     write_csv(Path(out) / "kitchen_skeleton.csv", list(SKELETON_COLUMNS) + ["gripper"],

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.spec.supervisor_spec import SupervisorSpec
+
 DPI = 100
 NAMES = {"fixture": "with fixture", "no_fixture": "without fixture", "wrong_goal": "wrong goal\nfirst",
          "leave_fixture": "leave funnel,\nfixture", "leave_no_fixture": "leave funnel,\nno fixture",
@@ -116,7 +118,7 @@ def noise_sweep(rows: list, path: Path) -> Path:
     return _save(fig, path)
 
 
-def pictures(scene_path: Path, spec: dict, out: Path) -> list[Path]:
+def pictures(scene_path: Path, spec: SupervisorSpec, out: Path) -> list[Path]:
     """Fig. 5 (the relations graph) and Fig. 6 (its state machine) from the viz package."""
     from afford import build_graph, load_scene
     from afford.viz import export_fsm, export_graph
@@ -124,5 +126,5 @@ def pictures(scene_path: Path, spec: dict, out: Path) -> list[Path]:
     g = out / "fig5_graph.png"
     g.write_bytes(export_graph(build_graph(load_scene(scene_path)), "png"))
     f = out / "fig6_fsm.png"
-    f.write_bytes(export_fsm(spec, "png"))
+    f.write_bytes(export_fsm(spec.to_dict(), "png"))
     return [g, f]

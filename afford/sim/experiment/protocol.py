@@ -15,6 +15,7 @@ from typing import Callable
 
 import numpy as np
 
+from afford.spec.supervisor_spec import SupervisorSpec
 from afford.sim.experiment.closed_loop import Condition, TrialResult, WrongFirst, run_trial
 from afford.sim.experiment.params import ExperimentParams
 
@@ -30,24 +31,24 @@ def extra_conditions(wrong: str | None, classifiers=("paper", "default")) -> tup
     return out + tuple(Condition(f"classifier_{k}", True, intent=k) for k in classifiers)
 
 
-def task_geometry(spec: dict, target: str = TASK_TARGET):
+def task_geometry(spec: SupervisorSpec, target: str = TASK_TARGET):
     """The grasp point and axis of ACTION(target), and the other ACTION targets."""
     point = axis = None
     others = []
-    for s in spec["states"]:
-        if s["kind"] != "action":
+    for s in spec.states:
+        if s.kind != "action" or s.target is None or s.constraint is None:
             continue
-        if s["target"] == target:
-            point = np.array(s["constraint"]["point"], float)
-            axis = np.array(s["constraint"].get("axis", [0, 0, 1]), float)
+        if s.target == target:
+            point = np.array(s.constraint["point"], float)
+            axis = np.array(s.constraint.get("axis", [0, 0, 1]), float)
         else:
-            others.append(s["target"])
+            others.append(s.target)
     if point is None:
         raise ValueError(f"the scene has no ACTION({target}) state")
     return point, axis, sorted(others)
 
 
-def supervisor_for(spec: dict, cond: Condition, ik=None, models=None):
+def supervisor_for(spec: SupervisorSpec, cond: Condition, ik=None, models=None):
     """The condition's supervisor; `models` maps a condition's `intent` to an IntentModel."""
     from afford.runtime import Supervisor
 
@@ -62,14 +63,14 @@ def supervisor_for(spec: dict, cond: Condition, ik=None, models=None):
     return sup
 
 
-def run_conditions(spec: dict, conditions, trials: int, seed: int,
+def run_conditions(spec: SupervisorSpec, conditions, trials: int, seed: int,
                    params: ExperimentParams = ExperimentParams(),
                    tick: Callable[[], None] | None = None, models=None) -> dict[str, list[TrialResult]]:
     """Every condition's trials, in condition order; `tick` after each trial (progress)."""
     point, axis, _ = task_geometry(spec)
     from afford.ik import ArmIK
 
-    ik = ArmIK(arm=spec.get("arm", "left"))  # one IK for all: the supervisor resets q
+    ik = ArmIK(arm=spec.arm)  # one IK for all: the supervisor resets q
     out = {}
     for cond in conditions:
         sup = supervisor_for(spec, cond, ik, models)
@@ -85,7 +86,7 @@ def run_conditions(spec: dict, conditions, trials: int, seed: int,
 SWEEP_SIGMA = (0.003, 0.0065, 0.010)  # [m] tracking noise fixed at the range's ends and middle
 
 
-def noise_sweep(spec: dict, trials: int, seed: int, params: ExperimentParams = ExperimentParams(),
+def noise_sweep(spec: SupervisorSpec, trials: int, seed: int, params: ExperimentParams = ExperimentParams(),
                 tick=None) -> list[dict]:
     """Mean task time and success with and without the fixture at fixed tracking noise."""
     rows = []

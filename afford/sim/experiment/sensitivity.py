@@ -12,6 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from afford.spec.supervisor_spec import SupervisorSpec
 from afford.sim.experiment import protocol
 from afford.sim.experiment.params import ExperimentParams
 
@@ -27,7 +28,7 @@ def variants(base: ExperimentParams = ExperimentParams()) -> dict[str, Experimen
     }
 
 
-def table(spec: dict, trials: int = 30, seed: int = 0) -> list[str]:
+def table(spec: SupervisorSpec, trials: int = 30, seed: int = 0) -> list[str]:
     rows = ["| variant | with (mean / median) | without (mean / median) | ratio of means | success without |",
             "|---|---|---|---|---|"]
     for name, p in variants().items():

@@ -88,9 +88,9 @@ def _scene_parts(scene: Path):
     from afford import build_graph, compile_supervisor, load_scene
 
     sc = load_scene(scene)
-    spec = compile_supervisor(build_graph(sc), sc).to_dict()
-    names = [o["id"] for o in spec["objects"]]
-    positions = [o["position"] for o in spec["objects"]]
+    spec = compile_supervisor(build_graph(sc), sc)
+    names = [str(o["id"]) for o in spec.objects]
+    positions = [o["position"] for o in spec.objects]
     return spec, names, positions
 
 
@@ -142,8 +142,7 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
         figs = _figures(out, scene, spec, study, results, rows, params)
     finally:
         bar.close()
-    summary = _summary(seed, n, quick, scene, study, results, rows, params, figs,
-                       SupervisorSpec.from_dict(spec))
+    summary = _summary(seed, n, quick, scene, study, results, rows, params, figs, spec)
     summary["geometry"] = _round(_geometry(spec, others[0] if others else None))
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     from afford.sim.experiment.experiment_report import write_report
@@ -155,7 +154,7 @@ def _rest(spec) -> np.ndarray:
     """The gripper's position at the arm's neutral posture: where every reach starts [m]."""
     from afford.ik import ArmIK
 
-    ik = ArmIK(arm=spec.get("arm", "left"))
+    ik = ArmIK(arm=spec.arm)
     return np.asarray(ik.fk(ik.q_neutral)[0], float)
 
 
@@ -216,9 +215,9 @@ def _summary(seed, n, quick, scene, study, results, rows, params, figs, typed: S
     return _round(s)
 
 
-def _geometry(spec: dict, wrong: str | None) -> dict:
+def _geometry(spec: SupervisorSpec, wrong: str | None) -> dict:
     """The task's funnel and the wrong goal's: their points, radii and the distance of their axes."""
-    f = {s["target"]: s["constraint"] for s in spec["states"] if s["kind"] == "action"}
+    f = {s.target: s.constraint for s in spec.states if s.kind == "action"}
     lid = f[protocol.TASK_TARGET]
     out = {"target": protocol.TASK_TARGET, "point": lid["point"], "radius": lid["radius"],
            "depth": lid["depth"], "wrong_goal": wrong}
