@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import errno
 import hashlib
+import os
+import stat
 from pathlib import Path
 
 from afford.errors import Diagnostic, SceneError, Span
@@ -15,23 +18,44 @@ YAML_SUFFIXES = (".yaml", ".yml")
 DSL_SUFFIXES = (".afford",)
 
 
+def read_capped(path: str | Path, cap: int) -> bytes:
+    """At most `cap` + 1 bytes of a file, whatever it is: a regular file, a pipe, /dev/zero.
+
+    The size in `stat` is not trusted (a device or a FIFO reports 0): the read itself stops
+    one byte past the cap, so a caller can tell "too large" from "exactly the cap". A FIFO
+    is opened without waiting for a writer (none: it reads as empty). OSError passes through.
+    """
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    try:
+        if stat.S_ISDIR(os.fstat(fd).st_mode):
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+        os.set_blocking(fd, True)
+        chunks, left = [], cap + 1
+        while left > 0:
+            chunk = os.read(fd, min(left, 1 << 16))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
+
+
 def read_text(path: str | Path) -> tuple[str, str]:
     """The file's text and its sha256; SceneError if unreadable, too large or not UTF-8."""
     name = str(path)
-    p = Path(path)
     try:
-        size = p.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SceneError([Diagnostic(Span(name, 1, 1), f"file is {size} bytes; a scene may be at most {MAX_FILE_BYTES} bytes")])
-        data = p.read_bytes()
+        data = read_capped(path, MAX_FILE_BYTES)
     except FileNotFoundError:
         raise SceneError([Diagnostic(None, f"{name}: no such file")]) from None
     except IsADirectoryError:
         raise SceneError([Diagnostic(None, f"{name}: is a folder, not a scene file")]) from None
     except OSError as err:
-        raise SceneError([Diagnostic(None, f"{name}: cannot read ({err.strerror})")]) from None
+        raise SceneError([Diagnostic(None, f"{name}: cannot read ({err.strerror or err})")]) from None
     if len(data) > MAX_FILE_BYTES:
-        raise SceneError([Diagnostic(Span(name, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
+        raise SceneError([Diagnostic(Span(name, 1, 1), f"the file holds more than {MAX_FILE_BYTES} bytes; "
+                                     f"a scene may be at most {MAX_FILE_BYTES} bytes (afford.scene.limits.MAX_FILE_BYTES)")])
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
