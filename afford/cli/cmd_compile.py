@@ -12,11 +12,11 @@ from afford.errors import SceneError
 
 @click.command("compile")
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              help="Output folder (default: generated/<scene name>/).")
+@click.option("-o", "--out", "out_dir", metavar="FOLDER",
+              help="Output folder, replaced as a whole (default: generated/<scene name>/).")
 @click.option("--check", is_flag=True, help="Write nothing; fail with a diff if the folder is not what compiling gives.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but warnings and errors.")
-def compile_command(scene: Path, out_dir: Path | None, check: bool, quiet: bool) -> None:
+def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool) -> None:
     """Compile SCENE (.yaml or .afford) into graph.json, graph.dot, supervisor.json and supervisor.py.
 
     \b
@@ -29,7 +29,9 @@ def compile_command(scene: Path, out_dir: Path | None, check: bool, quiet: bool)
       afford compile --check scenes/kitchen.yaml
     """
     from afford.compiler import pipeline
+    from afford.outputs import refuse_empty
 
+    refuse_empty(out_dir)
     result = pipeline.compile_scene(scene, out_dir)
     print_warnings(result.warnings)
     if check:

@@ -12,8 +12,8 @@ import click
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--to", "target", type=click.Choice(["yaml", "afford"]),
               help="Syntax to print (default: the file's own, normalised).")
-@click.option("-o", "--out", type=click.Path(dir_okay=False, path_type=Path), help="Write to a file instead of stdout.")
-def fmt_command(scene: Path, target: str | None, out: Path | None) -> None:
+@click.option("-o", "--out", metavar="FILE", help="Write to a file instead of stdout (replaced atomically; never the scene itself).")
+def fmt_command(scene: Path, target: str | None, out: str | None) -> None:
     """Print SCENE in YAML or the .afford syntax, without loss.
 
     Lengths are written in metres and angles in radians; converting back gives an equal
@@ -24,9 +24,13 @@ def fmt_command(scene: Path, target: str | None, out: Path | None) -> None:
       afford fmt scenes/kitchen.yaml --to afford > kitchen.afford
       afford fmt scenes/workshop.afford --to yaml
     """
+    from afford.outputs import refuse_empty, refuse_inputs, write_output_file
     from afford.scene.reader import load_scene
     from afford.scene.writers import to_afford, to_yaml
 
+    if out is not None:
+        refuse_empty(out)
+        refuse_inputs(out, [scene])
     model = load_scene(scene)
     if target is None:
         target = "afford" if scene.suffix == ".afford" else "yaml"
@@ -34,7 +38,7 @@ def fmt_command(scene: Path, target: str | None, out: Path | None) -> None:
     if out is None:
         click.echo(text, nl=False)
     else:
-        out.write_text(text, encoding="utf-8")
+        write_output_file(out, text.encode("utf-8"), [scene])
         click.echo(f"wrote {out}", err=True)
 
 

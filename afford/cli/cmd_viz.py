@@ -31,7 +31,9 @@ def _resolve_format(fmt: str | None, out: str, valid: tuple[str, ...]) -> str:
     return fmt
 
 
-def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...]) -> None:
+def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...], scene: str) -> None:
+    from afford.outputs import write_output_file
+
     if out == "-":
         if fmt not in text_formats and sys.stdout.isatty():
             raise click.UsageError(f"{fmt} is binary: write it to a file with -o FILE, not to a terminal")
@@ -39,11 +41,17 @@ def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...]) -> No
         stream.write(data)
         stream.flush()
         return
-    try:
-        Path(out).write_bytes(data)
-    except OSError as e:
-        raise click.FileError(out, hint=e.strerror or str(e)) from None
+    write_output_file(out, data, [scene])
     click.echo(out, err=True)
+
+
+def _refuse(out: str, scene: str) -> None:
+    """Before the work: an empty -o, or -o naming the scene, is refused."""
+    from afford.outputs import refuse_empty, refuse_inputs
+
+    refuse_empty(out)
+    if out != "-":
+        refuse_inputs(out, [scene])
 
 
 def _options(valid: tuple[str, ...]):
@@ -90,9 +98,10 @@ def graph_export(scene: str, fmt: str | None, out: str) -> None:
     import afford
     from afford.viz import export_graph
 
+    _refuse(out, scene)
     fmt = _resolve_format(fmt, out, GRAPH_FORMATS)
     graph = afford.build_graph(afford.load_scene(scene))
-    _write(export_graph(graph, fmt), out, fmt, TEXT_FORMATS)
+    _write(export_graph(graph, fmt), out, fmt, TEXT_FORMATS, scene)
 
 
 @fsm_group.command("export")
@@ -106,7 +115,8 @@ def fsm_export(scene: str, fmt: str | None, out: str) -> None:
     import afford
     from afford.viz import export_fsm
 
+    _refuse(out, scene)
     fmt = _resolve_format(fmt, out, FSM_FORMATS)
     scene_model = afford.load_scene(scene)
     spec = afford.compile_supervisor(afford.build_graph(scene_model), scene_model)
-    _write(export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt), out, fmt, TEXT_FORMATS)
+    _write(export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt), out, fmt, TEXT_FORMATS, scene)

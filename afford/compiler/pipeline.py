@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import difflib
 import os
-import tempfile
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 
-from afford.compiler.emit import ARTEFACTS, artefacts
-from afford.errors import CheckFailed, Diagnostic
-from afford.compiler.supervisor_rules import SupervisorSpec, compile_supervisor
 from afford.compiler.affordance_graph import build_graph
+from afford.compiler.emit import ARTEFACTS, artefacts
+from afford.compiler.supervisor_rules import SupervisorSpec, compile_supervisor
+from afford.errors import CheckFailed, Diagnostic, InputError
 from afford.scene.model import Scene
 from afford.scene.reader import load_scene_with_warnings
 
@@ -46,34 +46,60 @@ def compile_scene(path: str | Path, out_dir: str | Path | None = None) -> Compil
 
 
 def write(result: CompileResult) -> list[Path]:
-    """Write every artefact; each file is replaced atomically, so a reader never sees half a file."""
-    result.out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, text in result.files.items():
-        target = result.out_dir / name
-        fd, tmp = tempfile.mkstemp(dir=result.out_dir, prefix=f".{name}.")
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, target)
-        written.append(target)
-    return written
+    """Replace the output folder as a whole: a reader (or a kill -9) never sees a mix of
+    old and new artefacts. InputError when the folder cannot or must not be replaced."""
+    from afford.outputs import replace_folder
+
+    return replace_folder(result.out_dir, result.files, ARTEFACTS)
 
 
 def check(result: CompileResult) -> None:
-    """Raise CheckFailed, with a unified diff, when the folder differs from a fresh compile."""
+    """Raise CheckFailed, with a unified diff, when the folder differs from a fresh compile.
+
+    Bytes are compared (CRLF line ends or another encoding are stale); an artefact that is
+    a folder, a device or unreadable is an InputError (exit 2), a missing one is stale.
+    """
     diffs = []
     for name in ARTEFACTS:
         target = result.out_dir / name
-        want = result.files[name]
-        try:
-            have = target.read_text(encoding="utf-8")
-        except FileNotFoundError:
+        want = result.files[name].encode("utf-8")
+        have = _read_artefact(target, 2 * len(want))  # room for CRLF line ends, to say so
+        if have is None:
             diffs.append(f"{target}: missing")
-            continue
-        if have != want:
-            diff = difflib.unified_diff(have.splitlines(True), want.splitlines(True), f"{target} (on disk)", f"{target} (compiled)", n=2)
-            diffs.append("".join(list(diff)[:200]).rstrip("\n"))
+        elif have != want:
+            diffs.append(_describe_difference(target, have, want))
     if diffs:
         source = result.scene.source
         raise CheckFailed("\n".join(diffs) + f"\n{result.out_dir} is not current; run: afford compile {source}" + (
             f" -o {result.out_dir}" if result.out_dir != Path("generated") / result.scene.name else ""))
+
+
+def _read_artefact(target: Path, size: int) -> bytes | None:
+    """The artefact's bytes (at most `size` + 1 of them), None when missing; InputError if unreadable."""
+    from afford.scene.reader import read_capped
+
+    fix = f"remove it and run: afford compile (see {target.parent}/supervisor.py's header)"
+    try:
+        mode = os.stat(target).st_mode
+        if not stat.S_ISREG(mode):
+            what = "a folder" if stat.S_ISDIR(mode) else "not a regular file"
+            raise InputError(f"{target}: is {what}, not an artefact; {fix}")
+        return read_capped(target, size)
+    except FileNotFoundError:
+        return None
+    except OSError as err:
+        raise InputError(f"{target}: cannot read ({err.strerror or err}); make it readable, or {fix}") from None
+
+
+def _describe_difference(target: Path, have: bytes, want: bytes) -> str:
+    if have.replace(b"\r\n", b"\n") == want:
+        return f"{target}: has CRLF line ends; afford writes LF (\\n) only"
+    if len(have) > len(want):
+        return f"{target}: is longer than the compiled artefact ({len(want)} bytes)"
+    try:
+        text = have.decode("utf-8")
+    except UnicodeDecodeError as err:
+        return f"{target}: is not UTF-8 (byte {err.start}); afford writes UTF-8"
+    diff = difflib.unified_diff(text.splitlines(True), want.decode("utf-8").splitlines(True),
+                                f"{target} (on disk)", f"{target} (compiled)", n=2)
+    return "".join(list(diff)[:200]).rstrip("\n")

@@ -8,8 +8,8 @@ import os
 import stat
 from pathlib import Path
 
-from afford.errors import Diagnostic, SceneError, Span
 from afford.compiler.gcpause import gc_paused
+from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.limits import MAX_FILE_BYTES
 from afford.scene.model import Scene
 from afford.scene.spanned_tree import Node
@@ -62,8 +62,7 @@ def read_text(path: str | Path) -> tuple[str, str]:
         line = data[: err.start].count(b"\n") + 1
         col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
         raise SceneError([Diagnostic(Span(name, line, col), "not UTF-8 text; save the scene as UTF-8")]) from None
-    if text.startswith("\ufeff"):
-        text = text[1:]
+    text = text.removeprefix("\ufeff")
     return text, hashlib.sha256(data).hexdigest()
 
 

@@ -31,7 +31,7 @@ NAMES = {
 
 def _compile(tmp_path: Path, name: str) -> Path:
     shutil.copy(KITCHEN, tmp_path / name)
-    res = subprocess.run([EXE, "compile", name, "-o", "out"], cwd=tmp_path, capture_output=True)
+    res = subprocess.run([EXE, "compile", name, "-o", "out"], cwd=tmp_path, capture_output=True, check=False)
     assert res.returncode == 0, res.stderr.decode(errors="replace")
     return tmp_path / "out"
 
@@ -47,7 +47,7 @@ def test_a_hostile_name_never_runs_and_every_artefact_stays_valid(tmp_path: Path
     assert head[0] == b"# -*- coding: utf-8 -*-" and b"coding" not in head[1]
     # import it in a fresh interpreter, as `afford simulate out/supervisor.py` would
     probe = "import json, supervisor; print(json.dumps(supervisor.SPEC['source']))"
-    res = subprocess.run([sys.executable, "-c", probe], cwd=out, capture_output=True, text=True)
+    res = subprocess.run([sys.executable, "-c", probe], cwd=out, capture_output=True, check=False, text=True)
     assert res.returncode == 0, res.stderr
     assert json.loads(res.stdout) == name  # the name survives as data, byte for byte
     assert not (out / "PWNED").exists() and not (tmp_path / "PWNED").exists()

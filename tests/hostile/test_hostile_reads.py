@@ -18,7 +18,7 @@ KITCHEN = Path("scenes/kitchen.yaml").resolve()
 
 
 def _afford(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([EXE, *args], cwd=cwd, capture_output=True, text=True, timeout=60)
+    return subprocess.run([EXE, *args], cwd=cwd, capture_output=True, check=False, text=True, timeout=60)
 
 
 @pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
