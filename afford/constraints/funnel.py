@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from afford.constraints.fixture_bounds import check_lengths
 from afford.constraints.constraint_protocol import complete_frame, mat3, vec3
 
 LAWS = ("paper", "rim")
@@ -69,8 +70,8 @@ class Funnel:
     def __post_init__(self) -> None:
         object.__setattr__(self, "point", vec3(self.point, "funnel point"))
         object.__setattr__(self, "frame", mat3(self.frame, "funnel frame"))
-        if not (self.radius > 0 and self.depth > 0 and math.isfinite(self.radius + self.depth)):
-            raise ValueError("funnel radius and depth must be finite and > 0")
+        check_lengths([self.radius], "funnel radius")  # the compiler's rule (fixture_bounds)
+        check_lengths([self.depth], "funnel depth")
         if self.law not in LAWS:
             raise ValueError(f"unknown funnel law {self.law!r}; one of {', '.join(LAWS)}")
         object.__setattr__(self, "_rt", np.ascontiguousarray(self.frame.T))

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afford.constraints.constraint_protocol import mat3, vec3
+from afford.constraints.fixture_bounds import check_lengths
 
 DEFAULT_LEAVE_MARGIN = 0.10  # [m]: as far as a default funnel's radius
 
@@ -45,8 +46,7 @@ class Region:
         object.__setattr__(self, "center", vec3(self.center, "region center"))
         object.__setattr__(self, "rotation", mat3(self.rotation, "region rotation"))
         size = vec3(self.size, "region size")
-        if np.any(size <= 0):
-            raise ValueError("region sizes must be > 0")
+        check_lengths(size, "region size")  # the compiler's rule (fixture_bounds)
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "_half", size / 2.0)
         object.__setattr__(self, "_rt", np.ascontiguousarray(self.rotation.T))

@@ -40,8 +40,14 @@ def rpy_matrix(rpy: Vec3) -> np.ndarray:
 
 
 def quaternion_matrix(q: Quat) -> np.ndarray:
-    """Rotation matrix of a quaternion (x, y, z, w), normalised first."""
-    x, y, z, w = np.asarray(q, dtype=float) / np.linalg.norm(q)
+    """Rotation matrix of a quaternion (x, y, z, w), normalised first.
+
+    Scaled by its largest part before the norm, so [1e154] * 4 (whose squares overflow)
+    and [1e-200] * 4 (whose squares vanish) give the rotation they mean, not the identity.
+    """
+    a = np.asarray(q, dtype=float)
+    a = a / np.max(np.abs(a))
+    x, y, z, w = a / np.linalg.norm(a)
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from afford.constraints.fixture_bounds import coordinate_problem, length_problem
 from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.fields import ANGLE_UNITS, LENGTH_UNITS, Reader, describe, suggest
 from afford.scene.model import (
@@ -48,7 +49,7 @@ class _SceneBuilder:
         version = None
         if "afford" in f:
             v = f["afford"].value if f["afford"].kind == "scalar" else None
-            if v != FORMAT_VERSION or isinstance(v, bool):
+            if not isinstance(v, int) or isinstance(v, bool) or v != FORMAT_VERSION:  # 1.0 and 1e0 are not 1
                 r.error(f["afford"].span, f"'afford' is the format version and must be {FORMAT_VERSION}; found {describe(f['afford'])}")
             else:
                 version = v
@@ -201,7 +202,7 @@ class _SceneBuilder:
         f = r.fields(node, f"{where}: pose", POSE_FIELDS)
         if f is None:
             return None
-        position = r.vector(f["position"], f"{where}: pose.position", 3, "length") if "position" in f else (0.0, 0.0, 0.0)
+        position = self.point(f, "position", f"{where}: pose.position", (0.0, 0.0, 0.0))
         rpy = quaternion = None
         bad = position is None
         if "rpy" in f and "quaternion" in f:
@@ -212,7 +213,7 @@ class _SceneBuilder:
             bad |= rpy is None
         if "quaternion" in f:
             quaternion = r.vector(f["quaternion"], f"{where}: pose.quaternion", 4)
-            if quaternion is not None and math.hypot(*quaternion) < 1e-9:
+            if quaternion is not None and not any(quaternion):  # any other size is normalised (safely)
                 r.error(f["quaternion"].span, f"{where}: pose.quaternion has zero length; the identity is [0, 0, 0, 1]")
                 quaternion = None
             bad |= quaternion is None
@@ -254,15 +255,15 @@ class _SceneBuilder:
         f = r.fields(node, f"{where}: approach", APPROACH_FIELDS)
         if f is None:
             return None
-        point = r.vector(f["point"], f"{where}: approach.point", 3, "length") if "point" in f else DEFAULT_POINT
+        point = self.point(f, "point", f"{where}: approach.point", DEFAULT_POINT)
         axis = r.vector(f["axis"], f"{where}: approach.axis", 3) if "axis" in f else DEFAULT_AXIS
         if axis is not None:
-            norm = math.sqrt(sum(a * a for a in axis))
-            if norm < 1e-12:
+            unit = unit_vector(axis)
+            if unit is None:
                 r.error(f["axis"].span, f"{where}: approach.axis has zero length; give the approach direction, e.g. [0, 0, 1]")
                 axis = None
-            elif abs(norm - 1.0) > 1e-12:  # a unit axis stays as written, so it reads back equal
-                axis = tuple(a / norm for a in axis)
+            elif abs(math.hypot(*axis) - 1.0) > 1e-12:  # a unit axis stays as written, so it reads back equal
+                axis = unit
         radius = self.positive(f, "radius", where, DEFAULT_RADIUS)
         depth = self.positive(f, "depth", where, DEFAULT_DEPTH)
         if None in (point, axis, radius, depth):
@@ -276,6 +277,25 @@ class _SceneBuilder:
         if v is not None and v <= 0:
             self.r.error(f[key].span, f"{where}: approach.{key} must be greater than 0; found {v:g} m")
             return None
+        problem = length_problem(v) if v is not None else None
+        if problem:
+            self.r.error(f[key].span, f"{where}: approach.{key} {problem}")
+            return None
+        return v
+
+    def point(self, f: dict[str, Node], key: str, what: str, default: tuple[float, ...] | None) -> tuple[float, ...] | None:
+        """A position, point or centre [m]: three numbers each within the run time's bound."""
+        if key not in f:
+            return default
+        v = self.r.vector(f[key], what, 3, "length")
+        if v is None:
+            return None
+        items: tuple[Node, ...] = f[key].value  # type: ignore[assignment]  # a seq of 3: vector() checked
+        for i, x in enumerate(v):
+            problem = coordinate_problem(x)
+            if problem:
+                self.r.error(items[i].span, f"{what}[{i}] {problem}")
+                return None
         return v
 
     def region(self, node: Node, where: str) -> Region | None:
@@ -283,11 +303,17 @@ class _SceneBuilder:
         f = r.fields(node, f"{where}: region", REGION_FIELDS, ("center", "size"))
         if f is None:
             return None
-        center = r.vector(f["center"], f"{where}: region.center", 3, "length") if "center" in f else None
+        center = self.point(f, "center", f"{where}: region.center", None)
         size = r.vector(f["size"], f"{where}: region.size", 3, "length") if "size" in f else None
         if size is not None and min(size) <= 0:
             r.error(f["size"].span, f"{where}: every region.size must be greater than 0; found [{', '.join(f'{s:g}' for s in size)}] m")
             size = None
+        for i, edge in enumerate(size or ()):
+            problem = length_problem(edge)
+            if problem:
+                r.error(f["size"].value[i].span, f"{where}: region.size[{i}] {problem}")  # type: ignore[index]
+                size = None
+                break
         if center is None or size is None:
             return None
         return Region(center=center, size=size)
@@ -307,6 +333,16 @@ class _SceneBuilder:
                     self.r.error(slot.span, f"{where}: slot '{slot.label}' is given twice{at}; one slot per label")
                 else:
                     seen[slot.label] = slot
+
+
+def unit_vector(v: tuple[float, ...]) -> tuple[float, ...] | None:
+    """v / |v| without overflow or underflow (scaled by its largest part first); None if zero."""
+    big = max(abs(x) for x in v)
+    if big == 0:
+        return None
+    scaled = [x / big for x in v]
+    norm = math.hypot(*scaled)
+    return tuple(x / norm for x in scaled)
 
 
 def _dedupe_actions(r: Reader, actions: list[tuple[str, Span]], where: str) -> list[str]:

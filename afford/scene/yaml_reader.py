@@ -5,6 +5,8 @@ PyYAML's marks are 0-based; they become 1-based here, once, like lark's.
 
 from __future__ import annotations
 
+import re
+
 import yaml
 import yaml.constructor
 
@@ -100,6 +102,8 @@ class _Converter:
         """The scalar's value by its resolved tag; plain forms fast, YAML's odd forms by the safe constructor."""
         tag = node.tag[18:]
         if tag == "str":
+            if not node.style and _YAML12_FLOAT.match(node.value):  # plain (unquoted): style None or ""
+                return float(node.value)  # YAML 1.1 wants "1.0e-3"; 1e-3 is a number to any reader
             return node.value
         if tag in ("int", "float") and len(node.value) > 100:
             mark = node.start_mark
@@ -120,6 +124,9 @@ class _Converter:
                                          f"cannot read the value {node.value[:30]!r}: {err}")]) from None
 
 
+# YAML 1.2's float (core schema): PyYAML reads YAML 1.1, where 1e-3 and 1.5e3 (no dot, or no
+# sign after the e) are strings; to a person, and to YAML 1.2, they are numbers
+_YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?\Z")
 _UNITS = ("mm", "cm", "m", "deg", "rad")
 _UNIT_ENDINGS = ("m", "g", "d")
 
