@@ -75,6 +75,12 @@ def _too_large(text: str) -> bool:
     return len(text.encode("utf-8", "surrogatepass")) > MAX_FILE_BYTES
 
 
+def one_line_end(text: str) -> str:
+    """CRLF and a lone CR (old Mac files) become LF: a comment ends at any of them, and
+    lines and columns count as an editor shows them."""
+    return text.replace("\r\n", "\n").replace("\r", "\n") if "\r" in text else text
+
+
 def parse_tree(text: str, filename: str) -> Node:
     """Parse DSL text into the spanned tree that `afford.scene.validate.build_scene` reads.
 
@@ -93,6 +99,7 @@ def parse_tree(text: str, filename: str) -> Node:
         raise SceneError(
             [Diagnostic(Span(filename, 1, 1), f"file is too large (at most {MAX_FILE_BYTES} bytes)")]
         )
+    text = one_line_end(text)
     try:
         lark_tree = parser().parse(text)
     except lark.exceptions.UnexpectedInput as exc:

@@ -59,8 +59,9 @@ def read_text(path: str | Path) -> tuple[str, str]:
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
-        line = data[: err.start].count(b"\n") + 1
-        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        before = data[: err.start].replace(b"\r\n", b"\n").replace(b"\r", b"\n")  # CR-only files too
+        line = before.count(b"\n") + 1
+        col = len(before) - (before.rfind(b"\n") + 1) + 1
         raise SceneError([Diagnostic(Span(name, line, col), "not UTF-8 text; save the scene as UTF-8")]) from None
     text = text.removeprefix("\ufeff")
     return text, hashlib.sha256(data).hexdigest()
