@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from afford.cli.common import print_warnings
+from afford.cli.common import max_edges_option, print_warnings
 from afford.errors import SceneError
 
 
@@ -16,7 +16,8 @@ from afford.errors import SceneError
               help="Output folder, replaced as a whole (default: generated/<scene name>/).")
 @click.option("--check", is_flag=True, help="Write nothing; fail with a diff if the folder is not what compiling gives.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but warnings and errors.")
-def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool) -> None:
+@max_edges_option
+def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool, max_edges: int) -> None:
     """Compile SCENE (.yaml or .afford) into graph.json, graph.dot, supervisor.json and supervisor.py.
 
     \b
@@ -32,7 +33,7 @@ def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool) 
     from afford.outputs import refuse_empty
 
     refuse_empty(out_dir)
-    result = pipeline.compile_scene(scene, out_dir)
+    result = pipeline.compile_scene(scene, out_dir, max_edges)
     print_warnings(result.warnings)
     if check:
         pipeline.check(result)
@@ -49,7 +50,8 @@ def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool) 
 
 @click.command("check")
 @click.argument("scenes", nargs=-1, required=True, type=click.Path(dir_okay=False, path_type=Path))
-def check_command(scenes: tuple[Path, ...]) -> None:
+@max_edges_option
+def check_command(scenes: tuple[Path, ...], max_edges: int) -> None:
     """Validate SCENES; write nothing. Every problem of every file is reported.
 
     \b
@@ -60,7 +62,7 @@ def check_command(scenes: tuple[Path, ...]) -> None:
     failed: list[SceneError] = []
     for path in scenes:
         try:
-            scene, warnings = load_scene_with_warnings(path)
+            scene, warnings = load_scene_with_warnings(path, max_edges)
         except SceneError as err:
             failed.append(err)
             for d in err.diagnostics:

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from pathlib import Path
 
 import click
 
-from afford.viz import FSM_FORMATS, GRAPH_FORMATS, TEXT_FORMATS
+from afford.cli.common import max_edges_option
+from afford.errors import InputError
+from afford.viz import FSM_FORMATS, GRAPH_FORMATS, MAX_DRAWN, TEXT_FORMATS
 
 SUFFIXES = {
     ".dot": "dot", ".gv": "dot", ".graphml": "graphml", ".json": "json",
@@ -45,6 +48,15 @@ def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...], scene
     click.echo(out, err=True)
 
 
+@contextlib.contextmanager
+def _about(scene: str):
+    """An InputError of the export names the scene it is about: FILE: what is wrong."""
+    try:
+        yield
+    except InputError as err:
+        raise InputError(f"{scene}: {err}") from None
+
+
 def _refuse(out: str, scene: str) -> None:
     """Before the work: an empty -o, or -o naming the scene, is refused."""
     from afford.outputs import refuse_empty, refuse_inputs
@@ -61,7 +73,9 @@ def _options(valid: tuple[str, ...]):
         f = click.option("--format", "-f", "fmt", metavar="FMT", default=None,
                          help=f"One of: {', '.join(valid)}. Default: from the suffix of -o.")(f)
         f = click.argument("scene", type=click.Path(exists=True, dir_okay=False))(f)
-        return f
+        f = click.option("--max-drawn", type=click.IntRange(min=0), default=MAX_DRAWN, show_default=True, metavar="N",
+                         help="Refuse to draw an svg or png of more than N boxes and arrows.")(f)
+        return max_edges_option(f)
     return wrap
 
 
@@ -89,7 +103,7 @@ def fsm_group() -> None:
 
 @graph_group.command("export")
 @_options(GRAPH_FORMATS)
-def graph_export(scene: str, fmt: str | None, out: str) -> None:
+def graph_export(scene: str, fmt: str | None, out: str, max_edges: int, max_drawn: int) -> None:
     """Write the affordance graph of SCENE: dot, graphml, json (node-link), mermaid, svg or png.
 
     Pictures are drawn with matplotlib (no Graphviz needed): the robot on the left, objects in
@@ -100,13 +114,15 @@ def graph_export(scene: str, fmt: str | None, out: str) -> None:
 
     _refuse(out, scene)
     fmt = _resolve_format(fmt, out, GRAPH_FORMATS)
-    graph = afford.build_graph(afford.load_scene(scene))
-    _write(export_graph(graph, fmt), out, fmt, TEXT_FORMATS, scene)
+    graph = afford.build_graph(afford.load_scene(scene, max_edges), max_edges)
+    with _about(scene):
+        data = export_graph(graph, fmt, max_drawn)
+    _write(data, out, fmt, TEXT_FORMATS, scene)
 
 
 @fsm_group.command("export")
 @_options(FSM_FORMATS)
-def fsm_export(scene: str, fmt: str | None, out: str) -> None:
+def fsm_export(scene: str, fmt: str | None, out: str, max_edges: int, max_drawn: int) -> None:
     """Write the supervisor of SCENE: dot, graphml, json (supervisor.json), mermaid, svg or png.
 
     Pictures show one column per state kind (FREE_MOTION, ACTION(X), FREE_MOTION(X),
@@ -117,6 +133,8 @@ def fsm_export(scene: str, fmt: str | None, out: str) -> None:
 
     _refuse(out, scene)
     fmt = _resolve_format(fmt, out, FSM_FORMATS)
-    scene_model = afford.load_scene(scene)
-    spec = afford.compile_supervisor(afford.build_graph(scene_model), scene_model)
-    _write(export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt), out, fmt, TEXT_FORMATS, scene)
+    scene_model = afford.load_scene(scene, max_edges)
+    spec = afford.compile_supervisor(afford.build_graph(scene_model, max_edges), scene_model)
+    with _about(scene):
+        data = export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt, max_drawn)
+    _write(data, out, fmt, TEXT_FORMATS, scene)

@@ -12,6 +12,15 @@ from afford.errors import AffordError, CheckFailed, InputError, SceneError
 EXIT_OK, EXIT_FAULT, EXIT_INPUT, EXIT_STALE = 0, 1, 2, 3
 
 
+def max_edges_option(f):
+    """`--max-edges N`: how many affordance edges a scene may expand into."""
+    from afford.scene.limits import MAX_EDGES
+
+    return click.option("--max-edges", type=click.IntRange(min=0), default=MAX_EDGES, show_default=True, metavar="N",
+                        help="Refuse a scene that expands into more affordance edges than N "
+                             "(each gives up to one state and ~2 KB of output).")(f)
+
+
 def print_warnings(diagnostics) -> None:
     for d in diagnostics:
         click.echo(str(d), err=True)

@@ -6,7 +6,9 @@ from collections import defaultdict
 
 import networkx as nx
 
+from afford.compiler.expansion_bound import count_edges
 from afford.errors import Diagnostic
+from afford.scene.limits import MAX_EDGES
 from afford.scene.model import Facet, Scene
 
 
@@ -23,14 +25,16 @@ def _slot_index(nodes: list[Facet]) -> dict[str, list[Facet]]:
     return index
 
 
-def build_graph(scene: Scene) -> nx.MultiDiGraph:
+def build_graph(scene: Scene, max_edges: int = MAX_EDGES) -> nx.MultiDiGraph:
     """The affordance graph of a scene, as a networkx MultiDiGraph (edge key = label).
 
     Nodes: the robot, then every object node in file order, with attributes `kind`,
     `object`, `state` and `position`. Edges in a deterministic order: by source in node
     order, then by the source's action order, then by target in node order. The time is
-    linear in nodes + edges (slots are indexed by label once).
+    linear in nodes + edges (slots are indexed by label once). More than `max_edges` edges
+    is a SceneError at the action that passes the bound, raised before any edge is made.
     """
+    count_edges(scene, max_edges)
     g = nx.MultiDiGraph(scene=scene.name)
     robot = scene.robot
     g.add_node(robot.name, kind="robot", object=robot.name, state=None, position=[0.0, 0.0, 0.0])
@@ -47,13 +51,13 @@ def build_graph(scene: Scene) -> nx.MultiDiGraph:
     return g
 
 
-def holdable(scene: Scene, g: nx.MultiDiGraph | None = None) -> list[str]:
+def holdable(scene: Scene, g: nx.MultiDiGraph | None = None, max_edges: int = MAX_EDGES) -> list[str]:
     """Node ids the robot can act on (targets of robot edges), in edge order."""
-    g = build_graph(scene) if g is None else g
+    g = build_graph(scene, max_edges) if g is None else g
     return list(dict.fromkeys(v for _, v in g.out_edges(scene.robot.name)))
 
 
-def graph_warnings(scene: Scene) -> list[Diagnostic]:
+def graph_warnings(scene: Scene, max_edges: int = MAX_EDGES) -> list[Diagnostic]:
     """Things that are legal but probably not meant: unused actions, edges no state can use."""
     out: list[Diagnostic] = []
     nodes = facets(scene)
@@ -70,7 +74,7 @@ def graph_warnings(scene: Scene) -> list[Diagnostic]:
             span = spans[i] if i < len(spans) else None
             who = "the robot" if kind == "robot" else f"object '{name}'"
             out.append(Diagnostic(span, f"{who} has the action '{label}' but no object has a slot '{label}': it gives no edge", "warning"))
-    g = build_graph(scene)
+    g = build_graph(scene, max_edges)
     held = set(holdable(scene, g))
     warned: set[str] = set()
     by_id = {f.id: f for f in nodes}

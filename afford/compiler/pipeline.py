@@ -12,6 +12,7 @@ from afford.compiler.affordance_graph import build_graph
 from afford.compiler.emit import ARTEFACTS, artefacts
 from afford.compiler.supervisor_rules import SupervisorSpec, compile_supervisor
 from afford.errors import CheckFailed, Diagnostic, InputError
+from afford.scene.limits import MAX_EDGES
 from afford.scene.model import Scene
 from afford.scene.reader import load_scene_with_warnings
 
@@ -36,10 +37,13 @@ def display_path(path: str | Path) -> str:
     return p.as_posix()
 
 
-def compile_scene(path: str | Path, out_dir: str | Path | None = None) -> CompileResult:
-    """Parse, validate and compile a scene; nothing is written (see `write` and `check`)."""
-    scene, warnings = load_scene_with_warnings(display_path(path))
-    graph = build_graph(scene)
+def compile_scene(path: str | Path, out_dir: str | Path | None = None, max_edges: int = MAX_EDGES) -> CompileResult:
+    """Parse, validate and compile a scene; nothing is written (see `write` and `check`).
+
+    A scene expanding into more than `max_edges` affordance edges is a SceneError.
+    """
+    scene, warnings = load_scene_with_warnings(display_path(path), max_edges)
+    graph = build_graph(scene, max_edges)
     spec = compile_supervisor(graph, scene)
     out = Path(out_dir) if out_dir is not None else Path("generated") / scene.name
     return CompileResult(scene, spec, artefacts(scene, graph, spec), out, tuple(warnings))

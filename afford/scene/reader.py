@@ -10,7 +10,7 @@ from pathlib import Path
 
 from afford.compiler.gcpause import gc_paused
 from afford.errors import Diagnostic, SceneError, Span
-from afford.scene.limits import MAX_FILE_BYTES
+from afford.scene.limits import MAX_EDGES, MAX_FILE_BYTES
 from afford.scene.model import Scene
 from afford.scene.spanned_tree import Node
 
@@ -89,23 +89,26 @@ def check_suffix(path: str | Path) -> None:
         raise SceneError([Diagnostic(None, f"{name}: unknown scene file type; use .yaml, .yml or .afford")])
 
 
-def load_scene_with_warnings(path: str | Path) -> tuple[Scene, list[Diagnostic]]:
-    """Parse and validate a scene file; return the model and the warnings."""
+def load_scene_with_warnings(path: str | Path, max_edges: int = MAX_EDGES) -> tuple[Scene, list[Diagnostic]]:
+    """Parse and validate a scene file; return the model and the warnings.
+
+    `max_edges` bounds what the scene may expand into (afford.scene.limits.MAX_EDGES).
+    """
     from afford.scene.validate import build_scene
 
     check_suffix(path)
     text, digest = read_text(path)
     with gc_paused():
         tree = parse_text(text, str(path))
-        return build_scene(tree, source=str(path), sha256=digest)
+        return build_scene(tree, source=str(path), sha256=digest, max_edges=max_edges)
 
 
-def load_scene(path: str | Path) -> Scene:
+def load_scene(path: str | Path, max_edges: int = MAX_EDGES) -> Scene:
     """Parse and validate a scene file (YAML or .afford). Raises SceneError with every problem."""
-    return load_scene_with_warnings(path)[0]
+    return load_scene_with_warnings(path, max_edges)[0]
 
 
-def loads_scene(text: str, filename: str = "<string>") -> tuple[Scene, list[Diagnostic]]:
+def loads_scene(text: str, filename: str = "<string>", max_edges: int = MAX_EDGES) -> tuple[Scene, list[Diagnostic]]:
     """Parse and validate scene text; the file name's suffix picks the front end."""
     from afford.scene.validate import build_scene
 
@@ -113,4 +116,4 @@ def loads_scene(text: str, filename: str = "<string>") -> tuple[Scene, list[Diag
         raise SceneError([Diagnostic(Span(filename, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     with gc_paused():
-        return build_scene(parse_text(text, filename), source=filename, sha256=digest)
+        return build_scene(parse_text(text, filename), source=filename, sha256=digest, max_edges=max_edges)

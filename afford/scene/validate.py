@@ -21,6 +21,7 @@ from afford.scene.model import (
     SceneObject,
     Slot,
 )
+from afford.scene.limits import MAX_EDGES
 from afford.scene.spanned_tree import Node
 
 FORMAT_VERSION = 1
@@ -373,11 +374,13 @@ def _spans_of(written: list[tuple[str, Span]], kept: list[str]) -> tuple[Span, .
 
 
 
-def build_scene(tree: Node, source: str, sha256: str | None = None) -> tuple[Scene, list[Diagnostic]]:
+def build_scene(tree: Node, source: str, sha256: str | None = None,
+                max_edges: int = MAX_EDGES) -> tuple[Scene, list[Diagnostic]]:
     """Validate a spanned tree into a Scene; raise SceneError listing every problem.
 
     Returns the scene and its warnings (labels no slot accepts, edges from objects the robot
-    cannot hold, unknown robot models).
+    cannot hold, unknown robot models). A scene that expands into more than `max_edges`
+    affordance edges is a SceneError (see afford.scene.limits.MAX_EDGES).
     """
     builder = _SceneBuilder()
     scene = builder.scene(tree, source, sha256)
@@ -386,7 +389,7 @@ def build_scene(tree: Node, source: str, sha256: str | None = None) -> tuple[Sce
         raise SceneError(diagnostics)
     from afford.compiler.affordance_graph import graph_warnings
 
-    warnings = diagnostics + graph_warnings(scene)
+    warnings = diagnostics + graph_warnings(scene, max_edges)
     return scene, warnings
 
 

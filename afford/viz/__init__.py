@@ -21,11 +21,24 @@ GRAPH_FORMATS = ("dot", "graphml", "json", "mermaid", "svg", "png")
 FSM_FORMATS = ("dot", "graphml", "json", "mermaid", "svg", "png")
 TEXT_FORMATS = ("dot", "graphml", "json", "mermaid", "svg")
 
-__all__ = ["FSM_FORMATS", "GRAPH_FORMATS", "TEXT_FORMATS", "export_fsm", "export_graph"]
+__all__ = ["FSM_FORMATS", "GRAPH_FORMATS", "MAX_DRAWN", "TEXT_FORMATS", "export_fsm", "export_graph"]
 
 
 class FormatError(InputError):
     """An export format afford does not write."""
+
+
+# A figure draws every box and arrow with its text: matplotlib takes ~10 ms each, and
+# beyond a few hundred nobody can read the figure. Text formats have no such bound.
+MAX_DRAWN = 600  # boxes + arrows of one svg/png figure; raise with --max-drawn N
+
+
+def _check_drawable(boxes: int, arrows: int, max_drawn: int) -> None:
+    if boxes + arrows > max_drawn:
+        raise InputError(
+            f"the figure would have {boxes} boxes and {arrows} arrows, more than {max_drawn} in all; "
+            "a larger figure is unreadable and takes minutes to draw: export dot, graphml, json or "
+            f"mermaid instead, or raise the bound with --max-drawn N (default {MAX_DRAWN})")
 
 
 def _check_format(fmt: str, valid: tuple[str, ...]) -> str:
@@ -35,10 +48,14 @@ def _check_format(fmt: str, valid: tuple[str, ...]) -> str:
     return fmt
 
 
-def export_graph(graph: nx.MultiDiGraph, fmt: str) -> bytes:
-    """The affordance graph in format `fmt` (one of GRAPH_FORMATS) as bytes."""
+def export_graph(graph: nx.MultiDiGraph, fmt: str, max_drawn: int = MAX_DRAWN) -> bytes:
+    """The affordance graph in format `fmt` (one of GRAPH_FORMATS) as bytes.
+
+    A figure (svg, png) of more than `max_drawn` boxes and arrows is an InputError.
+    """
     fmt = _check_format(fmt, GRAPH_FORMATS)
     if fmt in ("svg", "png"):
+        _check_drawable(graph.number_of_nodes(), graph.number_of_edges(), max_drawn)
         from afford.viz.draw import render
         from afford.viz.layout import graph_diagram
 
@@ -69,11 +86,15 @@ def check_spec(spec: Any) -> dict:
     return spec
 
 
-def export_fsm(spec: dict, fmt: str) -> bytes:
-    """The supervisor (the dict of supervisor.json, or an object with `to_dict()`) in format `fmt`."""
+def export_fsm(spec: dict, fmt: str, max_drawn: int = MAX_DRAWN) -> bytes:
+    """The supervisor (the dict of supervisor.json, or an object with `to_dict()`) in format `fmt`.
+
+    A figure (svg, png) of more than `max_drawn` states and transitions is an InputError.
+    """
     fmt = _check_format(fmt, FSM_FORMATS)
     spec = check_spec(spec)
     if fmt in ("svg", "png"):
+        _check_drawable(len(spec.get("states", [])), len(spec.get("transitions", [])), max_drawn)
         from afford.viz.draw import render
         from afford.viz.fsm_layout import fsm_diagram
 

@@ -27,6 +27,7 @@ V_GAP = 0.32  # [in] between units of a layer
 H_GAP = 0.8  # [in] between layers, beyond the widest edge label
 SCALES = (1.0, 1.35, 1.8, 2.4)  # spacing tried in turn until no label overlaps
 MAX_SEARCH = 300  # edges; beyond this the label search is skipped (it is quadratic)
+MAX_PUSHES = 40  # passes that move acted-on objects right; cycles never settle, so stop
 
 
 def place_and_route(build: Callable[[float], tuple[dict[str, Box], list[Frame]]],
@@ -34,8 +35,11 @@ def place_and_route(build: Callable[[float], tuple[dict[str, Box], list[Frame]]]
     """Lay out with growing spacing until labels overlap nothing and no curve crosses a label
     or a box; when no spacing achieves it, the one with the fewest such faults."""
     search = len(edges) <= MAX_SEARCH
+    if not search:  # a large graph: one pass, widest spacing, no scoring (it is quadratic)
+        boxes, frames = build(SCALES[-1])
+        return boxes, frames, route(boxes, edges, search=False)
     best = None
-    for scale in SCALES if search else SCALES[-1:]:  # a large graph: one pass, widest spacing
+    for scale in SCALES:
         boxes, frames = build(scale)
         routes = route(boxes, edges, search=search)
         score = 100 * conflicts(boxes, routes) + crossings(boxes, routes)
@@ -100,7 +104,7 @@ def graph_diagram(graph: nx.MultiDiGraph) -> Diagram:
     layer_of = node_layers(graph)
     unit_layer = {k: min(layer_of[n] for n in ns) for k, ns in units.items()}
     unit_of = {n: k for k, ns in units.items() for n in ns}
-    for _ in range(len(units)):  # what an object acts on goes right of it, not below it
+    for _ in range(min(len(units), MAX_PUSHES)):  # what an object acts on goes right of it, not below it
         pushed = False
         for u, v in graph.edges():
             ku, kv = unit_of[u], unit_of[v]
@@ -143,8 +147,10 @@ def graph_diagram(graph: nx.MultiDiGraph) -> Diagram:
         ys = centres(order, 1.0)
         idx = range(1, len(order)) if sweep % 2 == 0 else range(len(order) - 2, -1, -1)
         for i in idx:
-            def key(k, i=i):
-                near = [ys[m] for m in nbrs[k] if m not in order[i]]
+            here = set(order[i])
+
+            def key(k, here=here, ys=ys):
+                near = [ys[m] for m in nbrs[k] if m not in here]
                 return -(sum(near) / len(near)) if near else -ys[k]
             order[i] = sorted(order[i], key=key)
 

@@ -107,6 +107,10 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
     deltas = _DELTAS if search else (0.0,)
     ts = _TS if search else (0.5,)
     for group in _groups(edges):
+        if not search:  # a large figure: the plain choice, in time linear in the edges
+            for i, r in zip(group, _plain_group(boxes, edges, group, rad, spread, ports)):
+                routes[i] = r
+            continue
         first_u, first_v, _ = edges[group[0]]
         bar = boxes[first_u].tall or boxes[first_v].tall  # level edges: straight when alone
         slots = _slots(len(group), 0.0 if bar else rad, spread)
@@ -143,6 +147,25 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
             placed.labels.append(r.label_rect)
             placed.curves.append(r.points())
     return routes  # type: ignore[return-value]
+
+
+def _plain_group(boxes: dict[str, Box], edges: list[tuple[str, str, str]], group: list[int], rad: float,
+                 spread: float, ports: dict[tuple[int, str], float]) -> list[Route]:
+    """The group's edges with their plain bends and labels at mid-curve: no search, no costs."""
+    first_u, first_v, _ = edges[group[0]]
+    bar = boxes[first_u].tall or boxes[first_v].tall
+    out = []
+    for slot, i in zip(_slots(len(group), 0.0 if bar else rad, spread), group):
+        u, v, label = edges[i]
+        r = slot if u == first_u else -slot
+        a, b = boxes[u], boxes[v]
+        pa, pb = a.anchor(b), b.anchor(a)
+        pa, pb = (pa[0], pa[1] + ports.get((i, u), 0.0)), (pb[0], pb[1] + ports.get((i, v), 0.0))
+        p0, c, p2 = clip_to_boxes(pa, control_point(pa, pb, r), pb, a, b, ARROW_GAP)
+        w, h = measure(label, EDGE_PT)
+        x, y = bezier(p0, c, p2, [0.5])[0]
+        out.append(Route(u, v, label, p0, c, p2, (float(x), float(y)), (w + 2 * LABEL_PAD, h + 0.5 * LABEL_PAD)))
+    return out
 
 
 def _best_label(boxes, ids, rects, placed: _Placed, u, v, label, rad, ts, offsets) -> tuple[float, Route]:
