@@ -6,17 +6,18 @@ from pathlib import Path
 
 import click
 
-from afford.cli.common import count_line, print_warnings
+from afford.cli.common import count_line, max_edges_option, print_warnings
 from afford.errors import SceneError
 
 
 @click.command("compile")
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              help="Output folder (default: generated/<scene name>/).")
+@click.option("-o", "--out", "out_dir", metavar="FOLDER",
+              help="Output folder, replaced as a whole (default: generated/<scene name>/).")
 @click.option("--check", is_flag=True, help="Write nothing; fail with a diff if the folder is not what compiling gives.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but warnings and errors.")
-def compile_command(scene: Path, out_dir: Path | None, check: bool, quiet: bool) -> None:
+@max_edges_option
+def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool, max_edges: int) -> None:
     """Compile SCENE (.yaml or .afford) into graph.json, graph.dot, supervisor.json and supervisor.py.
 
     \b
@@ -29,8 +30,10 @@ def compile_command(scene: Path, out_dir: Path | None, check: bool, quiet: bool)
       afford compile --check scenes/kitchen.yaml
     """
     from afford.compiler import pipeline
+    from afford.outputs import refuse_empty
 
-    result = pipeline.compile_scene(scene, out_dir)
+    refuse_empty(out_dir)
+    result = pipeline.compile_scene(scene, out_dir, max_edges)
     print_warnings(result.warnings)
     if check:
         pipeline.check(result)
@@ -47,7 +50,8 @@ def compile_command(scene: Path, out_dir: Path | None, check: bool, quiet: bool)
 
 @click.command("check")
 @click.argument("scenes", nargs=-1, required=True, type=click.Path(dir_okay=False, path_type=Path))
-def check_command(scenes: tuple[Path, ...]) -> None:
+@max_edges_option
+def check_command(scenes: tuple[Path, ...], max_edges: int) -> None:
     """Validate SCENES; write nothing. Every problem of every file is reported.
 
     \b
@@ -58,7 +62,7 @@ def check_command(scenes: tuple[Path, ...]) -> None:
     failed: list[SceneError] = []
     for path in scenes:
         try:
-            scene, warnings = load_scene_with_warnings(path)
+            scene, warnings = load_scene_with_warnings(path, max_edges)
         except SceneError as err:
             failed.append(err)
             for d in err.diagnostics:

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from pathlib import Path
 
 import click
 
-from afford.cli.common import SuggestingGroup
-
-from afford.viz import FSM_FORMATS, GRAPH_FORMATS, TEXT_FORMATS
+from afford.cli.common import SuggestingGroup, max_edges_option
+from afford.errors import InputError
+from afford.viz import FSM_FORMATS, GRAPH_FORMATS, MAX_DRAWN, TEXT_FORMATS
 
 SUFFIXES = {
     ".dot": "dot", ".gv": "dot", ".graphml": "graphml", ".json": "json",
@@ -33,7 +34,9 @@ def _resolve_format(fmt: str | None, out: str, valid: tuple[str, ...]) -> str:
     return fmt
 
 
-def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...]) -> None:
+def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...], scene: str) -> None:
+    from afford.outputs import write_output_file
+
     if out == "-":
         if fmt not in text_formats and sys.stdout.isatty():
             raise click.UsageError(f"{fmt} is binary: write it to a file with -o FILE, not to a terminal")
@@ -41,11 +44,26 @@ def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...]) -> No
         stream.write(data)
         stream.flush()
         return
-    try:
-        Path(out).write_bytes(data)
-    except OSError as e:
-        raise click.FileError(out, hint=e.strerror or str(e)) from None
+    write_output_file(out, data, [scene])
     click.echo(out, err=True)
+
+
+@contextlib.contextmanager
+def _about(scene: str):
+    """An InputError of the export names the scene it is about: FILE: what is wrong."""
+    try:
+        yield
+    except InputError as err:
+        raise InputError(f"{scene}: {err}") from None
+
+
+def _refuse(out: str, scene: str) -> None:
+    """Before the work: an empty -o, or -o naming the scene, is refused."""
+    from afford.outputs import refuse_empty, refuse_inputs
+
+    refuse_empty(out)
+    if out != "-":
+        refuse_inputs(out, [scene])
 
 
 def _options(valid: tuple[str, ...]):
@@ -59,7 +77,9 @@ def _options(valid: tuple[str, ...]):
                          help="Pictures: Graphviz's dot (auto: when installed) or the built-in "
                               "matplotlib drawing.")(f)
         f = click.argument("scene", type=click.Path(exists=True, dir_okay=False))(f)
-        return f
+        f = click.option("--max-drawn", type=click.IntRange(min=0), default=MAX_DRAWN, show_default=True, metavar="N",
+                         help="Refuse to draw an svg or png of more than N boxes and arrows.")(f)
+        return max_edges_option(f)
     return wrap
 
 
@@ -87,7 +107,7 @@ def fsm_group() -> None:
 
 @graph_group.command("export")
 @_options(GRAPH_FORMATS)
-def graph_export(scene: str, fmt: str | None, out: str, layout: str) -> None:
+def graph_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: int, max_drawn: int) -> None:
     """Write the affordance graph of SCENE: dot, graphml, json (node-link), mermaid, svg or png.
 
     Pictures are laid out by Graphviz's dot when it is installed (readable at ten objects and
@@ -97,14 +117,17 @@ def graph_export(scene: str, fmt: str | None, out: str, layout: str) -> None:
     import afford
     from afford.viz import export_graph
 
+    _refuse(out, scene)
     fmt = _resolve_format(fmt, out, GRAPH_FORMATS)
-    graph = afford.build_graph(afford.load_scene(scene))
-    _write(export_graph(graph, fmt, layout), out, fmt, TEXT_FORMATS)
+    graph = afford.build_graph(afford.load_scene(scene, max_edges), max_edges)
+    with _about(scene):
+        data = export_graph(graph, fmt, layout=layout, max_drawn=max_drawn)
+    _write(data, out, fmt, TEXT_FORMATS, scene)
 
 
 @fsm_group.command("export")
 @_options(FSM_FORMATS)
-def fsm_export(scene: str, fmt: str | None, out: str, layout: str) -> None:
+def fsm_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: int, max_drawn: int) -> None:
     """Write the supervisor of SCENE: dot, graphml, json (supervisor.json), mermaid, svg or png.
 
     Pictures show one column per state kind (FREE_MOTION, ACTION(X), FREE_MOTION(X),
@@ -113,8 +136,10 @@ def fsm_export(scene: str, fmt: str | None, out: str, layout: str) -> None:
     import afford
     from afford.viz import export_fsm
 
+    _refuse(out, scene)
     fmt = _resolve_format(fmt, out, FSM_FORMATS)
-    scene_model = afford.load_scene(scene)
-    spec = afford.compile_supervisor(afford.build_graph(scene_model), scene_model)
-    _write(export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt, layout), out, fmt,
-           TEXT_FORMATS)
+    scene_model = afford.load_scene(scene, max_edges)
+    spec = afford.compile_supervisor(afford.build_graph(scene_model, max_edges), scene_model)
+    with _about(scene):
+        data = export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt, layout=layout, max_drawn=max_drawn)
+    _write(data, out, fmt, TEXT_FORMATS, scene)

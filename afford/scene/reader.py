@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import errno
 import hashlib
+import os
+import stat
 from pathlib import Path
 
-from afford.errors import Diagnostic, SceneError, Span
 from afford.compiler.gcpause import gc_paused
-from afford.scene.limits import MAX_FILE_BYTES
+from afford.errors import Diagnostic, SceneError, Span
+from afford.scene.limits import MAX_EDGES, MAX_FILE_BYTES
 from afford.scene.model import Scene
 from afford.scene.spanned_tree import Node
 
@@ -15,31 +18,52 @@ YAML_SUFFIXES = (".yaml", ".yml")
 DSL_SUFFIXES = (".afford",)
 
 
+def read_capped(path: str | Path, cap: int) -> bytes:
+    """At most `cap` + 1 bytes of a file, whatever it is: a regular file, a pipe, /dev/zero.
+
+    The size in `stat` is not trusted (a device or a FIFO reports 0): the read itself stops
+    one byte past the cap, so a caller can tell "too large" from "exactly the cap". A FIFO
+    is opened without waiting for a writer (none: it reads as empty). OSError passes through.
+    """
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    try:
+        if stat.S_ISDIR(os.fstat(fd).st_mode):
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+        os.set_blocking(fd, True)
+        chunks, left = [], cap + 1
+        while left > 0:
+            chunk = os.read(fd, min(left, 1 << 16))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
+
+
 def read_text(path: str | Path) -> tuple[str, str]:
     """The file's text and its sha256; SceneError if unreadable, too large or not UTF-8."""
     name = str(path)
-    p = Path(path)
     try:
-        size = p.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SceneError([Diagnostic(Span(name, 1, 1), f"file is {size} bytes; a scene may be at most {MAX_FILE_BYTES} bytes")])
-        data = p.read_bytes()
+        data = read_capped(path, MAX_FILE_BYTES)
     except FileNotFoundError:
         raise SceneError([Diagnostic(None, f"{name}: no such file")]) from None
     except IsADirectoryError:
         raise SceneError([Diagnostic(None, f"{name}: is a folder, not a scene file")]) from None
     except OSError as err:
-        raise SceneError([Diagnostic(None, f"{name}: cannot read ({err.strerror})")]) from None
+        raise SceneError([Diagnostic(None, f"{name}: cannot read ({err.strerror or err})")]) from None
     if len(data) > MAX_FILE_BYTES:
-        raise SceneError([Diagnostic(Span(name, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
+        raise SceneError([Diagnostic(Span(name, 1, 1), f"the file holds more than {MAX_FILE_BYTES} bytes; "
+                                     f"a scene may be at most {MAX_FILE_BYTES} bytes (afford.scene.limits.MAX_FILE_BYTES)")])
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as err:
-        line = data[: err.start].count(b"\n") + 1
-        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        before = data[: err.start].replace(b"\r\n", b"\n").replace(b"\r", b"\n")  # CR-only files too
+        line = before.count(b"\n") + 1
+        col = len(before) - (before.rfind(b"\n") + 1) + 1
         raise SceneError([Diagnostic(Span(name, line, col), "not UTF-8 text; save the scene as UTF-8")]) from None
-    if text.startswith("\ufeff"):
-        text = text[1:]
+    text = text.removeprefix("\ufeff")
     return text, hashlib.sha256(data).hexdigest()
 
 
@@ -65,23 +89,26 @@ def check_suffix(path: str | Path) -> None:
         raise SceneError([Diagnostic(None, f"{name}: unknown scene file type; use .yaml, .yml or .afford")])
 
 
-def load_scene_with_warnings(path: str | Path) -> tuple[Scene, list[Diagnostic]]:
-    """Parse and validate a scene file; return the model and the warnings."""
+def load_scene_with_warnings(path: str | Path, max_edges: int = MAX_EDGES) -> tuple[Scene, list[Diagnostic]]:
+    """Parse and validate a scene file; return the model and the warnings.
+
+    `max_edges` bounds what the scene may expand into (afford.scene.limits.MAX_EDGES).
+    """
     from afford.scene.validate import build_scene
 
     check_suffix(path)
     text, digest = read_text(path)
     with gc_paused():
         tree = parse_text(text, str(path))
-        return build_scene(tree, source=str(path), sha256=digest)
+        return build_scene(tree, source=str(path), sha256=digest, max_edges=max_edges)
 
 
-def load_scene(path: str | Path) -> Scene:
+def load_scene(path: str | Path, max_edges: int = MAX_EDGES) -> Scene:
     """Parse and validate a scene file (YAML or .afford). Raises SceneError with every problem."""
-    return load_scene_with_warnings(path)[0]
+    return load_scene_with_warnings(path, max_edges)[0]
 
 
-def loads_scene(text: str, filename: str = "<string>") -> tuple[Scene, list[Diagnostic]]:
+def loads_scene(text: str, filename: str = "<string>", max_edges: int = MAX_EDGES) -> tuple[Scene, list[Diagnostic]]:
     """Parse and validate scene text; the file name's suffix picks the front end."""
     from afford.scene.validate import build_scene
 
@@ -89,4 +116,4 @@ def loads_scene(text: str, filename: str = "<string>") -> tuple[Scene, list[Diag
         raise SceneError([Diagnostic(Span(filename, 1, 1), f"a scene may be at most {MAX_FILE_BYTES} bytes")])
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     with gc_paused():
-        return build_scene(parse_text(text, filename), source=filename, sha256=digest)
+        return build_scene(parse_text(text, filename), source=filename, sha256=digest, max_edges=max_edges)
