@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from afford.errors import InputError
+from afford.untrusted import refuse_input_as_output
 
 
 def _progress():
@@ -89,6 +90,7 @@ def train_command(dataset, kind, seed, out) -> None:
     from afford.intent.dataset import read_dataset
     from afford.intent.models import make_model, save_model
 
+    refuse_input_as_output(out, [("dataset folder", dataset)])
     trials = read_dataset(dataset)
     progress = _progress()
     try:
@@ -130,6 +132,10 @@ def eval_command(model, dataset, as_json, plot, confusion) -> None:
     Accuracy at 0.25, 0.5 and 1.0 s after the motion's onset (found from the data), overall
     accuracy, the confusion matrix and 95 % Wilson intervals (docs/intent.md).
     """
+    for option, path in (("--plot", plot), ("--confusion", confusion)):
+        if path is not None:
+            refuse_input_as_output(path, [("model file", None if model == "default" else model),
+                                          ("dataset folder", dataset)], option)
     r = _run_eval([model], dataset)[0]
     if plot or confusion:
         from afford.intent import plots
@@ -164,6 +170,8 @@ def plot_command(dataset, models, out, title) -> None:
     """Accuracy against time since onset of several MODELS on DATASET, on one plot."""
     from afford.intent import plots
 
+    refuse_input_as_output(out, [("dataset folder", dataset)]
+                           + [("model file", m) for m in models if m != "default"])
     results = _run_eval(models, dataset)
     plots.accuracy_curve(results, out, title=title)
     click.echo(f"{out}")

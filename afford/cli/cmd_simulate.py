@@ -29,10 +29,14 @@ BAD_ROWS_PRINTED = 20
                    "in), 'classifier' (the shipped model), or a model file from `afford intent train`.")
 @click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
               help="The log CSV to write (one row per 10 ms tick).")
+@click.option("--max-duration", "max_duration", type=click.FloatRange(min=0.01), default=3600.0,
+              show_default=True, metavar="SECONDS",
+              help="Longest recording replayed [s]; a longer one is refused (each second is 100 "
+                   "ticks and ~20 kB of log).")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
 def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
-                     intent: str, out: Path, quiet: bool) -> None:
+                     intent: str, out: Path, max_duration: float, quiet: bool) -> None:
     """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
@@ -40,7 +44,10 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
     target's funnel and heading in), supervisor events, the state's fixture, one QP IK
     step; the log has one row per tick (docs/runtime.md). Rows of the recording that are
     malformed, non-finite or out of order are reported with their line numbers and
-    skipped; where samples are missing for more than 0.1 s the robot holds.
+    skipped; where samples are missing for more than 0.1 s the robot holds. A recording
+    longer than --max-duration, or with a pause of more than 600 s, is refused. The log
+    replaces an earlier one at -o only when the replay has finished; -o may not name the
+    scene, the recording or the model.
 
     \b
     Exit codes: 0 done, 2 bad input (scene, recording, options), 1 internal fault.
@@ -52,15 +59,20 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
     """
     from afford.errors import InputError
     from afford.runtime.load import load_spec
+    from afford.spec.supervisor_spec import parse_spec
     from afford.sim.operator_csv import read_operator, read_skeleton
     from afford.sim.replay import simulate
     from afford.runtime.tracking import BaseMapping
+    from afford.untrusted import refuse_input_as_output
 
     if (operator is None) == (skeleton is None):
         raise click.UsageError("give exactly one of --operator FILE.csv or --skeleton FILE.csv")
     if offset is not None and skeleton is None:
         raise click.UsageError("--offset applies to --skeleton only")
+    refuse_input_as_output(out, [("scene", scene), ("recording", operator or skeleton),
+                                 ("model", None if intent in ("geometric", "classifier") else intent)])
     spec = load_spec(scene)
+    parse_spec(spec, str(scene))  # every field checked, errors named by the file
     arm = arm or str(spec.get("arm", "left"))
     if operator is not None:
         rec = read_operator(operator)
@@ -80,6 +92,6 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
 
         source = ClassifierIntent(None if intent == "classifier" else intent)
     result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
-                      intent=source, progress=True)
+                      intent=source, progress=True, max_duration=max_duration)
     if not quiet:
         click.echo(result.summary())

@@ -8,7 +8,6 @@ Reading checks every file and raises DataError naming it and what is wrong.
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,6 +15,7 @@ import numpy as np
 
 from afford.errors import DataError
 from afford.scene.limits import MAX_NAME_LENGTH
+from afford.untrusted import describe, read_json
 
 MAX_TRIAL_BYTES = 32 << 20  # 32 MiB: an hour at 1 kHz fits
 MAX_SAMPLES = 1_000_000
@@ -62,9 +62,9 @@ def _point(v, path: str, what: str) -> list[float]:
     out = []
     for c in v:
         if isinstance(c, bool) or not isinstance(c, (int, float)):
-            raise _fail(path, f"{what} has a non-number {c!r}")
-        if not math.isfinite(c) or abs(c) > MAX_COORD:
-            raise _fail(path, f"{what} has a non-finite or absurd value {c!r}")
+            raise _fail(path, f"{what} has a non-number {describe(c)}")
+        if not (abs(c) <= MAX_COORD):  # NaN fails; a huge int compares without overflowing
+            raise _fail(path, f"{what} has a non-finite value or one beyond ±{MAX_COORD:g} m: {describe(c)}")
         out.append(float(c))
     return out
 
@@ -86,7 +86,7 @@ def trial_from_json(data, path: str = "<trial>") -> Trial:
             raise _fail(path, f"object name {name[:80]!r} is empty or longer than {MAX_NAME_LENGTH}")
     target = data["target"]
     if not isinstance(target, str) or target not in objs:
-        raise _fail(path, f"target {str(target)[:80]!r} is not among the objects {sorted(objs)[:10]}")
+        raise _fail(path, f"target {describe(target, 80)} is not among the objects {sorted(objs)[:10]}")
     t, x = data["t"], data["x"]
     if not isinstance(t, list) or not isinstance(x, list):
         raise _fail(path, "'t' and 'x' must be lists")
@@ -97,8 +97,8 @@ def trial_from_json(data, path: str = "<trial>") -> Trial:
     if len(t) > MAX_SAMPLES:
         raise _fail(path, f"too many samples ({len(t)} > {MAX_SAMPLES})")
     for i, v in enumerate(t):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise _fail(path, f"t[{i}] is not a finite number: {v!r}")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not abs(v) <= 1e12:
+            raise _fail(path, f"t[{i}] is not a finite number within ±1e12 s: {describe(v)}")
     tt = np.asarray(t, float)
     bad = np.nonzero(np.diff(tt) <= 0)[0]
     if len(bad):
@@ -112,17 +112,7 @@ def trial_from_json(data, path: str = "<trial>") -> Trial:
 
 def read_trial(path: str | Path) -> Trial:
     p = Path(path)
-    try:
-        size = p.stat().st_size
-        if size > MAX_TRIAL_BYTES:
-            raise _fail(str(p), f"file too large ({size} bytes > {MAX_TRIAL_BYTES})")
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise _fail(str(p), f"cannot read: {e}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise DataError(f"invalid JSON: {e.msg}", file=str(p), line=e.lineno, col=e.colno) from None
+    data = read_json(p, MAX_TRIAL_BYTES)  # bounded: size read, nesting, no NaN, no huge integers
     return trial_from_json(data, str(p))
 
 

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-import importlib.util
-import json
+import ast
 from pathlib import Path
 from typing import Any, Mapping
 
 from afford.errors import DataError
+from afford.untrusted import parse_json, read_bounded, read_json
+
+MAX_SPEC_BYTES = 64 << 20  # supervisor.json of the largest scene the compiler accepts is far smaller
 
 
 def load_spec(source: Any) -> dict:
@@ -16,7 +18,8 @@ def load_spec(source: Any) -> dict:
     Args:
         source: a spec dict; a `SupervisorSpec` (anything with `to_dict()`); an
             `afford.scene.model.Scene`; or a path to a `supervisor.json`, a generated
-            `supervisor.py` (its `SPEC`), or a scene file (`.yaml`, `.yml`, `.afford`).
+            `supervisor.py` (its `SPEC`, read without running the module), or a scene file
+            (`.yaml`, `.yml`, `.afford`).
 
     Raises:
         DataError: an unreadable or malformed file; SceneError: an invalid scene.
@@ -33,24 +36,12 @@ def load_spec(source: Any) -> dict:
     if not path.is_file():
         raise DataError("no such file", file=str(path))
     if path.suffix == ".json":
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-            raise DataError(f"not a supervisor JSON file ({e})", file=str(path)) from None
+        data = read_json(path, MAX_SPEC_BYTES)
         if not isinstance(data, dict):
             raise DataError("a supervisor JSON file holds one object", file=str(path))
         return data
     if path.suffix == ".py":
-        # A generated module: its header names its source; it exposes SPEC (a dict).
-        spec = importlib.util.spec_from_file_location("_afford_generated_supervisor", path)
-        if spec is None or spec.loader is None:
-            raise DataError("cannot import this module", file=str(path))
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-        data = getattr(module, "SPEC", None)
-        if not isinstance(data, Mapping):
-            raise DataError("the module has no SPEC dict", file=str(path))
-        return dict(data)
+        return _generated_spec(path)
     import afford
 
     return _compile(afford.load_scene(str(path)))
@@ -61,3 +52,39 @@ def _compile(scene) -> dict:
 
     graph = afford.build_graph(scene)
     return afford.compile_supervisor(graph, scene).to_dict()
+
+
+def _generated_spec(path: Path) -> dict:
+    """SPEC of a generated module, read from its source: `SPEC = json.loads('...')`.
+
+    The module is never imported: a supervisor.py given to `simulate` is data, and running
+    it would run whatever it holds. Its source is decoded as UTF-8 whatever it declares.
+    """
+    raw = read_bounded(path, MAX_SPEC_BYTES + (1 << 20))
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise DataError(f"not UTF-8 text (byte {e.start})", file=str(path)) from None
+    try:
+        tree = ast.parse(text, filename=str(path))
+    except SyntaxError as e:
+        raise DataError(f"not a Python module ({e.msg}); expected a supervisor.py from `afford compile`",
+                        file=str(path), line=e.lineno or 1, col=e.offset or 1) from None
+    except (RecursionError, MemoryError, ValueError):
+        raise DataError("not a Python module afford can read; expected a supervisor.py from `afford compile`",
+                        file=str(path)) from None
+    for node in tree.body:
+        if (isinstance(node, ast.Assign) and len(node.targets) == 1
+                and isinstance(node.targets[0], ast.Name) and node.targets[0].id == "SPEC"):
+            v = node.value
+            if (isinstance(v, ast.Call) and len(v.args) == 1 and not v.keywords
+                    and isinstance(v.func, ast.Attribute) and v.func.attr == "loads"
+                    and isinstance(v.func.value, ast.Name) and v.func.value.id == "json"
+                    and isinstance(v.args[0], ast.Constant) and isinstance(v.args[0].value, str)):
+                data = parse_json(v.args[0].value, str(path))
+                if isinstance(data, dict):
+                    return data
+            raise DataError("SPEC is not `json.loads('...')` of one JSON object; expected a "
+                            "supervisor.py from `afford compile`", file=str(path),
+                            line=node.lineno, col=node.col_offset + 1)
+    raise DataError("the module has no SPEC; expected a supervisor.py from `afford compile`", file=str(path))

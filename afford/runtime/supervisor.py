@@ -10,7 +10,7 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 
 from __future__ import annotations
 
-import math
+from os import PathLike
 from time import perf_counter_ns
 from types import MappingProxyType
 from typing import Any, Mapping
@@ -18,11 +18,13 @@ from typing import Any, Mapping
 import numpy as np
 from transitions import MachineError
 
-from afford.constraints import Constraint, Funnel, as_pose, from_spec
+from afford.constraints import Constraint, Funnel, from_spec
 from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
+from afford.runtime.sample_check import (checked_gripper, checked_hand, checked_intent, checked_poses,
+                                         checked_q0, checked_time)
 from afford.spec.machine import build_machine
 from afford.spec.supervisor_spec import parse_spec
 from afford.runtime.result import StepResult
@@ -59,7 +61,8 @@ class Supervisor:
                  law: str = "paper", tolerances: Tolerances = Tolerances(),
                  use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
         raw = load_spec(spec)
-        self.spec = parse_spec(raw)  # checked before the machine is built from the same data
+        where = str(spec) if isinstance(spec, (str, PathLike)) else None
+        self.spec = parse_spec(raw, where)  # checked before the machine is built from the same data
         self.arm = arm or self.spec.arm
         if self.arm not in ("left", "right"):
             raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
@@ -84,7 +87,7 @@ class Supervisor:
         self.detector = EventDetector(tolerances)
         self.model = _Model()
         self.machine = build_machine(raw, self.model)
-        self._q0 = np.array(ik.q_neutral if q0 is None else q0, dtype=float)
+        self._q0 = checked_q0(ik.q_neutral if q0 is None else q0, len(ik.lower))
         eps = 1e-9
         self._limits = (np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
                         np.asarray(ik.vmax, dtype=float) * self.dt * (1 + 1e-6) + eps)
@@ -151,26 +154,24 @@ class Supervisor:
         return self._cands
 
     def update_poses(self, poses: Mapping[str, Any]) -> None:
-        """Observed object poses (node id -> position (3,) or 4x4) replace the current ones."""
-        for node, pose in poses.items():
-            if node not in self._poses:
-                raise InputError(f"unknown object node {node!r} in the observed poses")
-            try:
-                a = np.asarray(pose, dtype=float)
-                if a.shape == (3,):
-                    p = self._poses[node].copy()
-                    p[:3, 3] = a
-                    a = p
-                a = as_pose(a)
-            except ValueError as e:
-                raise InputError(f"pose of {node!r}: {e}") from None
-            if not np.all(np.isfinite(a)):
-                raise InputError(f"pose of {node!r} is not finite")
-            self._poses[node] = a
-            self._positions[node] = a[:3, 3].copy()
+        """Observed object poses (node id -> position (3,) or 4x4) replace the current ones.
+
+        All or nothing: every pose is checked and every fixture on it re-placed before any
+        is applied. Raises InputError (nothing changed) on an unknown node or a bad pose.
+        """
+        checked = checked_poses(poses, self._poses)
+        placed: dict[str, Constraint] = {}
+        for node, a in checked.items():
             for name, c in self._base.items():
                 if c.node == node:
-                    self._placed[name] = c.placed(a)
+                    try:
+                        placed[name] = c.placed(a)
+                    except (ValueError, ArithmeticError) as e:
+                        raise InputError(f"pose of {node!r}: {e}") from None
+        for node, a in checked.items():
+            self._poses[node] = a
+            self._positions[node] = a[:3, 3].copy()
+        self._placed.update(placed)
         self._current = self._effective(self.state)
         self._axis = _approach_axis(self._current)
         self._cands = None
@@ -189,16 +190,20 @@ class Supervisor:
             intent: an intended target node that overrides the intention source.
 
         Returns:
-            The StepResult; on a bad sample, the last command held (`hold=True`).
+            The StepResult; on a bad sample (a time, hand, gripper or intent that is not
+            a finite number of plausible size, see afford.runtime.sample_check), the last
+            command held (`hold=True`) and nothing else changed.
+
+        Raises:
+            InputError: bad `poses` (unknown node, not a pose); nothing of them is applied.
         """
         t0 = perf_counter_ns()
         if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
             self.update_poses(poses)
-        x = np.asarray(hand, dtype=float)
-        g = float(gripper) if gripper is not None else math.nan
-        if x.shape != (3,) or not (math.isfinite(x[0]) and math.isfinite(x[1])
-                                   and math.isfinite(x[2]) and math.isfinite(g)):
+        now, x, g = checked_time(t), checked_hand(hand), checked_gripper(gripper)
+        if now is None or x is None or g is None or not checked_intent(intent):
             return self._hold(Event("gap", reason="bad sample"))
+        t = now
         closed = g >= CLOSED
         allowed = self._allowed[self.state]
         predicted = self.intent_source.update(t, x, self.objects, allowed)
@@ -262,15 +267,21 @@ class Supervisor:
     def _safe(self, q: Any) -> bool:
         """Finite, within position limits, within speed limits: one vector test per tick.
 
+        A joint already beyond a limit (a q0 outside them) may stay where it is or move back
+        towards the range (afford.ik's box drives it back at full speed), never further out.
         Comparisons with NaN are false and the limits are finite, so one `all` also
         rejects non-finite commands.
         """
-        q = np.asarray(q, dtype=float)
+        try:
+            q = np.asarray(q, dtype=float)
+        except (TypeError, ValueError, OverflowError):
+            return False
         if q.shape != self.q.shape:
             return False
         lo, hi, step = self._limits
         d = q - self.q
-        return bool(((q >= lo) & (q <= hi) & (d <= step) & (d >= -step)).all())
+        return bool(((q >= np.minimum(lo, self.q)) & (q <= np.maximum(hi, self.q))
+                     & (d <= step) & (d >= -step)).all())
 
     def _hold(self, ev: Event) -> StepResult:
         self.holds += 1

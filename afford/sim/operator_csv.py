@@ -16,12 +16,16 @@ from pathlib import Path
 import numpy as np
 
 from afford.errors import DataError
+from afford.runtime.sample_check import MAX_HAND, MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
 
 OPERATOR_COLUMNS = ("t", "x", "y", "z", "gripper")
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")
 SKELETON_COLUMNS = ("t",) + tuple(f"{j}_{a}" for j in JOINTS for a in "xyz")  # + gripper, optional
 MAX_BYTES = 256 << 20  # a 30 Hz recording of hours stays far below
+MAX_DURATION = 3600.0  # [s] replayed at most (360 000 ticks, a ~70 MB log); --max-duration raises it
+MAX_SILENCE = 600.0  # [s] between good rows: longer is two recordings, not a tracking gap
+MAX_CAMERA = 100.0  # [m] per axis of a skeleton joint in the camera frame
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,8 +118,13 @@ def _collect(path, required, convert, optional=()) -> Recording:
             bad.append((line, got))
             continue
         t, x, g = got
+        far = next((i for i in range(3) if not abs(x[i]) <= MAX_HAND), None)
         if t < 0:
             bad.append((line, f"t = {t} is negative"))
+        elif t > MAX_TIME:
+            bad.append((line, f"t = {t:g} is beyond {MAX_TIME:g} s"))
+        elif far is not None:
+            bad.append((line, f"the hand's {'xyz'[far]} = {x[far]:g} m is beyond ±{MAX_HAND:g} m of the base"))
         elif ts and t <= ts[-1]:
             bad.append((line, f"t = {t} is not after the previous row's {ts[-1]}"))
         elif not 0.0 <= g <= 1.0:
@@ -151,6 +160,9 @@ def read_skeleton(path: str | Path, arm: str = "left", mapping: BaseMapping = Ba
         v = _floats(fields, ["t", *names] + (["gripper"] if "gripper" in fields else []))
         if isinstance(v, str):
             return v
+        far = next((k for k in range(1, 16) if abs(v[k]) > MAX_CAMERA), None)
+        if far is not None:
+            return f"{names[far - 1]} = {v[far]:g} m is beyond ±{MAX_CAMERA:g} m of the camera"
         if "gripper" not in fields:
             v.append(0.0)
         j = [v[1 + 3 * k: 4 + 3 * k] for k in range(5)]
@@ -171,8 +183,29 @@ class Stream:
     valid: np.ndarray
 
 
-def resample(rec: Recording, dt: float = 0.01, max_gap: float = 0.1) -> Stream:
-    """Ticks every dt from the first sample to the last.
+def check_span(rec: Recording, max_duration: float = MAX_DURATION, max_silence: float = MAX_SILENCE) -> None:
+    """DataError at the row that makes the recording longer than max_duration [s] or that
+    comes more than max_silence [s] after the previous good row: replayed, either would be
+    millions of ticks (and a log of gigabytes) for what is not one recording."""
+    if len(rec.t) == 0:
+        return
+    gaps = np.diff(rec.t)
+    if len(gaps) and gaps.max() > max_silence:
+        k = int(np.argmax(gaps)) + 1
+        raise DataError(f"t = {rec.t[k]:g} comes {gaps[k - 1]:g} s after the previous good row; "
+                        f"a recording may pause at most {max_silence:g} s (split it in two)",
+                        file=rec.source or None, line=int(rec.lines[k]))
+    span = rec.t[-1] - rec.t[0]
+    if span > max_duration:
+        k = int(np.searchsorted(rec.t, rec.t[0] + max_duration, side="right"))
+        raise DataError(f"the recording spans {span:g} s; at most {max_duration:g} s are replayed "
+                        f"(from this row on it is longer; raise it with --max-duration SECONDS)",
+                        file=rec.source or None, line=int(rec.lines[min(k, len(rec.t) - 1)]))
+
+
+def resample(rec: Recording, dt: float = 0.01, max_gap: float = 0.1,
+             max_duration: float = MAX_DURATION) -> Stream:
+    """Ticks every dt from the first sample to the last (see check_span for the bounds).
 
     Positions are interpolated linearly between neighbouring samples (a replay may look one
     sample ahead; 30 Hz held as steps would make the reference jump every third tick); the
@@ -180,6 +213,7 @@ def resample(rec: Recording, dt: float = 0.01, max_gap: float = 0.1) -> Stream:
     more than `max_gap` [s] apart (dropped or skipped rows), the ticks between are invalid: a
     tracking gap, during which the robot holds.
     """
+    check_span(rec, max_duration)
     n = int(math.floor((rec.t[-1] - rec.t[0]) / dt + 1e-9)) + 1
     t = rec.t[0] + dt * np.arange(n)
     i = np.clip(np.searchsorted(rec.t, t, side="right") - 1, 0, len(rec.t) - 1)

@@ -17,7 +17,7 @@ import numpy as np
 
 from afford.runtime.supervisor import Supervisor
 from afford.sim.replay_log import LogWriter
-from afford.sim.operator_csv import Recording, Stream, resample
+from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
 
 GAP = np.full(3, math.nan)
 BAD_ROWS_SHOWN = 5
@@ -83,7 +83,8 @@ class SimResult:
 
 def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool = True,
              arm: str | None = None, log: str | Path | None = None, ik: Any = None,
-             intent: Any = None, dt: float = 0.01, max_gap: float = 0.1, law: str = "paper",
+             intent: Any = None, dt: float = 0.01, max_gap: float = 0.1,
+             max_duration: float = MAX_DURATION, law: str = "paper",
              move_objects: bool = True, keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None) -> SimResult:
     """Replay an operator recording on a kinematic Baxter.
@@ -93,16 +94,18 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         samples: a Recording (resampled to dt here) or an already resampled Stream.
         fixtures: False passes the operator's reference through (the machine still runs).
         arm: "left" or "right"; default the scene's.
-        log: the CSV log to write, or None.
+        log: the CSV log to write, or None; it replaces an earlier one only once the replay
+            has finished (a failed replay leaves the earlier log as it was).
         ik, intent: passed to the Supervisor (default: Baxter's ArmIK, the geometric intent).
-        dt: control period [s]; max_gap: longest hole between samples that is interpolated [s].
+        dt: control period [s]; max_gap: longest hole between samples that is interpolated [s];
+            max_duration: longest recording replayed [s] (DataError beyond; see check_span).
         law: the funnel law ("paper" or "rim").
         move_objects: move a held object with the gripper and put it down where released.
         keep_trace: keep per-tick arrays in `SimResult.trace`.
         progress: report progress on stderr (only when it is a terminal).
         supervisor: an existing Supervisor to use instead of building one (it is reset).
     """
-    stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap)
+    stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap, max_duration)
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
                                    fixtures=fixtures, dt=dt, law=law)
     sup.reset()
@@ -116,6 +119,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
     writer = LogWriter(log) if log is not None else None
     show = progress and sys.stderr.isatty()
+    done = False
     try:
         q_prev = sup.q.copy()
         for k in range(n):
@@ -147,9 +151,10 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]
             if show and k % max(1, n // 20) == 0:
                 print(f"\rsimulating {100 * k // n:3d} %", end="", file=sys.stderr, flush=True)
+        done = True
     finally:
         if writer is not None:
-            writer.close()
+            writer.commit() if done else writer.discard()
         if show:
             print("\r" + " " * 20 + "\r", end="", file=sys.stderr, flush=True)
     e = np.array(errs) if errs else np.zeros(1)

@@ -5,12 +5,17 @@ Columns: t, state, ref_x..z (operator reference), cref_x..z (constrained referen
 event (this tick's events, `!` marking a refused one, `;`-separated), hold (1 when the tick
 held the last command), err (|ee − cref| [m]), qd_max (largest joint speed [rad/s]) and
 qd_frac (largest joint speed over its limit). A non-finite number is never written.
+
+The rows go to a hidden file beside the log, which replaces the log only when the replay
+has finished (`commit`): a replay that fails or is interrupted leaves the earlier log at
+that path as it was, never a half-written one.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+import os
 from pathlib import Path
 
 from afford.errors import AffordError, DataError
@@ -29,13 +34,15 @@ def _num(v: float, digits: int) -> str:
 
 
 class LogWriter:
-    """Writes log rows to a CSV file; use as a context manager."""
+    """Writes log rows to a temporary file that `commit` moves to `path`; use as a context
+    manager (a clean exit commits, an exception discards)."""
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
+        self._tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.partial")
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._f = self.path.open("w", newline="", encoding="utf-8")
+            self._f = self._tmp.open("w", newline="", encoding="utf-8")
         except OSError as e:
             raise DataError(f"cannot write the log ({e.strerror})", file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
@@ -51,11 +58,33 @@ class LogWriter:
         self._w.writerow(row)
         self.rows += 1
 
-    def close(self) -> None:
+    def commit(self) -> None:
+        """Finish the file and put it in place of the log (atomically: a rename)."""
+        try:
+            self._f.close()
+            os.replace(self._tmp, self.path)
+        except OSError as e:
+            self.discard()
+            raise DataError(f"cannot write the log ({e.strerror})", file=str(self.path)) from None
+
+    def discard(self) -> None:
+        """Drop the rows written; the log at `path` stays as it was."""
         self._f.close()
+        try:
+            self._tmp.unlink()
+        except FileNotFoundError:
+            pass
+
+    def close(self) -> None:
+        """`commit` (kept for callers that close a finished log)."""
+        if not self._f.closed:
+            self.commit()
 
     def __enter__(self) -> "LogWriter":
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, *exc) -> None:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.discard()

@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Mapping
 
+from afford.constraints.spec_bounds import check_constraint, point3, rotation, text
+from afford.untrusted.describe import describe
 from afford.errors import DataError
 
 FREE_MOTION = "FREE_MOTION"
@@ -118,7 +120,9 @@ class SupervisorSpec:
         """Check a spec dict (supervisor.json, a generated module's SPEC) and build the spec.
 
         Raises:
-            DataError: a missing or wrong field, an unknown state, kind or trigger.
+            DataError: a missing or wrong field (every field is checked: types, finite
+                numbers within afford.constraints.spec_bounds, rotations), an unknown
+                state, kind or trigger, more states/transitions/objects than the bounds.
         """
         return _from_dict(spec, source)
 
@@ -128,8 +132,9 @@ def parse_spec(spec: Mapping[str, Any], source: str | None = None) -> Supervisor
     return _from_dict(spec, source)
 
 
-def _opt_str(v: Any) -> str | None:
-    return None if v is None else str(v)
+MAX_STATES = 100_000  # far beyond any scene the compiler's own bounds let through
+MAX_TRANSITIONS = 1_000_000
+MAX_OBJECTS = 10_000
 
 
 def _from_dict(spec: Mapping[str, Any], source: str | None) -> SupervisorSpec:
@@ -138,42 +143,89 @@ def _from_dict(spec: Mapping[str, Any], source: str | None) -> SupervisorSpec:
 
     if not isinstance(spec, Mapping):
         raise bad("expected a JSON object")
-    if spec.get("format", 1) != 1:
-        raise bad(f"format {spec.get('format')!r} is not supported (expected 1)")
+    fmt = spec.get("format", 1)
+    if isinstance(fmt, bool) or fmt != 1:
+        raise bad(f"format {describe(fmt)} is not supported; expected 1")
+    try:
+        return _build(spec)
+    except ValueError as e:
+        raise bad(str(e)) from None
+
+
+def _items(v: Any, what: str, limit: int) -> list:
+    if v is None:
+        return []
+    if not isinstance(v, list):
+        raise ValueError(f"{what} must be a list; found {describe(v)}")
+    if len(v) > limit:
+        raise ValueError(f"{what} has {len(v)} entries; at most {limit} are accepted")
+    return v
+
+
+def _fields(v: Any, what: str) -> Mapping[str, Any]:
+    if not isinstance(v, Mapping):
+        raise ValueError(f"{what} must be an object; found {describe(v)}")
+    return v
+
+
+def _build(spec: Mapping[str, Any]) -> SupervisorSpec:
     states: list[StateSpec] = []
     names: set[str] = set()
-    for s in spec.get("states") or ():
-        try:
-            info = StateSpec(str(s["name"]), str(s["kind"]), _opt_str(s.get("object")),
-                             _opt_str(s.get("target")), _opt_str(s.get("label")), s.get("constraint"))
-        except (KeyError, TypeError, AttributeError) as e:
-            raise bad(f"a state lacks {e}") from None
-        if info.kind not in KINDS:
-            raise bad(f"state {info.name!r} has unknown kind {info.kind!r}")
-        if info.name in names:
-            raise bad(f"state {info.name!r} is defined twice")
-        names.add(info.name)
-        states.append(info)
+    for i, s in enumerate(_items(spec.get("states"), "states", MAX_STATES)):
+        s = _fields(s, f"states[{i}]")
+        if "name" not in s or "kind" not in s:
+            raise ValueError(f"states[{i}] lacks {'name' if 'name' not in s else 'kind'}")
+        name = text(s["name"], f"states[{i}].name", optional=False)
+        kind = text(s["kind"], f"state {name!r}: kind", optional=False)
+        if kind not in KINDS:
+            raise ValueError(f"state {name!r} has unknown kind {kind!r}; expected one of {', '.join(KINDS)}")
+        if name in names:
+            raise ValueError(f"state {name!r} is defined twice")
+        c = s.get("constraint")
+        if c is not None:
+            check_constraint(c, f"state {name!r}: constraint")
+        names.add(str(name))
+        states.append(StateSpec(str(name), kind, text(s.get("object"), f"state {name!r}: object"),
+                                text(s.get("target"), f"state {name!r}: target"),
+                                text(s.get("label"), f"state {name!r}: label"), c))
     initial = spec.get("initial")
-    if initial not in names:
-        raise bad(f"initial state {initial!r} is not among the states")
+    if not isinstance(initial, str) or initial not in names:
+        raise ValueError(f"initial state {describe(initial)} is not among the states")
     transitions: list[TransitionSpec] = []
-    for tr in spec.get("transitions") or ():
-        try:
-            trig, src, dst, tgt = str(tr["trigger"]), tr["source"], tr["dest"], tr.get("target")
-        except (KeyError, TypeError, AttributeError) as e:
-            raise bad(f"a transition lacks {e}") from None
+    for i, tr in enumerate(_items(spec.get("transitions"), "transitions", MAX_TRANSITIONS)):
+        tr = _fields(tr, f"transitions[{i}]")
+        missing = [k for k in ("trigger", "source", "dest") if k not in tr]
+        if missing:
+            raise ValueError(f"transitions[{i}] lacks {', '.join(missing)}")
+        trig = text(tr["trigger"], f"transitions[{i}].trigger", optional=False)
         if trig not in TRIGGERS:
-            raise bad(f"unknown trigger {trig!r}")
+            raise ValueError(f"unknown trigger {trig!r}; expected one of {', '.join(TRIGGERS)}")
+        src = text(tr["source"], f"transitions[{i}].source", optional=False)
+        dst = text(tr["dest"], f"transitions[{i}].dest", optional=False)
         for name in (src, dst):
             if name not in names:
-                raise bad(f"transition {trig!r} names unknown state {name!r}")
+                raise ValueError(f"transition {trig!r} names unknown state {name!r}")
+        tgt = text(tr.get("target"), f"transitions[{i}].target")
         if trig == "intend" and tgt is None:
-            raise bad(f"intend transition {src!r} -> {dst!r} has no target")
-        label = tr.get("label") if trig == "intend" else None
-        transitions.append(TransitionSpec(trig, str(src), str(dst), _opt_str(tgt), _opt_str(label)))
+            raise ValueError(f"intend transition {src!r} -> {dst!r} has no target")
+        label = text(tr.get("label"), f"transitions[{i}].label") if trig == "intend" else None
+        transitions.append(TransitionSpec(str(trig), str(src), str(dst), tgt, label))
+    objects = []
+    for i, o in enumerate(_items(spec.get("objects"), "objects", MAX_OBJECTS)):
+        o = _fields(o, f"objects[{i}]")
+        if "id" not in o or "position" not in o:
+            raise ValueError(f"objects[{i}] lacks {'id' if 'id' not in o else 'position'}")
+        text(o["id"], f"objects[{i}].id", optional=False)
+        point3(o["position"], f"objects[{i}].position")
+        if o.get("rotation") is not None:
+            rotation(o["rotation"], f"objects[{i}].rotation")
+        objects.append(o)
+    arm = spec.get("arm", "left")
+    if arm not in ("left", "right"):
+        raise ValueError(f"arm must be 'left' or 'right'; found {describe(arm)}")
     return SupervisorSpec(
-        scene=str(spec.get("scene", "")), robot=str(spec.get("robot", "")), arm=str(spec.get("arm", "left")),
-        states=tuple(states), transitions=tuple(transitions), objects=tuple(spec.get("objects") or ()),
-        initial=str(initial), source=_opt_str(spec.get("source")), sha256=_opt_str(spec.get("sha256")),
+        scene=text(spec.get("scene"), "scene") or "", robot=text(spec.get("robot"), "robot") or "",
+        arm=str(arm), states=tuple(states), transitions=tuple(transitions), objects=tuple(objects),
+        initial=initial, source=text(spec.get("source"), "source", limit=8192),
+        sha256=text(spec.get("sha256"), "sha256"),
     )

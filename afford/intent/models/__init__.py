@@ -15,6 +15,7 @@ from afford.intent.models.base import FORMAT, IntentModel, Predictor, bad_model,
 from afford.intent.models.default import DefaultModel
 from afford.intent.models.mincost import MinCost
 from afford.intent.models.paper import PaperModel
+from afford.untrusted import read_json
 
 KINDS: dict[str, type[IntentModel]] = {"paper": PaperModel, "mincost": MinCost, "default": DefaultModel}
 MAX_MODEL_BYTES = 64 << 20
@@ -41,9 +42,11 @@ def model_from_dict(d, path: str = "<model>") -> IntentModel:
         raise bad_model(path, f"format {fmt!r} is not {FORMAT}")
     try:
         return KINDS[kind]._from_params(d, filter_from_dict(d.get("filter", {})))
-    except (KeyError, ValueError, TypeError, IndexError) as e:
+    except (KeyError, ValueError, TypeError, IndexError, OverflowError) as e:
         msg = f"missing field {e}" if isinstance(e, KeyError) else str(e)
-        raise bad_model(path, msg) from None
+        raise bad_model(path, msg[:300]) from None
+    except (RecursionError, MemoryError):
+        raise bad_model(path, "its arrays are nested too deep or too large") from None
 
 
 def load_model(path: str | Path) -> IntentModel:
@@ -51,14 +54,7 @@ def load_model(path: str | Path) -> IntentModel:
     if str(path) == "default":
         return shipped_model()
     p = Path(path)
-    try:
-        if p.stat().st_size > MAX_MODEL_BYTES:
-            raise bad_model(str(p), "file too large")
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except OSError as e:
-        raise DataError(f"cannot read: {e.strerror or e}", file=str(p)) from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise bad_model(str(p), f"invalid JSON ({e})") from None
+    data = read_json(p, MAX_MODEL_BYTES)  # bounded: size read, nesting, no NaN, no huge integers
     return model_from_dict(data, str(p))
 
 

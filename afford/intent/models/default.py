@@ -16,6 +16,7 @@ from scipy.optimize import minimize, minimize_scalar
 from afford.intent.features import FEATURES, object_features
 from afford.intent.models.base import IntentModel, Predictor, check_array, motion_window, softmax
 
+MAX_HIDDEN = 1024  # units: a model file asking for more is refused before anything is allocated
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training
 
@@ -177,7 +178,9 @@ class DefaultModel(IntentModel):
     def _from_params(cls, d, filter_params):
         if list(d["features"]) != list(FEATURES):
             raise ValueError("its features are not this version's")
-        h = int(d["hidden"])
+        h = d["hidden"]
+        if isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= MAX_HIDDEN:
+            raise ValueError(f"hidden must be a whole number of units from 1 to {MAX_HIDDEN}")
         f = len(FEATURES)
         m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)))
         m.mu = check_array(d["mu"], (f,), "mu")

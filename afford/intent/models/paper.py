@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from afford.errors import InputError
+from afford.intent.dataset import MAX_OBJECTS
 from afford.intent.features import eq5
 from afford.intent.models.base import IntentModel, Predictor, check_array, softmax, training_mask
 
@@ -93,6 +94,8 @@ class PaperModel(IntentModel):
         if len(counts) != 1:
             raise InputError(f"the paper model needs one object count; the dataset has {sorted(counts)}")
         self.n_objects = counts.pop()
+        if self.n_objects < 2:  # one object is no choice; a model of it could not be loaded
+            raise InputError("the paper model needs at least 2 objects per trial; the dataset has 1")
         X, y = [], []
         for i, tr in enumerate(trials):
             rec = _Recorder(self, tr.names)
@@ -124,11 +127,13 @@ class PaperModel(IntentModel):
 
     @classmethod
     def _from_params(cls, d, filter_params):
-        n = int(d["n_objects"])
-        if n < 2:
-            raise ValueError("n_objects must be at least 2")
+        n = d["n_objects"]
+        if isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= MAX_OBJECTS:
+            raise ValueError(f"n_objects must be a whole number from 2 to {MAX_OBJECTS}")
         m = cls(n, filter_params)
         f = 3 * n * STEPS
+        if not isinstance(d["weights"], list) or not isinstance(d["biases"], list):
+            raise ValueError("weights and biases must be lists")
         m.mu = check_array(d["mu"], (f,), "mu")
         m.sd = check_array(d["sd"], (f,), "sd")
         if np.any(m.sd <= 0):

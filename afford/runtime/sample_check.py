@@ -1,0 +1,137 @@
+"""What one control tick accepts from outside: time, hand, gripper, object poses, q0.
+
+Everything a caller hands to `Supervisor.step` is untrusted (a tracker, a network message, a
+recording). A sample this module cannot turn into finite numbers of plausible magnitude is a
+bad sample: the supervisor holds its last command and nothing else changes, so one wild
+value (t = inf, a hand at 1e200 m) cannot poison the velocity filters for the rest of the
+run. Object poses are different: the caller states them, so a bad one is an InputError and
+nothing of it is applied (`checked_poses` checks all of them before any is used).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from afford.constraints.constraint_protocol import mat3
+from afford.errors import InputError
+
+MAX_TIME = 1e12  # [s] 31 700 years: time.time() (1.7e9) fits, inf and 1e300 do not
+MAX_HAND = 10.0  # [m] per axis: a reference further from the base than this is not a hand
+MAX_POSITION = 1e3  # [m] per axis: an object further than a kilometre is not in the scene
+
+# whatever converting a caller's value raises (TypeError, ValueError, OverflowError, or the
+# value's own __float__ failing): the sample is not understood, so it is a bad one
+_NUMBER_ERRORS = (Exception,)
+
+
+def checked_time(t: Any) -> float | None:
+    """t as a float, or None when it is not a finite real number within ±MAX_TIME."""
+    if isinstance(t, (str, bytes)):
+        return None
+    try:
+        v = float(t)
+    except _NUMBER_ERRORS:
+        return None
+    return v if -MAX_TIME <= v <= MAX_TIME else None  # NaN fails both comparisons
+
+
+def checked_hand(hand: Any) -> np.ndarray | None:
+    """The hand as a finite float (3,) array within ±MAX_HAND [m], or None.
+
+    Accepted: a numeric array of shape (3,), or a list or tuple of 3 real numbers; text that
+    looks like numbers is not a hand.
+    """
+    if isinstance(hand, np.ndarray):
+        if hand.dtype.kind not in "biuf":  # text, objects, complex: not understood
+            return None
+    elif not (isinstance(hand, (list, tuple)) and len(hand) == 3
+              and all(isinstance(v, numbers.Real) for v in hand)):
+        return None
+    try:
+        x = np.asarray(hand, dtype=float)
+    except _NUMBER_ERRORS:
+        return None
+    if x.shape != (3,):
+        return None
+    a, b, c = float(x[0]), float(x[1]), float(x[2])
+    if not (abs(a) <= MAX_HAND and abs(b) <= MAX_HAND and abs(c) <= MAX_HAND):  # NaN fails
+        return None
+    return x
+
+
+def checked_gripper(g: Any) -> float | None:
+    """The gripper command (0 open .. 1 closed) as a float, or None outside [0, 1]."""
+    if g is None or isinstance(g, (str, bytes)):
+        return None
+    try:
+        v = float(g)
+    except _NUMBER_ERRORS:
+        return None
+    return v if 0.0 <= v <= 1.0 else None
+
+
+def checked_intent(intent: Any) -> bool:
+    """Whether an intent override is usable: None or a string."""
+    return intent is None or isinstance(intent, str)
+
+
+def checked_pose(node: str, pose: Any, current: np.ndarray) -> np.ndarray:
+    """One observed pose as a 4x4 (base <- object): a position (3,) keeps the current rotation.
+
+    Raises:
+        InputError: not 3 or 4x4 numbers, non-finite, beyond ±MAX_POSITION, a rotation part
+            that is not a rotation, or a last row other than [0, 0, 0, 1].
+    """
+    if isinstance(pose, (str, bytes)):
+        raise InputError(f"pose of {node!r} is text; expected [x, y, z] or a 4x4 matrix")
+    try:
+        a = np.array(pose, dtype=float)
+    except _NUMBER_ERRORS:
+        raise InputError(f"pose of {node!r} is not numbers; expected [x, y, z] or a 4x4 matrix") from None
+    if a.shape == (3,):
+        p = current.copy()
+        p[:3, 3] = a
+        a = p
+    if a.shape != (4, 4):
+        raise InputError(f"pose of {node!r} has shape {a.shape}; expected (3,) or (4, 4)")
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"pose of {node!r} is not finite")
+    if np.any(np.abs(a[:3, 3]) > MAX_POSITION):
+        raise InputError(f"pose of {node!r} is further than {MAX_POSITION:g} m from the base")
+    if not np.array_equal(a[3], [0.0, 0.0, 0.0, 1.0]):
+        raise InputError(f"pose of {node!r}: the last row must be [0, 0, 0, 1]")
+    try:
+        mat3(a[:3, :3], f"the rotation of {node!r}'s pose")
+    except ValueError as e:
+        raise InputError(f"pose of {node!r}: {e}") from None
+    return a
+
+
+def checked_poses(poses: Any, known: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Every observed pose checked (node -> 4x4) before any is used; InputError on the first bad one."""
+    if not isinstance(poses, Mapping):
+        raise InputError(f"poses must be a mapping node -> pose, not {type(poses).__name__}")
+    out: dict[str, np.ndarray] = {}
+    for node, pose in poses.items():
+        if not isinstance(node, str) or node not in known:
+            raise InputError(f"unknown object node {node!r} in the observed poses")
+        out[node] = checked_pose(node, pose, known[node])
+    return out
+
+
+def checked_q0(q0: Any, n: int) -> np.ndarray:
+    """Initial joint positions: n finite numbers (they may lie beyond the limits; see _safe)."""
+    try:
+        q = np.array(q0, dtype=float)
+    except _NUMBER_ERRORS:
+        raise InputError("q0 must be joint positions [rad]") from None
+    if q.shape != (n,) or not np.all(np.isfinite(q)):
+        raise InputError(f"q0 must be {n} finite joint positions [rad]; got shape {q.shape}")
+    if np.any(np.abs(q) > 10 * math.pi):
+        raise InputError("q0 has a joint beyond ±10π rad")
+    return q

@@ -1,0 +1,2 @@
+import json
+X = 1

@@ -1,0 +1,2 @@
+SPEC = json.loads('{}'
+def (:
