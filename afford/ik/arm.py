@@ -139,7 +139,8 @@ class ArmIK:
     def step_bounds(self, q, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """The hard box on dq [rad]: position limits and |dq| <= vmax dt.
 
-        A q outside its range (by more than a tick) gets a box moving it back at full speed.
+        A q outside its range (by more than a tick) gets a box moving it back at full speed;
+        the supervisor's output check accepts that motion (never one further out).
         """
         vdt = self.vmax * dt
         return np.clip(self.lower - q, -vdt, vdt), np.clip(self.upper - q, -vdt, vdt)

@@ -10,6 +10,7 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 
 from __future__ import annotations
 
+from numbers import Real
 from os import PathLike
 from time import perf_counter_ns
 from types import MappingProxyType
@@ -66,6 +67,8 @@ class Supervisor:
         self.arm = arm or self.spec.arm
         if self.arm not in ("left", "right"):
             raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
+        if not (isinstance(dt, Real) and 1e-5 <= dt <= 1.0):
+            raise InputError(f"dt must be a control period from 1e-5 to 1 s, not {dt!r}")
         if ik is None:
             from afford.ik import ArmIK
 

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import runtime_corpus
+import test_runtime  # tests/: its PointIK
 
 import afford
 from afford.cli import cli
@@ -25,17 +26,9 @@ KITCHEN_JSON = "generated/kitchen/supervisor.json"
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
 
 
-class PointIK:
-    """Joints 0-2 are the end effector's x, y, z [m]; each moves at most vmax·dt towards the target,
-    and, like ArmIK's box, a joint beyond its limits is driven back towards them at full speed."""
-
-    joint_names = [f"j{i}" for i in range(7)]
-    lower, upper = np.full(7, -5.0), np.full(7, 5.0)
-    vmax = np.full(7, 2.0)
-    q_neutral = np.array([0.55, 0.10, 0.20, 0, 0, 0, 0])
-
-    def fk(self, q):
-        return np.array(q[:3], dtype=float), np.eye(3)
+class PointIK(test_runtime.PointIK):
+    """tests/test_runtime.py's point arm (joints 0-2 are x, y, z), with ArmIK's box: a joint
+    beyond its limits is driven back towards them at full speed."""
 
     def step(self, q, p_target, R_target=None, dt=0.01, rows=None, axis=None):
         q = np.array(q, dtype=float)
@@ -398,3 +391,9 @@ def test_a_paper_model_on_one_object_is_refused_not_written(tmp_path, capsys) ->
     code, _, err = run(["intent", "train", str(tmp_path / "ds"), "--model", "paper", "-o", str(out)], capsys)
     assert code == 2 and "at least 2 objects" in err, err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("dt", [0.0, -0.01, math.nan, math.inf, "0.01", 1e9])
+def test_a_bad_control_period_is_an_input_error(kitchen, dt) -> None:
+    with pytest.raises(InputError):
+        Supervisor(kitchen, ik=PointIK(), dt=dt)

@@ -6,10 +6,11 @@ raises, times that jump to 1e300 and back, rotations that are not rotations, unk
 The guarantees checked on every tick: the only exception is InputError, and only for bad
 poses; every command is finite, within the joint limits, and within vmax·dt of the last.
 
-The IK: `ChaoticIK`, a stand-in that moves like a bounded point arm but one call in ten
-answers garbage (NaN, beyond a limit, too fast, the wrong shape), so the supervisor's own
-output check is exercised; and a shorter run with the real ArmIK (about 2 ms a tick on this
-machine, too slow for 10⁵ ticks in `make test`: measured 1.9 ms/tick under load).
+The IK: the real ArmIK for the 10⁵ ticks of `make test` (measured: 36 s of CPU per 10⁵
+ticks on the shared 2-core machine, of which the IK is about a third; a stand-in IK was not
+faster: 32 s); and `ChaoticIK`, a stand-in that moves like a bounded point arm but answers
+garbage one call in ten (NaN, beyond a limit, too fast, the wrong shape), so the
+supervisor's own output check is exercised too. The slow test runs 5·10⁵ ticks.
 """
 
 from __future__ import annotations
@@ -46,11 +47,13 @@ class ChaoticIK:
         u = self.rng.random()
         if u < 0.1:
             return [np.full(7, math.nan), q + 1.0, np.full(7, 9.0), q[:3], q + 0.021, "x"][int(u * 60)]
-        vdt = self.vmax * dt
-        dq = np.zeros(7)
+        vdt = self.vmax[0] * dt
+        dq = np.empty(7)
         dq[:3] = np.asarray(p_target) - q[:3]
-        dq[3:] = self.rng.normal(0.0, 0.01, 4)
-        return q + np.clip(dq, np.clip(self.lower - q, -vdt, vdt), np.clip(self.upper - q, -vdt, vdt))
+        dq[3:] = (u - 0.55) * 0.02  # a little wrist motion
+        lo = np.minimum(np.maximum(self.lower - q, -vdt), vdt)
+        hi = np.minimum(np.maximum(self.upper - q, -vdt), vdt)
+        return q + np.minimum(np.maximum(dq, lo), hi)
 
 
 class Raising:
@@ -74,10 +77,10 @@ class Ticks:
     def _hand(self):
         r = self.rng
         k = r.random()
-        if k < 0.8:
+        if k < 0.65:
             self.x = np.clip(self.x + r.normal(0, 0.01, 3), [-1.0, -1.0, -0.5], [1.5, 1.0, 1.5])
             return self.x.copy()
-        if k < 0.85:
+        if k < 0.7:
             return r.uniform(-9.9, 9.9, 3)  # far but plausible numbers
         c = int(r.integers(8))
         if c == 0:
@@ -99,19 +102,19 @@ class Ticks:
     def _time(self):
         r = self.rng
         k = r.random()
-        if k < 0.9:
+        if k < 0.85:
             self.t += 0.01
             return self.t
-        if k < 0.95:
+        if k < 0.93:
             return self._hostile_number()
         return [self.t - 5.0, self.t + 1e6, 1e300, -1.0, self.t][int(r.integers(5))]  # a jump, one tick
 
     def _gripper(self):
         r = self.rng
         k = r.random()
-        if k < 0.9:
+        if k < 0.85:
             return float(r.random() < 0.3)
-        if k < 0.95:
+        if k < 0.9:
             return float(r.random())
         return self._hostile_number()
 
@@ -173,12 +176,14 @@ def stress(sup: Supervisor, ticks: Ticks, n: int) -> dict[str, int]:
         counts["ticks"] += 1
         counts["held"] += r.hold
         rq = np.asarray(r.q, dtype=float)
-        assert rq.shape == (7,) and np.all(np.isfinite(rq)), f"tick {k}: non-finite command {rq}"
-        assert np.all(rq >= lo) and np.all(rq <= hi), f"tick {k}: beyond a joint limit {rq}"
-        assert np.all(np.abs(rq - q) <= step), f"tick {k}: too fast {rq - q}"
-        assert np.all(np.isfinite(r.reference)) and np.all(np.isfinite(r.constrained))
-        assert np.all(np.isfinite(r.ee))
-        counts["moved"] += not np.array_equal(rq, q)
+        assert rq.shape == (7,), f"tick {k}: command of shape {rq.shape}"
+        d = rq - q
+        # one vector test (NaN fails every comparison): finite, within limits, within vmax·dt
+        if not ((rq >= lo) & (rq <= hi) & (d <= step) & (d >= -step)).all():
+            pytest.fail(f"tick {k}: unsafe command {rq} (step {d})")
+        if not np.isfinite(np.concatenate([r.reference, r.constrained, r.ee])).all():
+            pytest.fail(f"tick {k}: non-finite reference, constrained reference or ee")
+        counts["moved"] += bool(d.any())
         q = rq
         if k % 1000 == 0:
             v = getattr(sup.intent_source, "velocity", lambda: np.zeros(3))()
@@ -201,20 +206,25 @@ def _run(n: int, seed: int, ik=None) -> dict[str, int]:
     return counts
 
 
-def test_100_000_random_ticks_with_the_stand_in_ik() -> None:
-    _run(100_000, seed=1)
-
-
-def test_3000_random_ticks_with_the_real_ik() -> None:
+@pytest.fixture(scope="module")
+def arm_ik():
     from afford.ik import ArmIK
 
-    _run(3000, seed=2, ik=ArmIK(arm="left"))
+    return ArmIK(arm="left")
+
+
+def test_100_000_random_ticks_with_the_real_ik(arm_ik) -> None:
+    counts = _run(100_000, seed=1, ik=arm_ik)
+    assert counts["ticks"] + counts["input_errors"] == 100_000
+
+
+def test_10_000_random_ticks_with_an_ik_that_answers_garbage() -> None:
+    _run(10_000, seed=2)
 
 
 @pytest.mark.slow
-def test_a_million_random_ticks_and_30_000_with_the_real_ik() -> None:
-    from afford.ik import ArmIK
-
-    for seed in range(10, 20):
+def test_half_a_million_random_ticks(arm_ik) -> None:
+    for seed in range(10, 12):
+        _run(100_000, seed=seed, ik=arm_ik)
+    for seed in range(20, 23):
         _run(100_000, seed=seed)
-    _run(30_000, seed=3, ik=ArmIK(arm="left"))
