@@ -11,6 +11,7 @@ import click
 from afford.cli.common import SuggestingGroup
 
 from afford.errors import InputError
+from afford.untrusted import refuse_input_as_output
 
 
 def _progress():
@@ -95,6 +96,7 @@ def train_command(dataset, kind, seed, out) -> None:
     from afford.intent.dataset import read_dataset
     from afford.intent.models import make_model, save_model
 
+    refuse_input_as_output(out, [("dataset folder", dataset)])
     trials = read_dataset(dataset)
     progress = _progress()
     try:
@@ -165,6 +167,10 @@ def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -
     how each onset was found (cut trials: estimated from the speed profile, or unknown).
     With --against, the paired comparison of the two models trial by trial (docs/intent.md).
     """
+    for option, path in (("--plot", plot), ("--confusion", confusion)):
+        if path is not None:
+            refuse_input_as_output(path, [("model file", None if model == "default" else model),
+                                          ("dataset folder", dataset)], option)
     from afford.intent.paired import compare
 
     fr = _fractions(fractions)
@@ -245,6 +251,8 @@ def plot_command(dataset, models, out, title) -> None:
     """Accuracy against time since onset of several MODELS on DATASET, on one plot."""
     from afford.intent import plots
 
+    refuse_input_as_output(out, [("dataset folder", dataset)]
+                           + [("model file", m) for m in models if m != "default"])
     results = [_summary(sc, m) for sc, m in zip(_run_eval(models, dataset), models)]
     plots.accuracy_curve(results, out, title=title)
     click.echo(f"{out}")

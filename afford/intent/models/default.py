@@ -34,6 +34,7 @@ from afford.intent.models.model_base import (
 )
 from afford.intent.onset import trial_onset
 
+MAX_HIDDEN = 1024  # units: a model file asking for more is refused before anything is allocated
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training (v1)
 EARLY_FRACTION = 0.4  # of the reach's time: samples this early weigh `early_weight` (scale_free)
@@ -241,7 +242,9 @@ class DefaultModel(IntentModel):
         sets = [k for k, v in FEATURE_SETS.items() if list(v) == names]
         if not sets:
             raise ValueError("its features are not this version's")
-        h = int(d["hidden"])
+        h = d["hidden"]
+        if isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= MAX_HIDDEN:
+            raise ValueError(f"hidden must be a whole number of units from 1 to {MAX_HIDDEN}")
         m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)), sets[0])
         f = m.n_features
         m.mu = check_array(d["mu"], (f,), "mu")
