@@ -17,6 +17,7 @@ from afford.errors import Diagnostic, Span
 _WORDS = {
     "NAME": "a name",
     "NUMBER": "a number",
+    "STRING": 'a quoted file name ("pot.stl")',
     "UNIT": "a unit (m, cm, mm, deg or rad)",  # stands for every unit terminal
     "$END": "the end of the file",
 }
@@ -127,6 +128,10 @@ def syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, filename: str)
             if not line or not col:
                 line, col = _end_of(text)
             return Diagnostic(Span(filename, line, col), f"expected {expected}, found the end of the file")
+        if tok.type == "STRING":  # quotes only belong to a shape's file name
+            hint = _HINTS['"']
+            return Diagnostic(Span(filename, exc.line, exc.column),
+                              f"unexpected character '\"', expected {expected} ({hint})")
         message = f"expected {expected}, found {_show(str(tok))}{_did_you_mean(str(tok), accepted(exc))}"
         return Diagnostic(Span(filename, exc.line, exc.column), message)
     if isinstance(exc, lark.exceptions.UnexpectedCharacters):

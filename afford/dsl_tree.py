@@ -115,6 +115,8 @@ class _Builder:
                     gathered[key] = []
                     entries.append([key, self.at_tree(item), gathered[key]])
                 gathered[key].append(self.slot(item) if kind == "slot" else self.state(item))
+            elif kind == "shape":
+                entries.append([kind, self.at_tree(item), self.shape(item)])
             else:  # actions, initial
                 k, v = self.keyed(item)
                 entries.append([kind, k.span, v])
@@ -139,6 +141,17 @@ class _Builder:
             (self.key("name", self.at_token(name_tok)), self.name(name_tok)),
             (self.key(str(spec.data), spec_span), mapping(fields, spec_span)),
         ]
+        return mapping(pairs, self.at_tree(tree))
+
+    def shape(self, tree: Tree) -> Node:
+        """`shape KIND field*` -> {kind, size | radius | height | offset | file | scale}."""
+        kind_tok, *fields = tree.children
+        pairs = [(self.key("kind", self.at_token(kind_tok)), self.name(kind_tok))]
+        for f in fields:
+            k, v = self.keyed(f)
+            if f.data == "file":  # the quoted string, without its quotes
+                v = scalar(str(v.value)[1:-1], v.span)
+            pairs.append((k, v))
         return mapping(pairs, self.at_tree(tree))
 
     def state(self, tree: Tree) -> tuple[Node, Node]:

@@ -109,6 +109,27 @@ class Slot:
         return self.approach if self.approach is not None else Funnel()
 
 
+SHAPE_KINDS = ("box", "cylinder", "sphere", "mesh")
+
+
+@dataclass(frozen=True, slots=True)
+class Shape:
+    """How an object looks (the viewer draws it; the compiler ignores it), in the object frame.
+
+    box: `size` (full edges); cylinder: `radius`, `height` (along the object's z); sphere:
+    `radius`; mesh: `file` (relative to the scene file) and `scale`. `offset` moves the shape's
+    centre from the object's origin [m].
+    """
+
+    kind: str
+    size: Vec3 | None = None
+    radius: float | None = None
+    height: float | None = None
+    file: str | None = None
+    scale: float = 1.0
+    offset: Vec3 = (0.0, 0.0, 0.0)
+
+
 @dataclass(frozen=True, slots=True)
 class ObjectState:
     """One state of a stateful object, with the actions and slots only it has."""
@@ -148,6 +169,7 @@ class SceneObject:
     initial: str | None = None
     span: Span | None = _nospan()
     action_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
+    shape: Shape | None = None
 
     @property
     def stateful(self) -> bool:

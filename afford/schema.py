@@ -52,6 +52,22 @@ POSE = {
     },
     "not": {"required": ["rpy", "quaternion"]},
 }
+SHAPE = {
+    "type": "object",
+    "description": "how the object looks (drawn by afford view), in the object frame",
+    "additionalProperties": False,
+    "required": ["kind"],
+    "properties": {
+        "kind": {"enum": ["box", "cylinder", "sphere", "mesh"]},
+        "size": _vec(3, "box: full edge lengths, all > 0"),
+        "radius": {**NUMBER, "description": "cylinder or sphere radius, > 0"},
+        "height": {**NUMBER, "description": "cylinder height along the object's z, > 0"},
+        "file": {"type": "string", "maxLength": 255,
+                 "description": "mesh: a file relative to the scene file (STL, OBJ, PLY, GLB, DAE)"},
+        "scale": {"type": "number", "exclusiveMinimum": 0, "description": "mesh: scale; default 1"},
+        "offset": _vec(3, "the shape's centre in the object frame; default [0, 0, 0]"),
+    },
+}
 STATE = {
     "type": ["object", "null"],
     "additionalProperties": False,
@@ -68,6 +84,7 @@ OBJECT = {
         "slots": SLOTS,
         "states": {"type": "object", "minProperties": 1, "propertyNames": IDENT, "additionalProperties": STATE},
         "initial": IDENT,
+        "shape": SHAPE,
     },
     "dependentRequired": {"states": ["initial"], "initial": ["states"]},
 }

@@ -18,6 +18,7 @@ from afford.model import (
     Robot,
     Scene,
     SceneObject,
+    Shape,
     Slot,
 )
 from afford.tree import Node
@@ -25,7 +26,11 @@ from afford.tree import Node
 FORMAT_VERSION = 1
 ROOT_FIELDS = ("afford", "scene", "units", "robot", "objects")
 ROBOT_FIELDS = ("name", "arm", "actions")
-OBJECT_FIELDS = ("name", "pose", "actions", "slots", "states", "initial")
+OBJECT_FIELDS = ("name", "pose", "actions", "slots", "states", "initial", "shape")
+SHAPE_FIELDS = ("kind", "size", "radius", "height", "file", "scale", "offset")
+SHAPE_NEEDS = {"box": ("size",), "cylinder": ("radius", "height"), "sphere": ("radius",),
+               "mesh": ("file",)}
+MAX_SHAPE_FILE = 255
 POSE_FIELDS = ("position", "rpy", "quaternion")
 SLOT_FIELDS = ("name", "approach", "region")
 APPROACH_FIELDS = ("point", "axis", "radius", "depth")
@@ -152,14 +157,76 @@ class _SceneBuilder:
                 names = ", ".join(s.name for s in states)
                 r.error(f["initial"].span, f"{where}: initial state '{initial}' is not one of its states ({names}){suggest(initial, [s.name for s in states])}")
                 initial = None
-        if None in (name, pose, actions, slots, states) or ("initial" in f and initial is None):
+        shape = self.shape(f["shape"], where) if "shape" in f else None
+        if None in (name, pose, actions, slots, states) or ("initial" in f and initial is None) \
+                or ("shape" in f and shape is None):
             return None
         self.check_slot_duplicates(where, slots, [s.slots for s in states] or [[]])
         labels = _dedupe_actions(self.r, actions, where)
         return SceneObject(
             name=name, pose=pose, actions=tuple(labels), slots=tuple(slots), states=tuple(states),
-            initial=initial, span=span, action_spans=_spans_of(actions, labels),
+            initial=initial, span=span, action_spans=_spans_of(actions, labels), shape=shape,
         )
+
+    def shape(self, node: Node, where: str) -> Shape | None:
+        """`shape: {kind, ...}`: box size; cylinder radius, height; sphere radius; mesh file, scale."""
+        r = self.r
+        f = r.fields(node, f"{where}: shape", SHAPE_FIELDS, ("kind",))
+        if f is None or "kind" not in f:
+            return None
+        kind = r.choice(f["kind"], f"{where}: shape.kind", tuple(SHAPE_NEEDS))
+        if kind is None:
+            return None
+        ok = True
+        for key in SHAPE_NEEDS[kind]:
+            if key not in f:
+                r.error(f["kind"].span, f"{where}: a {kind} shape needs '{key}'")
+                ok = False
+        allowed = set(SHAPE_NEEDS[kind]) | {"kind", "offset"} | ({"scale"} if kind == "mesh" else set())
+        for key in f:
+            if key not in allowed:
+                r.error(f[key].span, f"{where}: a {kind} shape has no '{key}'; it takes "
+                                     f"{', '.join(sorted(allowed - {'kind'}))}")
+                ok = False
+        size = r.vector(f["size"], f"{where}: shape.size", 3, "length") if "size" in f else None
+        if size is not None and min(size) <= 0:
+            r.error(f["size"].span, f"{where}: every shape.size must be greater than 0")
+            size = None
+        values: dict[str, float | None] = {}
+        for key in ("radius", "height"):
+            if key in f:
+                v = r.number(f[key], f"{where}: shape.{key}", "length")
+                if v is not None and v <= 0:
+                    r.error(f[key].span, f"{where}: shape.{key} must be greater than 0; found {v:g} m")
+                    v = None
+                values[key] = v
+        scale = r.number(f["scale"], f"{where}: shape.scale") if "scale" in f else 1.0
+        if scale is not None and scale <= 0:
+            r.error(f["scale"].span, f"{where}: shape.scale must be greater than 0")
+            scale = None
+        offset = r.vector(f["offset"], f"{where}: shape.offset", 3, "length") if "offset" in f \
+            else (0.0, 0.0, 0.0)
+        file = self.shape_file(f["file"], where) if "file" in f else None
+        bad = (("size" in f and size is None) or None in values.values() or scale is None
+               or offset is None or ("file" in f and file is None))
+        if not ok or bad:
+            return None
+        return Shape(kind=kind, size=size, radius=values.get("radius"), height=values.get("height"),
+                     file=file, scale=float(scale), offset=offset)  # type: ignore[arg-type]
+
+    def shape_file(self, node: Node, where: str) -> str | None:
+        """A mesh file relative to the scene: no absolute path, no '..', no control characters."""
+        v = node.value if node.kind == "scalar" else None
+        if not isinstance(v, str) or not v or len(v) > MAX_SHAPE_FILE:
+            self.r.error(node.span, f"{where}: shape.file must be a file name of 1 to "
+                                    f"{MAX_SHAPE_FILE} characters; found {describe(node)}")
+            return None
+        parts = v.replace("\\", "/").split("/")
+        if v.startswith("/") or ":" in v or ".." in parts or any(ord(c) < 32 or c in '"\\' for c in v):
+            self.r.error(node.span, f"{where}: shape.file {v!r} must be a path inside the scene's "
+                                    "folder, e.g. meshes/pot.stl")
+            return None
+        return v
 
     def states(self, node: Node, where: str) -> list[ObjectState] | None:
         r = self.r

@@ -102,10 +102,41 @@ def _object_dsl(obj: SceneObject) -> list[str]:
                 lines.append(f"{head} {{ {inner[0]} }}" if inner else f"{head} {{}}")
             else:
                 lines += [f"{head} {{"] + [_INDENT + line for line in inner] + ["}"]
+    if obj.shape is not None:
+        lines.insert(0, _shape_dsl(obj.shape))
     head = f"object {_name(obj.name)}{_pose_text(obj.pose)}"
     if not lines:
         return [f"{head} {{}}"]
     return [f"{head} {{"] + [_INDENT + line for line in lines] + ["}"]
+
+
+def _shape_fields(shape) -> list[tuple[str, object]]:
+    """The shape's fields that differ from their defaults, in the format's order."""
+    out: list[tuple[str, object]] = []
+    if shape.size is not None:
+        out.append(("size", shape.size))
+    for key in ("radius", "height"):
+        if getattr(shape, key) is not None:
+            out.append((key, getattr(shape, key)))
+    if shape.file is not None:
+        out.append(("file", shape.file))
+    if shape.scale != 1.0:
+        out.append(("scale", shape.scale))
+    if tuple(shape.offset) != (0.0, 0.0, 0.0):
+        out.append(("offset", shape.offset))
+    return out
+
+
+def _shape_dsl(shape) -> str:
+    parts = [f"shape {shape.kind}"]
+    for key, v in _shape_fields(shape):
+        if key == "file":
+            parts.append(f'file "{v}"')
+        elif isinstance(v, tuple):
+            parts.append(f"{key} {_vec(v)}")
+        else:
+            parts.append(f"{key} {_num(v)}")
+    return " ".join(parts)
 
 
 def to_afford(scene: Scene) -> str:
@@ -187,6 +218,11 @@ def _object_yaml(obj: SceneObject) -> dict:
         if obj.pose.quaternion is not None:
             pose["quaternion"] = _fvec(obj.pose.quaternion)
         out["pose"] = pose
+    if obj.shape is not None:
+        shape = _FlowMap(kind=obj.shape.kind)
+        for key, v in _shape_fields(obj.shape):
+            shape[key] = _fvec(v) if isinstance(v, tuple) else (_number(v) if key != "file" else v)
+        out["shape"] = shape
     out.update(_facet_yaml(obj.actions, obj.slots))
     if obj.states:
         out["initial"] = _name(obj.initial)

@@ -18,9 +18,12 @@ import click
                    "FILE.viser (viser's recording) and exit.")
 @click.option("--fps", type=click.FloatRange(1, 60), default=20.0, show_default=True,
               help="With --export: frames per second recorded.")
+@click.option("--time", "start", type=float, default=None, metavar="T",
+              help="Open the replay at time T [s] (default its start).")
+@click.option("--play", is_flag=True, help="Start playing at once.")
 @click.option("--no-robot", "no_robot", is_flag=True, help="Do not draw Baxter's meshes.")
 def view_command(scene: Path, log: Path | None, port: int, export: Path | None, fps: float,
-                 no_robot: bool) -> None:
+                 start: float | None, play: bool, no_robot: bool) -> None:
     """Show SCENE in the browser: Baxter, the objects, every fixture, and with --log a replay.
 
     Open the printed address in a browser. The panel shows the supervisor's state machine
@@ -71,7 +74,11 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
             click.echo(f"wrote {export} ({n / 1e6:.1f} MB, {len(frames)} ticks at {fps:g} fps)")
             return
         if frames:
-            Replay(viewer, frames).start()
+            replay = Replay(viewer, frames)
+            if start is not None:
+                replay.seek(start)
+            replay.play.value = play
+            replay.start()
         click.echo(f"viewer at {viewer.url} (Ctrl-C stops it)", err=False)
         while True:
             time.sleep(3600)

@@ -120,13 +120,18 @@ class Replay:
                 if t >= self.t[-1]:
                     t = float(self.t[-1])
                     self.play.value = False
-                self._setting = True
-                try:
-                    self.slider.value = round(t, 2)
-                finally:
-                    self._setting = False
-                self.goto(t)
+                self.seek(t)
             last = now
+
+    def seek(self, t: float) -> None:
+        """Move the slider to t (without its callback) and show that tick."""
+        t = min(max(float(t), float(self.t[0])), float(self.t[-1]))
+        self._setting = True
+        try:
+            self.slider.value = round(t, 2)
+        finally:
+            self._setting = False
+        self.goto(t)
 
     def stop(self) -> None:
         self._stop.set()

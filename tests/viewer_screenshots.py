@@ -1,0 +1,82 @@
+"""Make the README's viewer screenshots (docs/img/viewer_replay.png, viewer_live.png).
+
+    .venv/bin/python tests/viewer_screenshots.py
+
+Replay: `afford view` on the kitchen log (classifier intentions) opened at t = 2.5 s, in
+ACTION(lid). Live: a Supervisor stepping the kitchen recording at 100 Hz with a LiveView,
+paused in INTERACTION(lid, pot). Both are taken in headless Debian Chromium.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from chromium_cdp import Browser  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+KITCHEN = str(ROOT / "scenes/kitchen.yaml")
+OPERATOR = str(ROOT / "scenes/recordings/kitchen_operator.csv")
+DISMISS = ("document.querySelectorAll('.mantine-Notification-root button, "
+           ".mantine-Notification-closeButton').forEach(b => b.click())")
+
+
+def shoot(url: str, out: Path, settle: float = 20.0) -> None:
+    with Browser(url) as b:
+        b.wait_for("document.getElementById('afford-state-name') !== null", 120)
+        time.sleep(settle)
+        b.eval(DISMISS)
+        b.screenshot(out)  # the first frames of software WebGL
+        time.sleep(settle)
+        b.eval(DISMISS)
+        b.screenshot(out)
+    print("wrote", out)
+
+
+def replay(out: Path) -> None:
+    log = Path(tempfile.mkdtemp()) / "kitchen.csv"
+    subprocess.run([sys.executable, "-m", "afford", "simulate", KITCHEN, "--operator", OPERATOR,
+                    "--intent", "classifier", "-q", "-o", str(log)], check=True)
+    proc = subprocess.Popen([sys.executable, "-m", "afford", "view", KITCHEN, "--log", str(log),
+                             "--time", "2.5", "--port", "8301"], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        url = None
+        while url is None:
+            m = re.search(r"viewer at (\S+)", proc.stdout.readline())
+            url = m.group(1) if m else None
+        shoot(url, out)
+    finally:
+        proc.terminate()
+
+
+def live(out: Path) -> None:
+    import afford
+    from afford.intent.source import ClassifierIntent
+    from afford.simulate.operator_csv import read_operator
+    from afford.viewer import LiveView
+
+    sup = afford.Supervisor(KITCHEN, intent=ClassifierIntent(None))  # the shipped model
+    view = LiveView(sup, scene=KITCHEN, port=8302)
+    rec = read_operator(OPERATOR)
+    try:
+        for k in range(len(rec.t)):
+            r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
+            view.publish(r, float(rec.t[k]), float(rec.gripper[k]))
+            if sup.state.startswith("INTERACTION") and rec.t[k] > 6.9:
+                break
+            time.sleep(0.01)
+        shoot(view.url, out)
+    finally:
+        view.close()
+
+
+if __name__ == "__main__":
+    img = ROOT / "docs/img"
+    replay(img / "viewer_replay.png")
+    live(img / "viewer_live.png")
