@@ -269,3 +269,75 @@ def test_the_export_opens_in_chromium_without_afford(kitchen_log, tmp_path):
                 break
             time.sleep(2.0)
     assert img.std() > 10 and _robot_pixels(img) > 2000
+
+
+# -- shapes, the command line ---------------------------------------------------------------------
+
+SHAPED = """afford: 1
+scene: shaped
+robot: {name: baxter, actions: [grasp]}
+objects:
+  - name: pot
+    pose: {position: [0.8, 0.25, -0.05]}
+    shape: {kind: cylinder, radius: 0.09, height: 0.12, offset: [0, 0, 0.06]}
+    slots: [{name: grasp, region: {center: [0, 0, 0.16], size: [0.1, 0.1, 0.1]}}]
+  - name: cup
+    pose: {position: [0.7, 0.0, -0.05]}
+    shape: {kind: mesh, file: meshes/cup.stl, scale: 0.5}
+    slots: [grasp]
+  - name: tray
+    slots: [grasp]
+"""
+
+
+def test_scene_shapes_are_drawn_and_a_missing_mesh_is_refused(tmp_path):
+    import trimesh
+
+    from afford.viewer.app import Viewer, scene_shapes
+
+    scene = tmp_path / "shaped.yaml"
+    scene.write_text(SHAPED)
+    (tmp_path / "meshes").mkdir()
+    trimesh.creation.box(extents=(0.1, 0.1, 0.1)).export(str(tmp_path / "meshes/cup.stl"))
+    shapes, base = scene_shapes(scene)
+    assert set(shapes) == {"pot", "cup"} and shapes["pot"].radius == 0.09 and base == tmp_path
+    world = World(load_spec(scene))
+    viewer = Viewer(world, "shaped", shapes, base, robot=False, port=8193)
+    try:
+        f = Frame(0.0, "FREE_MOTION", *(np.zeros(3),) * 3, np.zeros(7),
+                  objects={n: v[:3, 3] for n, v in world.nominal.items()})
+        viewer.show(f)
+        assert viewer.state_label.text.startswith("FREE_MOTION")
+    finally:
+        viewer.stop()
+    (tmp_path / "meshes/cup.stl").unlink()
+    with pytest.raises(DataError, match="cup.stl"):
+        Viewer(world, "shaped", shapes, base, robot=False, port=8194).stop()
+
+
+def test_plot_writes_a_picture_and_refuses_a_bad_log(kitchen_log, tmp_path):
+    from click.testing import CliRunner
+
+    from afford.cli import cli
+
+    out = tmp_path / "log.png"
+    r = CliRunner().invoke(cli, ["plot", str(kitchen_log), "--scene", KITCHEN, "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert out.read_bytes().startswith(b"\x89PNG") and out.stat().st_size > 20_000
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,state\n0,FREE_MOTION\n")
+    run = subprocess.run([sys.executable, "-m", "afford", "plot", str(bad), "-o", str(out)],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and f"{bad}:1:1: missing column(s)" in run.stderr
+    assert "Traceback" not in run.stderr
+
+
+def test_view_refuses_a_log_of_another_scene_and_export_without_log(kitchen_log, tmp_path):
+    run = subprocess.run([sys.executable, "-m", "afford", "view", "scenes/locks.yaml", "--log",
+                          str(kitchen_log), "--no-robot", "--port", "8195"],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "not in scenes/locks.yaml" in run.stderr
+    run = subprocess.run([sys.executable, "-m", "afford", "view", KITCHEN, "--export",
+                          str(tmp_path / "x.html"), "--no-robot", "--port", "8196"],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "--log" in run.stderr and "Traceback" not in run.stderr

@@ -222,9 +222,15 @@ class LiveView:
 
 
 def scene_shapes(scene: str | Path) -> tuple[dict[str, Any], Path]:
-    """Object name -> shape of a scene file (objects without one left out), and its folder."""
+    """Object name -> shape of a scene file (objects without one left out), and its folder.
+
+    Compiled artefacts (supervisor.json, supervisor.py) carry no shapes: none then.
+    """
     import afford
 
+    folder = Path(scene).resolve().parent
+    if Path(scene).suffix.lower() not in (".yaml", ".yml", ".afford"):
+        return {}, folder
     s = afford.load_scene(str(scene))
     shapes = {o.name: o.shape for o in s.objects if getattr(o, "shape", None) is not None}
-    return shapes, Path(scene).resolve().parent
+    return shapes, folder
