@@ -70,19 +70,55 @@ def task_time(results: dict, path: Path, limit: float) -> Path:
     return _save(fig, path)
 
 
+STATE_MARKS = {"ACTION": ("v", "entered ACTION (fixture on)"),
+               "FREE_MOTION": ("x", "back to FREE_MOTION (left)"),
+               "holding": ("o", "grasped")}
+
+
+def _state_mark(state: str) -> str:
+    if state.startswith("ACTION"):
+        return "ACTION"
+    if state == "FREE_MOTION":
+        return "FREE_MOTION"
+    return "holding"
+
+
 def distance(results: list, path: Path, title: str, tmax: float) -> Path:
+    """Each trial's distance trace, their median and interquartile band over the trials still
+    running, and a mark where each trial entered a state (the initial one left out)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.2, 3.4))
     cmap = plt.get_cmap("tab20")
+    grid = np.linspace(0.0, tmax, 200)
+    traces = np.full((len(results), len(grid)), np.nan)
+    used: set[str] = set()
     for i, r in enumerate(results):
-        ax.plot(r.t, 100 * r.dist, lw=0.9, color=cmap(i % 20))
-        if r.success:
-            ax.plot(r.t[-1], 100 * r.dist[-1], "o", ms=2.5, color=cmap(i % 20))
+        colour = cmap(i % 20)
+        ax.plot(r.t, 100 * r.dist, lw=0.7, color=colour, alpha=0.55)
+        if len(r.t):
+            live = grid <= r.t[-1]
+            traces[i, live] = np.interp(grid[live], r.t, r.dist)
+        for t_in, state in list(r.entered)[1:]:
+            if len(r.t) and t_in <= r.t[-1]:
+                mark = _state_mark(str(state))
+                used.add(mark)
+                ax.plot(t_in, 100 * np.interp(t_in, r.t, r.dist), STATE_MARKS[mark][0], ms=3.5,
+                        mfc="none", color=colour)
+    running = np.sum(~np.isnan(traces), axis=0) >= max(1, len(results) // 2)
+    if np.any(running):
+        with np.errstate(all="ignore"):
+            q25, q50, q75 = np.nanpercentile(traces[:, running], [25, 50, 75], axis=0)
+        ax.fill_between(grid[running], 100 * q25, 100 * q75, color="0.3", alpha=0.18, lw=0,
+                        label="interquartile band")
+        ax.plot(grid[running], 100 * q50, color="k", lw=1.8, label="median")
+    for mark in sorted(used):
+        ax.plot([], [], STATE_MARKS[mark][0], mfc="none", color="0.3", label=STATE_MARKS[mark][1])
     ax.set_xlim(0, tmax)
     ax.set_ylim(0, None)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("|end effector − grasp point| [cm]")
     ax.set_title(title)
+    ax.legend(fontsize=6, loc="upper right")
     ax.grid(alpha=0.3)
     return _save(fig, path)
 
