@@ -157,21 +157,24 @@ def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
     from afford.viewer import LiveView
 
     sup = afford.Supervisor(KITCHEN)
-    live = LiveView(sup, scene=KITCHEN, rate=50, port=8190, robot=False)
+    live = LiveView(sup, scene=KITCHEN, rate=50, port=8190, robot=False)  # its own process
     try:
         rec = read_operator(OPERATOR)
         costs = []
-        for k in range(0, 300):
+        for k in range(len(rec.t)):
             r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
             t0 = time.perf_counter()
             live.publish(r, float(rec.t[k]), float(rec.gripper[k]))
             costs.append(time.perf_counter() - t0)
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and live.viewer.state_label.text.split()[0] != sup.state:
+            if sup.state == "ACTION(lid)" and len(costs) > 50:
+                break
+        assert live.url.startswith("http://127.0.0.1:")  # waits for the viewer process
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and live.shown_state != sup.state:
             time.sleep(0.05)
-        assert live.viewer.state_label.text.split()[0] == sup.state
+        assert live.shown_state == sup.state == "ACTION(lid)"
         assert live.drawn >= 1
-        assert float(np.median(costs)) < 1e-4  # a stored reference, no drawing
+        assert float(np.median(costs)) < 1e-4  # a copy into shared memory, no drawing
     finally:
         live.close()
 

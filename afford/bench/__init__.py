@@ -16,6 +16,7 @@ SECTIONS = {
     "runtime": "afford.bench.runtime",
     "ik": "afford.bench.ik",
     "intent": "afford.bench.intent",
+    "viewer": "afford.bench.viewer",
 }
 
 # keys INTERFACES.md promises, present (null when a section could not run) in every result

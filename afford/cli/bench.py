@@ -11,7 +11,7 @@ import click
 @click.command("bench")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object (INTERFACES.md 'Benchmark') on stdout.")
 @click.option("--quick", is_flag=True, help="Fewer repetitions and targets: a rough figure in seconds.")
-@click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent.")
+@click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent, viewer.")
 def bench_command(as_json: bool, quick: bool, only: tuple[str, ...]) -> None:
     """Measure compile time, the control tick and its stages, the IK step and solve, intention.
 

@@ -15,18 +15,23 @@ Live, for a control loop (`afford run --view`)::
         live.publish(r, t, gripper)      # non-blocking: stores the tick, never draws
     live.close()
 
-`LiveView.publish(result, t=None, gripper=0.0)` keeps a reference to the latest StepResult
-(and, in a bounded queue, those with events, so no event is missed between redraws) and
-returns in about a microsecond. The viewer's own daemon thread redraws at most `rate` times
-a second from the latest tick, reading the supervisor's object positions, held offset and
-intention probabilities (`supervisor.intent_source.probs`, when the source has them); a
-fault while drawing is dropped there and never reaches the control thread. The server
-listens on the loopback address only.
+`LiveView.publish(result, t=None, gripper=0.0)` copies the tick (its state, the three
+points, the joints, the intention) and the supervisor's object positions, held offset and
+intention probabilities (`supervisor.intent_source.probs`, when the source has them) into
+shared memory under a sequence counter, queues the tick's events (bounded, never waiting),
+and returns in a few microseconds. The viewer runs in its own process (afford.viewer.live),
+which redraws the latest tick at most `rate` times a second: its drawing never holds the
+control loop's GIL, and a fault there never reaches the control loop. `live.url` is the
+address (it waits for the viewer process to listen), `live.drawn` the frames drawn,
+`live.shown_state` the state last drawn, `live.close()` stops it. The server listens on the
+loopback address only. `afford bench --only viewer` measures the tick at 100 Hz without a
+viewer, with one, and with headless Chromium connected to it.
 """
 
 from __future__ import annotations
 
-from afford.viewer.app import LiveView, Replay, Viewer
+from afford.viewer.app import Replay, Viewer
+from afford.viewer.live import LiveView
 from afford.viewer.world import Frame, World, frame_from_step
 
 __all__ = ["Frame", "LiveView", "Replay", "Viewer", "World", "frame_from_step"]

@@ -1,16 +1,13 @@
 """The viewer: a viser server with the 3D scene and the panel, in replay or in live mode.
 
 Replay (`Replay`) shows a simulate log with a timeline slider, play/pause and speed. Live
-(`LiveView`) shows a running Supervisor: `publish` only stores the tick (no drawing, no
-locks, no allocation beyond one tuple), and the viewer's own thread draws the latest tick
-at most `rate` times a second, so the 100 Hz control loop never waits for a browser.
+mode (afford.viewer.live.LiveView) runs a Viewer in its own process.
 """
 
 from __future__ import annotations
 
 import threading
 import time
-from collections import deque
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -135,90 +132,6 @@ class Replay:
 
     def stop(self) -> None:
         self._stop.set()
-
-
-class LiveView:
-    """A running Supervisor on the viewer (the live loop's `afford run --view`).
-
-    >>> sup = afford.Supervisor("scenes/kitchen.yaml")           # doctest: +SKIP
-    >>> live = LiveView(sup, scene="scenes/kitchen.yaml")         # doctest: +SKIP
-    >>> r = sup.step(t, hand, gripper); live.publish(r, t)        # doctest: +SKIP
-    >>> live.close()                                              # doctest: +SKIP
-
-    `publish` is the only call for the control thread: it keeps the latest tick and its
-    events and returns at once; the viewer thread draws at most `rate` times a second.
-
-    Args:
-        supervisor: the running afford.Supervisor (its spec, object poses, held offset and
-            intention probabilities are read by the viewer thread).
-        scene: the scene file, for the objects' shapes (optional).
-        rate: redraws per second, at most.
-        host, port: where the viewer listens; robot: draw Baxter's meshes.
-    """
-
-    def __init__(self, supervisor: Any, scene: str | Path | None = None, rate: float = 20.0,
-                 host: str = HOST, port: int = 8080, robot: bool = True):
-        self.sup = supervisor
-        self.world = World(supervisor.spec)
-        shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
-        self.viewer = Viewer(self.world, f"live · {supervisor.spec.scene}", shapes, base,
-                             supervisor.arm, robot, host, port)
-        self.rate = float(rate)
-        self._latest: tuple[float, Any, float] | None = None
-        self._events: deque[tuple[float, Any]] = deque(maxlen=64)
-        self._stop = threading.Event()
-        self.drawn = 0  # frames drawn (for tests and the bench)
-        self._thread = threading.Thread(target=self._run, name="afford-live-view", daemon=True)
-        self._thread.start()
-
-    @property
-    def url(self) -> str:
-        return self.viewer.url
-
-    def publish(self, result: Any, t: float | None = None, gripper: float = 0.0) -> None:
-        """Hand one tick's StepResult to the viewer; never blocks, never draws."""
-        when = time.monotonic() if t is None else t
-        self._latest = (when, result, gripper)  # one reference store: atomic under the GIL
-        if result.events:
-            self._events.append((when, result))
-
-    def _frame(self, t: float, r: Any, gripper: float) -> Frame:
-        sup = self.sup
-        objects = {k: np.array(v, dtype=float) for k, v in dict(sup.objects).items()}
-        offset = np.array(sup.held_offset, dtype=float)
-        held = self.world.held(r.state)
-        if held is not None:  # the held object rides with the gripper
-            for node, obj in self.world.object_of.items():
-                if obj == self.world.object_of.get(held):
-                    objects[node] = np.asarray(r.ee) - offset
-        probs = dict(getattr(sup.intent_source, "probs", None) or {})
-        return Frame(t=t, state=r.state, ref=np.array(r.reference, dtype=float),
-                     cref=np.array(r.constrained, dtype=float), ee=np.array(r.ee, dtype=float),
-                     q=np.array(r.q, dtype=float), gripper=float(gripper), intent=r.intent,
-                     probs=probs, events=tuple(str(e) for e in r.events),
-                     why=tuple(e.reason for e in r.events), objects=objects, held_offset=offset)
-
-    def _run(self) -> None:
-        shown = None
-        while not self._stop.wait(1.0 / self.rate):
-            latest = self._latest
-            if latest is None or latest is shown:
-                continue
-            while self._events:
-                t, r = self._events.popleft()
-                self.viewer.panel.note_events(self._frame(t, r, 0.0))
-            try:
-                self.viewer.show(self._frame(*latest))
-            except Exception:  # a drawing fault must never reach the control loop
-                continue
-            shown = latest
-            self.drawn += 1
-
-    def close(self) -> None:
-        """Stop drawing and the server."""
-        self._stop.set()
-        self._thread.join(timeout=2.0)
-        self.viewer.stop()
 
 
 def scene_shapes(scene: str | Path) -> tuple[dict[str, Any], Path]:

@@ -1,0 +1,232 @@
+"""Live mode: a running Supervisor on the viewer, drawn by another process.
+
+The control loop's only call is `LiveView.publish(result, t, gripper)`: it writes the tick
+into a block of shared memory under a sequence counter (a seqlock: the counter is odd while
+a write is under way) and returns, a few microseconds, no lock, no pickling. Events, which
+are rare, go through a bounded queue so none is lost between redraws. The viewer process
+(viser, pinocchio's forward kinematics for the meshes, the panel) reads the latest tick at
+most `rate` times a second. Because it is a separate process, its drawing never holds the
+control loop's GIL: a viewer thread inside the control process would stall the tick for
+the interpreter's switch interval (5 ms) whenever it draws.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing as mp
+import os
+import queue
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from afford.viewer.world import Frame, World
+
+HOST = "127.0.0.1"
+EVENTS_QUEUED = 256  # events waiting for the viewer at most; beyond, the oldest are dropped
+
+
+class _Layout:
+    """Where each field lives in the shared block of float64 (after the sequence counter)."""
+
+    def __init__(self, world: World):
+        self.nodes = sorted(world.nominal)
+        self.states = world.states
+        n = len(self.nodes)
+        sizes = [("t", 1), ("gripper", 1), ("state", 1), ("intent", 1), ("ref", 3), ("cref", 3),
+                 ("ee", 3), ("q", 7), ("offset", 3), ("objects", 3 * n), ("probs", n)]
+        self.slices: dict[str, slice] = {}
+        at = 1  # [0] is the sequence counter
+        for name, size in sizes:
+            self.slices[name] = slice(at, at + size)
+            at += size
+        self.size = at
+
+
+class LiveView:
+    """The viewer of a running Supervisor (the live loop's `afford run --view`).
+
+    >>> live = LiveView(sup, scene="scenes/kitchen.yaml")        # doctest: +SKIP
+    >>> r = sup.step(t, hand, gripper); live.publish(r, t, gripper)   # doctest: +SKIP
+    >>> live.close()                                             # doctest: +SKIP
+
+    Args:
+        supervisor: the running afford.Supervisor; its spec, object positions, held offset
+            and intention probabilities (`intent_source.probs`, when the source has them)
+            are read by `publish`, in the control thread.
+        scene: the scene file, for the objects' shapes (optional).
+        rate: redraws per second, at most.
+        host, port: where the viewer listens (loopback; the next free port if taken).
+        robot: draw Baxter's meshes.
+    """
+
+    def __init__(self, supervisor: Any, scene: str | Path | None = None, rate: float = 20.0,
+                 host: str = HOST, port: int = 8080, robot: bool = True):
+        self.sup = supervisor
+        self.world = World(supervisor.spec)
+        self.layout = _Layout(self.world)
+        ctx = mp.get_context("spawn")  # no fork of a process that may hold threads and locks
+        self._block = ctx.Array("d", self.layout.size, lock=False)
+        self._buf = np.frombuffer(self._block, dtype=np.float64)
+        self._buf[:] = math.nan
+        self._buf[0] = 0.0
+        self._row = np.zeros(self.layout.size - 1)
+        self._events: Any = ctx.Queue(EVENTS_QUEUED)
+        self._shown = ctx.Value("i", -1, lock=False)  # state index last drawn (for tests)
+        self._drawn = ctx.Value("l", 0, lock=False)
+        self._clients = ctx.Value("i", 0, lock=False)  # browsers connected
+        self._url: Any = ctx.Queue(1)
+        self._stop = ctx.Event()
+        self._node_index = {n: i for i, n in enumerate(self.layout.nodes)}
+        self._state_index = {s: i for i, s in enumerate(self.layout.states)}
+        self._proc = ctx.Process(
+            target=_serve, name="afford-live-view", daemon=True,
+            args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
+                  host, port, robot, self._block, self._events, self._shown, self._drawn,
+                  self._clients, self._url, self._stop))
+        self._proc.start()
+        self._address: str | None = None
+
+    @property
+    def url(self) -> str:
+        """The viewer's address (waits for the viewer process to listen, at most 120 s)."""
+        if self._address is None:
+            try:
+                self._address = self._url.get(timeout=120)
+            except queue.Empty:
+                raise RuntimeError("the viewer process did not start") from None
+        return self._address
+
+    @property
+    def drawn(self) -> int:
+        """Frames the viewer has drawn."""
+        return int(self._drawn.value)
+
+    @property
+    def clients(self) -> int:
+        """Browsers connected to the viewer."""
+        return int(self._clients.value)
+
+    @property
+    def shown_state(self) -> str | None:
+        """The supervisor state in the last frame drawn."""
+        k = int(self._shown.value)
+        return self.layout.states[k] if 0 <= k < len(self.layout.states) else None
+
+    def publish(self, result: Any, t: float | None = None, gripper: float = 0.0) -> None:
+        """Hand one tick's StepResult to the viewer; never blocks, never draws."""
+        sup, L, row = self.sup, self.layout, self._row
+        when = time.monotonic() if t is None else float(t)
+        s = L.slices
+        row[0], row[1] = when, gripper
+        row[2] = self._state_index.get(result.state, -1)
+        row[3] = self._node_index.get(result.intent, -1) if result.intent else -1
+        row[s["ref"].start - 1:s["ref"].stop - 1] = result.reference
+        row[s["cref"].start - 1:s["cref"].stop - 1] = result.constrained
+        row[s["ee"].start - 1:s["ee"].stop - 1] = result.ee
+        row[s["q"].start - 1:s["q"].stop - 1] = result.q
+        row[s["offset"].start - 1:s["offset"].stop - 1] = sup.held_offset
+        o = s["objects"].start - 1
+        objects = sup.objects
+        for i, node in enumerate(L.nodes):
+            p = objects.get(node)
+            if p is not None:
+                row[o + 3 * i:o + 3 * i + 3] = p
+        probs = getattr(sup.intent_source, "probs", None)
+        p0 = s["probs"].start - 1
+        for i, node in enumerate(L.nodes):
+            row[p0 + i] = probs.get(node, math.nan) if probs else math.nan
+        buf = self._buf
+        buf[0] += 1.0  # odd: a write is under way
+        buf[1:] = row
+        buf[0] += 1.0  # even: the tick is whole
+        if result.events:
+            for e in result.events:
+                try:
+                    self._events.put_nowait((when, str(e), e.reason))
+                except queue.Full:
+                    pass  # the viewer is far behind: the panel misses an event, the loop does not wait
+
+    def close(self) -> None:
+        """Stop the viewer process."""
+        self._stop.set()
+        self._proc.join(timeout=10)
+        if self._proc.is_alive():
+            self._proc.terminate()
+            self._proc.join(timeout=5)
+
+
+def _read(buf: np.ndarray) -> np.ndarray | None:
+    """A consistent copy of the block, or None while a write is under way or before the first."""
+    for _ in range(100):
+        seq = buf[0]
+        if seq % 2 == 0:
+            copy = buf.copy()
+            if buf[0] == seq and seq > 0:
+                return copy
+            if seq == 0:
+                return None
+        time.sleep(0.0005)
+    return None
+
+
+def _frame(world: World, L: _Layout, a: np.ndarray) -> Frame:
+    s = L.slices
+    state = L.states[int(a[s["state"]][0])] if a[s["state"]][0] >= 0 else world.spec.initial
+    k = int(a[s["intent"]][0])
+    objects = {n: a[s["objects"]][3 * i:3 * i + 3].copy() for i, n in enumerate(L.nodes)}
+    offset = a[s["offset"]].copy()
+    held = world.held(state)
+    if held is not None:  # the held object rides with the gripper
+        for node, obj in world.object_of.items():
+            if obj == world.object_of.get(held):
+                objects[node] = a[s["ee"]] - offset
+    probs = {n: float(p) for n, p in zip(L.nodes, a[s["probs"]]) if math.isfinite(p)}
+    return Frame(t=float(a[s["t"]][0]), state=state, ref=a[s["ref"]].copy(),
+                 cref=a[s["cref"]].copy(), ee=a[s["ee"]].copy(), q=a[s["q"]].copy(),
+                 gripper=float(a[s["gripper"]][0]), intent=L.nodes[k] if k >= 0 else None,
+                 probs=probs, objects=objects, held_offset=offset)
+
+
+def _serve(spec, arm, scene, rate, host, port, robot, block, events, shown, drawn, clients, url,
+           stop):
+    """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
+    import sys
+
+    from afford.viewer.app import Viewer, scene_shapes
+
+    sys.stdout = sys.stderr  # the server's banner: the parent's stdout may be a JSON report
+    try:
+        os.nice(10)  # below the control loop: on a busy machine the tick gets the CPU first
+    except OSError:
+        pass
+
+    world = World(spec)
+    L = _Layout(world)
+    shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
+    viewer = Viewer(world, f"live · {spec.scene}", shapes, base, arm, robot, host, port)
+    url.put(viewer.url)
+    buf = np.frombuffer(block, dtype=np.float64)
+    last_seq = None
+    try:
+        while not stop.wait(1.0 / rate):
+            clients.value = len(viewer.server.get_clients())
+            while True:
+                try:
+                    t, e, why = events.get_nowait()
+                except queue.Empty:
+                    break
+                viewer.panel.note_events(Frame(t, "", *(np.zeros(3),) * 3, np.zeros(7),
+                                               events=(e,), why=(why,)))
+            a = _read(buf)
+            if a is None or a[0] == last_seq:
+                continue
+            last_seq = a[0]
+            f = _frame(world, L, a)
+            viewer.show(f)
+            shown.value = L.states.index(f.state)
+            drawn.value += 1
+    finally:
+        viewer.stop()
