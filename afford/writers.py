@@ -14,7 +14,16 @@ import re
 
 import yaml
 
-from afford.model import DEFAULT_AXIS, DEFAULT_DEPTH, DEFAULT_POINT, DEFAULT_RADIUS, Pose, Scene, SceneObject, Slot
+from afford.model import (
+    DEFAULT_AXIS,
+    DEFAULT_DEPTH,
+    DEFAULT_POINT,
+    DEFAULT_RADIUS,
+    Pose,
+    Scene,
+    SceneObject,
+    Slot,
+)
 
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}\Z")
 _INDENT = "  "

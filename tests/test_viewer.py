@@ -330,7 +330,7 @@ def test_plot_writes_a_picture_and_refuses_a_bad_log(kitchen_log, tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("t,state\n0,FREE_MOTION\n")
     run = subprocess.run([sys.executable, "-m", "afford", "plot", str(bad), "-o", str(out)],
-                         capture_output=True, text=True)
+                         capture_output=True, text=True, check=False)
     assert run.returncode == 2 and f"{bad}:1:1: missing column(s)" in run.stderr
     assert "Traceback" not in run.stderr
 
@@ -338,9 +338,9 @@ def test_plot_writes_a_picture_and_refuses_a_bad_log(kitchen_log, tmp_path):
 def test_view_refuses_a_log_of_another_scene_and_export_without_log(kitchen_log, tmp_path):
     run = subprocess.run([sys.executable, "-m", "afford", "view", "scenes/locks.yaml", "--log",
                           str(kitchen_log), "--no-robot", "--port", "8195"],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=120, check=False)
     assert run.returncode == 2 and "not in scenes/locks.yaml" in run.stderr
     run = subprocess.run([sys.executable, "-m", "afford", "view", KITCHEN, "--export",
                           str(tmp_path / "x.html"), "--no-robot", "--port", "8196"],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=120, check=False)
     assert run.returncode == 2 and "--log" in run.stderr and "Traceback" not in run.stderr

@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from chromium_cdp import Browser  # noqa: E402
+from chromium_cdp import Browser
 
 ROOT = Path(__file__).resolve().parent.parent
 KITCHEN = str(ROOT / "scenes/kitchen.yaml")

@@ -72,7 +72,7 @@ def run(quick: bool = False) -> dict:
     result: dict = {"viewer_tick_us": {"none": _pct(_paced(sup, stream, n))}}
     live = LiveView(sup, scene=SCENE, port=PORT)
     try:
-        live.url  # the viewer process has started and loaded the meshes: it only draws now
+        _ = live.url  # the viewer process has started and loaded the meshes: it only draws now
         result["viewer_tick_us"]["viewer, no browser"] = _pct(_paced(sup, stream, n, live))
         browser = _chromium(live.url)
         if browser is None:

@@ -40,6 +40,8 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
     """
     import time
 
+    import numpy as np
+
     from afford.runtime.load import load_spec
     from afford.viewer.app import Replay, Viewer, scene_shapes
     from afford.viewer.log_track import read_log
@@ -64,7 +66,7 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
 
             q = Q_NEUTRAL_LEFT * (1.0 if world.spec.arm == "left" else MIRROR)
             p = {n: v[:3, 3] for n, v in world.nominal.items()}
-            zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else [0, 0, 0]
+            zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else np.zeros(3)
             viewer.show(Frame(0.0, world.spec.initial, zero, zero, zero, q, objects=p))
         frames = world.frames(track) if track is not None else []
         if export is not None:
@@ -77,7 +79,7 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
             replay = Replay(viewer, frames)
             if start is not None:
                 replay.seek(start)
-            replay.play.value = play
+            replay.play.value = play  # type: ignore[misc]  # viser's handles take values
             replay.start()
         click.echo(f"viewer at {viewer.url} (Ctrl-C stops it)", err=False)
         while True:

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from afford.errors import AffordError, DataError
 
@@ -61,7 +61,7 @@ class LogWriter:
     def close(self) -> None:
         self._f.close()
 
-    def __enter__(self) -> "LogWriter":
+    def __enter__(self) -> LogWriter:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -51,7 +52,7 @@ class Viewer:
     def url(self) -> str:
         return f"http://{self.server.get_host()}:{self.server.get_port()}/"
 
-    def show(self, frame: Frame, trails: Mapping[str, np.ndarray] | None = None) -> None:
+    def show(self, frame: Frame, trails: Mapping[str, Any] | None = None) -> None:
         """Draw one frame (trails: name -> points, to replace the running trails)."""
         with self._lock:
             if trails is not None:
@@ -116,7 +117,7 @@ class Replay:
                 t = float(self.slider.value) + (now - last) * float(self.speed.value)
                 if t >= self.t[-1]:
                     t = float(self.t[-1])
-                    self.play.value = False
+                    self.play.value = False  # type: ignore[misc]  # viser's handles take values
                 self.seek(t)
             last = now
 
@@ -125,7 +126,7 @@ class Replay:
         t = min(max(float(t), float(self.t[0])), float(self.t[-1]))
         self._setting = True
         try:
-            self.slider.value = round(t, 2)
+            self.slider.value = round(t, 2)  # type: ignore[misc]
         finally:
             self._setting = False
         self.goto(t)

@@ -17,6 +17,7 @@ import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -129,7 +130,8 @@ def _origin(vis: ET.Element) -> np.ndarray:
     m = np.eye(4)
     if o is not None:
         m[:3, 3] = [float(x) for x in o.get("xyz", "0 0 0").split()]
-        m[:3, :3] = rpy_matrix(tuple(float(x) for x in o.get("rpy", "0 0 0").split()))
+        r, p, y = (float(x) for x in o.get("rpy", "0 0 0").split())
+        m[:3, :3] = rpy_matrix((r, p, y))
     return m
 
 
@@ -173,8 +175,8 @@ def _load(path: str):
         except (OSError, ValueError, KeyError):
             pass  # a damaged cache entry: read the mesh again
     try:
-        mesh = trimesh.load(path, force="mesh", process=False)
-    except Exception as e:  # trimesh raises many kinds; a missing DAE reader is the usual one
+        mesh: Any = trimesh.load(path, force="mesh", process=False)
+    except Exception as e:  # noqa: BLE001 (trimesh raises many kinds; a missing DAE reader is usual)
         raise IKError(f"cannot load the mesh {path} ({type(e).__name__}: {e}); "
                       "`.DAE` meshes need pycollada") from None
     if cached is not None:

@@ -8,13 +8,19 @@ the scene's identifiers, which the validator restricts to `[A-Za-z][A-Za-z0-9_]*
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
 from afford.constraints import Funnel, Region
-from afford.viewer.fixture_mesh import funnel_outline, funnel_surface, region_box, rotation_wxyz
+from afford.viewer.fixture_mesh import (
+    funnel_outline,
+    funnel_surface,
+    region_box,
+    rotation_wxyz,
+)
 from afford.viewer.world import Frame, World
 
 ACTIVE = (255, 140, 0)  # the fixture that is on
@@ -65,7 +71,7 @@ class SceneView:
         self._placed: dict[str, Any] = {}
         self._points = {name: sc.add_icosphere(f"/points/{name}", radius=POINT_R, color=color)
                         for name, color in (("ref", REF), ("cref", CREF), ("ee", EE))}
-        self._trails = {name: deque(maxlen=TRAIL) for name in self._points}
+        self._trails: dict[str, deque[np.ndarray]] = {name: deque(maxlen=TRAIL) for name in self._points}
         self._trail_nodes: dict[str, Any] = {}
 
     # -- building --------------------------------------------------------------------------

@@ -106,4 +106,4 @@ def _with_title(svg: bytes, title: str) -> bytes:
     end = svg.find(b">", svg.find(b"<svg"))
     if end < 0:
         return svg
-    return svg[: end + 1] + f"\n <title>{escape(title)}</title>".encode("utf-8") + svg[end + 1:]
+    return svg[: end + 1] + f"\n <title>{escape(title)}</title>".encode() + svg[end + 1:]
