@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from afford.viewer.panel import Panel
+from afford.viewer.panel import EVENTS_SHOWN, Panel
 from afford.viewer.scene_view import TRAIL, SceneView
 from afford.viewer.world import Frame, World
 
@@ -78,6 +78,7 @@ class Replay:
     def __init__(self, viewer: Viewer, frames: list[Frame], fps: float = 30.0):
         self.viewer, self.frames, self.fps = viewer, frames, fps
         self.t = np.array([f.t for f in frames])
+        self._with_events = np.array([k for k, f in enumerate(frames) if f.events], dtype=int)
         self.k = 0
         gui = viewer.server.gui
         with gui.add_folder("replay"):
@@ -103,9 +104,9 @@ class Replay:
                   "ee": [f.ee for f in self.frames[a:k + 1]]}
         panel = self.viewer.panel
         panel.clear_events()
-        for f in self.frames[: k + 1]:
-            if f.events:
-                panel.note_events(f)
+        upto = int(np.searchsorted(self._with_events, k, side="right"))
+        for j in self._with_events[max(0, upto - EVENTS_SHOWN):upto]:  # the last few only
+            panel.note_events(self.frames[int(j)])
         self.k = k
         self.viewer.show(self.frames[k], trails)
 
