@@ -20,11 +20,11 @@ objects:
 
 GOOD = {
     "{kind: cylinder, radius: 9, height: 12, offset: [0, 0, 6]}":
-        dict(kind="cylinder", radius=0.09, height=0.12, offset=(0.0, 0.0, 0.06)),
-    "{kind: box, size: [10, 20, 30]}": dict(kind="box", size=(0.1, 0.2, 0.3)),
-    "{kind: sphere, radius: 5}": dict(kind="sphere", radius=0.05),
-    "{kind: mesh, file: meshes/pot.stl, scale: 0.001}": dict(kind="mesh", file="meshes/pot.stl",
-                                                             scale=0.001),
+        {"kind": "cylinder", "radius": 0.09, "height": 0.12, "offset": (0.0, 0.0, 0.06)},
+    "{kind: box, size: [10, 20, 30]}": {"kind": "box", "size": (0.1, 0.2, 0.3)},
+    "{kind: sphere, radius: 5}": {"kind": "sphere", "radius": 0.05},
+    "{kind: mesh, file: meshes/pot.stl, scale: 0.001}": {"kind": "mesh", "file": "meshes/pot.stl",
+                                                             "scale": 0.001},
 }
 
 
