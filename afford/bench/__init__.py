@@ -17,6 +17,7 @@ SECTIONS = {
     "ik": "afford.bench.ik_timing",
     "intent": "afford.bench.intent_timing",
     "live": "afford.bench.live_timing",
+    "viewer": "afford.bench.viewer_timing",
 }
 
 # keys INTERFACES.md promises, present (null when a section could not run) in every result

@@ -18,9 +18,12 @@ import click
                    "FILE.viser (viser's recording) and exit.")
 @click.option("--fps", type=click.FloatRange(1, 60), default=20.0, show_default=True,
               help="With --export: frames per second recorded.")
+@click.option("--time", "start", type=float, default=None, metavar="T",
+              help="Open the replay at time T [s] (default its start).")
+@click.option("--play", is_flag=True, help="Start playing at once.")
 @click.option("--no-robot", "no_robot", is_flag=True, help="Do not draw Baxter's meshes.")
 def view_command(scene: Path, log: Path | None, port: int, export: Path | None, fps: float,
-                 no_robot: bool) -> None:
+                 start: float | None, play: bool, no_robot: bool) -> None:
     """Show SCENE in the browser: Baxter, the objects, every fixture, and with --log a replay.
 
     Open the printed address in a browser. The panel shows the supervisor's state machine
@@ -36,6 +39,8 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
       afford view scenes/kitchen.yaml --log log.csv --export kitchen.html
     """
     import time
+
+    import numpy as np
 
     from afford.runtime.load import load_spec
     from afford.viewer.app import Replay, Viewer, scene_shapes
@@ -61,7 +66,7 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
 
             q = Q_NEUTRAL_LEFT * (1.0 if world.spec.arm == "left" else MIRROR)
             p = {n: v[:3, 3] for n, v in world.nominal.items()}
-            zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else [0, 0, 0]
+            zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else np.zeros(3)
             viewer.show(Frame(0.0, world.spec.initial, zero, zero, zero, q, objects=p))
         frames = world.frames(track) if track is not None else []
         if export is not None:
@@ -71,7 +76,11 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
             click.echo(f"wrote {export} ({n / 1e6:.1f} MB, {len(frames)} ticks at {fps:g} fps)")
             return
         if frames:
-            Replay(viewer, frames).start()
+            replay = Replay(viewer, frames)
+            if start is not None:
+                replay.seek(start)
+            replay.play.value = play  # type: ignore[misc]  # viser's handles take values
+            replay.start()
         click.echo(f"viewer at {viewer.url} (Ctrl-C stops it)", err=False)
         while True:
             time.sleep(3600)

@@ -18,8 +18,8 @@ from __future__ import annotations
 import csv
 import math
 import os
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from afford.errors import AffordError, DataError
 
@@ -87,7 +87,7 @@ class LogWriter:
         if not self._f.closed:
             self.commit()
 
-    def __enter__(self) -> "LogWriter":
+    def __enter__(self) -> LogWriter:
         return self
 
     def __exit__(self, exc_type, *exc) -> None:

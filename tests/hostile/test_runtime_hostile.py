@@ -132,7 +132,7 @@ def test_one_wild_sample_does_not_disable_intention(kitchen, bad_t, bad_hand) ->
 
 
 def test_a_hand_at_1e155_with_the_classifier_holds(kitchen) -> None:
-    from afford.intent.source import ClassifierIntent
+    from afford.intent.classifier_source import ClassifierIntent
 
     sup = Supervisor(kitchen, ik=PointIK(), intent=ClassifierIntent())
     sup.step(0.0, [0.6, 0.1, 0.2], 0)
