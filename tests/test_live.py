@@ -170,7 +170,7 @@ def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path):
     rows = read_log(tmp_path / "log.csv")
     assert list(rows[0]) == list(COLUMNS) + list(LOOP_COLUMNS)
     f = res.figures  # a busy machine may skip a period: the schedule stays on its grid
-    assert res.ended == "time limit" and len(rows) == f.ticks and f.ticks + f.skipped == 90
+    assert res.ended == "time limit" and len(rows) == f.ticks and f.ticks + f.skipped >= 90  # (an overrun at the end may pass 0.9 s)
     stale = [r for r in rows if r["stale"] == "1"]
     assert stale and all(r["hold"] == "1" for r in stale) and float(stale[0]["t"]) > 0.35
     q = np.array([[float(r[f"q{i}"]) for i in range(7)] for r in stale])
@@ -195,7 +195,7 @@ def test_dry_run_sends_nothing(sup):
     sup.reset()
     robot = SimRobot(sup.q)
     res = run_live(sup, ScriptedInput(sup.ee, 5.0), robot, seconds=0.3, dry_run=True)
-    assert robot.sent == 0 and res.figures.sent == 0 and res.figures.ticks + res.figures.skipped == 30
+    assert robot.sent == 0 and res.figures.sent == 0 and res.figures.ticks + res.figures.skipped >= 30
 
 
 def test_replay_input_plays_the_recording_in_real_time(tmp_path):
@@ -314,3 +314,57 @@ def test_a_killed_session_loses_at_most_the_last_second_of_its_log(tmp_path):
     last_wall = float(rows[-1]["wall"])
     assert time.time() - last_wall < 1.0 + 0.5 + 0.5  # flushed every second (+ the kill's delay)
     assert len(rows) >= 150
+
+
+# -- the robot's messages and the 3D mouse, without their hardware ---------------------------
+
+def test_joint_states_from_the_robot_are_checked_before_use():
+    from afford.live.rosbridge_robot import _arm_positions
+
+    names = tuple(f"left_{j}" for j in ("s0", "s1", "e0", "e1", "w0", "w1", "w2"))
+    cache = {}
+    msg = {"name": ["head_pan", *reversed(names)], "position": [9.0, *range(7)]}
+    assert list(_arm_positions(msg, names, cache)) == [6, 5, 4, 3, 2, 1, 0]  # by name, not by place
+    for bad in ({"name": list(names), "position": [0.0] * 6},  # lengths differ
+                {"name": list(names), "position": [0.0] * 6 + [float("nan")]},
+                {"name": list(names), "position": [0.0] * 6 + [True]},
+                {"name": list(names[:6]), "position": [0.0] * 6},  # the arm's w2 missing
+                {"name": [f"j{i}" for i in range(100)], "position": [0.0] * 100},
+                [1, 2], None):
+        assert _arm_positions(bad, names, cache) is None
+
+
+class FakeMouse:
+    def __init__(self):
+        self.x = self.y = self.z = 0.0
+        self.buttons = [0, 0]
+
+    def read(self):
+        return self
+
+    def close(self):
+        pass
+
+
+def test_the_3d_mouse_integrates_deflection_within_reach_and_toggles_the_gripper():
+    from afford.live.spacemouse_input import REACH, SPEED, SpaceMouseInput
+
+    dev = FakeMouse()
+    m = SpaceMouseInput(start=np.array([0.6, 0.2, 0.1]), open_device=lambda: dev)
+    m.close()  # drive it by hand below, not from its thread
+    dev.x, dev.z = 1.0, 0.02  # z inside the dead band
+    m.advance(dev, 0.08, 1.0)
+    s = m.poll(1.0)
+    assert np.allclose(s.x, [0.6 + SPEED * 0.08, 0.2, 0.1]) and s.gripper == 0.0
+    m.advance(dev, 5.0, 1.5)  # a stalled read moves it by 0.1 s at most, not by the stall
+    assert m.poll(0).x[0] == pytest.approx(0.6 + SPEED * 0.18)
+    for k in range(100):
+        m.advance(dev, 0.1, 2.0 + k)
+    assert m.poll(0).x[0] == pytest.approx(0.6 + REACH)  # kept within reach of the start
+    dev.buttons = [1, 0]
+    m.advance(dev, 0.01, 200.0)
+    m.advance(dev, 0.01, 201.0)  # held down: one toggle only
+    assert m.poll(0).gripper == 1.0
+    dev.x = float("nan")
+    m.advance(dev, 0.01, 202.0)
+    assert m.bad == 1 and np.isfinite(m.poll(0).x).all()

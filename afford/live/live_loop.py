@@ -119,7 +119,12 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
     """
     dt = sup.dt
     stats, notices = LoopStats(), []
-    say = (lambda m: (notices.append(m), report(m))) if report else notices.append
+
+    def say(m: str) -> None:
+        notices.append(m)
+        if report is not None:
+            report(m)
+
     writer = SessionLog(log) if log is not None else None
     lower, upper, vmax = sup.ik.lower - 1e-9, sup.ik.upper + 1e-9, sup.ik.vmax
     violations, stale_since, bad_seen = 0, None, source.bad
@@ -157,6 +162,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                         say(f"{t:7.2f} s  input stale: " + ("no sample yet" if s is None else
                             f"no sample for {1e3 * age:.0f} ms") + ": holding the arm")
                 else:
+                    assert s is not None  # a fresh sample exists (its age is finite)
                     gripper = s.gripper
                     r = sup.step(t, s.x, gripper)
                     if stale_since is not None:

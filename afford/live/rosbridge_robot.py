@@ -76,7 +76,7 @@ class RosbridgeRobot:
 
     def __init__(self, host: str, port: int, arm: str, *, send: bool = True, speed_ratio: float = 0.3,
                  command_timeout: float = 0.2, connect_timeout: float = 5.0, state_wait: float = STATE_WAIT):
-        import roslibpy
+        import roslibpy  # type: ignore[import-untyped]
 
         self._roslibpy = roslibpy
         self.description = f"rosbridge://{host}:{port}"

@@ -30,7 +30,7 @@ DEADBAND = 0.05  # of full deflection: a resting puck does not drift
 
 def _open_device() -> Any:
     try:
-        import pyspacemouse
+        import pyspacemouse  # type: ignore[import-untyped]
     except ImportError:
         raise InputError("--input spacemouse needs pyspacemouse: pip install 'afford[spacemouse]'") from None
     try:

@@ -51,15 +51,17 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
     ref = scene.add_icosphere("/arm/reference", radius=0.01, color=(240, 140, 30), position=start)
     text = server.gui.add_markdown("")
     grip = {"closed": 0.0}
-    gizmo = button = None
+    gizmo: Any = None
+    button: Any = None
+
+    def toggle(_event: Any = None) -> None:
+        grip["closed"] = 1.0 - grip["closed"]
+        button.label = "Open the gripper" if grip["closed"] else "Close the gripper"
+
     if hand:
         gizmo = scene.add_transform_controls("/operator/hand", scale=0.15, disable_rotations=True, position=start)
         button = server.gui.add_button("Close the gripper")
-
-        @button.on_click
-        def _(_event: Any) -> None:
-            grip["closed"] = 1.0 - grip["closed"]
-            button.label = "Open the gripper" if grip["closed"] else "Close the gripper"
+        button.on_click(toggle)
 
     seen = -1.0
     while True:
@@ -70,7 +72,7 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
             if msg[0] == "hand" and gizmo is not None:  # the server side of a drag (tests, scripts)
                 gizmo.position = msg[1]
             elif msg[0] == "click" and button is not None:
-                _(None)
+                toggle()
             conn.send("done")
         s = shared[H_SEQ]
         shared[H_SEQ] = s + 1  # odd: writing
