@@ -209,6 +209,7 @@ def test_replay_input_plays_the_recording_in_real_time(tmp_path):
     assert inp.poll(10.21).gripper == 1.0 and inp.finished
 
 
+@pytest.mark.slow  # a subprocess that starts afford (a few seconds on a busy machine)
 def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
     log = tmp_path / "live.csv"
     res = subprocess.run([EXE, "run", KITCHEN, "--input", f"replay:{OPERATOR}", "--robot", "sim",
@@ -223,6 +224,7 @@ def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
     assert np.isfinite(q).all() and max(float(r["qd_frac"]) for r in rows) <= 1.0 + 1e-6
 
 
+@pytest.mark.slow  # each case starts afford in a subprocess
 @pytest.mark.parametrize("args, why", [
     (["--input", "tcp://x"], "unknown input"),
     (["--input", "udp://127.0.0.1"], "expected udp://HOST:PORT"),
@@ -237,6 +239,7 @@ def test_bad_inputs_and_robots_exit_2_with_what_would_be_right(args, why, tmp_pa
     assert res.returncode == 2 and why in res.stderr and "Traceback" not in res.stderr
 
 
+@pytest.mark.slow  # a subprocess that starts afford (a few seconds on a busy machine)
 def test_an_unreachable_rosbridge_exits_2(tmp_path):
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
@@ -269,6 +272,7 @@ def wait_for_log(path, rows, timeout=60.0):
     raise AssertionError(f"{path} never had {rows} rows")
 
 
+@pytest.mark.slow  # a subprocess that starts afford (a few seconds on a busy machine)
 def test_udp_hand_stream_from_another_process_drives_the_arm(tmp_path):
     port = free_udp_port()
     run = start_run(tmp_path, "--input", f"udp://127.0.0.1:{port}", "--robot", "sim", "--seconds", "6")
@@ -293,6 +297,7 @@ def test_udp_hand_stream_from_another_process_drives_the_arm(tmp_path):
     assert tail and {r["hold"] for r in tail} == {"1"}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig, ended", [(signal.SIGTERM, "SIGTERM"), (signal.SIGINT, "SIGINT")])
 def test_sigterm_and_ctrl_c_end_the_session_cleanly(tmp_path, sig, ended):
     run = start_run(tmp_path, "--input", f"udp://127.0.0.1:{free_udp_port()}", "--robot", "sim")
@@ -304,6 +309,7 @@ def test_sigterm_and_ctrl_c_end_the_session_cleanly(tmp_path, sig, ended):
     assert len(read_log(tmp_path / "live.csv")) >= 50
 
 
+@pytest.mark.slow  # a subprocess that starts afford (a few seconds on a busy machine)
 def test_a_killed_session_loses_at_most_the_last_second_of_its_log(tmp_path):
     run = start_run(tmp_path, "--input", f"replay:{OPERATOR}", "--robot", "sim")
     wait_for_log(tmp_path / "live.csv", 1)

@@ -9,7 +9,8 @@
 
 Figures: deadline misses per 10 000 ticks, tick p50/p99/max (wake -> command sent), and
 the loop's own work per tick (tick minus the supervisor's step) as a share of the offline
-tick. Targets: no deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
+tick, both as it runs (after each 10 ms sleep, caches cold) and back to back (the code's
+own cost). Targets: no deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
 """
 
 from __future__ import annotations
@@ -72,6 +73,22 @@ def _offline(quick: bool) -> dict:
             ts.append(time.perf_counter_ns() - t0)
     a = np.asarray(ts) / 1e3
     return {"p50": round(float(np.percentile(a, 50)), 1), "p99": round(float(np.percentile(a, 99)), 1)}
+
+
+def _own_back_to_back(n: int = 2000) -> float:
+    """p50 [µs] of the loop's own per-tick work (input poll, robot state, send) with warm caches."""
+    src, robot = LoopedReplay(), SimRobot(np.zeros(7))
+    q = np.zeros(7)
+    ts = []
+    for _ in range(n):
+        t0 = time.perf_counter_ns()
+        now = time.monotonic()
+        robot.read_state()
+        src.poll(now)
+        robot.send(q, 0.0)
+        time.perf_counter_ns()
+        ts.append(time.perf_counter_ns() - t0)
+    return round(float(np.percentile(np.asarray(ts) / 1e3, 50)), 1)
 
 
 def _figures(res: Any) -> dict:
@@ -181,6 +198,7 @@ def _rosbridge(seconds: float) -> dict:
 def run(quick: bool = False) -> dict:
     """The offline tick, then the live loop for 3 s (quick) or 30 s with sim, rosbridge, viewer."""
     offline = _offline(quick)
+    own_hot = _own_back_to_back()
     got = make_realtime()
     try:
         sim = _sim(3.0 if quick else 30.0)
@@ -199,7 +217,8 @@ def run(quick: bool = False) -> dict:
     if "own_p50_us" in sim and offline["p50"]:
         share = round(100.0 * sim["own_p50_us"] / offline["p50"], 1)
     return {"live": {"offline_tick_us": offline, "scheduling": got, "sim": sim, "rosbridge": ros,
-                     "viewer": view, "own_share_pct": share}}
+                     "viewer": view, "own_share_pct": share, "own_back_to_back_us": own_hot,
+                     "own_back_to_back_share_pct": round(100.0 * own_hot / offline["p50"], 1)}}
 
 
 def table(result: dict) -> list[tuple[str, str]]:
@@ -221,4 +240,6 @@ def table(result: dict) -> list[tuple[str, str]]:
                      + (f"; {f['ended']}" if "ended" in f else "")))
     if live["own_share_pct"] is not None:
         rows.append(("live: loop's own work / offline tick (sim, p50)", f"{live['own_share_pct']:.0f} % (target <= 20 %)"))
+    rows.append(("live: the same work back to back (warm caches)",
+                 f"{live['own_back_to_back_us']:.1f} µs, {live['own_back_to_back_share_pct']:.0f} % of the offline tick"))
     return rows
