@@ -374,3 +374,10 @@ def test_the_3d_mouse_integrates_deflection_within_reach_and_toggles_the_gripper
     dev.x = float("nan")
     m.advance(dev, 0.01, 202.0)
     assert m.bad == 1 and np.isfinite(m.poll(0).x).all()
+
+
+def test_a_skeleton_replay_gives_the_operator_hand():
+    sk, op = open_input(f"replay:{SKELETON}"), open_input(f"replay:{OPERATOR}")
+    for now in (0.0, 1.0, 2.5, 7.0):
+        a, b = sk.poll(100.0 + now), op.poll(100.0 + now)
+        assert np.abs(a.x - b.x).max() < 1e-4 and a.gripper == b.gripper

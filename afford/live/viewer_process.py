@@ -10,8 +10,10 @@ Each side's fields are guarded by a sequence number (odd while writing), so no r
 
 from __future__ import annotations
 
+import logging
 import multiprocessing as mp
 import os
+import sys
 import time
 from typing import Any
 
@@ -34,6 +36,9 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
             os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
         except OSError:
             pass
+    # the parent's terminal is the loop's: no banner, no handshake tracebacks of probing browsers
+    sys.stdout = open(os.devnull, "w")  # noqa: SIM115 -- for the child's whole life
+    logging.getLogger("websockets").setLevel(logging.CRITICAL)
     try:
         import viser
 
