@@ -10,6 +10,7 @@ tick time p50/p99/max, input age, command age) are reported every second and at 
 
 from __future__ import annotations
 
+import gc
 import math
 import signal
 import threading
@@ -131,6 +132,11 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
     gripper, ended = 0.0, ""
     q_prev = sup.q.copy()
     t_status = time.monotonic() + status_every
+    # Everything built so far (the IK, the machine, imported libraries: ~10^6 objects) moves to
+    # the collector's permanent generation, so that a full collection inside a tick only walks
+    # what the session itself makes, not the whole process.
+    gc.collect()
+    gc.freeze()
     clock = DeadlineClock(dt)
     try:
         with _Stop() as stop:
@@ -206,6 +212,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                     status(f"{t:7.1f} s  {sup.state}: ticks {len(stats.tick_ns)}, deadline misses "
                            f"{stats.misses + clock.skipped}; last {status_every:g} s: {f.times()}")
     finally:
+        gc.unfreeze()
         if writer is not None:
             writer.close()
         robot.close()
