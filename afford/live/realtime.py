@@ -43,11 +43,3 @@ def make_ordinary() -> None:
         except (OSError, PermissionError):
             pass
 
-
-def demote_thread(native_id: int | None = None) -> None:
-    """Ordinary scheduling for one thread (default: the caller): a viewer's work must wait for the loop."""
-    if hasattr(os, "sched_setscheduler") and hasattr(os, "SCHED_OTHER"):
-        try:
-            os.sched_setscheduler(native_id or 0, os.SCHED_OTHER, os.sched_param(0))
-        except (OSError, PermissionError):
-            pass
