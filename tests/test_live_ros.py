@@ -156,8 +156,9 @@ def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, ro
     assert np.abs(qc[-1] - ql[-1]).max() < 2e-6  # the last one: hold where it was
     # at the loop rate: 100 Hz over the session, no long silence
     wall = np.array([float(c["wall"]) for c in cmds])
-    rate = (len(wall) - 1) / (wall[-1] - wall[0])
-    assert 95 <= rate <= 102 and np.median(np.diff(wall)) == pytest.approx(0.01, abs=0.002)
+    span = float(log[-1]["wall"]) - float(log[0]["wall"])  # the loop's own schedule
+    rate = (len(cmds) - 2) / span  # (less the first interval and the hold sent on close)
+    assert 95 <= rate <= 101 and np.median(np.diff(wall)) == pytest.approx(0.01, abs=0.002)
     assert np.diff(wall).max() < 0.1
     # within the limits of position and speed
     ik = ArmIK("left")

@@ -17,6 +17,7 @@ values or more than MAX_JOINTS entries is ignored (and counted).
 from __future__ import annotations
 
 import json
+import logging
 import math
 import threading
 import time
@@ -33,6 +34,25 @@ JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 MAX_JOINTS = 64  # Baxter publishes 17 (head, torso, both arms and grippers)
 GRIPPER_ID = 65538  # Baxter's electric gripper; replaced by the id its state reports
 STATE_WAIT = 5.0  # [s] for the first joint state
+
+
+class _KeepLast(logging.Handler):
+    """Twisted's and roslibpy's errors (a dropped socket, a failed send) become one line the
+    robot keeps, instead of tracebacks on the operator's terminal."""
+
+    def __init__(self, robot: RosbridgeRobot):
+        super().__init__(logging.ERROR)
+        self.robot = robot
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.robot.link_error = record.getMessage().strip().splitlines()[0][:200] if record.msg else ""
+
+
+def _quiet(robot: RosbridgeRobot) -> None:
+    for name in ("twisted", "roslibpy"):
+        log = logging.getLogger(name)
+        log.handlers = [h for h in log.handlers if not isinstance(h, _KeepLast)] + [_KeepLast(robot)]
+        log.propagate = False
 
 
 def parse_rosbridge(spec: str) -> tuple[str, int]:
@@ -85,6 +105,7 @@ class RosbridgeRobot:
         self.sending = send
         self.bad_states = 0
         self.lost = ""  # why the link is down, once it is
+        self.link_error = ""  # the last error the link's libraries logged
         self._state: RobotState | None = None
         self._cache: dict = {}
         self._gripper_id = GRIPPER_ID
@@ -92,6 +113,7 @@ class RosbridgeRobot:
         self._seq = 0
         self._last_q: np.ndarray | None = None
         self._first = threading.Event()
+        _quiet(self)
         self._ros = roslibpy.Ros(host=host, port=port)
         try:
             self._ros.run(timeout=connect_timeout)
@@ -142,7 +164,7 @@ class RosbridgeRobot:
             self._gripper_id = gid
 
     def _on_close(self, *_: Any) -> None:
-        self.lost = self.lost or "the rosbridge connection closed"
+        self.lost = self.lost or "the rosbridge connection closed" + (f" ({self.link_error})" if self.link_error else "")
 
     # -- the Robot interface --------------------------------------------------------------
 
