@@ -10,6 +10,7 @@ tick time p50/p99/max, input age, command age) are reported every second and at 
 
 from __future__ import annotations
 
+import gc
 import math
 import signal
 import threading
@@ -119,13 +120,23 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
     """
     dt = sup.dt
     stats, notices = LoopStats(), []
-    say = (lambda m: (notices.append(m), report(m))) if report else notices.append
+
+    def say(m: str) -> None:
+        notices.append(m)
+        if report is not None:
+            report(m)
+
     writer = SessionLog(log) if log is not None else None
     lower, upper, vmax = sup.ik.lower - 1e-9, sup.ik.upper + 1e-9, sup.ik.vmax
     violations, stale_since, bad_seen = 0, None, source.bad
     gripper, ended = 0.0, ""
     q_prev = sup.q.copy()
     t_status = time.monotonic() + status_every
+    # Everything built so far (the IK, the machine, imported libraries: ~10^6 objects) moves to
+    # the collector's permanent generation, so that a full collection inside a tick only walks
+    # what the session itself makes, not the whole process.
+    gc.collect()
+    gc.freeze()
     clock = DeadlineClock(dt)
     try:
         with _Stop() as stop:
@@ -157,6 +168,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                         say(f"{t:7.2f} s  input stale: " + ("no sample yet" if s is None else
                             f"no sample for {1e3 * age:.0f} ms") + ": holding the arm")
                 else:
+                    assert s is not None  # a fresh sample exists (its age is finite)
                     gripper = s.gripper
                     r = sup.step(t, s.x, gripper)
                     if stale_since is not None:
@@ -200,6 +212,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                     status(f"{t:7.1f} s  {sup.state}: ticks {len(stats.tick_ns)}, deadline misses "
                            f"{stats.misses + clock.skipped}; last {status_every:g} s: {f.times()}")
     finally:
+        gc.unfreeze()
         if writer is not None:
             writer.close()
         robot.close()

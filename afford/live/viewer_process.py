@@ -10,8 +10,10 @@ Each side's fields are guarded by a sequence number (odd while writing), so no r
 
 from __future__ import annotations
 
+import logging
 import multiprocessing as mp
 import os
+import sys
 import time
 from typing import Any
 
@@ -34,6 +36,9 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
             os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
         except OSError:
             pass
+    # the parent's terminal is the loop's: no banner, no handshake tracebacks of probing browsers
+    sys.stdout = open(os.devnull, "w")  # noqa: SIM115 -- for the child's whole life
+    logging.getLogger("websockets").setLevel(logging.CRITICAL)
     try:
         import viser
 
@@ -51,15 +56,17 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
     ref = scene.add_icosphere("/arm/reference", radius=0.01, color=(240, 140, 30), position=start)
     text = server.gui.add_markdown("")
     grip = {"closed": 0.0}
-    gizmo = button = None
+    gizmo: Any = None
+    button: Any = None
+
+    def toggle(_event: Any = None) -> None:
+        grip["closed"] = 1.0 - grip["closed"]
+        button.label = "Open the gripper" if grip["closed"] else "Close the gripper"
+
     if hand:
         gizmo = scene.add_transform_controls("/operator/hand", scale=0.15, disable_rotations=True, position=start)
         button = server.gui.add_button("Close the gripper")
-
-        @button.on_click
-        def _(_event: Any) -> None:
-            grip["closed"] = 1.0 - grip["closed"]
-            button.label = "Open the gripper" if grip["closed"] else "Close the gripper"
+        button.on_click(toggle)
 
     seen = -1.0
     while True:
@@ -70,7 +77,7 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
             if msg[0] == "hand" and gizmo is not None:  # the server side of a drag (tests, scripts)
                 gizmo.position = msg[1]
             elif msg[0] == "click" and button is not None:
-                _(None)
+                toggle()
             conn.send("done")
         s = shared[H_SEQ]
         shared[H_SEQ] = s + 1  # odd: writing
