@@ -11,6 +11,7 @@ from afford.errors import DataError, InputError
 from afford.intent.evaluate import evaluate, wilson
 from afford.intent.layouts import sample_layout, simulate_trials
 from afford.intent.models import load_model, make_model, model_from_dict, save_model
+from afford.intent.dataset import Trial
 from afford.intent.models.default import DefaultModel
 
 
@@ -170,3 +171,27 @@ def test_sampling_rate_changes_little(models):
         finals.append(P[np.searchsorted(t, 0.3 + 0.1 + reach.duration * 0.8)])
     assert np.argmax(finals[0]) == np.argmax(finals[1]) == 2
     assert finals[0] == pytest.approx(finals[1], abs=0.15)
+
+
+def test_shipped_model_does_not_care_how_large_the_reach_is():
+    """Scale-free features: the same reach and layout 1.6 times larger (same timing, so
+    faster) gives nearly the same probabilities early in the reach (where they are far
+    from 0 and 1); only the tracker's noise scales (V0, the rest radius) are absolute."""
+    from afford.intent.models import shipped_model
+    from afford.intent.operator import OPERATORS, observe, plan_reach, with_ranges
+
+    m = shipped_model()
+    assert m.feature_set == "scale_free"
+    rng = np.random.default_rng(4)
+    lay = sample_layout(rng, 5, hard=0.0)
+    reach = plan_reach(rng, lay.rest, lay.objects[1], OPERATORS["default"], onset=0.3)
+    op = with_ranges(OPERATORS["default"], sigma=(0.003, 0.003), outlier_rate=0.0, dropout_rate=0.0,
+                     latency=(0.1, 0.1))
+    t, x, _ = observe(np.random.default_rng(2), reach, op)
+    out = []
+    for k in (1.0, 1.6):
+        P = m.predict_trial(Trial(lay.names[1], lay.names, lay.rest + k * (lay.objects - lay.rest), t,
+                                  lay.rest + k * (x - lay.rest)))
+        out.append(P[np.searchsorted(t, 0.4 + np.array([0.2, 0.3, 0.4]) * reach.duration)])
+    assert np.argmax(out[0][-1]) == np.argmax(out[1][-1]) == 1
+    assert out[0] == pytest.approx(out[1], abs=0.05)

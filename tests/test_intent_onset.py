@@ -137,3 +137,15 @@ def test_styles_differ_in_what_they_claim():
     assert peak_phase(STYLES["quick"], 1) < peak_phase(STYLES["hesitant"], 1)
     rates = {k: round(1 / np.median(np.diff(simulate_style(k, 1, 1, seed=0)[0].t))) for k in STYLES}
     assert min(rates.values()) == 15 and max(rates.values()) == 60
+
+
+def test_augmented_slow_down_keeps_the_path_and_slows_the_hand():
+    from afford.intent.operator_styles import _slow_down
+
+    t, x = _reach(rate=30.0, T=1.0, rest=0.3)
+    t2, x2 = _slow_down(np.random.default_rng(5), t, x)
+    assert np.all(np.diff(t2) > 0) and t2[-1] > t[-1] + 0.05  # longer by the hesitation
+    assert np.median(np.diff(t2)) == pytest.approx(np.median(np.diff(t)))  # the same rate
+    # the same path: every new sample lies on the old polyline (a straight line here)
+    assert np.allclose(x2[:, 1:], 0.0) and np.all(np.diff(x2[:, 0]) >= -1e-12)
+    assert x2[-1, 0] == pytest.approx(x[-1, 0], abs=1e-3)

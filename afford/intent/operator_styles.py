@@ -161,15 +161,42 @@ def simulate_style(style: Style | str, layouts: int, trials: int, seed: int, n_o
     return out
 
 
-def augment(trials: list[Trial], seed: int, cut: float = 0.25, decimate: float = 0.25) -> list[Trial]:
-    """Training copies that no single person teaches: a fraction `cut` of the trials cut
-    once the (offline smoothed) speed reaches 15-35 % of its peak, as if the recording
-    started with the hand under way, and a fraction `decimate` at half their sampling rate
-    (those above 25 Hz). The originals are replaced, so training takes no longer."""
+def _slow_down(rng: np.random.Generator, t: np.ndarray, x: np.ndarray):
+    """The trial with the hand slowed by 70-100 % for 0.1-0.3 s somewhere in 20-60 % of its
+    motion: the recorded path re-timed (a smooth dip of the time rate), resampled at the
+    trial's own rate by linear interpolation."""
+    sp = smoothed_speed(t, x)
+    moving = np.nonzero(sp >= 0.2 * sp.max())[0] if len(sp) and sp.max() > 0 else []
+    if len(moving) < 2:
+        return t, x
+    t_a, t_b = float(t[moving[0]]), float(t[moving[-1]])
+    centre = t_a + rng.uniform(0.2, 0.6) * (t_b - t_a)
+    length, depth = rng.uniform(0.1, 0.3), rng.uniform(0.7, 1.0)
+    dt = float(np.median(np.diff(t)))
+    real = np.arange(float(t[0]), float(t[-1]) + length + dt, dt)
+    z = np.clip((real - centre) / length, -0.5, 0.5)
+    rate = 1.0 - depth * np.cos(np.pi * z) ** 2 * (np.abs(real - centre) < length / 2)
+    rate = np.maximum(rate, 0.02)
+    nominal = float(t[0]) + np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * dt)])
+    keep = nominal <= float(t[-1])
+    real, nominal = real[keep], nominal[keep]
+    xs = np.stack([np.interp(nominal, t, x[:, i]) for i in range(3)], axis=1)
+    return real - real[0], xs
+
+
+def augment(trials: list[Trial], seed: int, cut: float = 0.25, decimate: float = 0.25,
+            slow: float = 0.25) -> list[Trial]:
+    """Training copies that no single person teaches: a fraction `slow` of the trials with a
+    hesitation inserted (_slow_down: stopping is not arriving), a fraction `cut` cut once
+    the (offline smoothed) speed reaches 15-35 % of its peak, as if the recording started
+    with the hand under way, and a fraction `decimate` at half their sampling rate (those
+    above 25 Hz). The originals are replaced, so training takes about as long."""
     rng = np.random.default_rng(seed)
     out = []
     for tr in trials:
         t, x = tr.t, tr.x
+        if rng.uniform() < slow:
+            t, x = _slow_down(rng, t, x)
         if rng.uniform() < decimate and len(t) > 4 and 1.0 / float(np.median(np.diff(t))) > 25.0:
             t, x = t[::2], x[::2]
         if rng.uniform() < cut:
