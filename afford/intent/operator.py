@@ -127,7 +127,7 @@ def plan_reach(rng: np.random.Generator, start, goal, params: OperatorParams,
                onset: float | None = None) -> Reach:
     """Draw one reach's parameters from `params` and plan it."""
     start, goal = np.asarray(start, float), np.asarray(goal, float)
-    u = lambda r: float(rng.uniform(*r))
+    u = lambda r: float(rng.uniform(*r))  # noqa: E731
     onset = u(params.rest) if onset is None else onset
     T = u(params.duration)
     delta = goal - start
@@ -156,7 +156,7 @@ def observe(rng: np.random.Generator, reach: Reach, params: OperatorParams):
 
     The tracker's clock starts at 0; sample k reports the hand as it was `latency` earlier.
     """
-    u = lambda r: float(rng.uniform(*r))
+    u = lambda r: float(rng.uniform(*r))  # noqa: E731
     latency = u(params.latency)
     n = int(np.floor((reach.end + latency) * params.rate)) + 1
     t = np.arange(n) / params.rate + rng.normal(0.0, params.jitter, n)
