@@ -108,9 +108,10 @@ def _fractions(value: str) -> tuple[float, ...]:
     try:
         out = tuple(float(p) for p in value.split(",") if p.strip())
     except ValueError:
-        raise click.BadParameter("comma-separated fractions of the reach, e.g. 0.1,0.25,0.5") from None
+        raise click.BadParameter("comma-separated fractions of the reach, e.g. 0.1,0.25,0.5",
+                                 param_hint="--fractions") from None
     if not out or len(out) > 20 or any(not 0 < f <= 1 for f in out):
-        raise click.BadParameter("1-20 fractions, each in (0, 1]")
+        raise click.BadParameter("1-20 fractions, each in (0, 1]", param_hint="--fractions")
     return out
 
 
