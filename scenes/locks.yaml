@@ -24,8 +24,10 @@ objects:
         slots:
           - name: unlock
             approach: {point: [0, 0, 0], axis: [0, 0, 1], radius: 3, depth: 20}
+            becomes: open
       open:
         slots:
           - name: lock
             approach: {point: [0, 0, 0], axis: [0, 0, 1], radius: 3, depth: 20}
+            becomes: closed
           - grasp

@@ -136,10 +136,12 @@ def test_events_the_state_does_not_allow_are_refused(kitchen):
     assert r.state == "FREE_MOTION" and not r.events[0].applied and sup.refused == 1
     ev = sup.fire(Event("grasp"), 0.01)
     assert not ev.applied and sup.refused == 2 and sup.state == "FREE_MOTION"
-    # closing the gripper far from the grasp point, in ACTION(lid): no grasp
+    # closing the gripper far from the grasp point, in ACTION(lid): no grasp, and a reason
     sup.step(0.02, [0.6, 0.0, 0.3], 0, intent="lid")
     r = sup.step(0.03, [0.75, -0.05, 0.3], 1)
-    assert r.state == "ACTION(lid)" and not any(e.trigger == "grasp" for e in r.events)
+    assert r.state == "ACTION(lid)" and not any(e.trigger == "grasp" and e.applied for e in r.events)
+    (ev,) = r.events
+    assert ev.trigger == "grasp" and ev.target == "lid" and "outside its capture zone (3.0 cm)" in ev.reason
 
 
 def test_observed_pose_moves_the_funnel(kitchen):

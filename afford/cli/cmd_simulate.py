@@ -27,12 +27,19 @@ BAD_ROWS_PRINTED = 20
 @click.option("--intent", "intent", default="geometric", show_default=True, metavar="SOURCE",
               help="Intention source: 'geometric' (inside an allowed target's funnel and heading "
                    "in), 'classifier' (the shipped model), or a model file from `afford intent train`.")
+@click.option("--states", "states", type=click.Path(dir_okay=False, path_type=Path),
+              help="Observed object states, CSV t,object,state: from time t the object is seen in "
+                   "that state (object recognition); e.g. 0,lock,open.")
+@click.option("--events", "events", type=click.Path(dir_okay=False, path_type=Path),
+              help="Write every event (applied, refused, diagnosed, object state changes) as JSON "
+                   "lines: t, state, trigger, target, reason, applied.")
 @click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
               help="The log CSV to write (one row per 10 ms tick).")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
 def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
-                     intent: str, out: Path, quiet: bool) -> None:
+                     intent: str, states: Path | None, events: Path | None, out: Path,
+                     quiet: bool) -> None:
     """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
@@ -49,6 +56,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
       afford simulate scenes/kitchen.yaml --operator scenes/recordings/kitchen_operator.csv -o log.csv
       afford simulate scenes/kitchen.yaml --skeleton scenes/recordings/kitchen_skeleton.csv -o log.csv
       afford simulate generated/kitchen/supervisor.json --operator rec.csv --no-fixture -o log.csv
+      afford simulate scenes/workshop.afford --operator op.csv --events events.jsonl -o log.csv
     """
     from afford.errors import InputError
     from afford.runtime.load import load_spec
@@ -79,7 +87,12 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         from afford.intent.source import ClassifierIntent
 
         source = ClassifierIntent(None if intent == "classifier" else intent)
+    observed = ()
+    if states is not None:
+        from afford.sim.observed_states import read_observed_states
+
+        observed = read_observed_states(states)
     result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
-                      intent=source, progress=True)
+                      intent=source, progress=True, observed=observed, events_log=events)
     if not quiet:
         click.echo(result.summary())

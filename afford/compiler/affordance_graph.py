@@ -48,9 +48,10 @@ def build_graph(scene: Scene) -> nx.MultiDiGraph:
 
 
 def holdable(scene: Scene, g: nx.MultiDiGraph | None = None) -> list[str]:
-    """Node ids the robot can act on (targets of robot edges), in edge order."""
+    """Node ids the robot can hold (targets of robot edges of non-contact actions), in edge order."""
     g = build_graph(scene) if g is None else g
-    return list(dict.fromkeys(v for _, v in g.out_edges(scene.robot.name)))
+    contact = set(scene.robot.contact)
+    return list(dict.fromkeys(v for _, v, k in g.out_edges(scene.robot.name, keys=True) if k not in contact))
 
 
 def graph_warnings(scene: Scene) -> list[Diagnostic]:

@@ -1,8 +1,11 @@
 """The supervisor specification, generated from the affordance graph by the paper's rules.
 
-FREE_MOTION (initial); ACTION(X) per robot -> X edge; FREE_MOTION(X) per X the robot can act
-on; INTERACTION(X, Y) per X -> Y edge with X held. Transitions of six kinds only:
+FREE_MOTION (initial); ACTION(X) per robot -> X edge; FREE_MOTION(X) per X the robot can hold
+(the target of an edge whose label is not one of the robot's `contact` actions);
+INTERACTION(X, Y) per X -> Y edge with X held. Transitions of six kinds only:
 intend (FREE_MOTION -> ACTION, FREE_MOTION(X) -> INTERACTION), grasp, leave, release, done.
+A contact action's ACTION(X) has no grasp: it leaves to FREE_MOTION with `done` (the job is
+done) or `leave`. A state whose slot says `becomes: S` carries the effect (object, S).
 """
 
 from __future__ import annotations
@@ -51,6 +54,11 @@ def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
 
     fixtures: dict[tuple[str, str], dict] = {}  # many states share a target's slot: resolve once
 
+    def effect(target: str, label: str) -> tuple[str, str] | None:
+        facet = by_id[target]
+        slot = facet.slot(label)
+        return None if slot is None or slot.becomes is None else (facet.object, slot.becomes)
+
     def fixture(target: str, label: str) -> dict:
         key = (target, label)
         if key not in fixtures:
@@ -61,14 +69,20 @@ def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
         return fixtures[key]
 
     robot_edges = [(None, v, k) for _, v, k in graph.out_edges(robot, keys=True)]
+    contact = set(scene.robot.contact)
     for name, (_, x, label) in zip(_names("action", robot_edges), robot_edges):
-        states.append(StateSpec(name, "action", None, x, label, fixture(x, label)))
+        states.append(StateSpec(name, "action", None, x, label, fixture(x, label),
+                                contact=label in contact, effect=effect(x, label)))
         transitions.append(TransitionSpec("intend", FREE_MOTION, name, x, label))
+        if label in contact:
+            transitions.append(TransitionSpec("done", name, FREE_MOTION))
+            transitions.append(TransitionSpec("leave", name, FREE_MOTION))
     held = holdable(scene, graph)
     holding = {x: _base_name("holding", x, None) for x in held}
     action_names = {s.target: [] for s in states if s.kind == "action"}
     for s in states[1:]:
-        action_names[s.target].append(s.name)
+        if not s.contact:
+            action_names[s.target].append(s.name)
     for x in held:
         states.append(StateSpec(holding[x], "holding", x))
         for a in action_names[x]:
@@ -78,7 +92,7 @@ def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
     for x in held:
         edges = [(x, y, k) for _, y, k in graph.out_edges(x, keys=True)]
         for name, (_, y, label) in zip(_names("interaction", edges), edges):
-            states.append(StateSpec(name, "interaction", x, y, label, fixture(y, label)))
+            states.append(StateSpec(name, "interaction", x, y, label, fixture(y, label), effect=effect(y, label)))
             transitions.append(TransitionSpec("intend", holding[x], name, y, label))
             transitions.append(TransitionSpec("done", name, holding[x]))
     objects = tuple(
@@ -87,8 +101,9 @@ def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
         for f in by_id.values()
     )
     transitions = _ordered(states, transitions)
+    initial_states = {obj.name: obj.initial for obj in scene.objects if obj.stateful and obj.initial}
     return SupervisorSpec(scene.name, robot, scene.robot.arm, tuple(states), tuple(transitions), objects,
-                          source=scene.source, sha256=scene.sha256)
+                          source=scene.source, sha256=scene.sha256, initial_states=initial_states)
 
 
 def _ordered(states: list[StateSpec], transitions: list[TransitionSpec]) -> list[TransitionSpec]:

@@ -96,6 +96,19 @@ class ClassifierIntent:
         self._decision = self._update(t, position, objects, allowed)
         return self._decision
 
+    def explain(self, target: str, constraint=None) -> str:
+        """What intending `target` waits for: its probability against the threshold and hold."""
+        p = self.trigger.p
+        q = self.probs.get(target)
+        if q is None:
+            return f"the classifier has given no probability for {target} yet (threshold {p.on:.2f})"
+        parts = [f"p({target}) = {q:.2f} against the threshold {p.on:.2f}, held for {p.hold:.2f} s"]
+        if target not in self._approaching:
+            parts.append("the hand is not approaching it")
+        if self.trigger.engaged not in (None, target):
+            parts.append(f"{self.trigger.engaged} is engaged")
+        return "; ".join(parts)
+
     def _update(self, t: float, position, objects: Mapping[str, np.ndarray],
                 allowed: frozenset[str]) -> str | None:
         if not objects:

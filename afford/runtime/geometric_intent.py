@@ -90,6 +90,24 @@ class GeometricIntent:
                 best, best_d = target, d
         return best
 
+    def explain(self, target: str, c: Constraint | None) -> str:
+        """What intending `target` waits for, from the last tick (Supervisor.explain)."""
+        if c is None:
+            return f"no fixture for {target} from here"
+        x = np.asarray(self._x, dtype=float)
+        d = float(np.linalg.norm(x - c.goal))
+        if isinstance(c, Funnel):
+            if not c.inside(x):
+                return (f"the reference entering the approach funnel of {target} (radius {c.radius * 100:.1f} cm, "
+                        f"depth {c.depth * 100:.1f} cm); it is outside, {d * 100:.1f} cm from the goal")
+            v = -float(self.velocity() @ c.axis)
+            return (f"the reference moving down the funnel of {target} faster than {self.min_speed:.2f} m/s; "
+                    f"it is inside, {d * 100:.1f} cm from the goal, moving in at {v:.2f} m/s")
+        if c.left(x):
+            return f"the reference reaching the region of {target}; it is {d * 100:.1f} cm from its centre"
+        return (f"the reference moving towards the centre of {target}'s region faster than "
+                f"{self.min_speed:.2f} m/s; it is {d * 100:.1f} cm from it")
+
     def _heading_in(self, c: Constraint, x: np.ndarray) -> bool:
         v = self._v
         if isinstance(c, Funnel):

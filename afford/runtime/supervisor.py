@@ -22,6 +22,8 @@ from afford.constraints import Constraint, Funnel, as_pose, from_spec
 from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
+from afford.runtime.input_range import sample_problem
+from afford.runtime.world_state import ObjectStates
 from afford.runtime.load import load_spec
 from afford.spec.machine import build_machine
 from afford.spec.supervisor_spec import parse_spec
@@ -80,6 +82,8 @@ class Supervisor:
             for name, s in self.spec.by_name.items() if s.constraint is not None
         }
         self._allowed = {n: frozenset(v) for n, v in self.spec.intents.items()}
+        self.world = ObjectStates(self.spec)
+        self._allowed_now: tuple[str, int, frozenset[str]] | None = None
         self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
         self.detector = EventDetector(tolerances)
         self.model = _Model()
@@ -100,6 +104,9 @@ class Supervisor:
     def reset(self) -> None:
         """Back to the initial state, nominal poses, q0; counters cleared."""
         self.machine.set_state(self.spec.initial, self.model)
+        self.world.reset()
+        self._allowed_now = None
+        self.explanations: list[Event] = []  # every refused event, with its reason
         self._poses = {k: v.copy() for k, v in self._nominal.items()}
         self._positions = {k: v[:3, 3].copy() for k, v in self._poses.items()}
         self.objects = MappingProxyType(self._positions)
@@ -120,6 +127,31 @@ class Supervisor:
     @property
     def state(self) -> str:
         return self.model.state
+
+    @property
+    def object_states(self) -> Mapping[str, str]:
+        """Stateful object -> its current state (read-only view)."""
+        return self.world.view
+
+    def allowed(self) -> frozenset[str]:
+        """Target nodes an intention may name now: the state's, whose objects are in their state."""
+        key = self._allowed_now
+        if key is None or key[0] != self.state or key[1] != self.world.version:
+            key = (self.state, self.world.version, self.world.only_current(self._allowed[self.state]))
+            self._allowed_now = key
+        return key[2]
+
+    def observe_states(self, states: Mapping[str, Any], t: float = 0.0) -> None:
+        """Observed object states (object -> state), e.g. from object recognition."""
+        if self.world.observe(states, t):
+            self._cands = None
+
+    def explain(self) -> list:
+        """Each transition that could leave the current state and what it waits for
+        (afford.runtime.why_not.Wait items; docs/runtime.md "Why nothing happens")."""
+        from afford.runtime.why_not import explain
+
+        return explain(self)
 
     @property
     def constraint(self) -> Constraint | None:
@@ -145,6 +177,8 @@ class Supervisor:
         if self._cands is None:
             self._cands = {}
             for target, dest in self.spec.intents[self.state].items():
+                if not self.world.current(target):
+                    continue
                 c = self._effective(dest)
                 if c is not None:
                     self._cands[target] = c
@@ -178,7 +212,7 @@ class Supervisor:
     # -- the tick ------------------------------------------------------------------------
 
     def step(self, t: float, hand: Any, gripper: float, poses: Mapping[str, Any] | None = None,
-             intent: str | None = None) -> StepResult:
+             intent: str | None = None, states: Mapping[str, str] | None = None) -> StepResult:
         """One control tick.
 
         Args:
@@ -187,6 +221,7 @@ class Supervisor:
             gripper: 0 open .. 1 closed.
             poses: observed object poses, node id -> position (3,) or 4x4 (base <- object).
             intent: an intended target node that overrides the intention source.
+            states: observed object states, stateful object -> state name (`{"lock": "open"}`).
 
         Returns:
             The StepResult; on a bad sample, the last command held (`hold=True`).
@@ -194,13 +229,18 @@ class Supervisor:
         t0 = perf_counter_ns()
         if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
             self.update_poses(poses)
+        if states:
+            self.observe_states(states, t)
         x = np.asarray(hand, dtype=float)
         g = float(gripper) if gripper is not None else math.nan
         if x.shape != (3,) or not (math.isfinite(x[0]) and math.isfinite(x[1])
                                    and math.isfinite(x[2]) and math.isfinite(g)):
             return self._hold(Event("gap", reason="bad sample"))
+        problem = sample_problem(x, g)
+        if problem is not None:  # the same test and words as the recording readers
+            return self._hold(Event("gap", reason=problem))
         closed = g >= CLOSED
-        allowed = self._allowed[self.state]
+        allowed = self.allowed()
         predicted = self.intent_source.update(t, x, self.objects, allowed)
         want = intent if intent is not None else predicted
         t1 = perf_counter_ns()
@@ -228,17 +268,42 @@ class Supervisor:
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
-        kind = self.spec.by_name[self.state].kind
-        ev = self.detector.detect(kind, self._current, x, self.ee, closed, self._was_closed)
+        info = self.spec.by_name[self.state]
+        kind = "contact" if info.contact else info.kind
+        ev = self.detector.detect(kind, self._current, x, self.ee, closed, self._was_closed, t)
+        if ev is not None and not ev.applied:  # a diagnosis (a grasp outside the capture zone)
+            self.explanations.append(ev)
+            return (ev,)
+        if ev is None and closed and not self._was_closed and kind == "free_motion":
+            return self._grasp_nothing()
         if ev is None and want is not None:
             if want in allowed:
                 ev = Event("intend", want)
-            elif want != self.spec.by_name[self.state].target:
+            elif want != info.target:
                 self.refused += 1
-                return (Event("intend", want, "not allowed in " + self.state, applied=False),)
+                why = self.world.why_not(want) if want in self._allowed[self.state] else None
+                refused = Event("intend", want, why or "not allowed in " + self.state, applied=False)
+                self.explanations.append(refused)
+                return (refused,)
         if ev is None:
             return ()
         return (self.fire(ev, t, x),)
+
+    def _grasp_nothing(self) -> tuple[Event, ...]:
+        """The gripper closed in FREE_MOTION: nothing is intended, so nothing can be grasped."""
+        best, best_d = None, math.inf
+        for target in self.allowed():
+            dest = self.spec.intents[self.state][target]
+            c = self._effective(dest)
+            if c is not None and not self.spec.by_name[dest].contact:
+                d = float(np.linalg.norm(self.ee - c.goal))
+                if d < best_d:
+                    best, best_d = target, d
+        near = f"; the nearest grasp point, of {best}, is {best_d * 100:.1f} cm away" if best else ""
+        ev = Event("grasp", best, f"closed in {self.state}: no object is intended, so no capture zone "
+                                  f"is active{near}", applied=False)
+        self.explanations.append(ev)
+        return (ev,)
 
     def fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
         """Offer an event to the machine; apply it if the state allows it, else count it."""
@@ -249,7 +314,14 @@ class Supervisor:
             ok = False
         if not ok:
             self.refused += 1
-            return Event(ev.trigger, ev.target, ev.reason or "not allowed in " + before, False)
+            refused = Event(ev.trigger, ev.target, ev.reason or "not allowed in " + before, False)
+            self.explanations.append(refused)
+            return refused
+        left = self.spec.by_name[before]
+        if ev.trigger == "done" and ev.reason == "complete" and left.effect is not None:
+            obj, state = left.effect
+            if self.world.set(obj, state, t, f"{left.label} done"):
+                self._cands = None
         info = self.spec.by_name[self.state]
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]

@@ -130,15 +130,16 @@ class _Builder:
         return mapping(pairs, self.at_tree(tree))
 
     def slot(self, tree: Tree) -> Node:
-        name_tok, spec = tree.children
-        if spec is None:
+        name_tok, spec, becomes = tree.children
+        if spec is None and becomes is None:
             return self.name(name_tok)
-        fields = [self.keyed(f) for f in spec.children]
-        spec_span = self.at_tree(spec)
-        pairs = [
-            (self.key("name", self.at_token(name_tok)), self.name(name_tok)),
-            (self.key(str(spec.data), spec_span), mapping(fields, spec_span)),
-        ]
+        pairs = [(self.key("name", self.at_token(name_tok)), self.name(name_tok))]
+        if spec is not None:
+            fields = [self.keyed(f) for f in spec.children]
+            spec_span = self.at_tree(spec)
+            pairs.append((self.key(str(spec.data), spec_span), mapping(fields, spec_span)))
+        if becomes is not None:
+            pairs.append(self.keyed(becomes))
         return mapping(pairs, self.at_tree(tree))
 
     def state(self, tree: Tree) -> tuple[Node, Node]:

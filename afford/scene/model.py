@@ -100,6 +100,9 @@ class Slot:
     approach: Funnel | None = None
     region: Region | None = None
     span: Span | None = _nospan()
+    # The state the slot's object is in once this is done to it (`becomes: open`), or None.
+    becomes: str | None = None
+    becomes_span: Span | None = _nospan()
 
     @property
     def constraint(self) -> Funnel | Region:
@@ -180,6 +183,10 @@ class Robot:
     arm: str = "left"
     span: Span | None = _nospan()
     action_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
+    # Robot actions that touch the object without carrying it (press, push, pull): ACTION(X)
+    # ends by itself when done and gives no FREE_MOTION(X). The others hold (grasp).
+    contact: tuple[str, ...] = ()
+    contact_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)

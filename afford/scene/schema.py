@@ -36,7 +36,11 @@ SLOT = {
             "type": "object",
             "additionalProperties": False,
             "required": ["name"],
-            "properties": {"name": IDENT, "approach": APPROACH, "region": REGION},
+            "properties": {
+                "name": IDENT, "approach": APPROACH, "region": REGION,
+                "becomes": {**IDENT, "description": "the state this slot's object is in once the action on this "
+                                                   "slot is done (one of the object's states; only on a stateful object)"},
+            },
             "not": {"required": ["approach", "region"]},
         },
     ]
@@ -94,7 +98,12 @@ def scene_schema() -> dict:
                 "type": "object",
                 "additionalProperties": False,
                 "required": ["name", "actions"],
-                "properties": {"name": IDENT, "arm": {"enum": ["left", "right"]}, "actions": {**LABELS, "minItems": 1}},
+                "properties": {
+                    "name": IDENT, "arm": {"enum": ["left", "right"]}, "actions": {**LABELS, "minItems": 1},
+                    "contact": {**LABELS, "description": "robot actions that touch the object without carrying it "
+                                                         "(press, push, pull); each is also in actions. ACTION(X) ends "
+                                                         "when the gripper dwells at the slot point; no FREE_MOTION(X)"},
+                },
             },
             "objects": {"type": ["array", "null"], "items": OBJECT},
         },

@@ -24,10 +24,10 @@ from afford.scene.spanned_tree import Node
 
 FORMAT_VERSION = 1
 ROOT_FIELDS = ("afford", "scene", "units", "robot", "objects")
-ROBOT_FIELDS = ("name", "arm", "actions")
+ROBOT_FIELDS = ("name", "arm", "actions", "contact")
 OBJECT_FIELDS = ("name", "pose", "actions", "slots", "states", "initial")
 POSE_FIELDS = ("position", "rpy", "quaternion")
-SLOT_FIELDS = ("name", "approach", "region")
+SLOT_FIELDS = ("name", "approach", "region", "becomes")
 APPROACH_FIELDS = ("point", "axis", "radius", "depth")
 REGION_FIELDS = ("center", "size")
 STATE_FIELDS = ("actions", "slots")
@@ -90,7 +90,11 @@ class _SceneBuilder:
         if name is None or arm is None or not actions:
             return None
         labels = _dedupe_actions(r, actions, "robot")
-        return Robot(name=name, actions=tuple(labels), arm=arm, span=node.span, action_spans=_spans_of(actions, labels))
+        contact = self.contact(f["contact"], labels) if "contact" in f else ([], ())
+        if contact is None:
+            return None
+        return Robot(name=name, actions=tuple(labels), arm=arm, span=node.span, action_spans=_spans_of(actions, labels),
+                     contact=tuple(contact[0]), contact_spans=tuple(contact[1]))
 
     # -- objects --------------------------------------------------------------------------
 
@@ -155,6 +159,8 @@ class _SceneBuilder:
         if None in (name, pose, actions, slots, states) or ("initial" in f and initial is None):
             return None
         self.check_slot_duplicates(where, slots, [s.slots for s in states] or [[]])
+        if not self.check_effects(where, slots, states):
+            return None
         labels = _dedupe_actions(self.r, actions, where)
         return SceneObject(
             name=name, pose=pose, actions=tuple(labels), slots=tuple(slots), states=tuple(states),
@@ -243,9 +249,13 @@ class _SceneBuilder:
             return None
         approach = self.approach(f["approach"], f"{where}: slot '{label}'") if "approach" in f else None
         region = self.region(f["region"], f"{where}: slot '{label}'") if "region" in f else None
+        becomes = r.identifier(f["becomes"], f"{where}: slot '{label}': becomes") if "becomes" in f else None
         if label is None or ("approach" in f and approach is None) or ("region" in f and region is None):
             return None
-        return Slot(label=label, approach=approach, region=region, span=f["name"].span)
+        if "becomes" in f and becomes is None:
+            return None
+        return Slot(label=label, approach=approach, region=region, span=f["name"].span,
+                    becomes=becomes, becomes_span=f["becomes"].span if "becomes" in f else None)
 
     def approach(self, node: Node, where: str) -> Funnel | None:
         r = self.r
@@ -291,6 +301,43 @@ class _SceneBuilder:
         if center is None or size is None:
             return None
         return Region(center=center, size=size)
+
+    # -- contact actions and state effects (issue 10) ----------------------------------
+
+    def contact(self, node: Node, actions: list[str]) -> tuple[list[str], list[Span]] | None:
+        """robot.contact: robot actions that touch without carrying; each one of robot.actions."""
+        written = self.r.labels(node, "robot.contact")
+        if written is None:
+            return None
+        labels: list[str] = []
+        spans: list[Span] = []
+        ok = True
+        for label, span in written:
+            if label not in actions:
+                self.r.error(span, f"robot.contact: '{label}' is not one of robot.actions ({', '.join(actions)}); "
+                                   f"list it in actions too, or remove it from contact{suggest(label, actions)}")
+                ok = False
+            elif label not in labels:
+                labels.append(label)
+                spans.append(span)
+        return (labels, spans) if ok else None
+
+    def check_effects(self, where: str, shared: list[Slot], states: list[ObjectState]) -> bool:
+        """`becomes` names one of the object's own states, and only a stateful object has one."""
+        names = [s.name for s in states]
+        ok = True
+        for slot in list(shared) + [x for s in states for x in s.slots]:
+            if slot.becomes is None:
+                continue
+            if not names:
+                self.r.error(slot.becomes_span, f"{where}: slot '{slot.label}' has 'becomes: {slot.becomes}' but {where} "
+                                                f"has no states; give it states and initial, or remove becomes")
+                ok = False
+            elif slot.becomes not in names:
+                self.r.error(slot.becomes_span, f"{where}: slot '{slot.label}' becomes '{slot.becomes}', which is not one of "
+                                                f"its states ({', '.join(names)}){suggest(slot.becomes, names)}")
+                ok = False
+        return ok
 
     # -- shared helpers -------------------------------------------------------------------
 

@@ -72,6 +72,8 @@ def _slot_line(slot: Slot) -> str:
         text += " approach"
         for key, value in _funnel_fields(slot.approach):
             text += f" {key} {_vec(value) if isinstance(value, tuple) else _num(value)}"
+    if slot.becomes is not None:
+        text += f" becomes {_name(slot.becomes)}"
     return text
 
 
@@ -112,11 +114,12 @@ def to_afford(scene: Scene) -> str:
     """The scene in the textual DSL (`*.afford`), lengths in metres and angles in radians."""
     robot = scene.robot
     arm = f"arm {_name(robot.arm)}  " if robot.arm != "left" else ""
+    contact = f"  contact {_labels(robot.contact)}" if robot.contact else ""
     lines = [
         f"afford {int(scene.version)}",
         f"scene {_name(scene.name)}",
         "",
-        f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)} }}",
+        f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)}{contact} }}",
     ]
     for obj in scene.objects:
         lines.append("")
@@ -155,12 +158,14 @@ def _fvec(v) -> _FlowList:
 
 
 def _slot_yaml(slot: Slot):
+    out: dict = {"name": _name(slot.label)}
     if slot.region is not None:
-        return {"name": _name(slot.label), "region": _FlowMap(center=_fvec(slot.region.center), size=_fvec(slot.region.size))}
-    if slot.approach is not None:
-        fields = {k: (_fvec(v) if isinstance(v, tuple) else _number(v)) for k, v in _funnel_fields(slot.approach)}
-        return {"name": _name(slot.label), "approach": _FlowMap(fields)}
-    return _name(slot.label)
+        out["region"] = _FlowMap(center=_fvec(slot.region.center), size=_fvec(slot.region.size))
+    elif slot.approach is not None:
+        out["approach"] = _FlowMap({k: (_fvec(v) if isinstance(v, tuple) else _number(v)) for k, v in _funnel_fields(slot.approach)})
+    if slot.becomes is not None:
+        out["becomes"] = _name(slot.becomes)
+    return out if len(out) > 1 else _name(slot.label)
 
 
 def _facet_yaml(actions, slots) -> dict:
@@ -200,6 +205,8 @@ def to_yaml(scene: Scene) -> str:
     if scene.robot.arm != "left":
         robot["arm"] = _name(scene.robot.arm)
     robot["actions"] = _FlowList(_name(a) for a in scene.robot.actions)
+    if scene.robot.contact:
+        robot["contact"] = _FlowList(_name(a) for a in scene.robot.contact)
     doc = {
         "afford": int(scene.version),
         "scene": _name(scene.name),

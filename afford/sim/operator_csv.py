@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from afford.runtime.input_range import sample_problem
+
 from afford.errors import DataError
 from afford.runtime.tracking import BaseMapping, hand_in_base
 
@@ -118,8 +120,8 @@ def _collect(path, required, convert, optional=()) -> Recording:
             bad.append((line, f"t = {t} is negative"))
         elif ts and t <= ts[-1]:
             bad.append((line, f"t = {t} is not after the previous row's {ts[-1]}"))
-        elif not 0.0 <= g <= 1.0:
-            bad.append((line, f"gripper = {g} is outside [0, 1]"))
+        elif sample_problem(x, g) is not None:
+            bad.append((line, str(sample_problem(x, g))))
         else:
             ts.append(t), xs.append(x), gs.append(g), lines.append(line)
     if not ts:

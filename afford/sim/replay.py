@@ -7,8 +7,10 @@ gripper and puts it down where the gripper let it go, so later fixtures on it fo
 
 from __future__ import annotations
 
+import json
 import math
 import sys
+from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,6 +23,7 @@ from afford.sim.operator_csv import Recording, Stream, resample
 
 GAP = np.full(3, math.nan)
 BAD_ROWS_SHOWN = 5
+SETTLED = 0.005  # [m] the move to the first sample ends when |ee - cref| first falls below this
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,13 +35,18 @@ class SimResult:
         ticks: control ticks run; duration [s].
         entered: (time [s], state) of each state entered, the initial one first.
         events: (time [s], event text) of every event, refused ones marked `!`.
-        err_median, err_p95, err_max: |ee − constrained reference| over ticks not held [m].
+        err_median, err_p95, err_max: |ee − constrained reference| over ticks not held [m],
+            leaving out the move from the start pose to the first sample (`settle` [s] long).
         limit_violations: ticks whose command broke a joint position or speed limit.
         holds: ticks that held the last command (gaps and unsafe IK outputs); gaps the
             tracking-gap ticks among them; refused the events the states refused.
         bad: (line, message) of the recording's skipped rows; source its file.
         log: the log file written, or None.
         trace: per-tick arrays (t, ref, cref, ee, q, state index) when asked for.
+        object_states: (time [s], object, state, why) of each object state change.
+        final_states: each stateful object's state at the end.
+        event_counts: (event kind, count): "grasp", "!grasp" (refused), ... in first-seen order.
+        events_log: the JSON-lines file of events written, or None.
     """
 
     scene: str
@@ -59,6 +67,11 @@ class SimResult:
     source: str = ""
     log: str | None = None
     trace: dict[str, Any] | None = field(default=None, repr=False)
+    settle: float = 0.0
+    object_states: tuple[tuple[float, str, str, str], ...] = ()
+    final_states: tuple[tuple[str, str], ...] = ()
+    event_counts: tuple[tuple[str, int], ...] = ()
+    events_log: str | None = None
 
     def summary(self) -> str:
         """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
@@ -67,8 +80,12 @@ class SimResult:
                + (f" from {self.source}" if self.source else "")]
         out.append("states entered:")
         out += [f"  {t:7.2f} s  {s}" for t, s in self.entered]
+        if self.object_states or self.final_states:
+            out.append("object states: " + ", ".join(f"{o} {s}" for o, s in self.final_states) + " at the end")
+            out += [f"  {t:7.2f} s  {o} -> {s} ({why})" for t, o, s, why in self.object_states]
         out.append(f"tracking error |ee - cref|: median {self.err_median * 1e3:.2f} mm, "
-                   f"p95 {self.err_p95 * 1e3:.2f} mm, max {self.err_max * 1e3:.2f} mm")
+                   f"p95 {self.err_p95 * 1e3:.2f} mm, max {self.err_max * 1e3:.2f} mm"
+                   + (f" (after the {self.settle:.2f} s move to the first sample)" if self.settle > 0 else ""))
         out.append(f"joint limit or speed violations: {self.limit_violations}")
         out.append(f"held ticks: {self.holds} ({self.gaps} in tracking gaps); "
                    f"refused events: {self.refused}")
@@ -76,8 +93,13 @@ class SimResult:
             out.append(f"bad rows skipped: {len(self.bad)} (lines "
                        + ", ".join(str(line) for line, _ in self.bad[:BAD_ROWS_SHOWN])
                        + (", ..." if len(self.bad) > BAD_ROWS_SHOWN else "") + ")")
+        if self.event_counts:
+            out.append("events: " + ", ".join(f"{k} {n}" for k, n in self.event_counts)
+                       + " ('!': refused or diagnosed, with a reason)")
         if self.log:
             out.append(f"log: {self.log}")
+        if self.events_log:
+            out.append(f"events log: {self.events_log}")
         return "\n".join(out)
 
 
@@ -85,7 +107,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              arm: str | None = None, log: str | Path | None = None, ik: Any = None,
              intent: Any = None, dt: float = 0.01, max_gap: float = 0.1, law: str = "paper",
              move_objects: bool = True, keep_trace: bool = False, progress: bool = False,
-             supervisor: Supervisor | None = None) -> SimResult:
+             supervisor: Supervisor | None = None, observed: Any = (),
+             events_log: str | Path | None = None) -> SimResult:
     """Replay an operator recording on a kinematic Baxter.
 
     Args:
@@ -101,6 +124,10 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         keep_trace: keep per-tick arrays in `SimResult.trace`.
         progress: report progress on stderr (only when it is a terminal).
         supervisor: an existing Supervisor to use instead of building one (it is reset).
+        observed: observed object states, (t [s], object, state) in time order
+            (afford.sim.observed_states): given to the supervisor from that tick on.
+        events_log: a JSON-lines file to write every event to (one object per line: t, state,
+            trigger, target, reason, applied; and "state" lines for object state changes).
     """
     stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap)
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
@@ -115,6 +142,13 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
     writer = LogWriter(log) if log is not None else None
+    jsonl = _open_events(events_log)
+    counts: Counter[str] = Counter()
+    pending = list(observed)
+    n_changes = 0
+    last_gap: str | None = None
+    settled = False  # the arm has reached the first sample: tracking is judged from then on
+    settle, first = 0.0, 0
     show = progress and sys.stderr.isatty()
     try:
         q_prev = sup.q.copy()
@@ -122,11 +156,16 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             t, g = float(stream.t[k]), float(stream.gripper[k])
             held = sup.spec.by_name[sup.state].object
             offset = sup.held_offset.copy()
+            seen: dict[str, str] = {}
+            while pending and pending[0][0] <= t + 1e-9:
+                _, obj, st = pending.pop(0)
+                seen[obj] = st
+            before = sup.state
             if stream.valid[k]:
-                r = sup.step(t, stream.x[k], g)
+                r = sup.step(t, stream.x[k], g, states=seen or None)
             else:
                 gaps += 1
-                r = sup.step(t, GAP, g)
+                r = sup.step(t, GAP, g, states=seen or None)
             if move_objects and held and sup.spec.by_name[sup.state].object is None:
                 sup.update_poses({held: r.ee - offset})  # put down where it was let go
             dq = np.abs(r.q - q_prev)
@@ -137,9 +176,27 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                 violations += 1
             q_prev = r.q
             err = float(np.linalg.norm(r.ee - r.constrained))
+            if not settled and err < SETTLED:
+                settled, settle, first = True, t - float(stream.t[0]), len(errs)
             if not r.hold:
                 errs.append(err)
             events += [(t, str(e)) for e in r.events if e.trigger != "gap"]
+            gap = next((e.reason for e in r.events if e.trigger == "gap"), None)
+            for e in r.events:
+                if e.trigger != "gap":
+                    counts[("" if e.applied else "!") + e.trigger] += 1
+                elif e.reason == last_gap:
+                    continue  # a hold lasting many ticks is written once, where it starts
+                if jsonl is not None:
+                    jsonl.write(json.dumps({"t": round(t, 6), "state": before, "trigger": e.trigger,
+                                            "target": e.target, "reason": e.reason, "applied": e.applied}) + "\n")
+            last_gap = gap
+            changes = sup.world.changes
+            if jsonl is not None:
+                for ct, obj, st, why in changes[n_changes:]:
+                    jsonl.write(json.dumps({"t": round(ct, 6), "trigger": "state", "object": obj,
+                                            "state": st, "reason": why, "applied": True}) + "\n")
+            n_changes = len(changes)
             if writer is not None:
                 writer.write(t, r, g, err, qd_max, qd_frac)
             if trace is not None:
@@ -150,8 +207,11 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     finally:
         if writer is not None:
             writer.close()
+        if jsonl is not None:
+            jsonl.close()
         if show:
             print("\r" + " " * 20 + "\r", end="", file=sys.stderr, flush=True)
+    errs = errs[first:]  # never settled: every tick counts
     e = np.array(errs) if errs else np.zeros(1)
     return SimResult(
         scene=sup.spec.scene, arm=sup.arm, fixtures=sup.fixtures, ticks=n,
@@ -160,5 +220,19 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         err_median=float(np.median(e)), err_p95=float(np.percentile(e, 95)),
         err_max=float(e.max()), limit_violations=violations, holds=sup.holds, gaps=gaps,
         refused=sup.refused, bad=getattr(samples, "bad", ()), source=getattr(samples, "source", ""),
-        log=None if log is None else str(log), trace=trace,
+        log=None if log is None else str(log), trace=trace, settle=settle,
+        object_states=tuple(sup.world.changes), final_states=tuple(sup.object_states.items()),
+        event_counts=tuple(counts.items()), events_log=None if events_log is None else str(events_log),
     )
+
+
+def _open_events(path: str | Path | None):
+    if path is None:
+        return None
+    from afford.errors import DataError
+
+    try:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        return open(path, "w", encoding="utf-8")
+    except OSError as e:
+        raise DataError(f"cannot write the events ({e.strerror})", file=str(path)) from None

@@ -21,7 +21,12 @@ TRIGGERS = ("intend", "grasp", "leave", "release", "done")
 
 @dataclass(frozen=True, slots=True)
 class StateSpec:
-    """One state: its name, kind, held object node, target node, affordance label, fixture dict."""
+    """One state: its name, kind, held object node, target node, affordance label, fixture dict.
+
+    `contact` marks an ACTION(X) of a robot action that does not carry X (it ends with `done`);
+    `effect` is (object, state): the object's state once this state's action is done.
+    Both are written to supervisor.json only when set, so older readers see what they knew.
+    """
 
     name: str
     kind: str
@@ -29,10 +34,17 @@ class StateSpec:
     target: str | None = None
     label: str | None = None
     constraint: Mapping[str, Any] | None = field(default=None, compare=True, hash=False)
+    contact: bool = False
+    effect: tuple[str, str] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "kind": self.kind, "object": self.object, "target": self.target,
-                "label": self.label, "constraint": None if self.constraint is None else dict(self.constraint)}
+        d: dict[str, Any] = {"name": self.name, "kind": self.kind, "object": self.object, "target": self.target,
+                             "label": self.label, "constraint": None if self.constraint is None else dict(self.constraint)}
+        if self.contact:
+            d["contact"] = True
+        if self.effect is not None:
+            d["effect"] = {"object": self.effect[0], "state": self.effect[1]}
+        return d
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,6 +78,8 @@ class SupervisorSpec:
     initial: str = FREE_MOTION
     source: str | None = None
     sha256: str | None = None
+    # stateful object -> the state it is in at start (the scene's `initial`)
+    initial_states: Mapping[str, str] = field(default_factory=dict, hash=False)
 
     @cached_property
     def by_name(self) -> Mapping[str, StateSpec]:
@@ -107,6 +121,7 @@ class SupervisorSpec:
             "robot": self.robot,
             "arm": self.arm,
             "initial": self.initial,
+            "initial_states": dict(self.initial_states),
             "auto_transitions": False,
             "objects": [dict(o) for o in self.objects],
             "states": [s.to_dict() for s in self.states],
@@ -148,6 +163,10 @@ def _from_dict(spec: Mapping[str, Any], source: str | None) -> SupervisorSpec:
                              _opt_str(s.get("target")), _opt_str(s.get("label")), s.get("constraint"))
         except (KeyError, TypeError, AttributeError) as e:
             raise bad(f"a state lacks {e}") from None
+        try:
+            info = _with_world(info, s)
+        except (KeyError, TypeError, AttributeError, ValueError) as e:
+            raise bad(f"state {info.name!r}: 'effect' must be {{object, state}} ({e})") from None
         if info.kind not in KINDS:
             raise bad(f"state {info.name!r} has unknown kind {info.kind!r}")
         if info.name in names:
@@ -172,8 +191,56 @@ def _from_dict(spec: Mapping[str, Any], source: str | None) -> SupervisorSpec:
             raise bad(f"intend transition {src!r} -> {dst!r} has no target")
         label = tr.get("label") if trig == "intend" else None
         transitions.append(TransitionSpec(trig, str(src), str(dst), _opt_str(tgt), _opt_str(label)))
+    objects = tuple(spec.get("objects") or ())
+    initial_states = _initial_states(spec.get("initial_states"), objects, bad)
+    for info in states:
+        if info.effect is not None and (info.effect[0], info.effect[1]) not in _node_states(objects):
+            raise bad(f"state {info.name!r}: effect names {info.effect[0]}.{info.effect[1]}, which is no object node")
     return SupervisorSpec(
         scene=str(spec.get("scene", "")), robot=str(spec.get("robot", "")), arm=str(spec.get("arm", "left")),
-        states=tuple(states), transitions=tuple(transitions), objects=tuple(spec.get("objects") or ()),
+        states=tuple(states), transitions=tuple(transitions), objects=objects,
         initial=str(initial), source=_opt_str(spec.get("source")), sha256=_opt_str(spec.get("sha256")),
+        initial_states=initial_states,
     )
+
+
+def _with_world(info: StateSpec, s: Mapping[str, Any]) -> StateSpec:
+    """The optional `contact` and `effect` fields of a state dict (absent in older files)."""
+    effect = s.get("effect")
+    eff = None if effect is None else (str(effect["object"]), str(effect["state"]))
+    contact = s.get("contact", False)
+    if not isinstance(contact, bool):
+        raise ValueError(f"contact must be true or false, not {contact!r}")
+    if contact == info.contact and eff == info.effect:
+        return info
+    return StateSpec(info.name, info.kind, info.object, info.target, info.label, info.constraint, contact, eff)
+
+
+def _node_states(objects: tuple[Mapping[str, Any], ...]) -> set[tuple[str, str]]:
+    out = set()
+    for o in objects:
+        if isinstance(o, Mapping) and o.get("state") is not None:
+            out.add((str(o.get("object")), str(o["state"])))
+    return out
+
+
+def _initial_states(raw: Any, objects: tuple[Mapping[str, Any], ...], bad) -> dict[str, str]:
+    """`initial_states`, checked against the object nodes; absent (an older file): each
+    stateful object starts in its first state, the order the compiler writes them in."""
+    known = _node_states(objects)
+    first: dict[str, str] = {}
+    for o in objects:
+        if isinstance(o, Mapping) and o.get("state") is not None:
+            first.setdefault(str(o.get("object")), str(o["state"]))
+    if raw is None:
+        return first
+    if not isinstance(raw, Mapping):
+        raise bad("initial_states must be an object {object: state}")
+    out = {str(k): str(v) for k, v in raw.items()}
+    for obj, state in out.items():
+        if (obj, state) not in known:
+            raise bad(f"initial_states: {obj}.{state} is no object node")
+    missing = sorted(set(first) - set(out))
+    if missing:
+        raise bad(f"initial_states lacks the stateful object(s) {', '.join(missing)}")
+    return out
