@@ -16,8 +16,8 @@ objects:
     states:
       closed:
         slots:
-          - name: pull                  # the handle, reached from the front
-            approach: {point: [-12, 0, 0], axis: [-1, 0, 0], radius: 5, depth: 30}
+          - name: pull                  # the handle, reached from above
+            approach: {point: [-12, 0, 2], axis: [0, 0, 1], radius: 5, depth: 30}
             becomes: open
       open:
         slots:

@@ -13,6 +13,8 @@ small pool per scene, so the affordance graph has edges to test.
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 
 from hypothesis import strategies as st
@@ -141,23 +143,33 @@ def scene_objects(draw, name: str, pool: list[str]) -> SceneObject:
     rest = [p for p in pool if p not in shared]
     state_names = draw(st.lists(identifiers, min_size=1, max_size=3, unique=True))
     states = tuple(
-        ObjectState(s, actions=tuple(draw(_subset(pool, 2))), slots=draw(slots_for(draw(_subset(rest, 2)))))
+        ObjectState(s, actions=tuple(draw(_subset(pool, 2))),
+                    slots=draw(_with_effects(draw(slots_for(draw(_subset(rest, 2)))), state_names)))
         for s in state_names
     )
     return SceneObject(
-        name, pose=pose, actions=actions, slots=draw(slots_for(shared)), states=states,
-        initial=draw(st.sampled_from(state_names)),
+        name, pose=pose, actions=actions, slots=draw(_with_effects(draw(slots_for(shared)), state_names)),
+        states=states, initial=draw(st.sampled_from(state_names)),
     )
+
+
+@st.composite
+def _with_effects(draw, slots: tuple[Slot, ...], state_names: list[str]) -> tuple[Slot, ...]:
+    """Some slots of a stateful object say which state the object is in once done (`becomes`)."""
+    effect = st.one_of(st.none(), st.sampled_from(state_names))
+    return tuple(dataclasses.replace(s, becomes=draw(effect)) for s in slots)
 
 
 @st.composite
 def scenes(draw, max_objects: int = 4) -> Scene:
     """A random valid scene model, as `afford.scene.validate.build_scene` would return it."""
     pool = draw(st.lists(identifiers, min_size=1, max_size=6, unique=True))
+    actions = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3, unique=True))
     robot = Robot(
         name=draw(identifiers),
-        actions=tuple(draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3, unique=True))),
+        actions=tuple(actions),
         arm=draw(st.sampled_from(["left", "right"])),
+        contact=tuple(draw(_subset(actions, 2))),  # robot actions that touch without carrying
     )
     names = draw(st.lists(identifiers.filter(lambda n: n != robot.name), max_size=max_objects, unique=True))
     objects = tuple(draw(scene_objects(n, pool)) for n in names)

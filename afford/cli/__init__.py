@@ -22,6 +22,7 @@ COMMANDS = {
     "bench": "afford.cli.cmd_bench:bench_command",
     "viz": "afford.cli.cmd_viz:viz_group",
     "simulate": "afford.cli.cmd_simulate:simulate_command",
+    "operator": "afford.cli.cmd_operator:operator_command",
     "intent": "afford.cli.cmd_intent:intent_group",
     "experiment": "afford.cli.cmd_experiment:experiment_command",
 }
@@ -33,6 +34,7 @@ HELP = {
     "schema": "Print the JSON Schema of the scene format.",
     "viz": "Export the affordance graph or the supervisor FSM as a picture or data.",
     "simulate": "Replay an operator recording through supervisor, fixtures and IK.",
+    "operator": "Write a scripted operator recording of a task on any scene.",
     "intent": "Make datasets, train and evaluate intention classifiers.",
     "experiment": "Reproduce the paper's experiment on the simulated operator.",
     "bench": "Measure compile, tick, IK and intention timings.",

@@ -83,7 +83,7 @@ class Supervisor:
         }
         self._allowed = {n: frozenset(v) for n, v in self.spec.intents.items()}
         self.world = ObjectStates(self.spec)
-        self._allowed_now: tuple[str, int, frozenset[str]] | None = None
+        self._allowed_now: tuple[str, int, str | None, frozenset[str]] | None = None
         self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
         self.detector = EventDetector(tolerances)
         self.model = _Model()
@@ -106,6 +106,7 @@ class Supervisor:
         self.machine.set_state(self.spec.initial, self.model)
         self.world.reset()
         self._allowed_now = None
+        self._spent: str | None = None  # the node just let go of or pressed, until the hand leaves it
         self.explanations: list[Event] = []  # every refused event, with its reason
         self._poses = {k: v.copy() for k, v in self._nominal.items()}
         self._positions = {k: v[:3, 3].copy() for k, v in self._poses.items()}
@@ -136,10 +137,23 @@ class Supervisor:
     def allowed(self) -> frozenset[str]:
         """Target nodes an intention may name now: the state's, whose objects are in their state."""
         key = self._allowed_now
-        if key is None or key[0] != self.state or key[1] != self.world.version:
-            key = (self.state, self.world.version, self.world.only_current(self._allowed[self.state]))
+        if key is None or key[0] != self.state or key[1] != self.world.version or key[2] != self._spent:
+            now = self.world.only_current(self._allowed[self.state]) - {self._spent}
+            key = (self.state, self.world.version, self._spent, now)
             self._allowed_now = key
-        return key[2]
+        return key[3]
+
+    @property
+    def spent(self) -> tuple[str, Constraint] | None:
+        """The node just let go of or pressed and its fixture: not offered until the hand leaves it."""
+        dest = self.spec.intents[self.state].get(self._spent) if self._spent else None
+        c = self._effective(dest) if dest is not None else None
+        return None if c is None or self._spent is None else (self._spent, c)
+
+    def _forget_spent(self, x: np.ndarray) -> None:
+        spent = self.spent
+        if spent is None or spent[1].left(x):
+            self._spent = None
 
     def observe_states(self, states: Mapping[str, Any], t: float = 0.0) -> None:
         """Observed object states (object -> state), e.g. from object recognition."""
@@ -240,6 +254,8 @@ class Supervisor:
         if problem is not None:  # the same test and words as the recording readers
             return self._hold(Event("gap", reason=problem))
         closed = g >= CLOSED
+        if self._spent is not None:
+            self._forget_spent(x)
         allowed = self.allowed()
         predicted = self.intent_source.update(t, x, self.objects, allowed)
         want = intent if intent is not None else predicted
@@ -310,7 +326,7 @@ class Supervisor:
         before = self.state
         try:
             ok = self.model.trigger(ev.trigger, target=ev.target)
-        except MachineError:
+        except (MachineError, AttributeError):  # AttributeError: a trigger this machine has nowhere
             ok = False
         if not ok:
             self.refused += 1
@@ -318,6 +334,9 @@ class Supervisor:
             self.explanations.append(refused)
             return refused
         left = self.spec.by_name[before]
+        if ev.trigger == "release" or (ev.trigger == "done" and left.contact):
+            # not offered again until the hand has left it: no press loop, no re-grasp on letting go
+            self._spent = left.object if ev.trigger == "release" else left.target
         if ev.trigger == "done" and ev.reason == "complete" and left.effect is not None:
             obj, state = left.effect
             if self.world.set(obj, state, t, f"{left.label} done"):

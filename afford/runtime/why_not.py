@@ -77,6 +77,9 @@ def explain(sup: Supervisor) -> list[Wait]:
     allowed = sup.allowed()
     for target, dest in sup.spec.intents[state].items():
         why = sup.world.why_not(target)
+        if why is None and sup.spent is not None and sup.spent[0] == target:
+            why = (f"{target} was just let go of or pressed: it is offered again once the reference "
+                   f"has left its fixture")
         if why is not None:
             out.append(Wait("intend", dest, target, why, blocked=True))
             continue

@@ -72,7 +72,7 @@ class Step:
 
 def parse_task(task: str) -> list[Step]:
     """`"grasp lid; cover pot; release"` -> steps (names are checked later, against the scene)."""
-    steps = []
+    steps: list[Step] = []
     for i, part in enumerate(p.strip() for p in task.split(";")):
         if not part:
             continue
@@ -109,6 +109,17 @@ class TaskRecording:
         except OSError as e:
             raise DataError(f"cannot write the recording ({e.strerror})", file=str(path)) from None
 
+    def write_skeleton(self, path: str | Path, arm: str = "left") -> None:
+        """The same hand seen by a camera (afford.sim.recording's torso and camera model)."""
+        from afford.sim.operator_csv import SKELETON_COLUMNS
+        from afford.sim.recording import skeleton_rows, write_csv
+
+        r = self.rows
+        try:
+            write_csv(Path(path), [*SKELETON_COLUMNS, "gripper"], skeleton_rows(r[:, 0], r[:, 1:4], r[:, 4], arm=arm))
+        except OSError as e:
+            raise DataError(f"cannot write the recording ({e.strerror})", file=str(path)) from None
+
 
 class _Run:
     """The closed loop: hand function -> tracker -> supervisor; the world moves held objects."""
@@ -122,7 +133,7 @@ class _Run:
         self.g = 0.0
         self.hand_pieces: list[tuple[float, Callable[[float], np.ndarray]]] = []
         start = sup.ee.copy()
-        self.hand_pieces.append((0.0, lambda t, p=start: p))
+        self.hand_pieces.append((0.0, lambda t: start))
         self.ee_log = [sup.ee.copy()]
         self.rows: list[tuple[float, float, float, float, float]] = []
         self.approaches = 0
@@ -188,8 +199,8 @@ class _Run:
         dt = self.dt
 
         def seen(a: float, b: float):
-            i = max(0, min(int(round((a + t0) / dt)), self.k))
-            j = max(i + 1, min(int(round((b + t0) / dt)) + 1, self.k + 1))
+            i = max(0, min(round((a + t0) / dt), self.k))
+            j = max(i + 1, min(round((b + t0) / dt) + 1, self.k + 1))
             seg = np.array(self.ee_log[i:j])
             if len(seg) < 2:
                 return seg.mean(axis=0), 0.0
@@ -227,6 +238,11 @@ def _fixture(sup: Any, step: Step) -> tuple[str, str, Any]:
     dests = sup.spec.intents[sup.state]
     dest = dests.get(node)
     if dest is None or sup.spec.by_name[dest].label != step.verb:
+        # the verb may belong to another state of the object: say which state it is in
+        for other, d in dests.items():
+            if other.partition(".")[0] == step.target and sup.spec.by_name[d].label == step.verb:
+                node = other
+                break
         possible = [f"{sup.spec.by_name[d].label} {t.partition('.')[0]}" for t, d in dests.items()
                     if sup.world.current(t)]
         why = sup.world.why_not(node)
@@ -249,7 +265,7 @@ def _entry(c: Any) -> np.ndarray:
     return np.asarray(c.goal, float) + np.array([0.0, 0.0, 0.06])
 
 
-def record_task(sup: Any, task: str, seed: int = 0, params: ExperimentParams = ExperimentParams(),
+def record_task(sup: Any, task: str, seed: int = 0, params: ExperimentParams | None = None,
                 noise: str = "low") -> TaskRecording:
     """Run the task in closed loop on `sup` (reset here) and return the recording.
 
@@ -259,7 +275,7 @@ def record_task(sup: Any, task: str, seed: int = 0, params: ExperimentParams = E
             supervisor waited for, from Supervisor.explain()).
     """
     steps = parse_task(task)
-    params = tracking_params(params, noise)
+    params = tracking_params(params or ExperimentParams(), noise)
     sup.reset()
     run = _Run(sup, seed, params, duration=len(steps) * (MAX_STEP_TIME + 10.0) + 10.0)
     run.stay(0.5)
@@ -269,29 +285,57 @@ def record_task(sup: Any, task: str, seed: int = 0, params: ExperimentParams = E
                 run.g = 0.0
                 run.stay(LET_GO_TICKS * run.dt)
             run.move_to(run.now() + np.array([0.0, 0.0, LIFT]))
+            _leave_spent(run, sup)
             continue
-        node, dest, c = _fixture(sup, step)
-        before = len(sup.entered) - (1 if sup.state == dest else 0)
-        if sup.state != dest:
-            run.move_to(_entry(c))
-            run.stay(SETTLE)
-        goal = np.asarray(c.goal, float)
-        entered = lambda: any(s == dest for _, s in sup.entered[before:])
-        contact = sup.spec.by_name[dest].contact
-        left_to_free = lambda: contact and entered() and sup.state != dest
-        ok = run.approach(goal, _axis(c), left_to_free)
-        if not ok or not entered():
-            waits = "; ".join(str(w) for w in sup.explain())
-            raise InputError(f"--task: '{step.text}' was not done in {MAX_STEP_TIME:.0f} s (state {sup.state}; "
-                             f"waiting for: {waits})")
-        if contact:
-            run.stay(1.0, until=lambda: sup.state != dest)
-        elif sup.spec.by_name[dest].kind == "action":
-            run.g = 1.0
-            run.stay(GRIPPER_TICKS * run.dt)
-        else:  # an interaction: let the held object go at the goal
-            run.g = 0.0
-            run.stay(LET_GO_TICKS * run.dt)
-        run.move_to(run.now() + LIFT * _axis(c))
+        _do_step(run, sup, step)
     run.stay(0.5)
     return TaskRecording(np.array(run.rows), tuple(sup.entered), tuple(sup.world.changes))
+
+
+def _do_step(run: _Run, sup: Any, step: Step) -> None:
+    """One `VERB OBJECT` step: to the fixture's entry, the experiment's approach, then the act."""
+    _, dest, c = _fixture(sup, step)
+    before = len(sup.entered) - (1 if sup.state == dest else 0)
+    if sup.state != dest:
+        run.move_to(_entry(c))
+        run.stay(SETTLE)
+    contact = sup.spec.by_name[dest].contact
+
+    def entered() -> bool:
+        return any(s == dest for _, s in sup.entered[before:])
+
+    def finished() -> bool:  # a contact action ends by itself: the supervisor left its state
+        return contact and entered() and sup.state != dest
+
+    ok = run.approach(np.asarray(c.goal, float), _axis(c), finished)
+    if not ok or not entered():
+        waits = "; ".join(str(w) for w in sup.explain())
+        raise InputError(f"--task: '{step.text}' was not done in {MAX_STEP_TIME:.0f} s (state {sup.state}; "
+                         f"waiting for: {waits})")
+    if contact:
+        run.stay(1.0, until=lambda: sup.state != dest)
+    elif sup.spec.by_name[dest].kind == "action":
+        run.g = 1.0
+        run.stay(GRIPPER_TICKS * run.dt)
+    else:  # an interaction: let the held object go at the goal
+        run.g = 0.0
+        run.stay(LET_GO_TICKS * run.dt)
+    run.move_to(run.now() + LIFT * _axis(c))
+    _leave_spent(run, sup)
+
+
+def _leave_spent(run: _Run, sup: Any) -> None:
+    """Out of the fixture of what was just let go of or pressed (the supervisor offers it
+    again only then), along its axis: the way a hand withdraws."""
+    spent = sup.spent
+    if spent is None:
+        return
+    c = spent[1]
+    x = run.now()
+    if not c.left(x):
+        if isinstance(c, Funnel):
+            a = np.asarray(c.axis, float)
+            out = np.asarray(c.goal, float) + (c.depth + 0.03) * a
+            run.move_to(x + float((out - x) @ a) * a)
+        else:
+            run.move_to(x + np.array([0.0, 0.0, 0.13]))
