@@ -376,3 +376,14 @@ def test_events_log_lines_are_json(tmp_path: Path) -> None:
     assert grasps and all(not e["applied"] and "no object is intended" in e["reason"] for e in grasps)
     assert dict(res.event_counts)["!grasp"] == len(grasps)
     assert f"!grasp {len(grasps)}" in res.summary()
+
+
+def test_tracking_summary_leaves_out_the_move_to_the_first_sample(tmp_path: Path) -> None:
+    """A recording that starts 25 cm from the neutral pose: the IK's catch-up is not tracking error."""
+    from afford.sim.replay import simulate
+
+    rec = tmp_path / "op.csv"
+    rec.write_text("t,x,y,z,gripper\n" + "".join(f"{k * 0.1:.1f},0.55,-0.25,0.0,0\n" for k in range(20)))
+    res = simulate("scenes/kitchen.yaml", read_operator(rec))
+    assert 0.0 < res.settle < 1.0 and res.err_max < 0.005
+    assert f"(after the {res.settle:.2f} s move to the first sample)" in res.summary()
