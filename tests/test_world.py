@@ -387,3 +387,15 @@ def test_tracking_summary_leaves_out_the_move_to_the_first_sample(tmp_path: Path
     res = simulate("scenes/kitchen.yaml", read_operator(rec))
     assert 0.0 < res.settle < 1.0 and res.err_max < 0.005
     assert f"(after the {res.settle:.2f} s move to the first sample)" in res.summary()
+
+
+def test_a_confident_classifier_towards_an_unoffered_target_gives_one_event() -> None:
+    """Heading for the pot with nothing held: the classifier is sure, the FSM filter refuses."""
+    from afford.intent.source import ClassifierIntent
+
+    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK(), intent=ClassifierIntent())
+    results, _ = run(sup, path(([0.80, 0.25, 0.30], 0.6, 0), ([0.80, 0.25, 0.10], 0.8, 0)))
+    wishes = [e for r in results for e in r.events if e.trigger == "intend" and not e.applied]
+    assert len(wishes) == 1 and wishes[0].target == "pot"
+    assert wishes[0].reason.endswith("but pot is not a target from FREE_MOTION")
+    assert sup.state == "FREE_MOTION"

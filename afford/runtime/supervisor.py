@@ -11,6 +11,7 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 from __future__ import annotations
 
 import math
+from collections import deque
 from time import perf_counter_ns
 from types import MappingProxyType
 from typing import Any, Mapping
@@ -30,6 +31,7 @@ from afford.spec.supervisor_spec import parse_spec
 from afford.runtime.result import StepResult
 
 STAGES = ("intent", "fsm", "constraint", "ik")
+EXPLANATIONS_KEPT = 1000
 
 
 class _Model:
@@ -107,7 +109,8 @@ class Supervisor:
         self.world.reset()
         self._allowed_now = None
         self._spent: str | None = None  # the node just let go of or pressed, until the hand leaves it
-        self.explanations: list[Event] = []  # every refused event, with its reason
+        # the latest refused or diagnosed events, with their reasons (bounded: a live loop runs for hours)
+        self.explanations: deque[Event] = deque(maxlen=EXPLANATIONS_KEPT)
         self._poses = {k: v.copy() for k, v in self._nominal.items()}
         self._positions = {k: v[:3, 3].copy() for k, v in self._poses.items()}
         self.objects = MappingProxyType(self._positions)
@@ -119,6 +122,7 @@ class Supervisor:
         self._ref, self._cref = self.ee.copy(), self.ee.copy()
         self._was_closed = False
         self._intent: str | None = None
+        self._wished: str | None = None  # the last unoffered target reported (once per episode)
         self.refused = 0
         self.holds = 0
         self.entered: list[tuple[float, str]] = [(0.0, self.spec.initial)]
@@ -261,6 +265,8 @@ class Supervisor:
         want = intent if intent is not None else predicted
         t1 = perf_counter_ns()
         events = self._events(t, x, closed, want, allowed)
+        if intent is None and not events:
+            events = self._unoffered_wish(allowed)
         self._was_closed = closed
         t2 = perf_counter_ns()
         c = self._current
@@ -304,6 +310,32 @@ class Supervisor:
         if ev is None:
             return ()
         return (self.fire(ev, t, x),)
+
+    def _unoffered_wish(self, allowed: frozenset[str]) -> tuple[Event, ...]:
+        """A classifier confident about a target this state does not offer: say so, once.
+
+        Sources with probabilities (`probs`, `trigger.p.on`: ClassifierIntent) only; the
+        trigger never returns such a target (the FSM filter), so without this event the
+        operator sees nothing happen and cannot tell why.
+        """
+        probs = getattr(self.intent_source, "probs", None)
+        trig = getattr(self.intent_source, "trigger", None)
+        if not probs or trig is None:
+            return ()
+        on = trig.p.on
+        sure = [n for n, p in probs.items() if p >= on]
+        if not sure or any(n in allowed for n in sure):
+            self._wished = None
+            return ()
+        node = max(sure, key=lambda n: (probs[n], n))
+        if node == self._wished or node == self.spec.by_name[self.state].target:
+            return ()
+        self._wished = node
+        why = self.world.why_not(node) if node in self._allowed[self.state] else None
+        ev = Event("intend", node, f"p({node}) = {probs[node]:.2f} >= {on:.2f}, but "
+                   + (why or f"{node} is not a target from {self.state}"), applied=False)
+        self.explanations.append(ev)
+        return (ev,)
 
     def _grasp_nothing(self) -> tuple[Event, ...]:
         """The gripper closed in FREE_MOTION: nothing is intended, so nothing can be grasped."""
