@@ -399,3 +399,13 @@ def test_a_confident_classifier_towards_an_unoffered_target_gives_one_event() ->
     assert len(wishes) == 1 and wishes[0].target == "pot"
     assert wishes[0].reason.endswith("but pot is not a target from FREE_MOTION")
     assert sup.state == "FREE_MOTION"
+
+
+def test_an_observation_that_removes_the_current_target_ends_the_state(workshop) -> None:
+    sup = holding_key(workshop)
+    sup.step(0.02, sup.ee, 1, intent="lock.closed")
+    assert sup.state == "INTERACTION(key, lock.closed)"
+    r = sup.step(0.03, sup.ee, 1, states={"lock": "open"})
+    assert r.events[0].trigger == "done" and r.events[0].reason == "lock is open, not closed now"
+    assert r.state == "FREE_MOTION(key)" and sup.object_states["lock"] == "open"
+    assert sup.world.changes == [(0.03, "lock", "open", "observed")]  # no effect of an unlock

@@ -159,10 +159,22 @@ class Supervisor:
         if spent is None or spent[1].left(x):
             self._spent = None
 
-    def observe_states(self, states: Mapping[str, Any], t: float = 0.0) -> None:
-        """Observed object states (object -> state), e.g. from object recognition."""
-        if self.world.observe(states, t):
-            self._cands = None
+    def observe_states(self, states: Mapping[str, Any], t: float = 0.0) -> tuple[Event, ...]:
+        """Observed object states (object -> state), e.g. from object recognition.
+
+        When the current ACTION or INTERACTION acts on a node that is no longer current (the
+        lock was seen open during the unlocking), it ends as if left: `leave` or `done`
+        (reason "... now"), without an effect. Returns that event, if any.
+        """
+        if not self.world.observe(states, t):
+            return ()
+        self._cands = None
+        info = self.spec.by_name[self.state]
+        why = self.world.why_not(info.target) if info.target is not None else None
+        if why is None or info.kind not in ("action", "interaction"):
+            return ()
+        trigger = "leave" if info.kind == "action" else "done"
+        return (self.fire(Event(trigger, info.target, f"{why} now"), t),)
 
     def explain(self) -> list:
         """Each transition that could leave the current state and what it waits for
@@ -247,8 +259,7 @@ class Supervisor:
         t0 = perf_counter_ns()
         if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
             self.update_poses(poses)
-        if states:
-            self.observe_states(states, t)
+        seen = self.observe_states(states, t) if states else ()
         x = np.asarray(hand, dtype=float)
         g = float(gripper) if gripper is not None else math.nan
         if x.shape != (3,) or not (math.isfinite(x[0]) and math.isfinite(x[1])
@@ -286,7 +297,7 @@ class Supervisor:
         if self.profile:
             self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
         self._ref, self._cref, self._intent = x, cref, want
-        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, events)
+        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, seen + events)
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
