@@ -135,7 +135,9 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     sup.reset()
     lower, upper, vmax = sup.ik.lower, sup.ik.upper, sup.ik.vmax
     n = len(stream.t)
-    errs, events, violations, gaps = [], [], 0, 0
+    errs: list[float] = []
+    events: list[tuple[float, str]] = []
+    violations, gaps = 0, 0
     names = {name: i for i, name in enumerate(sup.spec.by_name)}
     trace = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
     if trace is not None:
@@ -181,15 +183,15 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             if not r.hold:
                 errs.append(err)
             events += [(t, str(e)) for e in r.events if e.trigger != "gap"]
-            gap = next((e.reason for e in r.events if e.trigger == "gap"), None)
-            for e in r.events:
-                if e.trigger != "gap":
-                    counts[("" if e.applied else "!") + e.trigger] += 1
-                elif e.reason == last_gap:
+            gap = next((ev.reason for ev in r.events if ev.trigger == "gap"), None)
+            for ev in r.events:
+                if ev.trigger != "gap":
+                    counts[("" if ev.applied else "!") + ev.trigger] += 1
+                elif ev.reason == last_gap:
                     continue  # a hold lasting many ticks is written once, where it starts
                 if jsonl is not None:
-                    jsonl.write(json.dumps({"t": round(t, 6), "state": before, "trigger": e.trigger,
-                                            "target": e.target, "reason": e.reason, "applied": e.applied}) + "\n")
+                    jsonl.write(json.dumps({"t": round(t, 6), "state": before, "trigger": ev.trigger,
+                                            "target": ev.target, "reason": ev.reason, "applied": ev.applied}) + "\n")
             last_gap = gap
             changes = sup.world.changes
             if jsonl is not None:
