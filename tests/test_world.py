@@ -387,6 +387,9 @@ def test_tracking_summary_leaves_out_the_move_to_the_first_sample(tmp_path: Path
     res = simulate("scenes/kitchen.yaml", read_operator(rec))
     assert 0.0 < res.settle < 1.0 and res.err_max < 0.005
     assert f"(after the {res.settle:.2f} s move to the first sample)" in res.summary()
+    # and why nothing happened: the hand stayed 25 cm from the lid's funnel
+    assert "at the end, in FREE_MOTION, waiting for:" in res.summary()
+    assert "approach funnel of lid (radius 10.0 cm, depth 40.0 cm); it is outside, 25.0 cm from the goal" in res.summary()
 
 
 def test_a_confident_classifier_towards_an_unoffered_target_gives_one_event() -> None:

@@ -90,6 +90,6 @@ def explain(sup: Supervisor) -> list[Wait]:
     if last is not None and last not in allowed and last != info.target:
         out.append(Wait("intend", None, last, f"{last} is intended but not a target from {state}", blocked=True))
     if info.kind == "free_motion" and allowed:
-        out.append(Wait("grasp", None, None, "nothing: closing the gripper in FREE_MOTION grasps nothing; an "
-                        "intention must first switch on an object's approach funnel", blocked=True))
+        out.append(Wait("grasp", None, None, "an intention first: in FREE_MOTION no approach funnel is on, so "
+                        "closing the gripper grasps nothing", blocked=True))
     return out

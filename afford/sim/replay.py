@@ -47,6 +47,7 @@ class SimResult:
         final_states: each stateful object's state at the end.
         event_counts: (event kind, count): "grasp", "!grasp" (refused), ... in first-seen order.
         events_log: the JSON-lines file of events written, or None.
+        waiting: what each way out of the last state waited for at the end (Supervisor.explain).
     """
 
     scene: str
@@ -72,6 +73,7 @@ class SimResult:
     final_states: tuple[tuple[str, str], ...] = ()
     event_counts: tuple[tuple[str, int], ...] = ()
     events_log: str | None = None
+    waiting: tuple[str, ...] = ()
 
     def summary(self) -> str:
         """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
@@ -93,6 +95,9 @@ class SimResult:
             out.append(f"bad rows skipped: {len(self.bad)} (lines "
                        + ", ".join(str(line) for line, _ in self.bad[:BAD_ROWS_SHOWN])
                        + (", ..." if len(self.bad) > BAD_ROWS_SHOWN else "") + ")")
+        if self.waiting and self.entered:
+            out.append(f"at the end, in {self.entered[-1][1]}, waiting for:")
+            out += [f"  {w}" for w in self.waiting]
         if self.event_counts:
             out.append("events: " + ", ".join(f"{k} {n}" for k, n in self.event_counts)
                        + " ('!': refused or diagnosed, with a reason)")
@@ -225,6 +230,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         log=None if log is None else str(log), trace=trace, settle=settle,
         object_states=tuple(sup.world.changes), final_states=tuple(sup.object_states.items()),
         event_counts=tuple(counts.items()), events_log=None if events_log is None else str(events_log),
+        waiting=tuple(str(w) for w in sup.explain()),
     )
 
 
