@@ -23,6 +23,7 @@ ALLOWED = {
     ("release", "holding", "free_motion"),
     ("intend", "holding", "interaction"),
     ("done", "interaction", "holding"),
+    ("done", "action", "free_motion"),  # a contact action (robot.contact): only from a contact state
 }
 PROFILE = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -57,11 +58,17 @@ def test_supervisor_follows_the_rules(scene) -> None:
     kinds = {s.name: s.kind for s in spec.states}
     assert len(kinds) == len(spec.states), "state names are unique"
     assert spec.initial == "FREE_MOTION" and kinds["FREE_MOTION"] == "free_motion"
+    contact = {s.name for s in spec.states if s.contact}
     for t in spec.transitions:
         assert (t.trigger, kinds[t.source], kinds[t.dest]) in ALLOWED
+        if t.trigger == "done" and kinds[t.source] == "action":
+            assert t.source in contact
+        if t.trigger == "grasp":
+            assert t.source not in contact  # a contact action carries nothing
     robot_edges = list(g.out_edges(scene.robot.name, keys=True))
     assert sum(k == "action" for k in kinds.values()) == len(robot_edges)
-    held = {v for _, v, _ in robot_edges}
+    assert len(contact) == sum(k in scene.robot.contact for _, _, k in robot_edges)
+    held = {v for _, v, k in robot_edges if k not in scene.robot.contact}
     assert {s.object for s in spec.states if s.kind == "holding"} == held
     interactions = [(u, v, k) for u, v, k in g.edges(keys=True) if u in held]
     assert sum(k == "interaction" for k in kinds.values()) == len(interactions)
