@@ -10,6 +10,8 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 
 from __future__ import annotations
 
+import math
+from collections import deque
 from numbers import Real
 from os import PathLike
 from time import perf_counter_ns
@@ -23,6 +25,8 @@ from afford.constraints import Constraint, Funnel, from_spec
 from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
+from afford.runtime.input_range import sample_problem
+from afford.runtime.world_state import ObjectStates
 from afford.runtime.load import load_spec
 from afford.runtime.sample_check import (checked_gripper, checked_hand, checked_intent, checked_poses,
                                          checked_q0, checked_time)
@@ -31,6 +35,7 @@ from afford.spec.supervisor_spec import parse_spec
 from afford.runtime.result import StepResult
 
 STAGES = ("intent", "fsm", "constraint", "ik")
+EXPLANATIONS_KEPT = 1000
 
 
 class _Model:
@@ -86,6 +91,8 @@ class Supervisor:
             for name, s in self.spec.by_name.items() if s.constraint is not None
         }
         self._allowed = {n: frozenset(v) for n, v in self.spec.intents.items()}
+        self.world = ObjectStates(self.spec)
+        self._allowed_now: tuple[str, int, str | None, frozenset[str]] | None = None
         self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
         self.detector = EventDetector(tolerances)
         self.model = _Model()
@@ -106,6 +113,11 @@ class Supervisor:
     def reset(self) -> None:
         """Back to the initial state, nominal poses, q0; counters cleared."""
         self.machine.set_state(self.spec.initial, self.model)
+        self.world.reset()
+        self._allowed_now = None
+        self._spent: str | None = None  # the node just let go of or pressed, until the hand leaves it
+        # the latest refused or diagnosed events, with their reasons (bounded: a live loop runs for hours)
+        self.explanations: deque[Event] = deque(maxlen=EXPLANATIONS_KEPT)
         self._poses = {k: v.copy() for k, v in self._nominal.items()}
         self._positions = {k: v[:3, 3].copy() for k, v in self._poses.items()}
         self.objects = MappingProxyType(self._positions)
@@ -117,6 +129,7 @@ class Supervisor:
         self._ref, self._cref = self.ee.copy(), self.ee.copy()
         self._was_closed = False
         self._intent: str | None = None
+        self._wished: str | None = None  # the last unoffered target reported (once per episode)
         self.refused = 0
         self.holds = 0
         self.entered: list[tuple[float, str]] = [(0.0, self.spec.initial)]
@@ -126,6 +139,56 @@ class Supervisor:
     @property
     def state(self) -> str:
         return self.model.state
+
+    @property
+    def object_states(self) -> Mapping[str, str]:
+        """Stateful object -> its current state (read-only view)."""
+        return self.world.view
+
+    def allowed(self) -> frozenset[str]:
+        """Target nodes an intention may name now: the state's, whose objects are in their state."""
+        key = self._allowed_now
+        if key is None or key[0] != self.state or key[1] != self.world.version or key[2] != self._spent:
+            now = self.world.only_current(self._allowed[self.state]) - {self._spent}
+            key = (self.state, self.world.version, self._spent, now)
+            self._allowed_now = key
+        return key[3]
+
+    @property
+    def spent(self) -> tuple[str, Constraint] | None:
+        """The node just let go of or pressed and its fixture: not offered until the hand leaves it."""
+        dest = self.spec.intents[self.state].get(self._spent) if self._spent else None
+        c = self._effective(dest) if dest is not None else None
+        return None if c is None or self._spent is None else (self._spent, c)
+
+    def _forget_spent(self, x: np.ndarray) -> None:
+        spent = self.spent
+        if spent is None or spent[1].left(x):
+            self._spent = None
+
+    def observe_states(self, states: Mapping[str, Any], t: float = 0.0) -> tuple[Event, ...]:
+        """Observed object states (object -> state), e.g. from object recognition.
+
+        When the current ACTION or INTERACTION acts on a node that is no longer current (the
+        lock was seen open during the unlocking), it ends as if left: `leave` or `done`
+        (reason "... now"), without an effect. Returns that event, if any.
+        """
+        if not self.world.observe(states, t):
+            return ()
+        self._cands = None
+        info = self.spec.by_name[self.state]
+        why = self.world.why_not(info.target) if info.target is not None else None
+        if why is None or info.kind not in ("action", "interaction"):
+            return ()
+        trigger = "leave" if info.kind == "action" else "done"
+        return (self.fire(Event(trigger, info.target, f"{why} now"), t),)
+
+    def explain(self) -> list:
+        """Each transition that could leave the current state and what it waits for
+        (afford.runtime.why_not.Wait items; docs/runtime.md "Why nothing happens")."""
+        from afford.runtime.why_not import explain
+
+        return explain(self)
 
     @property
     def constraint(self) -> Constraint | None:
@@ -151,6 +214,8 @@ class Supervisor:
         if self._cands is None:
             self._cands = {}
             for target, dest in self.spec.intents[self.state].items():
+                if not self.world.current(target):
+                    continue
                 c = self._effective(dest)
                 if c is not None:
                     self._cands[target] = c
@@ -182,7 +247,7 @@ class Supervisor:
     # -- the tick ------------------------------------------------------------------------
 
     def step(self, t: float, hand: Any, gripper: float, poses: Mapping[str, Any] | None = None,
-             intent: str | None = None) -> StepResult:
+             intent: str | None = None, states: Mapping[str, str] | None = None) -> StepResult:
         """One control tick.
 
         Args:
@@ -191,6 +256,7 @@ class Supervisor:
             gripper: 0 open .. 1 closed.
             poses: observed object poses, node id -> position (3,) or 4x4 (base <- object).
             intent: an intended target node that overrides the intention source.
+            states: observed object states, stateful object -> state name (`{"lock": "open"}`).
 
         Returns:
             The StepResult; on a bad sample (a time, hand, gripper or intent that is not
@@ -204,15 +270,24 @@ class Supervisor:
         if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
             self.update_poses(poses)
         now, x, g = checked_time(t), checked_hand(hand), checked_gripper(gripper)
+        # observed states are a separate sensor, like poses: they apply in a hand-tracking gap
+        seen = self.observe_states(states, now) if states and now is not None else ()
         if now is None or x is None or g is None or not checked_intent(intent):
             return self._hold(Event("gap", reason="bad sample"))
         t = now
+        problem = sample_problem(x, g)
+        if problem is not None:  # the same test and words as the recording readers
+            return self._hold(Event("gap", reason=problem))
         closed = g >= CLOSED
-        allowed = self._allowed[self.state]
+        if self._spent is not None:
+            self._forget_spent(x)
+        allowed = self.allowed()
         predicted = self.intent_source.update(t, x, self.objects, allowed)
         want = intent if intent is not None else predicted
         t1 = perf_counter_ns()
         events = self._events(t, x, closed, want, allowed)
+        if intent is None and not events:
+            events = self._unoffered_wish(allowed)
         self._was_closed = closed
         t2 = perf_counter_ns()
         c = self._current
@@ -232,32 +307,93 @@ class Supervisor:
         if self.profile:
             self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
         self._ref, self._cref, self._intent = x, cref, want
-        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, events)
+        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, seen + events)
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
-        kind = self.spec.by_name[self.state].kind
-        ev = self.detector.detect(kind, self._current, x, self.ee, closed, self._was_closed)
+        info = self.spec.by_name[self.state]
+        kind = "contact" if info.contact else info.kind
+        ev = self.detector.detect(kind, self._current, x, self.ee, closed, self._was_closed, t)
+        if ev is not None and not ev.applied:  # a diagnosis (a grasp outside the capture zone)
+            self.explanations.append(ev)
+            return (ev,)
+        if ev is None and closed and not self._was_closed and kind == "free_motion":
+            return self._grasp_nothing()
         if ev is None and want is not None:
             if want in allowed:
                 ev = Event("intend", want)
-            elif want != self.spec.by_name[self.state].target:
+            elif want != info.target:
                 self.refused += 1
-                return (Event("intend", want, "not allowed in " + self.state, applied=False),)
+                why = self.world.why_not(want) if want in self._allowed[self.state] else None
+                refused = Event("intend", want, why or "not allowed in " + self.state, applied=False)
+                self.explanations.append(refused)
+                return (refused,)
         if ev is None:
             return ()
         return (self.fire(ev, t, x),)
+
+    def _unoffered_wish(self, allowed: frozenset[str]) -> tuple[Event, ...]:
+        """A classifier confident about a target this state does not offer: say so, once.
+
+        Sources with probabilities (`probs`, `trigger.p.on`: ClassifierIntent) only; the
+        trigger never returns such a target (the FSM filter), so without this event the
+        operator sees nothing happen and cannot tell why.
+        """
+        probs = getattr(self.intent_source, "probs", None)
+        trig = getattr(self.intent_source, "trigger", None)
+        if not probs or trig is None:
+            return ()
+        on = trig.p.on
+        sure = [n for n, p in probs.items() if p >= on]
+        if not sure or any(n in allowed for n in sure):
+            self._wished = None
+            return ()
+        node = max(sure, key=lambda n: (probs[n], n))
+        if node == self._wished or node == self.spec.by_name[self.state].target:
+            return ()
+        self._wished = node
+        why = self.world.why_not(node) if node in self._allowed[self.state] else None
+        ev = Event("intend", node, f"p({node}) = {probs[node]:.2f} >= {on:.2f}, but "
+                   + (why or f"{node} is not a target from {self.state}"), applied=False)
+        self.explanations.append(ev)
+        return (ev,)
+
+    def _grasp_nothing(self) -> tuple[Event, ...]:
+        """The gripper closed in FREE_MOTION: nothing is intended, so nothing can be grasped."""
+        best, best_d = None, math.inf
+        for target in self.allowed():
+            dest = self.spec.intents[self.state][target]
+            c = self._effective(dest)
+            if c is not None and not self.spec.by_name[dest].contact:
+                d = float(np.linalg.norm(self.ee - c.goal))
+                if d < best_d:
+                    best, best_d = target, d
+        near = f"; the nearest grasp point, of {best}, is {best_d * 100:.1f} cm away" if best else ""
+        ev = Event("grasp", best, f"closed in {self.state}: no object is intended, so no capture zone "
+                                  f"is active{near}", applied=False)
+        self.explanations.append(ev)
+        return (ev,)
 
     def fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
         """Offer an event to the machine; apply it if the state allows it, else count it."""
         before = self.state
         try:
             ok = self.model.trigger(ev.trigger, target=ev.target)
-        except MachineError:
+        except (MachineError, AttributeError):  # AttributeError: a trigger this machine has nowhere
             ok = False
         if not ok:
             self.refused += 1
-            return Event(ev.trigger, ev.target, ev.reason or "not allowed in " + before, False)
+            refused = Event(ev.trigger, ev.target, ev.reason or "not allowed in " + before, False)
+            self.explanations.append(refused)
+            return refused
+        left = self.spec.by_name[before]
+        if ev.trigger == "release" or (ev.trigger == "done" and left.contact):
+            # not offered again until the hand has left it: no press loop, no re-grasp on letting go
+            self._spent = left.object if ev.trigger == "release" else left.target
+        if ev.trigger == "done" and ev.reason == "complete" and left.effect is not None:
+            obj, state = left.effect
+            if self.world.set(obj, state, t, f"{left.label} done"):
+                self._cands = None
         info = self.spec.by_name[self.state]
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]
