@@ -32,6 +32,12 @@ def ik_paper() -> ArmIK:
     return ArmIK("left", weights=IKWeights(orientation=0.0))
 
 
+def test_armik_is_an_ik_backend(ik):
+    from afford.ik import IKBackend
+
+    assert isinstance(ik, IKBackend)
+
+
 def random_q(ik: ArmIK, rng) -> np.ndarray:
     return rng.uniform(ik.lower, ik.upper)
 

@@ -36,6 +36,20 @@ class PointIK:
         return q
 
 
+def test_the_stand_ins_are_ik_backends():
+    from afford.ik.backend import IKBackend
+
+    assert isinstance(PointIK(), IKBackend) and isinstance(UnsafeIK(), IKBackend)
+
+    class NoStep:
+        lower = upper = vmax = q_neutral = np.zeros(7)
+
+        def fk(self, q):
+            return np.zeros(3), np.eye(3)
+
+    assert not isinstance(NoStep(), IKBackend)
+
+
 @pytest.fixture(scope="module")
 def kitchen():
     scene = afford.load_scene("scenes/kitchen.yaml")

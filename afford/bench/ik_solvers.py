@@ -61,7 +61,7 @@ def measure(plugin: str, n: int) -> dict:
         v, _, r = qp.check.tolist()
         viol, kkt = max(viol, v), max(kkt, r)
         rejected += not (v <= 1e-9 and r <= 1e-8)
-        args = [ca.DM(qp.prep.sparsity_in(i), a) for i, a in enumerate(qp._in)]
+        args = [ca.DM(qp.prep.sparsity_in(i), a) for i, a in enumerate(qp.inputs.values())]
         ref = _reference(qp.prep(*args))
         dist = max(dist, float(np.abs(qp.x[:7] - ref).max()))
     us = np.array(times) * 1e6

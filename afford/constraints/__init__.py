@@ -48,5 +48,5 @@ def from_spec(d: Mapping[str, Any], law: str = "paper") -> Constraint:
     raise ValueError(f"unknown constraint type {kind!r}; expected 'funnel' or 'region'")
 
 
-def _opt(v) -> np.ndarray | None:
+def _opt(v: Any) -> np.ndarray | None:
     return None if v is None else np.asarray(v, dtype=float)

@@ -10,17 +10,28 @@ translates it (used to control a held object's point instead of the gripper).
 from __future__ import annotations
 
 import math
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+ROTATION_TOL = 1e-6  # [1] max |RᵀR - I| of a matrix accepted as a rotation
 
 
 @runtime_checkable
 class Constraint(Protocol):
     """What the supervisor and the intention source need from a fixture."""
 
-    node: str
-    label: str | None
+    # read-only: the fixtures are frozen values
+    @property
+    def node(self) -> str:
+        """The graph node the fixture belongs to."""
+        ...
+
+    @property
+    def label(self) -> str | None:
+        """Its affordance label, if any."""
+        ...
 
     @property
     def goal(self) -> np.ndarray:
@@ -56,7 +67,7 @@ class Constraint(Protocol):
         ...
 
 
-def vec3(v, name: str = "vector") -> np.ndarray:
+def vec3(v: Any, name: str = "vector") -> np.ndarray:
     """A finite float (3,) array, or ValueError."""
     a = np.asarray(v, dtype=float).reshape(-1)
     if a.shape != (3,) or not np.all(np.isfinite(a)):
@@ -64,12 +75,12 @@ def vec3(v, name: str = "vector") -> np.ndarray:
     return a
 
 
-def mat3(m, name: str = "rotation") -> np.ndarray:
-    """A (3,3) rotation matrix (orthonormal within 1e-6, det +1), or ValueError."""
+def mat3(m: Any, name: str = "rotation") -> np.ndarray:
+    """A (3,3) rotation matrix (orthonormal within ROTATION_TOL, det +1), or ValueError."""
     a = np.asarray(m, dtype=float)
     if a.shape != (3, 3) or not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be a 3x3 matrix of finite numbers")
-    if not np.allclose(a.T @ a, np.eye(3), atol=1e-6) or np.linalg.det(a) < 0:
+    if not np.allclose(a.T @ a, np.eye(3), atol=ROTATION_TOL) or np.linalg.det(a) < 0:
         raise ValueError(f"{name} is not a rotation matrix")
     return a
 
@@ -87,7 +98,7 @@ def complete_frame(axis: np.ndarray) -> np.ndarray:
     return np.column_stack([x, y, z])
 
 
-def as_pose(pose) -> np.ndarray:
+def as_pose(pose: ArrayLike) -> np.ndarray:
     """A 4x4 pose from a 4x4 matrix or a position (3,) (identity rotation)."""
     a = np.asarray(pose, dtype=float)
     if a.shape == (3,):

@@ -17,10 +17,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from afford.constraints.constraint_protocol import complete_frame, mat3, vec3
+
+AXIS_MIN_NORM = 1e-12  # [m] an axis shorter than this has no direction
 
 LAWS = ("paper", "rim")
 RIM_BAND = 0.2  # the rim law blends α to 1 over the outer 20 % of the radius
@@ -76,16 +79,18 @@ class Funnel:
         object.__setattr__(self, "_rt", np.ascontiguousarray(self.frame.T))
 
     @classmethod
-    def from_axis(cls, point, axis, radius=0.10, depth=0.40, **kw) -> "Funnel":
+    def from_axis(cls, point: Any, axis: Any, radius: float = 0.10, depth: float = 0.40,
+                  **kw: Any) -> Funnel:
         """A funnel from its point and approach axis (the x-y completion is arbitrary)."""
         a = vec3(axis, "funnel axis")
-        if np.linalg.norm(a) < 1e-12:
+        if np.linalg.norm(a) < AXIS_MIN_NORM:
             raise ValueError("funnel axis has zero length")
         return cls(point=point, frame=complete_frame(a), radius=radius, depth=depth, **kw)
 
     @property
     def axis(self) -> np.ndarray:
-        return self.frame[:, 2]
+        z: np.ndarray = self.frame[:, 2]
+        return z
 
     @property
     def goal(self) -> np.ndarray:
@@ -93,7 +98,8 @@ class Funnel:
 
     def local(self, x: np.ndarray) -> np.ndarray:
         """ᴬx = R_BAᵀ (x − point), eq. 1 with the inverse transform [m]."""
-        return self._rt @ (x - self.point)
+        a: np.ndarray = self._rt @ (x - self.point)
+        return a
 
     def alpha(self, a: np.ndarray) -> float:
         """α for a point a given in {Approach} coordinates."""
@@ -102,7 +108,7 @@ class Funnel:
         return alpha_rim(a[2], math.hypot(a[0], a[1]), self.radius, self.depth)
 
     def _inside_local(self, a: np.ndarray) -> bool:
-        return a[0] * a[0] + a[1] * a[1] <= self.radius * self.radius and a[2] <= self.depth
+        return bool(a[0] * a[0] + a[1] * a[1] <= self.radius * self.radius and a[2] <= self.depth)
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """ᴮx̃ (eq. 2-4) inside the funnel; x itself outside, where the fixture is off."""
@@ -110,7 +116,8 @@ class Funnel:
         if not self._inside_local(a):
             return np.array(x, dtype=float)
         k = self.alpha(a)
-        return self.point + self.frame @ np.array([k * a[0], k * a[1], a[2]])
+        constrained: np.ndarray = self.point + self.frame @ np.array([k * a[0], k * a[1], a[2]])
+        return constrained
 
     def inside(self, x: np.ndarray) -> bool:
         return self._inside_local(self.local(x))

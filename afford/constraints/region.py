@@ -57,12 +57,14 @@ class Region:
 
     def local(self, x: np.ndarray) -> np.ndarray:
         """x in box coordinates, R_BOᵀ (x − center) [m]."""
-        return self._rt @ (x - self.center)
+        a: np.ndarray = self._rt @ (x - self.center)
+        return a
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """The nearest point of the box to x (x itself when inside)."""
         a = self.local(x)
-        return self.center + self.rotation @ np.clip(a, -self._half, self._half)
+        nearest: np.ndarray = self.center + self.rotation @ np.clip(a, -self._half, self._half)
+        return nearest
 
     def distance(self, x: np.ndarray) -> float:
         """Distance from x to the box [m] (0 inside)."""

@@ -7,11 +7,12 @@
 """
 
 from afford.ik.arm import ArmIK, IKStats, IKWeights
+from afford.ik.backend import IKBackend
 from afford.ik.kinematics import R_DOWN, approach_rotation, centring_cost, centring_gradient
 from afford.ik.robot import ArmModel, find_urdf, load_arm
 from afford.ik.solve import IKResult, solve_ik
 
 __all__ = [
-    "ArmIK", "ArmModel", "IKResult", "IKStats", "IKWeights", "R_DOWN", "approach_rotation",
+    "ArmIK", "ArmModel", "IKBackend", "IKResult", "IKStats", "IKWeights", "R_DOWN", "approach_rotation",
     "centring_cost", "centring_gradient", "find_urdf", "load_arm", "solve_ik",
 ]

@@ -13,14 +13,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from afford.errors import IKError
+from afford.ik.backend import Rows
 from afford.ik.inputs import clean_rows, nearest_rotation, unit_axis
 from afford.ik.kinematics import R_DOWN, Kinematics
 from afford.ik.qp import NV, TickQP
 from afford.ik.robot import load_arm
+from afford.ik.tolerances import ACTIVE_BOUND_TOL, FALLBACK_DAMPING
+
+if TYPE_CHECKING:
+    from afford.ik.solve import IKResult
 
 # Mid-range postures with the fingers down (R_DOWN) at (0.65, ±0.2, 0.15) m: the minimum of H
 # (eq. 13) under that pose constraint, solved offline with SLSQP (docs/ik.md).
@@ -89,7 +96,7 @@ class ArmIK:
     """
 
     def __init__(self, arm: str = "left", solver: str = "daqp", weights: IKWeights | None = None,
-                 solver_options: dict | None = None, keep_info: bool = False):
+                 solver_options: dict[str, Any] | None = None, keep_info: bool = False):
         self.model = load_arm(arm)
         self.arm = arm
         self.kin = Kinematics(self.model)
@@ -100,7 +107,7 @@ class ArmIK:
         self.q_neutral = Q_NEUTRAL_LEFT * (1.0 if arm == "left" else MIRROR)
         self.R_nominal = R_DOWN.copy()
         self.stats = IKStats()
-        self.last_step_info: dict = {}
+        self.last_step_info: dict[str, Any] = {}
         self._w_axis = np.array([w.position, 0.0, w.orientation, w.centring, w.centring_gain])
         self._w_full = np.array([w.position, w.orientation, 0.0, w.centring, w.centring_gain])
         self._qps: dict[int, TickQP] = {}
@@ -110,13 +117,14 @@ class ArmIK:
         for m in PREBUILT_ROWS:
             self._build(m)
 
-    def fk(self, q) -> tuple[np.ndarray, np.ndarray]:
+    def fk(self, q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Gripper position [m] (3,) and rotation (3, 3) in the base frame."""
         return self.kin.fk(np.asarray(q, dtype=float))
 
-    def jacobian(self, q) -> np.ndarray:
+    def jacobian(self, q: ArrayLike) -> np.ndarray:
         """The (6, 7) gripper Jacobian in base axes (linear rows first) [m/rad; rad/rad]."""
-        return self.kin.fk_jacobian(np.asarray(q, dtype=float))[2].copy()
+        J: np.ndarray = self.kin.fk_jacobian(np.asarray(q, dtype=float))[2].copy()
+        return J
 
     def _qp(self, m: int) -> TickQP:
         qp = self._qps.get(m)
@@ -136,7 +144,7 @@ class ArmIK:
                                    options=self.solver_options)
         return qp
 
-    def step_bounds(self, q, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    def step_bounds(self, q: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """The hard box on dq [rad]: position limits and |dq| <= vmax dt.
 
         A q outside its range (by more than a tick) gets a box moving it back at full speed.
@@ -144,7 +152,8 @@ class ArmIK:
         vdt = self.vmax * dt
         return np.clip(self.lower - q, -vdt, vdt), np.clip(self.upper - q, -vdt, vdt)
 
-    def step(self, q, p_target, R_target=None, dt: float = 0.01, rows=None, axis=None) -> np.ndarray:
+    def step(self, q: ArrayLike, p_target: ArrayLike, R_target: ArrayLike | None = None,
+             dt: float = 0.01, rows: Rows | None = None, axis: ArrayLike | None = None) -> np.ndarray:
         """One tick: the next joint command [rad] (7,), finite and inside the step's box.
 
         Args:
@@ -160,36 +169,39 @@ class ArmIK:
         Raises:
             IKError: only when q itself is not 7 finite numbers (no safe command exists).
         """
-        q = np.asarray(q, dtype=float)
-        if q.shape != (NV,):
-            raise IKError(f"joint state must be 7 finite numbers, got {q!r}")
+        qa = np.asarray(q, dtype=float)
+        if qa.shape != (NV,):
+            raise IKError(f"joint state must be 7 finite numbers, got {qa!r}")
         self.stats.steps += 1
         try:
-            return self._step(q, p_target, R_target, dt, rows, axis)
+            return self._step(qa, p_target, R_target, dt, rows, axis)
         except IKError:
             raise
         except Exception as exc:  # never raise in the loop: hold, and say why
             self.stats.count(f"exception: {type(exc).__name__}")
             self.last_step_info = {"status": "fallback", "reason": repr(exc)}
-            return self._safe_hold(q, dt)
+            return self._safe_hold(qa, dt)
 
-    def _safe_hold(self, q, dt) -> np.ndarray:
+    def _safe_hold(self, q: np.ndarray, dt: float) -> np.ndarray:
         """Stay put, or, if q is outside its range, move back towards it at full speed."""
         try:
             if math.isfinite(dt) and dt > 0:
                 lo, hi = self.step_bounds(q, float(dt))
-                return q + np.clip(0.0, lo, hi)
+                held: np.ndarray = q + np.clip(0.0, lo, hi)
+                return held
         except (TypeError, ValueError):
             pass
-        return q.copy()
+        held = q.copy()
+        return held
 
-    def _hold(self, q, dt, reason: str) -> np.ndarray:
+    def _hold(self, q: np.ndarray, dt: float, reason: str) -> np.ndarray:
         self.stats.bad_inputs += 1
         self.stats.count(reason)
         self.last_step_info = {"status": "fallback", "reason": reason}
         return self._safe_hold(q, dt)
 
-    def _step(self, q, p_target, R_target, dt, rows, axis) -> np.ndarray:
+    def _step(self, q: np.ndarray, p_target: Any, R_target: Any, dt: Any, rows: Any, axis: Any) -> np.ndarray:
+        # the arguments are untrusted (any caller's objects): each is checked before use
         try:
             dt = float(dt)
         except (TypeError, ValueError):
@@ -235,20 +247,21 @@ class ArmIK:
         qp()
         viol, total, kkt = qp.check.tolist()
         if viol <= BOUND_TOL and kkt <= KKT_TOL and math.isfinite(total):
-            q_next = qp.q_next.copy()
+            q_next: np.ndarray = qp.q_next.copy()
             if self.keep_info:
                 dq = q_next - q
                 lo, hi = self.step_bounds(q, dt)
                 self.last_step_info = {"status": "ok", "solver": self.solver, "cost": qp.cost, "kkt": kkt,
                                        "violation": viol, "slack": qp.x[NV:NV + len(b)].copy(),
-                                       "active_lower": np.flatnonzero(dq <= lo + 1e-12),
-                                       "active_upper": np.flatnonzero(dq >= hi - 1e-12)}
+                                       "active_lower": np.flatnonzero(dq <= lo + ACTIVE_BOUND_TOL),
+                                       "active_upper": np.flatnonzero(dq >= hi - ACTIVE_BOUND_TOL)}
             else:
                 self.last_step_info = _OK
             return q_next
         return self._solver_failed(q, dt, qp, viol, total, kkt)
 
-    def _solver_failed(self, q, dt, qp: TickQP, viol, total, kkt) -> np.ndarray:
+    def _solver_failed(self, q: np.ndarray, dt: float, qp: TickQP, viol: float, total: float,
+                       kkt: float) -> np.ndarray:
         """The damped-least-squares position step clipped into the box (or hold, if not finite)."""
         if not np.isfinite(q).all():
             raise IKError(f"joint state must be 7 finite numbers, got {q!r}")
@@ -268,14 +281,16 @@ class ArmIK:
             if n > MAX_TASK_ERROR:
                 e *= MAX_TASK_ERROR / n
             lo, hi = self.step_bounds(q, dt)
-            q_safe = q + np.clip(Jp.T @ np.linalg.solve(Jp @ Jp.T + 1e-4 * np.eye(3), e), lo, hi)
+            q_safe: np.ndarray = q + np.clip(Jp.T @ np.linalg.solve(Jp @ Jp.T + FALLBACK_DAMPING * np.eye(3), e),
+                                             lo, hi)
             if np.isfinite(q_safe).all():
                 return q_safe
         except (np.linalg.LinAlgError, ValueError):
             pass
         return self._safe_hold(q, dt)
 
-    def solve(self, p_target, R_target=None, q0=None, **kwargs):
+    def solve(self, p_target: ArrayLike, R_target: ArrayLike | None = None, q0: ArrayLike | None = None,
+              **kwargs: Any) -> IKResult:
         """Iterate steps to convergence from q0 (default q_neutral): `afford.ik.solve.solve_ik`."""
         from afford.ik.solve import solve_ik
 

@@ -8,15 +8,18 @@ pinocchio.
 
 from __future__ import annotations
 
+from typing import Any
+
 import casadi as ca
 import numpy as np
 
 from afford.errors import IKError
+from afford.ik.tolerances import LOG_SMALL_SIN, NORM_FLOOR
 
 _AXES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2}
 
 
-def _rot(axis: int, q):
+def _rot(axis: int, q: ca.SX) -> ca.SX:
     c, s = ca.cos(q), ca.sin(q)
     if axis == 0:
         return ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, c, -s), ca.horzcat(0, s, c))
@@ -25,7 +28,7 @@ def _rot(axis: int, q):
     return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
 
 
-def forward(model, frame_id: int, q: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+def forward(model: Any, frame_id: int, q: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
     """Gripper position (3,), rotation (3, 3) and Jacobian (6, nq) in base axes, as SX.
 
     Raises:
@@ -66,13 +69,13 @@ def rotation_log(R_e: ca.SX) -> tuple[ca.SX, ca.SX]:
     B = 0.5 * (R_e + ca.DM.eye(3))
     d0, d1, d2 = B[0, 0], B[1, 1], B[2, 2]
     col = ca.if_else(ca.logic_and(d0 >= d1, d0 >= d2), B[:, 0], ca.if_else(d1 >= d2, B[:, 1], B[:, 2]))
-    a = col / ca.fmax(ca.norm_2(col), 1e-12)
+    a = col / ca.fmax(ca.norm_2(col), NORM_FLOOR)
     a = ca.if_else(ca.dot(a, v) < 0, -a, a)
-    general = v * (theta / ca.fmax(s, 1e-12))
-    return ca.if_else(s > 1e-6, general, ca.if_else(c < 0, theta * a, v)), theta
+    general = v * (theta / ca.fmax(s, NORM_FLOOR))
+    return ca.if_else(s > LOG_SMALL_SIN, general, ca.if_else(c < 0, theta * a, v)), theta
 
 
-def as_numpy_check(model, frame_id: int, q: np.ndarray):
+def as_numpy_check(model: Any, frame_id: int, q: np.ndarray) -> tuple[np.ndarray, ...]:
     """Evaluate `forward` numerically (for tests): (p, R, J) as numpy arrays."""
     qs = ca.SX.sym("q", model.nq)
     f = ca.Function("fk", [qs], list(forward(model, frame_id, qs)))

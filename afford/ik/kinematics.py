@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 
 from afford.ik.robot import ArmModel
+from afford.ik.tolerances import HINT_PARALLEL
 
 # Nominal gripper orientation in free motion: fingers (z) down, x backward, y to the left
 # (the yaw a mid-range wrist gives; x forward would put w2 near its limit).
@@ -44,13 +45,15 @@ class Kinematics:
 
 def rotation_error(R_target: np.ndarray, R: np.ndarray) -> np.ndarray:
     """The rotation [rad] (3,), in base axes, that takes R to R_target: log(R_target Rᵀ)."""
-    return pin.log3(R_target @ R.T)
+    log: np.ndarray = pin.log3(R_target @ R.T)
+    return log
 
 
 def centring_gradient(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     """∇H of eq. 13, H = ½ Σ ((q_i - mid_i)/(upper_i - lower_i))² [1/rad]."""
     span = upper - lower
-    return (q - 0.5 * (upper + lower)) / (span * span)
+    grad: np.ndarray = (q - 0.5 * (upper + lower)) / (span * span)
+    return grad
 
 
 def centring_cost(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float:
@@ -71,7 +74,7 @@ def approach_rotation(axis: np.ndarray, x_hint: np.ndarray = R_DOWN[:, 0]) -> np
     z = -np.asarray(axis, dtype=float)
     z = z / np.linalg.norm(z)
     x = x_hint - z * (z @ x_hint)
-    if np.linalg.norm(x) < 1e-6:  # hint parallel to the axis: any perpendicular will do
+    if np.linalg.norm(x) < HINT_PARALLEL:  # hint parallel to the axis: any perpendicular will do
         x = np.cross(z, [0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0])
     x = x / np.linalg.norm(x)
     return np.column_stack([x, np.cross(z, x), z])

@@ -15,17 +15,21 @@ numpy -> DM conversion.
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import casadi as ca
 import numpy as np
 
 from afford.ik.chain import rotation_log
+from afford.ik.tolerances import NORM_FLOOR, PARALLEL_SIN
 
 NV = 7  # arm joints
+PREP_OUTPUTS = ("h", "g", "a", "uba", "lbx", "ubx", "lo", "hi")  # build_tick's prep, in this order
 BIG = 1e6  # caps an infinite distance to a bound inside the complementarity measure
 
 # Per-plugin options: quiet, never raising (the certificate judges); tolerances at their defaults
 # except daqp's primal one (at 1e-6 it let a bound slip by 5e-6 rad, docs/ik.md).
-SOLVER_OPTIONS: dict[str, dict] = {
+SOLVER_OPTIONS: dict[str, dict[str, Any]] = {
     "daqp": {"error_on_fail": False, "daqp": {"primal_tol": 1e-10}},
     "qpoases": {"printLevel": "none", "sparse": False, "error_on_fail": False},
     "osqp": {"osqp": {"verbose": False}, "error_on_fail": False},
@@ -48,8 +52,43 @@ def gram(M: ca.SX) -> ca.SX:
     return H
 
 
-def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
-    """Symbols and the QP's data as SX: returns (inputs, names, qp dict, extras)."""
+class TickInputs(NamedTuple):
+    """The tick's inputs, by name (SX symbols in `build_tick`, numpy buffers in `TickQP`)."""
+
+    q: Any
+    dt: Any
+    J: Any
+    p: Any
+    p_target: Any
+    R: Any
+    R_target: Any
+    axis: Any
+    A: Any
+    b: Any
+    w: Any
+
+
+class TickOutputs(NamedTuple):
+    """The tick's outputs, by name (see `build_tick`)."""
+
+    q_next: Any
+    x: Any
+    check: Any
+    cost: Any
+
+
+class TickExpressions(NamedTuple):
+    """`_tick_expressions`' result: the symbols, the QP's data and the step's box, as SX."""
+
+    inputs: TickInputs
+    qp: dict[str, ca.SX]  # h, g, a, uba, lbx, ubx: casadi.conic's names
+    lo: ca.SX
+    hi: ca.SX
+
+
+def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, e_max: float,
+                      w_s: float, w_l: float, w_max: float) -> TickExpressions:
+    """Symbols and the QP's data as SX."""
     q, dt = ca.SX.sym("q", NV), ca.SX.sym("dt")
     J, p, pt = ca.SX.sym("J", 6, NV), ca.SX.sym("p", 3), ca.SX.sym("p_target", 3)
     R, R_t, z_t = ca.SX.sym("R", 3, 3), ca.SX.sym("R_target", 3, 3), ca.SX.sym("axis", 3)
@@ -62,18 +101,19 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     s_, cos_ = ca.norm_2(c), ca.dot(z_g, z_t)
     # Antiparallel axes: cross() vanishes, so turn about any axis perpendicular to z_g.
     alt = ca.cross(z_g, ca.if_else(ca.fabs(z_g[0]) < 0.9, ca.DM([1, 0, 0]), ca.DM([0, 1, 0])))
-    c = ca.if_else(s_ > 1e-9, c / ca.fmax(s_, 1e-12), alt / ca.fmax(ca.norm_2(alt), 1e-12) * (cos_ < 0))
+    c = ca.if_else(s_ > PARALLEL_SIN, c / ca.fmax(s_, NORM_FLOOR),
+                   alt / ca.fmax(ca.norm_2(alt), NORM_FLOOR) * (cos_ < 0))
     e_a = ca.atan2(s_, cos_) * c
     e = pt - p
-    e = e * ca.fmin(1.0, e_max / ca.fmax(ca.norm_2(e), 1e-12))
+    e = e * ca.fmin(1.0, e_max / ca.fmax(ca.norm_2(e), NORM_FLOOR))
     lo_, hi_ = ca.DM(lower), ca.DM(upper)
     span = hi_ - lo_
     z = -k * dt * (q - 0.5 * (hi_ + lo_)) / (span * span)
     # The orientation tasks ask for at most w_max·dt per tick, so they never crowd out the position.
     rot_cap = w_max * dt
-    e_a = e_a * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_a), 1e-12))
+    e_a = e_a * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_a), NORM_FLOOR))
     e_o, _ = rotation_log(R_t @ R.T)  # the full rotation error (used when w_o > 0)
-    e_oc = e_o * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_o), 1e-12))
+    e_oc = e_o * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_o), NORM_FLOOR))
     # Both orientation forms in one term (one of w_o, w_a is 0 in a tick): W = w_o I + w_a W_a, and
     # W e_a = w_a e_a since e_a ⊥ z_g. H = MᵀM + w_c I with M = [√w_p J_p; √W J_o], √W from W's
     # eigenvalues (w_o along z_g, w_o + w_a across), built as a Gram matrix: half the products.
@@ -86,7 +126,7 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
     hi = ca.fmin(ca.fmax(hi_ - q, -vdt), vdt)
     if m:
-        norms = ca.fmax(ca.sqrt(ca.sum2(A * A)), 1e-12)
+        norms = ca.fmax(ca.sqrt(ca.sum2(A * A)), NORM_FLOOR)
         An = A / ca.repmat(norms, 1, 3)
         a = ca.horzcat(An @ Jp, -ca.DM.eye(m))
         uba = b / norms - An @ p
@@ -95,12 +135,11 @@ def _tick_expressions(m, lower, upper, vmax, e_max, w_s, w_l, w_max):
         lbx, ubx = ca.vertcat(lo, ca.DM.zeros(m)), ca.vertcat(hi, ca.inf * ca.DM.ones(m))
     else:
         a, uba, H, g, lbx, ubx = ca.SX(0, NV), ca.SX(0, 1), Hq, gq, lo, hi
-    inputs = [q, dt, J, p, pt, R, R_t, z_t, A, b, w]
-    names = ["q", "dt", "J", "p", "p_target", "R", "R_target", "axis", "A", "b", "w"]
-    return inputs, names, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), dict(lo=lo, hi=hi)
+    inputs = TickInputs(q=q, dt=dt, J=J, p=p, p_target=pt, R=R, R_target=R_t, axis=z_t, A=A, b=b, w=w)
+    return TickExpressions(inputs, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), lo, hi)
 
 
-def _certificate(m: int, sp: dict) -> ca.Function:
+def _certificate(m: int, sp: dict[str, ca.Sparsity]) -> ca.Function:
     """SX: the QP's answer -> (q_next, check); one call node instead of many MX ones.
 
     A convex QP's point is optimal iff primal feasibility, stationarity and complementarity
@@ -111,7 +150,10 @@ def _certificate(m: int, sp: dict) -> ca.Function:
     g, uba, lbx, ubx = ca.SX.sym("g", n), ca.SX.sym("uba", m), ca.SX.sym("lbx", n), ca.SX.sym("ubx", n)
     x, lam_x, lam_a = ca.SX.sym("x", n), ca.SX.sym("lam_x", n), ca.SX.sym("lam_a", m)
     q, lo, hi = ca.SX.sym("q", NV), ca.SX.sym("lo", NV), ca.SX.sym("hi", NV)
-    cap = lambda d: ca.fmin(d, BIG)  # noqa: E731 - distances to infinite bounds
+
+    def cap(d: ca.SX) -> ca.SX:  # distances to infinite bounds
+        return ca.fmin(d, BIG)
+
     ax = a @ x
     viol = ca.mmax(ca.vertcat(lbx - x, x - ubx, ax - uba, 0))
     stat = ca.sum1(ca.fabs(h @ x + g + a.T @ lam_a + lam_x))
@@ -123,9 +165,10 @@ def _certificate(m: int, sp: dict) -> ca.Function:
     return ca.Function("ik_certificate", [h, g, a, uba, lbx, ubx, x, lam_x, lam_a, q, lo, hi], [q_next, check])
 
 
-def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slack_weight: float = 1e4,
-               slack_linear: float = 1e2, rotation_rate: float = 1.0,
-               options: dict | None = None) -> tuple[ca.Function, ca.Function]:
+def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
+               e_max: float = 0.5, slack_weight: float = 1e4, slack_linear: float = 1e2,
+               rotation_rate: float = 1.0,
+               options: dict[str, Any] | None = None) -> tuple[ca.Function, ca.Function]:
     """The tick as one Function: (q, dt, J, p, p_target, R, R_target, axis, A, b, w) -> (q_next, x, check, cost).
 
     Returns (tick, prep): prep maps the same inputs to the QP's data (h, g, a, uba, lbx,
@@ -148,9 +191,10 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
     x = [dq; s] as solved; check = (bound and row violation [rad|m], Σx (NaN/inf shows),
     KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
     """
-    ins, names, qp, ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate)
-    data = [qp[k] for k in ("h", "g", "a", "uba", "lbx", "ubx")] + [ex["lo"], ex["hi"]]
-    prep = ca.Function("ik_prep", ins, data)
+    ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate)
+    ins, names = list(ex.inputs), list(TickInputs._fields)
+    data = dict(ex.qp, lo=ex.lo, hi=ex.hi)
+    prep = ca.Function("ik_prep", ins, [data[k] for k in PREP_OUTPUTS], names, list(PREP_OUTPUTS))
     opts = dict(SOLVER_OPTIONS.get(solver, {}))
     opts.update(options or {})
     sp = {"h": ca.Sparsity.dense(NV, NV) if not m else ca.diagcat(ca.Sparsity.dense(NV, NV), ca.Sparsity.diag(m)),
@@ -159,16 +203,18 @@ def build_tick(m: int, solver: str, lower, upper, vmax, e_max: float = 0.5, slac
 
     post = _certificate(m, sp)
     mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(names, ins)]
-    h, g, a, uba, lbx, ubx, lo, hi = prep(*mx)
-    if prep.sparsity_out(0) != sp["h"]:
+    d = prep.call(dict(zip(names, mx)))
+    h, a = d["h"], d["a"]
+    if prep.sparsity_out("h") != sp["h"]:
         h = ca.project(h, sp["h"])
-    if prep.sparsity_out(2) != sp["a"]:
+    if prep.sparsity_out("a") != sp["a"]:
         a = ca.project(a, sp["a"])
-    sol = conic(h=h, g=g, a=a, lba=-ca.inf, uba=uba, lbx=lbx, ubx=ubx)
-    q_next, check = post(h, g, a, uba, lbx, ubx, sol["x"], sol["lam_x"], sol["lam_a"], mx[0], lo, hi)
+    sol = conic(h=h, g=d["g"], a=a, lba=-ca.inf, uba=d["uba"], lbx=d["lbx"], ubx=d["ubx"])
+    q_next, check = post(h, d["g"], a, d["uba"], d["lbx"], d["ubx"], sol["x"], sol["lam_x"], sol["lam_a"],
+                         mx[0], d["lo"], d["hi"])
     x = sol["x"]
-    tick = ca.Function(f"ik_tick_{solver}_{m}", mx, [q_next, x, check, sol["cost"]],
-                       names, ["q_next", "x", "check", "cost"])
+    tick = ca.Function(f"ik_tick_{solver}_{m}", mx, list(TickOutputs(q_next, x, check, sol["cost"])),
+                       names, list(TickOutputs._fields))
     return tick, prep
 
 
@@ -179,22 +225,21 @@ class TickQP:
     axis, A (m, 3), b (m,), w (w_p, w_o, w_a, w_c, k). Read: q_next, x, check, cost.
     """
 
-    def __init__(self, m: int, solver: str, lower, upper, vmax, **kwargs):
+    def __init__(self, m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
+                 **kwargs: Any):
         self.m, self.solver = m, solver
         self.function, self.prep = build_tick(m, solver, lower, upper, vmax, **kwargs)
-        self._buf, self._eval = self.function.buffer()
-        self._in = [np.zeros(self.function.nnz_in(i)) for i in range(self.function.n_in())]
-        self._out = [np.zeros(self.function.nnz_out(i)) for i in range(self.function.n_out())]
-        for i, arr in enumerate(self._in):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, arr in enumerate(self._out):
-            self._buf.set_res(i, memoryview(arr))
-        self.q, self.dt, J, self.p, self.p_target, R, R_t, self.axis, A, self.b, self.w = self._in
-        self.J = J.reshape(NV, 6).T  # column-major storage: a transposed C view
-        self.R = R.reshape(3, 3).T
-        self.R_target = R_t.reshape(3, 3).T
-        self.A = A.reshape(3, m).T
-        self.q_next, self.x, self.check, self._cost = self._out
+        bound = self._bound = BufferedFunction(self.function)
+        self._eval, self.inputs = bound._eval, bound.inputs
+        ins = TickInputs(**bound.inputs)
+        self.q, self.dt, self.p, self.p_target, self.axis, self.b, self.w = (
+            ins.q, ins.dt, ins.p, ins.p_target, ins.axis, ins.b, ins.w)
+        self.J = ins.J.reshape(NV, 6).T  # column-major storage: a transposed C view
+        self.R = ins.R.reshape(3, 3).T
+        self.R_target = ins.R_target.reshape(3, 3).T
+        self.A = ins.A.reshape(3, m).T
+        outs = TickOutputs(**bound.outputs)
+        self.q_next, self.x, self.check, self._cost = outs.q_next, outs.x, outs.check, outs.cost
 
     def __call__(self) -> None:
         """Solve with the numbers now in the input arrays."""
@@ -206,17 +251,21 @@ class TickQP:
 
 
 class BufferedFunction:
-    """A casadi Function bound to numpy arrays through `Function.buffer()`: `ins`, `outs`."""
+    """A casadi Function bound to numpy arrays through `Function.buffer()`.
+
+    `inputs` and `outputs` map the Function's own input and output names to their arrays.
+    """
 
     def __init__(self, function: ca.Function):
         self.function = function
         self._buf, self._eval = function.buffer()
-        self.ins = [np.zeros(function.nnz_in(i)) for i in range(function.n_in())]
-        self.outs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
-        for i, arr in enumerate(self.ins):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, arr in enumerate(self.outs):
-            self._buf.set_res(i, memoryview(arr))
+        self.inputs = {function.name_in(i): np.zeros(function.nnz_in(i)) for i in range(function.n_in())}
+        self.outputs = {function.name_out(i): np.zeros(function.nnz_out(i)) for i in range(function.n_out())}
+        # casadi's stubs want (i, buffer, size) and a bytes-like Buffer; memoryview carries its size
+        for i, arr in enumerate(self.inputs.values()):
+            self._buf.set_arg(i, memoryview(arr))  # type: ignore[call-arg, arg-type]
+        for i, arr in enumerate(self.outputs.values()):
+            self._buf.set_res(i, memoryview(arr))  # type: ignore[call-arg, arg-type]
 
     def __call__(self) -> None:
         self._eval()

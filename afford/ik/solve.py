@@ -15,13 +15,19 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from afford.ik.chain import forward, rotation_log
 from afford.ik.inputs import nearest_rotation
 from afford.ik.qp import NV, SOLVER_OPTIONS, BufferedFunction, gram
+from afford.ik.tolerances import LM_DAMPING_FLOOR
+
+if TYPE_CHECKING:
+    from afford.ik.arm import ArmIK
 
 TRUST = 0.4  # [s] the trust region is vmax · TRUST: 0.6 rad at the shoulder, 1.6 at the wrist
 ROT_WEIGHT = 0.3  # [m²/rad²] weight of the rotation error against the position's in a pose solve
@@ -52,7 +58,7 @@ class IKResult:
     restarts: int = 0
 
 
-def build_newton(ik, solver: str) -> ca.Function:
+def build_newton(ik: ArmIK, solver: str) -> ca.Function:
     """(q, p_t, R_t, w) -> (q_next, err): one damped Gauss-Newton QP step; err = (|e_p|², θ²) at q.
 
     w = (w_rot, λ0): w_rot = 0 solves for the position only.
@@ -61,7 +67,7 @@ def build_newton(ik, solver: str) -> ca.Function:
     p, R, J = forward(ik.model.model, ik.model.frame_id, q)
     e, (e_o, theta) = pt - p, rotation_log(Rt @ R.T)
     e2, r2 = ca.dot(e, e), theta * theta
-    lam = w[1] * ca.fmin(1.0, e2 + w[0] * r2) + 1e-9
+    lam = w[1] * ca.fmin(1.0, e2 + w[0] * r2) + LM_DAMPING_FLOOR
     Jp, Jo = J[:3, :], J[3:, :]
     H = gram(ca.vertcat(Jp, ca.sqrt(w[0]) * Jo)) + lam * ca.DM.eye(NV)
     g = -(Jp.T @ e + w[0] * (Jo.T @ e_o))
@@ -81,27 +87,29 @@ def build_newton(ik, solver: str) -> ca.Function:
 class _Seeds:
     """Random postures inside the limits and their poses, for restarts near a target."""
 
-    def __init__(self, ik, n: int):
+    def __init__(self, ik: ArmIK, n: int):
         self.q = np.random.default_rng(12345).uniform(ik.lower, ik.upper, size=(n, NV))
         poses = [ik.fk(q) for q in self.q]
         self.p = np.array([p for p, _ in poses])
         self.R = np.array([R for _, R in poses])
 
-    def nearest(self, p, R, k: int) -> list[int]:
+    def nearest(self, p: np.ndarray, R: np.ndarray | None, k: int) -> list[int]:
         d = np.sum((self.p - p) ** 2, axis=1)
         if R is not None:  # 3 - tr(RᵀR_i) = 2(1 - cos θ): a rotation distance
             d = d + ROT_WEIGHT * (3.0 - np.einsum("nij,ij->n", self.R, R))
-        return list(np.argsort(d)[:k])
+        return [int(i) for i in np.argsort(d)[:k]]
 
 
-def _solver_parts(ik):
-    parts = getattr(ik, "_newton_parts", None)
+def _solver_parts(ik: ArmIK) -> tuple[BufferedFunction, _Seeds]:
+    parts: tuple[BufferedFunction, _Seeds] | None = getattr(ik, "_newton_parts", None)
     if parts is None:
-        parts = ik._newton_parts = (BufferedFunction(build_newton(ik, ik.solver)), _Seeds(ik, SEEDS))
+        parts = (BufferedFunction(build_newton(ik, ik.solver)), _Seeds(ik, SEEDS))
+        ik._newton_parts = parts  # type: ignore[attr-defined]  # built on first use, kept with the arm
     return parts
 
 
-def solve_ik(ik, p_target, R_target=None, q0=None, max_iters: int = 40, tol: float = 1e-5,
+def solve_ik(ik: ArmIK, p_target: ArrayLike, R_target: ArrayLike | None = None, q0: ArrayLike | None = None,
+             max_iters: int = 40, tol: float = 1e-5,
              rot_tol: float = 1e-5, max_restarts: int = 100, timeout: float = 0.005,
              rng: np.random.Generator | None = None) -> IKResult:
     """Solve fk(q) = (p_target, R_target) (position only if R_target is None).
@@ -123,8 +131,8 @@ def solve_ik(ik, p_target, R_target=None, q0=None, max_iters: int = 40, tol: flo
     rng = rng or np.random.default_rng(0)
     q = np.clip(ik.q_neutral if q0 is None else np.asarray(q0, dtype=float), ik.lower, ik.upper)
     f, seeds = _solver_parts(ik)
-    fq, fp, fR, fw = f.ins
-    q_next, err = f.outs
+    fq, fp, fR, fw = (f.inputs[n] for n in ("q", "p_t", "R_t", "w"))
+    q_next, err = f.outputs["q_next"], f.outputs["err"]
     fp[:] = p_t
     fR.reshape(3, 3).T[:] = R_t if pose else np.eye(3)
     wr = ROT_WEIGHT if pose else 0.0

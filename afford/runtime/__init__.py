@@ -3,7 +3,8 @@
 from afford.runtime.events import Event, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
-from afford.runtime.supervisor import StepResult, Supervisor
+from afford.runtime.result import StepResult
+from afford.runtime.supervisor import Supervisor
 
 __all__ = ["Event", "GeometricIntent", "IntentSource", "StepResult", "Supervisor",
            "Tolerances", "load_spec"]

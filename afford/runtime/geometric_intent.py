@@ -10,11 +10,13 @@ or bend with the robot's constrained motion.
 from __future__ import annotations
 
 import math
-from typing import Callable, Mapping, Protocol, runtime_checkable
+from typing import Any, Callable, Mapping, Protocol, runtime_checkable
 
 import numpy as np
 
 from afford.constraints import Constraint, Funnel
+
+AT_GOAL = 1e-9  # [m] a reference this close to a region's goal counts as heading in
 
 
 @runtime_checkable
@@ -58,9 +60,9 @@ class GeometricIntent:
         """The filtered velocity estimate [m/s]."""
         return np.array(self._v)
 
-    def _track(self, t: float, x) -> None:
+    def _track(self, t: float, position: Any) -> None:
         # plain floats: this runs every tick, and small numpy arrays cost µs per operation
-        x = (float(x[0]), float(x[1]), float(x[2]))
+        x = (float(position[0]), float(position[1]), float(position[2]))
         if self._t is not None and t > self._t:
             dt = t - self._t
             k = dt / (self.smoothing + dt)
@@ -69,7 +71,8 @@ class GeometricIntent:
                 v[i] += k * ((x[i] - p[i]) / dt - v[i])
         self._t, self._x = t, x
 
-    def update(self, t, position, objects, allowed):
+    def update(self, t: float, position: np.ndarray, objects: Mapping[str, np.ndarray],
+               allowed: frozenset[str]) -> str | None:
         self._track(t, position)
         if not allowed:
             return None
@@ -77,7 +80,7 @@ class GeometricIntent:
         cands = self.candidates() if self.candidates is not None else {}
         best, best_d = None, math.inf
         for target in sorted(allowed):  # sorted: the same answer whatever the set's order
-            c = cands.get(target)
+            c: Constraint | None = cands.get(target)
             if c is None:
                 if target not in objects:
                     continue
@@ -99,4 +102,4 @@ class GeometricIntent:
             return False
         d = c.goal - x
         n = math.sqrt(float(d @ d))
-        return n < 1e-9 or (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / n > self.min_speed
+        return n < AT_GOAL or (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / n > self.min_speed

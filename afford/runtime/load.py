@@ -5,12 +5,15 @@ from __future__ import annotations
 import importlib.util
 import json
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 from afford.errors import DataError
 
+if TYPE_CHECKING:
+    from afford.scene.model import Scene
 
-def load_spec(source: Any) -> dict:
+
+def load_spec(source: Any) -> dict[str, Any]:
     """The supervisor spec dict (docs/artefacts.md) of `source`.
 
     Args:
@@ -24,7 +27,8 @@ def load_spec(source: Any) -> dict:
     if isinstance(source, Mapping):
         return dict(source)
     if hasattr(source, "to_dict"):
-        return source.to_dict()
+        spec: dict[str, Any] = source.to_dict()
+        return spec
     from afford.scene.model import Scene
 
     if isinstance(source, Scene):
@@ -42,11 +46,11 @@ def load_spec(source: Any) -> dict:
         return data
     if path.suffix == ".py":
         # A generated module: its header names its source; it exposes SPEC (a dict).
-        spec = importlib.util.spec_from_file_location("_afford_generated_supervisor", path)
-        if spec is None or spec.loader is None:
+        found = importlib.util.spec_from_file_location("_afford_generated_supervisor", path)
+        if found is None or found.loader is None:
             raise DataError("cannot import this module", file=str(path))
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
+        module = importlib.util.module_from_spec(found)
+        found.loader.exec_module(module)
         data = getattr(module, "SPEC", None)
         if not isinstance(data, Mapping):
             raise DataError("the module has no SPEC dict", file=str(path))
@@ -56,8 +60,9 @@ def load_spec(source: Any) -> dict:
     return _compile(afford.load_scene(str(path)))
 
 
-def _compile(scene) -> dict:
+def _compile(scene: Scene) -> dict[str, Any]:
     import afford
 
     graph = afford.build_graph(scene)
-    return afford.compile_supervisor(graph, scene).to_dict()
+    spec: dict[str, Any] = afford.compile_supervisor(graph, scene).to_dict()
+    return spec

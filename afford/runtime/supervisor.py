@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from time import perf_counter_ns
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 from transitions import MachineError
@@ -27,13 +27,21 @@ from afford.spec.machine import build_machine
 from afford.spec.supervisor_spec import parse_spec
 from afford.runtime.result import StepResult
 
+if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is built
+    from afford.ik.backend import IKBackend
+
 STAGES = ("intent", "fsm", "constraint", "ik")
+LIMIT_TOL = 1e-9  # [rad] a command may pass a position limit, or the speed limit, by this much
+SPEED_RTOL = 1e-6  # [1] relative slack on the speed limit vmax·dt (float rounding of dt)
 
 
 class _Model:
     """The Machine's model: transitions keeps the current state in `state`."""
 
     state: str
+
+    if TYPE_CHECKING:  # added by transitions' Machine (it skips a name the class defines)
+        def trigger(self, name: str, **kwargs: Any) -> bool: ...
 
 
 class Supervisor:
@@ -43,7 +51,7 @@ class Supervisor:
         spec: the compiled supervisor dict (docs/artefacts.md), a SupervisorSpec, a Scene or
             a path (see `afford.runtime.load.load_spec`).
         arm: "left" or "right"; default the spec's arm.
-        ik: an object with ArmIK's interface; default `afford.ik.ArmIK(arm)`.
+        ik: an `afford.ik.backend.IKBackend`; default `afford.ik.ArmIK(arm)`.
         intent: an IntentSource; default `GeometricIntent` on this supervisor's candidates.
         fixtures: False runs the state machine but passes the operator's reference through.
         dt: control period [s] (100 Hz: Baxter's joint position mode).
@@ -54,7 +62,7 @@ class Supervisor:
         profile: record each stage's duration [ns] of the last tick in `timing`.
     """
 
-    def __init__(self, spec: Any, arm: str | None = None, ik: Any = None,
+    def __init__(self, spec: Any, arm: str | None = None, ik: IKBackend | None = None,
                  intent: IntentSource | None = None, fixtures: bool = True, dt: float = 0.01,
                  law: str = "paper", tolerances: Tolerances = Tolerances(),
                  use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
@@ -85,9 +93,9 @@ class Supervisor:
         self.model = _Model()
         self.machine = build_machine(raw, self.model)
         self._q0 = np.array(ik.q_neutral if q0 is None else q0, dtype=float)
-        eps = 1e-9
+        eps = LIMIT_TOL
         self._limits = (np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
-                        np.asarray(ik.vmax, dtype=float) * self.dt * (1 + 1e-6) + eps)
+                        np.asarray(ik.vmax, dtype=float) * self.dt * (1 + SPEED_RTOL) + eps)
         self.reset()
 
     @classmethod
@@ -212,7 +220,7 @@ class Supervisor:
         t3 = perf_counter_ns()
         rows = c.rows(cref) if (self.use_rows and self.fixtures and c is not None) else None
         axis = self._axis if self.fixtures else None
-        q = self.ik.step(self.q, cref, None, self.dt, rows, axis=axis)
+        q = self.ik.step(self.q, cref, R_target=None, dt=self.dt, rows=rows, axis=axis)
         if not self._safe(q):
             self.holds += 1
             events = events + (Event("hold", reason="unsafe IK output"),)

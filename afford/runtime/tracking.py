@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 # Torso (OpenNI's mid-torso joint) -> robot base [m]. A hand held forward at working height
 # is about (0.30, ±0.15, 0.0) in the torso frame; +0.35 m in x puts it at x ≈ 0.65 m, the
@@ -28,19 +30,22 @@ DEFAULT_OFFSET = (0.35, 0.0, 0.0)
 MIN_SEGMENT = 1e-3  # [m]: shoulders or neck-torso closer than this give no frame
 
 
-def _cross(a, b) -> tuple[float, float, float]:
+Vec = Sequence[float] | np.ndarray  # a point as 3 numbers: a tuple, a list, a (3,) array
+
+
+def _cross(a: Vec, b: Vec) -> tuple[float, float, float]:
     # Plain floats: np.cross costs ~10 µs per call, this costs well under 1.
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _unit(v) -> tuple[float, float, float] | None:
+def _unit(v: Vec) -> tuple[float, float, float] | None:
     n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
     if not n > MIN_SEGMENT:  # also False for NaN
         return None
     return (v[0] / n, v[1] / n, v[2] / n)
 
 
-def _sub(a, b) -> tuple[float, float, float]:
+def _sub(a: Vec, b: Vec) -> tuple[float, float, float]:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
@@ -51,17 +56,19 @@ class TorsoFrame:
     rotation: np.ndarray
     origin: np.ndarray
 
-    def to_torso(self, x_camera) -> np.ndarray:
+    def to_torso(self, x_camera: ArrayLike) -> np.ndarray:
         """ᵀx = Rᵀ (ᶜx − c) for one point (3,) or many (N, 3) [m]."""
         d = np.asarray(x_camera, dtype=float) - self.origin
-        return d @ self.rotation  # row-vector form of Rᵀ d
+        x: np.ndarray = d @ self.rotation  # row-vector form of Rᵀ d
+        return x
 
-    def to_camera(self, x_torso) -> np.ndarray:
+    def to_camera(self, x_torso: ArrayLike) -> np.ndarray:
         """ᶜx = R ᵀx + c, the forward transform."""
-        return np.asarray(x_torso, dtype=float) @ self.rotation.T + self.origin
+        x: np.ndarray = np.asarray(x_torso, dtype=float) @ self.rotation.T + self.origin
+        return x
 
 
-def torso_frame(ls, rs, ne, to) -> TorsoFrame | None:
+def torso_frame(ls: Vec, rs: Vec, ne: Vec, to: Vec) -> TorsoFrame | None:
     """Eq. 6-11 from four camera-frame joints [m]; None when the joints give no frame."""
     uy_t = _unit(_sub(ls, rs))
     uz = _unit(_sub(ne, to))
@@ -88,14 +95,17 @@ class BaseMapping:
             raise ValueError("the base offset is 3 finite numbers [m]")
         object.__setattr__(self, "_off", off)
 
-    def to_base(self, x_torso) -> np.ndarray:
-        return np.asarray(x_torso, dtype=float) + self._off
+    def to_base(self, x_torso: ArrayLike) -> np.ndarray:
+        x: np.ndarray = np.asarray(x_torso, dtype=float) + self._off
+        return x
 
-    def to_torso(self, x_base) -> np.ndarray:
-        return np.asarray(x_base, dtype=float) - self._off
+    def to_torso(self, x_base: ArrayLike) -> np.ndarray:
+        x: np.ndarray = np.asarray(x_base, dtype=float) - self._off
+        return x
 
 
-def hand_in_base(ls, rs, ne, to, hand, mapping: BaseMapping = BaseMapping()) -> np.ndarray | None:
+def hand_in_base(ls: Vec, rs: Vec, ne: Vec, to: Vec, hand: Vec,
+                 mapping: BaseMapping = BaseMapping()) -> np.ndarray | None:
     """One skeleton sample (camera frame) -> the hand in the robot base frame, or None (gap).
 
     The per-tick path: the same equations as `torso_frame` and `TorsoFrame.to_torso`, in

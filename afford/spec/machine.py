@@ -6,9 +6,9 @@ an event the current state does not allow raises `transitions.MachineError`.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Mapping
 
-from transitions import Machine
+from transitions import EventData, Machine
 
 
 class _TargetIs:
@@ -19,14 +19,14 @@ class _TargetIs:
     def __init__(self, target: str, label: str | None):
         self.target, self.label = target, label
 
-    def __call__(self, event) -> bool:
+    def __call__(self, event: EventData) -> bool:
         if event.kwargs.get("target") != self.target:
             return False
         label = event.kwargs.get("label")
         return label is None or label == self.label
 
 
-def machine_config(spec: dict) -> dict[str, Any]:
+def machine_config(spec: Mapping[str, Any]) -> dict[str, Any]:
     """Keyword arguments of `transitions.Machine` for a supervisor.json dict."""
     transitions = []
     for t in spec["transitions"]:
@@ -44,7 +44,7 @@ def machine_config(spec: dict) -> dict[str, Any]:
     }
 
 
-def build_machine(spec: dict, model: Any = None) -> Machine:
+def build_machine(spec: Mapping[str, Any], model: Any = None) -> Machine:
     """The supervisor's state machine; drive it with `machine.model.trigger("intend", target=X)`."""
     config = machine_config(spec)
     if model is None:
