@@ -7,7 +7,7 @@ STAMP_TEST := $(VENV)/.installed-test
 STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 
-.PHONY: demo test quick generated check-generated bench clean
+.PHONY: demo test lint quick generated check-generated bench clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -28,8 +28,14 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml
 demo: $(STAMP)
 	$(BIN)/python -m afford.demo
 
-test: $(STAMP_TEST)
+test: $(STAMP_TEST) lint
 	$(BIN)/python -m pytest -q -p no:cacheprovider
+
+# ruff and mypy as configured in pyproject.toml (mypy: strict on scene, compiler, spec, runtime,
+# constraints, ik; ordinary elsewhere)
+lint: $(STAMP_TEST)
+	$(BIN)/ruff check .
+	$(BIN)/mypy
 
 quick: $(STAMP_TEST)
 	$(BIN)/python -m pytest -q -x -m "not slow" -p no:cacheprovider
@@ -45,4 +51,4 @@ bench: $(STAMP_BENCH)
 	$(BIN)/afford bench
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info
+	rm -rf $(VENV) build dist *.egg-info .mypy_cache .ruff_cache

@@ -85,7 +85,7 @@ def test_schema_is_json_and_accepts_the_shipped_scenes(capsys) -> None:
     import jsonschema
     import yaml
 
-    code, text, _ = run(["schema"], capsys)
+    _code, text, _ = run(["schema"], capsys)
     schema = json.loads(text)
     jsonschema.Draft202012Validator.check_schema(schema)
     for path in Path("scenes").glob("*.yaml"):

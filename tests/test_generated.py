@@ -82,7 +82,7 @@ objects:
     scene, _ = loads_scene(text, 'evil"\n__import__("os").system("echo pwned")\n#.yaml')
     code = supervisor_py(compile_supervisor(build_graph(scene), scene), scene)
     namespace: dict = {}
-    exec(compile(code, "supervisor.py", "exec"), namespace)  # noqa: S102 - the point of the test
+    exec(compile(code, "supervisor.py", "exec"), namespace)
     assert namespace["SPEC"]["scene"] == "exec"
     assert [s["name"] for s in namespace["SPEC"]["states"]][:2] == ["FREE_MOTION", "ACTION(SPEC)"]
     assert namespace["SPEC"]["source"] == scene.source  # the path is kept, as data

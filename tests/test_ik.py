@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 import afford.ik.arm as arm_module
 from afford.errors import IKError, InputError
-from afford.ik import ArmIK, IKWeights, R_DOWN, approach_rotation, centring_gradient, load_arm
+from afford.ik import ArmIK, IKWeights, approach_rotation, centring_gradient, load_arm
 from afford.ik.robot import _full_model
 
 SAFE_TOL = 1e-12  # [rad] float slack on the bounds a command must keep
@@ -97,7 +97,7 @@ def test_jacobian_matches_finite_differences(ik):
     for _ in range(20):
         q = random_q(ik, rng)
         J = ik.jacobian(q)
-        p0, R0 = ik.fk(q)
+        _p0, R0 = ik.fk(q)
         fd = np.zeros((6, 7))
         for i in range(7):
             dq = np.zeros(7)
@@ -348,7 +348,7 @@ def test_solve_reaches_random_reachable_poses(ik):
         p, R = ik.fk(random_q(ik, rng))
         res = ik.solve(p, R, timeout=1.0)  # no wall-clock cut: the test must not depend on load
         assert res.success and res.error < 1e-5 and res.rotation_error < 1e-5
-        p_got, R_got = ik.fk(res.q)
+        p_got, _R_got = ik.fk(res.q)
         assert np.linalg.norm(p_got - p) < 1e-5
         assert np.all(res.q >= ik.lower) and np.all(res.q <= ik.upper)
 

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from afford.intent.features import V0, Kinematics, eq5
 from afford.intent.operator import min_jerk
-from afford.intent.velocity import FilterParams, HandFilter, detect_onset, velocity_lag
+from afford.intent.velocity import HandFilter, detect_onset, velocity_lag
 
 
 def test_eq5_hand_computed():

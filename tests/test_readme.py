@@ -12,7 +12,7 @@ def test_python_blocks_run() -> None:
     blocks = re.findall(r"```python\n(.*?)```", README, flags=re.S)
     assert blocks
     for code in blocks:
-        exec(compile(code, "README.md", "exec"), {})  # noqa: S102 - the README is ours
+        exec(compile(code, "README.md", "exec"), {})
 
 
 def test_quick_start_is_the_two_commands() -> None:

@@ -22,7 +22,7 @@ from afford.errors import DataError
 class PointIK:
     """Joints 0-2 are x, y, z [m]; each moves at most vmax·dt towards the target."""
 
-    joint_names = [f"j{i}" for i in range(7)]
+    joint_names = tuple(f"j{i}" for i in range(7))
     lower, upper = np.full(7, -5.0), np.full(7, 5.0)
     vmax = np.full(7, 2.0)
     q_neutral = np.array([0.55, 0.10, 0.20, 0, 0, 0, 0])

@@ -2,6 +2,7 @@
 
 import csv
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -68,7 +69,7 @@ def test_skeleton_gives_back_the_operator_hand():
 def test_bundled_recordings_are_what_the_generator_makes(tmp_path):
     recording.main(out=str(tmp_path), scene=KITCHEN)
     for name in ("kitchen_operator.csv", "kitchen_skeleton.csv"):
-        assert (tmp_path / name).read_bytes() == open(f"scenes/recordings/{name}", "rb").read()
+        assert (tmp_path / name).read_bytes() == Path(f"scenes/recordings/{name}").read_bytes()
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +116,7 @@ def test_without_fixtures_the_reference_passes_through(tmp_path):
 
 
 def test_a_gap_holds_the_robot(tmp_path):
-    lines = open(OPERATOR).read().splitlines()
+    lines = Path(OPERATOR).read_text().splitlines()
     cut = "\n".join(lines[:60] + lines[75:]) + "\n"  # half a second missing
     result = simulate(KITCHEN, read_operator(write(tmp_path, cut)), keep_trace=True)
     assert result.gaps > 30 and result.limit_violations == 0
@@ -127,7 +128,7 @@ def test_a_gap_holds_the_robot(tmp_path):
 
 def test_cli_replays_and_reports(tmp_path, capsys):
     log = tmp_path / "log.csv"
-    bad = write(tmp_path, open(SKELETON).read().replace("\n3.0000,", "\n3.0000,nan_", 1), "sk.csv")
+    bad = write(tmp_path, Path(SKELETON).read_text().replace("\n3.0000,", "\n3.0000,nan_", 1), "sk.csv")
     code = run_guarded(cli, ["simulate", KITCHEN, "--skeleton", str(bad), "-o", str(log)])
     out, err = capsys.readouterr()
     assert code == 0 and log.is_file()
@@ -170,9 +171,9 @@ def test_constraint_rows_in_the_qp_keep_the_same_task_and_limits():
     sup = Supervisor(KITCHEN, use_rows=True)
     step, with_rows = sup.ik.step, []
 
-    def counting_step(q, p, R=None, dt=0.01, rows=None, axis=None):
+    def counting_step(q, p_target, R_target=None, dt=0.01, rows=None, axis=None):
         with_rows.append(rows is not None)
-        return step(q, p, R, dt, rows, axis=axis)
+        return step(q, p_target, R_target=R_target, dt=dt, rows=rows, axis=axis)
 
     sup.ik.step = counting_step
     result = simulate(KITCHEN, read_operator(OPERATOR), supervisor=sup)

@@ -32,7 +32,9 @@ NE_T, TO_T = np.array([0.0, 0.0, 0.30]), np.zeros(3)
        h=st.tuples(coord, coord, coord))
 def test_torso_frame_recovers_a_known_transform(r, p, y, c, h):
     R, c = rotation(r, p, y), np.array(c)
-    cam = lambda x: R @ x + c  # torso -> camera
+    def cam(x):  # torso -> camera
+        return R @ x + c
+
     frame = torso_frame(cam(LS_T), cam(RS_T), cam(NE_T), cam(TO_T))
     assert frame is not None
     assert np.allclose(frame.rotation, R, atol=1e-9)

@@ -81,7 +81,7 @@ objects:
   - name: lid
     slots: [cover]
 """
-    scene, warnings = loads_scene(text, "w.yaml")
+    _scene, warnings = loads_scene(text, "w.yaml")
     messages = [str(w) for w in warnings]
     assert any(m.startswith("w.yaml:3:40: warning: the robot has the action 'poke'") for m in messages), messages
     assert any("robot cannot hold 'pot'" in m and m.startswith("w.yaml:6:15") for m in messages), messages

@@ -9,7 +9,7 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from collections import Counter
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import networkx as nx
@@ -66,12 +66,12 @@ SPECS = {"kitchen": samples.kitchen_spec, "lock": samples.lock_spec,
          "thirty": samples.thirty_spec, "hostile": hostile_spec}
 
 
-@lru_cache(maxsize=None)
+@cache
 def graph_bytes(name: str, fmt: str) -> bytes:
     return export_graph(GRAPHS[name](), fmt)
 
 
-@lru_cache(maxsize=None)
+@cache
 def fsm_bytes(name: str, fmt: str) -> bytes:
     return export_fsm(SPECS[name](), fmt)
 
@@ -302,7 +302,7 @@ def _check_layout(d):
     assert conflicts({b.id: b for b in d.boxes}, list(d.routes)) == 0
     for i, a in enumerate(d.boxes):
         x0, y0, x1, y1 = a.rect
-        assert 0 <= x0 and x1 <= d.width and 0 <= y0 and y1 <= d.height
+        assert x0 >= 0 and x1 <= d.width and y0 >= 0 and y1 <= d.height
         for line in a.lines:  # text never wider than its box
             assert measure(line.text, line.size, line.bold)[0] <= a.w - 2 * PAD + 1e-9
         for b in d.boxes[i + 1:]:
@@ -310,7 +310,7 @@ def _check_layout(d):
             assert x1 <= bx0 or bx1 <= x0 or y1 <= by0 or by1 <= y0, (a.id, b.id)
     for r in d.routes:
         x0, y0, x1, y1 = r.label_rect
-        assert 0 <= x0 and x1 <= d.width and 0 <= y0 and y1 <= d.height
+        assert x0 >= 0 and x1 <= d.width and y0 >= 0 and y1 <= d.height
 
 
 @pytest.mark.parametrize("name", GRAPHS)

@@ -44,8 +44,8 @@ def run(quick: bool = False) -> dict:
     growth = {}
     keys = [k for k in detail]
     for a, b in zip(keys, keys[1:]):
-        ta = seconds.get(a, detail[a].get("seconds"))
-        tb = seconds.get(b, detail[b].get("seconds"))
+        ta = seconds[a] if a in seconds else detail[a]["seconds"]
+        tb = seconds[b] if b in seconds else detail[b]["seconds"]
         growth[f"{a}->{b}"] = round((tb / ta) / (detail[b]["edges"] / detail[a]["edges"]), 2)
     return {"compile_s": seconds, "compile_detail": detail, "compile_growth_vs_edges": growth}
 

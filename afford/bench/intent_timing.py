@@ -11,6 +11,7 @@ rate: ClassifierIntent passes at most 30 samples a second on to the model).
 from __future__ import annotations
 
 from time import perf_counter, perf_counter_ns
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,7 @@ def _time_source(model, n: int, samples: int, rate: float = 30.0) -> dict:
 def run(quick: bool = False, progress=None) -> dict:
     samples = 600 if quick else 3000
     model = shipped_model()
-    out = {
+    out: dict[str, Any] = {
         "intent_predict_us": {str(n): _time_predictor(model, n, samples) for n in (3, 10)},
         "intent_source_us": {str(n): _time_source(model, n, samples) for n in (3, 10)},
         "intent_source_us_100hz": {str(n): _time_source(model, n, samples, 100.0) for n in (3, 10)},

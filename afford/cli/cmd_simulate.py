@@ -69,6 +69,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
             mapping = BaseMapping(offset) if offset is not None else BaseMapping()
         except ValueError as e:
             raise InputError(f"--offset: {e}") from None
+        assert skeleton is not None  # exactly one of the two, checked above
         rec = read_skeleton(skeleton, arm=arm, mapping=mapping)
     for line, msg in rec.bad[:BAD_ROWS_PRINTED]:
         click.echo(f"{rec.source}:{line}: skipped: {msg}", err=True)

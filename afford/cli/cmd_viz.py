@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -35,7 +36,7 @@ def _write(data: bytes, out: str, fmt: str, text_formats: tuple[str, ...]) -> No
     if out == "-":
         if fmt not in text_formats and sys.stdout.isatty():
             raise click.UsageError(f"{fmt} is binary: write it to a file with -o FILE, not to a terminal")
-        stream = getattr(sys.stdout, "buffer", sys.stdout)
+        stream: Any = getattr(sys.stdout, "buffer", sys.stdout)
         stream.write(data)
         stream.flush()
         return

@@ -23,7 +23,7 @@ def _slot_index(nodes: list[Facet]) -> dict[str, list[Facet]]:
     return index
 
 
-def build_graph(scene: Scene) -> nx.MultiDiGraph:
+def build_graph(scene: Scene) -> nx.MultiDiGraph[str]:
     """The affordance graph of a scene, as a networkx MultiDiGraph (edge key = label).
 
     Nodes: the robot, then every object node in file order, with attributes `kind`,
@@ -31,7 +31,7 @@ def build_graph(scene: Scene) -> nx.MultiDiGraph:
     order, then by the source's action order, then by target in node order. The time is
     linear in nodes + edges (slots are indexed by label once).
     """
-    g = nx.MultiDiGraph(scene=scene.name)
+    g: nx.MultiDiGraph[str] = nx.MultiDiGraph(scene=scene.name)
     robot = scene.robot
     g.add_node(robot.name, kind="robot", object=robot.name, state=None, position=[0.0, 0.0, 0.0])
     nodes = facets(scene)
@@ -47,7 +47,7 @@ def build_graph(scene: Scene) -> nx.MultiDiGraph:
     return g
 
 
-def holdable(scene: Scene, g: nx.MultiDiGraph | None = None) -> list[str]:
+def holdable(scene: Scene, g: nx.MultiDiGraph[str] | None = None) -> list[str]:
     """Node ids the robot can act on (targets of robot edges), in edge order."""
     g = build_graph(scene) if g is None else g
     return list(dict.fromkeys(v for _, v in g.out_edges(scene.robot.name)))

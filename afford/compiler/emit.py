@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import networkx as nx
 
@@ -15,11 +16,11 @@ GENERATOR = f"afford {__version__}"
 ARTEFACTS = ("graph.json", "graph.dot", "supervisor.json", "supervisor.py")
 
 
-def _compact(value) -> str:
+def _compact(value: Any) -> str:
     return json.dumps(value, sort_keys=True, ensure_ascii=True, allow_nan=False, separators=(", ", ": "))
 
 
-def dump_json(data: dict) -> str:
+def dump_json(data: dict[str, Any]) -> str:
     """A JSON object with one line per top-level scalar and per list item.
 
     Readable and diff-friendly like an indented dump, but written by the C encoder, so a
@@ -41,7 +42,7 @@ def _source_line(scene: Scene) -> str:
     return f"source: {json.dumps(scene.source or '<string>')} (sha256: {scene.sha256 or '-'})"
 
 
-def graph_json(graph: nx.MultiDiGraph, scene: Scene) -> str:
+def graph_json(graph: nx.MultiDiGraph[str], scene: Scene) -> str:
     g = graph.copy()
     g.graph.update({"generator": GENERATOR, "scene": scene.name, "source": scene.source, "sha256": scene.sha256})
     data = nx.node_link_data(g, edges="edges")
@@ -49,7 +50,7 @@ def graph_json(graph: nx.MultiDiGraph, scene: Scene) -> str:
     return dump_json(data)
 
 
-def graph_dot(graph: nx.MultiDiGraph, scene: Scene) -> str:
+def graph_dot(graph: nx.MultiDiGraph[str], scene: Scene) -> str:
     """The Graphviz text of afford.viz (stateful objects as clusters), under the generated header."""
     from afford.viz.formats import graph_dot as dot_body
 
@@ -96,13 +97,13 @@ def supervisor_py(spec: SupervisorSpec, scene: Scene, spec_json: str | None = No
     )
 
 
-def artefacts(scene: Scene, graph: nx.MultiDiGraph, spec: SupervisorSpec) -> dict[str, str]:
+def artefacts(scene: Scene, graph: nx.MultiDiGraph[str], spec: SupervisorSpec) -> dict[str, str]:
     """File name -> text of every artefact, in a fixed order."""
     with gc_paused():
         return _artefacts(scene, graph, spec)
 
 
-def _artefacts(scene: Scene, graph: nx.MultiDiGraph, spec: SupervisorSpec) -> dict[str, str]:
+def _artefacts(scene: Scene, graph: nx.MultiDiGraph[str], spec: SupervisorSpec) -> dict[str, str]:
     spec_json = supervisor_json(spec)
     return {
         "graph.json": graph_json(graph, scene),

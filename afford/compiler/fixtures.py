@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from afford.scene.model import Funnel, Pose, Region
 
@@ -14,11 +18,11 @@ def clean(x: float) -> float:
     return 0.0 if v == 0 else v  # no "-0.0" in generated files
 
 
-def vec(v) -> list[float]:
+def vec(v: Iterable[float] | np.ndarray) -> list[float]:
     return [clean(x) for x in v]
 
 
-def mat(m) -> list[list[float]]:
+def mat(m: ArrayLike) -> list[list[float]]:
     return [vec(row) for row in np.asarray(m)]
 
 
@@ -33,10 +37,11 @@ def approach_frame(axis: np.ndarray) -> np.ndarray:
     x = e - np.dot(e, z) * z
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
-    return np.column_stack([x, y, z])
+    frame: np.ndarray = np.column_stack([x, y, z])
+    return frame
 
 
-def funnel_spec(node: str, label: str, funnel: Funnel, pose: Pose) -> dict:
+def funnel_spec(node: str, label: str, funnel: Funnel, pose: Pose) -> dict[str, Any]:
     r_bo = pose.rotation()
     p = np.asarray(pose.position)
     point = p + r_bo @ np.asarray(funnel.point)
@@ -55,7 +60,7 @@ def funnel_spec(node: str, label: str, funnel: Funnel, pose: Pose) -> dict:
     }
 
 
-def region_spec(node: str, label: str, region: Region, pose: Pose) -> dict:
+def region_spec(node: str, label: str, region: Region, pose: Pose) -> dict[str, Any]:
     r_bo = pose.rotation()
     center = np.asarray(pose.position) + r_bo @ np.asarray(region.center)
     return {
@@ -69,7 +74,7 @@ def region_spec(node: str, label: str, region: Region, pose: Pose) -> dict:
     }
 
 
-def constraint_spec(node: str, label: str, fixture: Funnel | Region, pose: Pose) -> dict:
+def constraint_spec(node: str, label: str, fixture: Funnel | Region, pose: Pose) -> dict[str, Any]:
     if isinstance(fixture, Region):
         return region_spec(node, label, fixture, pose)
     return funnel_spec(node, label, fixture, pose)

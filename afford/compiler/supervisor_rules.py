@@ -8,6 +8,8 @@ intend (FREE_MOTION -> ACTION, FREE_MOTION(X) -> INTERACTION), grasp, leave, rel
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
+from typing import Any
 
 import networkx as nx
 
@@ -18,7 +20,7 @@ from afford.scene.model import Scene
 from afford.spec.supervisor_spec import FREE_MOTION, StateSpec, SupervisorSpec, TransitionSpec
 
 
-def _names(kind: str, pairs: list[tuple[str, str | None, str]]) -> list[str]:
+def _names(kind: str, pairs: Sequence[tuple[str | None, str, str]]) -> list[str]:
     """State names for (held, target, label) triples; the label joins only where needed."""
     base = [_base_name(kind, held, target) for held, target, _ in pairs]
     counts = Counter(base)
@@ -36,22 +38,22 @@ def _base_name(kind: str, held: str | None, target: str | None) -> str:
     return f"INTERACTION({held}, {target})"
 
 
-def compile_supervisor(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
+def compile_supervisor(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
     """Generate the supervisor specification of a scene from its affordance graph."""
     with gc_paused():
         return _compile(graph, scene)
 
 
-def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
+def _compile(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
     by_id = {f.id: f for f in facets(scene)}
     poses = {obj.name: obj.pose for obj in scene.objects}
     robot = scene.robot.name
     states = [StateSpec(FREE_MOTION, "free_motion")]
     transitions: list[TransitionSpec] = []
 
-    fixtures: dict[tuple[str, str], dict] = {}  # many states share a target's slot: resolve once
+    fixtures: dict[tuple[str, str], dict[str, Any]] = {}  # many states share a target's slot: resolve once
 
-    def fixture(target: str, label: str) -> dict:
+    def fixture(target: str, label: str) -> dict[str, Any]:
         key = (target, label)
         if key not in fixtures:
             facet = by_id[target]
@@ -60,13 +62,13 @@ def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
             fixtures[key] = constraint_spec(target, label, slot.constraint, poses[facet.object])
         return fixtures[key]
 
-    robot_edges = [(None, v, k) for _, v, k in graph.out_edges(robot, keys=True)]
+    robot_edges: list[tuple[str | None, str, str]] = [(None, v, k) for _, v, k in graph.out_edges(robot, keys=True)]
     for name, (_, x, label) in zip(_names("action", robot_edges), robot_edges):
-        states.append(StateSpec(name, "action", None, x, label, fixture(x, label)))
+        states.append(StateSpec(name, "action", object=None, target=x, label=label, constraint=fixture(x, label)))
         transitions.append(TransitionSpec("intend", FREE_MOTION, name, x, label))
     held = holdable(scene, graph)
     holding = {x: _base_name("holding", x, None) for x in held}
-    action_names = {s.target: [] for s in states if s.kind == "action"}
+    action_names: dict[str | None, list[str]] = {s.target: [] for s in states if s.kind == "action"}
     for s in states[1:]:
         action_names[s.target].append(s.name)
     for x in held:

@@ -58,11 +58,11 @@ class Constraint(Protocol):
         """Linear rows (A (m,3), b (m,)) with A p <= b for the end-effector position p."""
         ...
 
-    def placed(self, pose: np.ndarray) -> "Constraint":
+    def placed(self, pose: np.ndarray) -> Constraint:
         """The same fixture on an object at `pose` (4x4, base <- object)."""
         ...
 
-    def shifted(self, offset: np.ndarray) -> "Constraint":
+    def shifted(self, offset: np.ndarray) -> Constraint:
         """The same fixture translated by offset [m, base]."""
         ...
 

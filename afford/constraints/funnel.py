@@ -148,7 +148,7 @@ class Funnel:
         A = np.vstack([ex, -ex, ey, -ey])
         return A, A @ self.point + w
 
-    def placed(self, pose: np.ndarray) -> "Funnel":
+    def placed(self, pose: np.ndarray) -> Funnel:
         """The funnel on its object at `pose` (4x4, base <- object), from the local parts."""
         if self.local_point is None or self.local_axis is None:
             raise ValueError(f"funnel on {self.node!r} has no local parts to re-place it")
@@ -159,14 +159,14 @@ class Funnel:
             local_axis=self.local_axis, law=self.law,
         )
 
-    def shifted(self, offset: np.ndarray) -> "Funnel":
+    def shifted(self, offset: np.ndarray) -> Funnel:
         return Funnel(
             self.point + offset, self.frame, self.radius, self.depth, node=self.node,
             label=self.label, local_point=self.local_point, local_axis=self.local_axis,
             law=self.law,
         )
 
-    def with_law(self, law: str) -> "Funnel":
+    def with_law(self, law: str) -> Funnel:
         return Funnel(
             self.point, self.frame, self.radius, self.depth, node=self.node, label=self.label,
             local_point=self.local_point, local_axis=self.local_axis, law=law,

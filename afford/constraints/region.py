@@ -89,7 +89,7 @@ class Region:
         b = np.concatenate([c + self._half + margin, -c + self._half + margin])
         return A, b
 
-    def placed(self, pose: np.ndarray) -> "Region":
+    def placed(self, pose: np.ndarray) -> Region:
         if self.local_center is None:
             raise ValueError(f"region on {self.node!r} has no local centre to re-place it")
         rot, pos = pose[:3, :3], pose[:3, 3]
@@ -97,7 +97,7 @@ class Region:
                       label=self.label, local_center=self.local_center,
                       leave_margin=self.leave_margin)
 
-    def shifted(self, offset: np.ndarray) -> "Region":
+    def shifted(self, offset: np.ndarray) -> Region:
         return Region(self.center + offset, self.rotation, self.size, node=self.node,
                       label=self.label, local_center=self.local_center,
                       leave_margin=self.leave_margin)

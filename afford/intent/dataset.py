@@ -107,7 +107,7 @@ def trial_from_json(data, path: str = "<trial>") -> Trial:
     names = tuple(objs)
     pts = np.array([_point(objs[n], path, f"object {n!r}") for n in names])
     meta = data.get("meta") if isinstance(data.get("meta"), dict) else {}
-    return Trial(target, names, pts, tt, xx, meta, path)
+    return Trial(target, names, pts, tt, xx, meta, path)  # type: ignore[arg-type]  # meta: a dict by the test above
 
 
 def read_trial(path: str | Path) -> Trial:

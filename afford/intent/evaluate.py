@@ -16,7 +16,7 @@ the last sample at or before onset + s (the last sample, if the trial ends earli
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -49,7 +49,7 @@ def evaluate(model, trials: Sequence[Trial], progress=None) -> dict:
     conf = np.zeros((len(labels), len(labels)), int)
     hits = np.zeros((len(trials), len(CURVE)))
     nll = np.zeros((len(trials), len(TIMES)))
-    true_hits = {s: [] for s in TIMES}
+    true_hits: dict[float, list[Any]] = {s: [] for s in TIMES}
     overall, missing = [], 0
     for i, tr in enumerate(trials):
         P = model.predict_trial(tr)

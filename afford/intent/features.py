@@ -86,7 +86,7 @@ class Kinematics:
             return
         if f.t != t:  # the filter ignored this sample (not finite, or not after the last)
             return
-        dt = t - t_prev
+        dt = t - t_prev  # type: ignore[operator]  # set with the first sample, returned above
         k = dt / (REST_TAU + dt)
         c = self._cand
         if _dist(p, c) > REST_RADIUS:

@@ -173,11 +173,11 @@ def observe(rng: np.random.Generator, reach: Reach, params: OperatorParams):
         e[k] = rho * e[k - 1] + np.sqrt(1 - rho * rho) * e[k]
     x = x + e
     jumps = rng.uniform(size=n) < params.outlier_rate
-    for k in np.nonzero(jumps)[0]:
+    for k in np.nonzero(jumps)[0]:  # type: ignore[assignment]  # k: an index, int above
         d = rng.normal(size=3)
         x[k] += u(params.outlier_size) * d / np.linalg.norm(d)
     keep = np.ones(n, bool)
-    for k in np.nonzero(rng.uniform(size=n) < params.dropout_rate)[0]:
+    for k in np.nonzero(rng.uniform(size=n) < params.dropout_rate)[0]:  # type: ignore[assignment]
         keep[k:k + int(rng.integers(params.dropout_len[0], params.dropout_len[1] + 1))] = False
     keep[0] = keep[-1] = True
     return t[keep], x[keep], {"latency": latency, "sigma": sigma}

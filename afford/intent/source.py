@@ -19,7 +19,7 @@ sees each distinct position once, and every node there gets that position's prob
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -60,8 +60,8 @@ class ClassifierIntent:
     def reset(self) -> None:
         self.trigger.reset()
         self._key: tuple | None = None
-        self._pred = None
-        self._places_cache = None
+        self._pred: Any = None  # the model's Predictor for the current object set
+        self._places_cache: Any = None
         self._last = None  # the predictor's last answer, and the approach set computed with it
         self._approaching: frozenset[str] = frozenset()
         self.probs: dict[str, float] = {}  # the last probabilities, per node (for logs)

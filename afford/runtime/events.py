@@ -54,7 +54,7 @@ class EventDetector:
 
     def __init__(self, tol: Tolerances = Tolerances()):
         self.tol = tol
-        self.enter(None, None)
+        self.enter(constraint=None, ref=None)
 
     def enter(self, constraint: Constraint | None, ref: np.ndarray | None) -> None:
         """Call on entering a state, with its fixture and the reference at that tick."""

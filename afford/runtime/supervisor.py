@@ -99,7 +99,7 @@ class Supervisor:
         self.reset()
 
     @classmethod
-    def from_scene(cls, path_or_scene: Any, **kwargs: Any) -> "Supervisor":
+    def from_scene(cls, path_or_scene: Any, **kwargs: Any) -> Supervisor:
         """A supervisor compiled from a scene (file or Scene) or read from compiled artefacts."""
         return cls(load_spec(path_or_scene), **kwargs)
 

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import copy
 import difflib
+from collections.abc import Collection, Iterable
+from typing import Any
 
 import lark
 
@@ -41,20 +43,21 @@ def _literal(name: str) -> str | None:
     """The literal text of a string terminal (`'slot'`, `')'`), or None for a pattern."""
     for term in lark_terminals():
         if term.name == name and term.pattern.type == "str":
-            return term.pattern.value
+            return str(term.pattern.value)
     return None
 
 
-def lark_terminals():
+def lark_terminals() -> Collection[Any]:
     from afford.scene.dsl_parser import parser
 
     return parser().terminals
 
 
-def describe_expected(names) -> str:
+def describe_expected(expected: Iterable[str]) -> str:
     """`a number, ',' or ')'`: the words first, then literals in a stable order."""
-    words, literals = [], []
-    names = set(names)
+    words: list[str] = []
+    literals: list[str] = []
+    names = set(expected)
     if names & _UNITS:
         names = (names - _UNITS) | {"UNIT"}
     for name in names:
@@ -104,7 +107,7 @@ def accepted(exc: lark.exceptions.UnexpectedInput) -> set[str]:
         return raw
 
 
-def _did_you_mean(word: str, names) -> str:
+def _did_you_mean(word: str, names: Iterable[str]) -> str:
     """`; did you mean 'center'?` when a misspelt keyword is close to one that fits."""
     keywords = [t for t in (_literal(n) for n in names) if t and t.isalpha()]
     close = difflib.get_close_matches(word, keywords, n=1, cutoff=0.75) if word.isalpha() else []
@@ -130,7 +133,8 @@ def syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, filename: str)
         message = f"expected {expected}, found {_show(str(tok))}{_did_you_mean(str(tok), accepted(exc))}"
         return Diagnostic(Span(filename, exc.line, exc.column), message)
     if isinstance(exc, lark.exceptions.UnexpectedCharacters):
-        char = text[exc.pos_in_stream] if 0 <= exc.pos_in_stream < len(text) else exc.char
+        pos = exc.pos_in_stream
+        char = text[pos] if pos is not None and 0 <= pos < len(text) else exc.char
         allowed = {a for a in accepted(exc) if not a.startswith("__") and a != "COMMENT"}
         message = f"unexpected character {_show(char)}"
         if allowed:

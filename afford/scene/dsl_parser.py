@@ -13,6 +13,7 @@ model, so both syntaxes get the same checks and the same messages. The grammar i
 from __future__ import annotations
 
 import functools
+from collections.abc import Iterator
 from pathlib import Path
 
 import lark
@@ -48,7 +49,7 @@ class _WholeWords(lark.lark.PostLex):
 
     always_accept = ("NAME",)
 
-    def process(self, stream):
+    def process(self, stream: Iterator[lark.Token]) -> Iterator[lark.Token]:
         return stream
 
 

@@ -7,10 +7,15 @@ repeated and in written order, so the validator can report them with both positi
 
 from __future__ import annotations
 
+from typing import Any
+
 from lark import Token, Tree
 
 from afford.errors import Span
 from afford.scene.spanned_tree import Node, Quantity, mapping, scalar, seq
+
+LarkTree = Tree[Any]  # the grammar fixes each child's kind; the builder relies on it
+Branch = Tree[Any] | Token  # one child: a subtree or a token
 
 # Object body keywords -> the tree's key; `slot` and `state` gather into one entry each.
 _GATHERED = {"slot": "slots", "state": "states"}
@@ -24,34 +29,34 @@ class _Builder:
         self.filename = filename
 
     # -- spans and leaves --------------------------------------------------------------
-    def at_tree(self, tree: Tree) -> Span:
+    def at_tree(self, tree: LarkTree) -> Span:
         meta = tree.meta
         return Span(self.filename, getattr(meta, "line", 1), getattr(meta, "column", 1))
 
-    def at_token(self, tok: Token) -> Span:
+    def at_token(self, branch: Branch) -> Span:
+        tok = _token(branch)
         return Span(self.filename, tok.line or 1, tok.column or 1)
 
     def key(self, name: str, span: Span) -> Node:
         return scalar(name, span)
 
-    def name(self, tok: Token) -> Node:
-        return scalar(str(tok), self.at_token(tok))
+    def name(self, branch: Branch) -> Node:
+        return scalar(str(_token(branch)), self.at_token(branch))
 
-    def number(self, tree: Tree) -> Node:
+    def number(self, tree: LarkTree) -> Node:
         tok, unit = tree.children
-        value = _number_value(str(tok))
-        if unit is not None:
-            value = Quantity(float(value), str(unit))
+        number = _number_value(str(tok))
+        value = number if unit is None else Quantity(float(number), str(unit))
         return scalar(value, self.at_token(tok))
 
-    def vector(self, tree: Tree) -> Node:
+    def vector(self, tree: LarkTree) -> Node:
         items = [self.number(c) for c in tree.children if c is not None]
         return seq(items, self.at_tree(tree))
 
-    def labels(self, tree: Tree) -> Node:
+    def labels(self, tree: LarkTree) -> Node:
         return seq([self.name(t) for t in tree.children if t is not None], self.at_tree(tree))
 
-    def keyed(self, tree: Tree) -> tuple[Node, Node]:
+    def keyed(self, tree: LarkTree) -> tuple[Node, Node]:
         """A `keyword value` clause: key spanned at the keyword, value by its kind."""
         (child,) = tree.children
         span = self.at_tree(tree)
@@ -66,7 +71,7 @@ class _Builder:
         return self.key(str(tree.data), span), value
 
     # -- blocks ------------------------------------------------------------------------
-    def root(self, tree: Tree) -> Node:
+    def root(self, tree: LarkTree) -> Node:
         pairs: list[tuple[Node, Node]] = []
         objects: list[Node] = []
         objects_span = None
@@ -92,17 +97,17 @@ class _Builder:
         pairs.append((self.key("objects", span), seq(objects, span)))
         return mapping(pairs, Span(self.filename, 1, 1))
 
-    def robot(self, tree: Tree) -> Node:
+    def robot(self, tree: LarkTree) -> Node:
         name_tok, *items = tree.children
         pairs = [(self.key("name", self.at_token(name_tok)), self.name(name_tok))]
         pairs += [self.keyed(item) for item in items]
         return mapping(pairs, self.at_tree(tree))
 
-    def object(self, tree: Tree) -> Node:
+    def object(self, tree: LarkTree) -> Node:
         name_tok, *items = tree.children
-        entries: list[list] = [["name", self.at_token(name_tok), self.name(name_tok)]]
+        entries: list[list[Any]] = [["name", self.at_token(name_tok), self.name(name_tok)]]
         pose: list[tuple[Node, Node]] = []
-        gathered: dict[str, list] = {}
+        gathered: dict[str, list[Any]] = {}
         for item in items:
             kind = str(item.data)
             if kind in _POSE_KEYS:
@@ -129,7 +134,7 @@ class _Builder:
             pairs.append((self.key(key, span), value))
         return mapping(pairs, self.at_tree(tree))
 
-    def slot(self, tree: Tree) -> Node:
+    def slot(self, tree: LarkTree) -> Node:
         name_tok, spec = tree.children
         if spec is None:
             return self.name(name_tok)
@@ -141,7 +146,7 @@ class _Builder:
         ]
         return mapping(pairs, self.at_tree(tree))
 
-    def state(self, tree: Tree) -> tuple[Node, Node]:
+    def state(self, tree: LarkTree) -> tuple[Node, Node]:
         """`state NAME { ... }` -> (name, map of `actions` and one gathered `slots` list)."""
         name_tok, *items = tree.children
         entries: list[tuple[Node, Node | list[Node]]] = []
@@ -169,6 +174,13 @@ def _number_value(text: str) -> int | float:
         return float(text)
 
 
-def to_node(tree: Tree, filename: str) -> Node:
+def _token(branch: Branch) -> Token:
+    """The token the grammar puts here (a subtree would be a grammar change this module missed)."""
+    if not isinstance(branch, Token):
+        raise TypeError(f"expected a token, got a {branch.data!r} subtree")
+    return branch
+
+
+def to_node(tree: LarkTree, filename: str) -> Node:
     """The root map node of a parsed DSL file."""
     return _Builder(filename).root(tree)

@@ -169,7 +169,7 @@ class SceneObject:
         pairs = dict(zip(self.actions, self.action_spans or (None,) * len(self.actions)))
         for label, span in zip(state.actions, state.action_spans or (None,) * len(state.actions)):
             pairs.setdefault(label, span)
-        spans = tuple(pairs.values()) if None not in pairs.values() else ()
+        spans = tuple(s for s in pairs.values() if s is not None) if None not in pairs.values() else ()
         return Facet(node_id(self.name, state.name), self.name, state.name, tuple(pairs), self.slots + state.slots, spans)
 
 

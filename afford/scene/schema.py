@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 IDENT = {"type": "string", "pattern": "^[A-Za-z][A-Za-z0-9_]*$", "maxLength": 64}
 NUMBER = {"oneOf": [{"type": "number"}, {"type": "string", "pattern": r"^\s*-?[0-9.eE+-]+\s*(m|cm|mm|rad|deg)\s*$"}]}
 
 
-def _vec(n: int, description: str) -> dict:
+def _vec(n: int, description: str) -> dict[str, Any]:
     return {"type": "array", "items": NUMBER, "minItems": n, "maxItems": n, "description": description}
 
 
@@ -73,7 +75,7 @@ OBJECT = {
 }
 
 
-def scene_schema() -> dict:
+def scene_schema() -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of scene files, format 1."""
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",

@@ -7,11 +7,11 @@ turns it into the scene model, so both syntaxes get the same checks and the same
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple, Union
+from typing import Any, NamedTuple
 
 from afford.errors import Span
 
-Scalar = Union[str, int, float, bool, None]
+Scalar = str | int | float | bool | None
 
 
 @dataclass(frozen=True, slots=True)
@@ -30,7 +30,7 @@ class Node(NamedTuple):
     """
 
     kind: str
-    value: object
+    value: Any  # by kind: pairs, nodes, or a Scalar | Quantity (the kind says which)
     span: Span
 
     def is_map(self) -> bool:

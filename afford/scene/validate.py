@@ -107,15 +107,16 @@ class _SceneBuilder:
         for item in node.value:
             name_node = _peek(item, "name")
             name = name_node.value if name_node is not None and isinstance(name_node.value, str) else None
+            name_span = name_node.span if name_node is not None else item.span
             if name is not None and name in seen:
                 first = seen[name]
-                r.error(name_node.span, f"object '{name}' is defined twice (first at {first.line}:{first.col}); give each object its own name")
+                r.error(name_span, f"object '{name}' is defined twice (first at {first.line}:{first.col}); give each object its own name")
                 ok = False
             elif name is not None and robot is not None and name == robot.name:
-                r.error(name_node.span, f"object '{name}' has the robot's name; rename one of them")
+                r.error(name_span, f"object '{name}' has the robot's name; rename one of them")
                 ok = False
             elif name is not None:
-                seen[name] = name_node.span
+                seen[name] = name_span
             obj = self.object(item)
             if obj is None:
                 ok = False
@@ -152,7 +153,8 @@ class _SceneBuilder:
                 names = ", ".join(s.name for s in states)
                 r.error(f["initial"].span, f"{where}: initial state '{initial}' is not one of its states ({names}){suggest(initial, [s.name for s in states])}")
                 initial = None
-        if None in (name, pose, actions, slots, states) or ("initial" in f and initial is None):
+        if (name is None or pose is None or actions is None or slots is None or states is None
+                or ("initial" in f and initial is None)):
             return None
         self.check_slot_duplicates(where, slots, [s.slots for s in states] or [[]])
         labels = _dedupe_actions(self.r, actions, where)
@@ -218,7 +220,7 @@ class _SceneBuilder:
             bad |= quaternion is None
         if bad:
             return None
-        return Pose(position=position, rpy=rpy, quaternion=quaternion)
+        return Pose(position=position, rpy=rpy, quaternion=quaternion)  # type: ignore[arg-type]  # r.vector(.., n) gives n numbers
 
     # -- slots ----------------------------------------------------------------------------
 
@@ -265,9 +267,9 @@ class _SceneBuilder:
                 axis = tuple(a / norm for a in axis)
         radius = self.positive(f, "radius", where, DEFAULT_RADIUS)
         depth = self.positive(f, "depth", where, DEFAULT_DEPTH)
-        if None in (point, axis, radius, depth):
+        if point is None or axis is None or radius is None or depth is None:
             return None
-        return Funnel(point=point, axis=axis, radius=radius, depth=depth)
+        return Funnel(point=point, axis=axis, radius=radius, depth=depth)  # type: ignore[arg-type]  # 3 numbers each
 
     def positive(self, f: dict[str, Node], key: str, where: str, default: float) -> float | None:
         if key not in f:
@@ -290,14 +292,14 @@ class _SceneBuilder:
             size = None
         if center is None or size is None:
             return None
-        return Region(center=center, size=size)
+        return Region(center=center, size=size)  # type: ignore[arg-type]  # r.vector(.., 3) gives 3 numbers
 
     # -- shared helpers -------------------------------------------------------------------
 
     def label_list(self, node: Node, what: str) -> list[tuple[str, Span]] | None:
         return self.r.labels(node, what)
 
-    def check_slot_duplicates(self, where: str, shared: list[Slot], per_state: list) -> None:
+    def check_slot_duplicates(self, where: str, shared: list[Slot], per_state: list[tuple[Slot, ...] | list[Slot]]) -> None:
         for extra in per_state:
             seen: dict[str, Slot] = {}
             for slot in list(shared) + list(extra):
@@ -323,7 +325,8 @@ def _peek(node: Node, key: str) -> Node | None:
     """A mapping's field before validation, to name the thing in messages."""
     if node.kind != "map":
         return None
-    for k, v in node.value:
+    pairs: tuple[tuple[Node, Node], ...] = node.value
+    for k, v in pairs:
         if k.kind == "scalar" and k.value == key and v.kind == "scalar":
             return v
     return None
@@ -354,6 +357,6 @@ def build_scene(tree: Node, source: str, sha256: str | None = None) -> tuple[Sce
     return scene, warnings
 
 
-def _order(d: Diagnostic) -> tuple:
+def _order(d: Diagnostic) -> tuple[int, int, int]:
     s = d.span
     return (0, s.line, s.col) if s else (1, 0, 0)

@@ -11,16 +11,19 @@ change the structure of the text.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
+from typing import Any
 
 import yaml
 
 from afford.scene.model import DEFAULT_AXIS, DEFAULT_DEPTH, DEFAULT_POINT, DEFAULT_RADIUS, Pose, Scene, SceneObject, Slot
+from afford.scene.model import Funnel as FunnelSpec
 
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}\Z")
 _INDENT = "  "
 
 
-def _name(value: str) -> str:
+def _name(value: object) -> str:
     """The name itself, after checking it cannot be read as anything but one name."""
     if not isinstance(value, str) or not _IDENT.match(value):
         raise ValueError(f"not an identifier, cannot be written: {value!r}")
@@ -39,17 +42,17 @@ def _num(x: float) -> str:
     return repr(_number(x))
 
 
-def _vec(v) -> str:
+def _vec(v: Iterable[float]) -> str:
     return "(" + ", ".join(_num(x) for x in v) + ")"
 
 
-def _labels(labels) -> str:
+def _labels(labels: Iterable[str]) -> str:
     return "[" + ", ".join(_name(s) for s in labels) + "]"
 
 
-def _funnel_fields(f) -> list[tuple[str, object]]:
+def _funnel_fields(f: FunnelSpec) -> list[tuple[str, float | tuple[float, ...]]]:
     """The funnel's (field, value) pairs that differ from the defaults, in format order."""
-    out: list[tuple[str, object]] = []
+    out: list[tuple[str, float | tuple[float, ...]]] = []
     if tuple(f.point) != DEFAULT_POINT:
         out.append(("point", f.point))
     if tuple(f.axis) != DEFAULT_AXIS:
@@ -75,7 +78,7 @@ def _slot_line(slot: Slot) -> str:
     return text
 
 
-def _body_lines(actions, slots) -> list[str]:
+def _body_lines(actions: Iterable[str], slots: Iterable[Slot]) -> list[str]:
     lines = [f"actions {_labels(actions)}"] if actions else []
     return lines + [_slot_line(s) for s in slots]
 
@@ -127,18 +130,18 @@ def to_afford(scene: Scene) -> str:
 # -- YAML --------------------------------------------------------------------------------
 
 
-class _FlowList(list):
+class _FlowList(list[Any]):
     """A list written inline: `[0.8, 0.25, -0.05]`."""
 
 
-class _FlowMap(dict):
+class _FlowMap(dict[str, Any]):
     """A mapping written inline: `{position: [0, 0, 1]}`."""
 
 
 class _Dumper(yaml.SafeDumper):
     """Safe dumper that indents block lists under their key, as SCENE-FORMAT.md does."""
 
-    def increase_indent(self, flow: bool = False, indentless: bool = False):
+    def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:
         return super().increase_indent(flow, False)
 
 
@@ -150,11 +153,11 @@ _Dumper.add_representer(
 )
 
 
-def _fvec(v) -> _FlowList:
+def _fvec(v: Iterable[float]) -> _FlowList:
     return _FlowList(_number(x) for x in v)
 
 
-def _slot_yaml(slot: Slot):
+def _slot_yaml(slot: Slot) -> str | dict[str, Any]:
     if slot.region is not None:
         return {"name": _name(slot.label), "region": _FlowMap(center=_fvec(slot.region.center), size=_fvec(slot.region.size))}
     if slot.approach is not None:
@@ -163,8 +166,8 @@ def _slot_yaml(slot: Slot):
     return _name(slot.label)
 
 
-def _facet_yaml(actions, slots) -> dict:
-    out: dict = {}
+def _facet_yaml(actions: Iterable[str], slots: Iterable[Slot]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
     if actions:
         out["actions"] = _FlowList(_name(a) for a in actions)
     if slots:
@@ -173,13 +176,13 @@ def _facet_yaml(actions, slots) -> dict:
     return out
 
 
-def _inline_if_simple(fields: dict) -> dict:
+def _inline_if_simple(fields: dict[str, Any]) -> dict[str, Any]:
     """A state's fields inline (`closed: {slots: [unlock]}`) unless a slot needs a block."""
     return _FlowMap(fields) if all(isinstance(v, _FlowList) for v in fields.values()) else fields
 
 
-def _object_yaml(obj: SceneObject) -> dict:
-    out: dict = {"name": _name(obj.name)}
+def _object_yaml(obj: SceneObject) -> dict[str, Any]:
+    out: dict[str, Any] = {"name": _name(obj.name)}
     if obj.pose != Pose():
         pose = _FlowMap(position=_fvec(obj.pose.position))
         if obj.pose.rpy is not None:
@@ -196,7 +199,7 @@ def _object_yaml(obj: SceneObject) -> dict:
 
 def to_yaml(scene: Scene) -> str:
     """The scene as plain block YAML, in the key order of SCENE-FORMAT.md's example."""
-    robot: dict = {"name": _name(scene.robot.name)}
+    robot: dict[str, Any] = {"name": _name(scene.robot.name)}
     if scene.robot.arm != "left":
         robot["arm"] = _name(scene.robot.arm)
     robot["actions"] = _FlowList(_name(a) for a in scene.robot.actions)

@@ -5,6 +5,8 @@ PyYAML's marks are 0-based; they become 1-based here, once, like lark's.
 
 from __future__ import annotations
 
+from typing import Any
+
 import yaml
 import yaml.constructor
 
@@ -22,11 +24,11 @@ _ALLOWED_TAGS = {
 }
 
 
-def _span(filename: str, mark) -> Span:
+def _span(filename: str, mark: Any) -> Span:  # a yaml Mark (pure-Python or libyaml's)
     return Span(filename, mark.line + 1, mark.column + 1)
 
 
-def _fail(filename: str, mark, message: str) -> SceneError:
+def _fail(filename: str, mark: Any, message: str) -> SceneError:
     span = _span(filename, mark) if mark is not None else Span(filename, 1, 1)
     return SceneError([Diagnostic(span, message)])
 
@@ -42,15 +44,13 @@ def _yaml_error(filename: str, err: yaml.YAMLError) -> SceneError:
 def _check_depth(text: str, filename: str) -> None:
     """Walk the event stream (iterative, cheap) to bound nesting before composing (recursive)."""
     depth = 0
-    count = 0
-    for event in yaml.parse(text, Loader=_LOADER):
+    for count, event in enumerate(yaml.parse(text, Loader=_LOADER), start=1):
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
                 raise _fail(filename, event.start_mark, f"nested more than {MAX_DEPTH} levels deep; a scene nests at most 6")
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
-        count += 1
         if count > MAX_NODES:
             raise _fail(filename, event.start_mark, f"more than {MAX_NODES} YAML nodes; too large for a scene")
 
@@ -83,12 +83,14 @@ class _Converter:
             if node.tag == "tag:yaml.org,2002:merge" or (isinstance(node, yaml.ScalarNode) and node.value == "<<"):
                 raise SceneError([Diagnostic(span, "YAML merge keys ('<<') are not supported; write the fields out")])
             raise SceneError([Diagnostic(span, f"YAML tag '{node.tag}' is not allowed in a scene; use plain values")])
-        if node.id == "mapping":
+        if isinstance(node, yaml.MappingNode):
             down = depth + 1
             return Node("map", tuple((self.convert(k, down), self.convert(v, down)) for k, v in node.value), span)
-        if node.id == "sequence":
+        if isinstance(node, yaml.SequenceNode):
             down = depth + 1
             return Node("seq", tuple(self.convert(item, down) for item in node.value), span)
+        if not isinstance(node, yaml.ScalarNode):  # composed from safe events: no other kind
+            raise SceneError([Diagnostic(span, "a YAML node that is neither a map, a list nor a value")])
         value = self._scalar(node)
         if isinstance(value, str) and value[-1:] in _UNIT_ENDINGS:
             q = _quantity(value)
@@ -96,7 +98,7 @@ class _Converter:
                 return Node("scalar", q, span)
         return Node("scalar", value, span)
 
-    def _scalar(self, node: yaml.ScalarNode):
+    def _scalar(self, node: yaml.ScalarNode) -> Any:
         """The scalar's value by its resolved tag; plain forms fast, YAML's odd forms by the safe constructor."""
         tag = node.tag[18:]
         if tag == "str":

@@ -104,7 +104,8 @@ def _floats(fields: dict[str, str], names) -> list[float] | str:
 
 
 def _collect(path, required, convert, optional=()) -> Recording:
-    ts, xs, gs, lines, bad = [], [], [], [], []
+    ts: list[float] = []
+    xs, gs, lines, bad = [], [], [], []
     for line, fields in _rows(path, required, optional):
         if isinstance(fields, str):
             bad.append((line, fields))
@@ -121,7 +122,10 @@ def _collect(path, required, convert, optional=()) -> Recording:
         elif not 0.0 <= g <= 1.0:
             bad.append((line, f"gripper = {g} is outside [0, 1]"))
         else:
-            ts.append(t), xs.append(x), gs.append(g), lines.append(line)
+            ts.append(t)
+            xs.append(x)
+            gs.append(g)
+            lines.append(line)
     if not ts:
         raise DataError("no valid row" + (f" ({len(bad)} bad)" if bad else ""), file=str(path))
     return Recording(np.array(ts), np.array(xs, dtype=float).reshape(-1, 3), np.array(gs),

@@ -102,7 +102,9 @@ def skeleton_rows(t, x_base, gripper, arm: str = "left", mapping: BaseMapping = 
     rest = np.array([0.05, -0.2 if arm == "left" else 0.2, -0.25])  # the other hand hangs down
     rows = []
     for k in range(len(t)):
-        cam = lambda v: rots[k] @ np.asarray(v) + origins[k]
+        def cam(v: np.ndarray | tuple[float, ...], k: int = k) -> np.ndarray:
+            return rots[k] @ np.asarray(v) + origins[k]
+
         hand = cam(mapping.to_torso(x_base[k]))
         other = cam(rest)
         pts = [cam(joints_t[j]) for j in ("ls", "rs", "neck", "torso")]

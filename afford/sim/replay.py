@@ -110,7 +110,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     n = len(stream.t)
     errs, events, violations, gaps = [], [], 0, 0
     names = {name: i for i, name in enumerate(sup.spec.by_name)}
-    trace = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
+    trace: dict[str, Any] | None = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
     if trace is not None:
         trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))

@@ -54,7 +54,7 @@ class LogWriter:
     def close(self) -> None:
         self._f.close()
 
-    def __enter__(self) -> "LogWriter":
+    def __enter__(self) -> LogWriter:
         return self
 
     def __exit__(self, *exc) -> None:

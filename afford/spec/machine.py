@@ -14,7 +14,7 @@ from transitions import EventData, Machine
 class _TargetIs:
     """Condition of an `intend` transition: the event names this transition's target."""
 
-    __slots__ = ("target", "label")
+    __slots__ = ("label", "target")
 
     def __init__(self, target: str, label: str | None):
         self.target, self.label = target, label

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import warnings
+from typing import Any
 
 import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -24,7 +25,7 @@ from afford.viz.style import BORDER_COLOUR, EDGE_COLOUR, EDGE_PT, FONT, FRAME_CO
 DPI = 200  # [dots/in] for PNG
 MAX_PIXELS = 16000  # the longer side of a PNG at most; larger figures get a lower dpi
 
-_RC = {
+_RC: dict[Any, Any] = {
     "svg.hashsalt": "afford",
     "svg.fonttype": "path",
     "font.family": FONT,

@@ -101,9 +101,9 @@ def _write_graphml(g: nx.MultiDiGraph) -> bytes:
     return ("<?xml version='1.0' encoding='utf-8'?>\n" + body + "\n").encode("utf-8")
 
 
-def graph_graphml(graph: nx.MultiDiGraph) -> bytes:
+def graph_graphml(graph: nx.MultiDiGraph[str]) -> bytes:
     """GraphML through networkx; `position` becomes the JSON text `[x, y, z]`."""
-    g = nx.MultiDiGraph()
+    g: nx.MultiDiGraph[str] = nx.MultiDiGraph()
     for n, a in graph.nodes(data=True):
         g.add_node(str(n), **_graphml_safe(a))
     for u, v, k, a in graph.edges(keys=True, data=True):
@@ -184,7 +184,7 @@ def fsm_dot(spec: dict) -> bytes:
 
 def fsm_graph(spec: dict) -> nx.MultiDiGraph:
     """The supervisor as a networkx graph: one node per state, one edge per transition."""
-    g = nx.MultiDiGraph(initial=spec.get("initial"))
+    g: nx.MultiDiGraph[str] = nx.MultiDiGraph(initial=spec.get("initial"))
     for s in spec.get("states", []):
         g.add_node(str(s["name"]), **{k: v for k, v in s.items() if k != "name"},
                    initial=s["name"] == spec.get("initial"))
@@ -197,7 +197,7 @@ def fsm_graph(spec: dict) -> nx.MultiDiGraph:
 def fsm_graphml(spec: dict) -> bytes:
     """GraphML of `fsm_graph(spec)`; constraints as JSON text."""
     g = fsm_graph(spec)
-    safe = nx.MultiDiGraph()
+    safe: nx.MultiDiGraph[str] = nx.MultiDiGraph()
     for n, a in g.nodes(data=True):
         safe.add_node(n, **_graphml_safe(a))
     for u, v, k, a in g.edges(keys=True, data=True):

@@ -98,6 +98,8 @@ def fsm_diagram(spec: dict) -> Diagram:
     h_max = max((b.h for b in base.values()), default=0.3)
 
     def build(scale: float):
+        ys: dict[str, float]
+        hs: dict[str, float]
         row, ys, hs, top = pitch * scale, {}, {}, 0.0
         for columns in bands.values():
             top = _place_band(columns, top, row, h_max, ys, hs) - (BAND_GAP * scale + h_max / 2)

@@ -10,6 +10,7 @@ from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import TextToPath
 
@@ -98,9 +99,9 @@ def control_point(p0: Point, p2: Point, rad: float) -> Point:
     return ((x0 + x2) / 2 + rad * dy, (y0 + y2) / 2 - rad * dx)
 
 
-def bezier(p0: Point, c: Point, p2: Point, t: np.ndarray) -> np.ndarray:
-    """Points (n, 2) of the quadratic curve at parameters t."""
-    t = np.asarray(t, dtype=float)[:, None]
+def bezier(p0: Point, c: Point, p2: Point, ts: ArrayLike) -> np.ndarray:
+    """Points (n, 2) of the quadratic curve at parameters ts."""
+    t = np.asarray(ts, dtype=float)[:, None]
     a, b, d = np.asarray(p0), np.asarray(c), np.asarray(p2)
     return (1 - t) ** 2 * a + 2 * (1 - t) * t * b + t**2 * d
 

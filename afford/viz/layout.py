@@ -43,6 +43,7 @@ def place_and_route(build: Callable[[float], tuple[dict[str, Box], list[Frame]]]
             best = (score, boxes, frames, routes)
         if score == 0:
             break
+    assert best is not None  # the loop runs at least once
     return best[1], best[2], best[3]
 
 
@@ -112,7 +113,7 @@ def graph_diagram(graph: nx.MultiDiGraph) -> Diagram:
     n_layers = max(unit_layer.values(), default=0) + 1
     layers = [[k for k in units if unit_layer[k] == i] for i in range(n_layers)]
     layers = [ly for ly in layers if ly]
-    nbrs = {k: set() for k in units}
+    nbrs: dict[str, set[str]] = {k: set() for k in units}
     for u, v in graph.edges():
         if unit_of[u] != unit_of[v]:
             nbrs[unit_of[u]].add(unit_of[v])
@@ -143,7 +144,7 @@ def graph_diagram(graph: nx.MultiDiGraph) -> Diagram:
         ys = centres(order, 1.0)
         idx = range(1, len(order)) if sweep % 2 == 0 else range(len(order) - 2, -1, -1)
         for i in idx:
-            def key(k, i=i):
+            def key(k, i=i, ys=ys):
                 near = [ys[m] for m in nbrs[k] if m not in order[i]]
                 return -(sum(near) / len(near)) if near else -ys[k]
             order[i] = sorted(order[i], key=key)

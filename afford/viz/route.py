@@ -87,7 +87,7 @@ def _ports(boxes: dict[str, Box], edges: list[tuple[str, str, str]]) -> dict[tup
                 continue
             sides.setdefault((me, 1 if b.x > a.x else -1), {})[other] = b.y
     offset = {}
-    for (me, side), others in sides.items():
+    for (me, _side), others in sides.items():
         order = sorted(others, key=lambda o: (-others[o], o))
         n, h = len(order), boxes[me].h
         for k, other in enumerate(order):
@@ -138,10 +138,11 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
                 best = (cost, chosen)
             if cost < 1e-9:
                 break
-        for i, r in zip(group, best[1]):
-            routes[i] = r
-            placed.labels.append(r.label_rect)
-            placed.curves.append(r.points())
+        assert best is not None  # deltas is never empty
+        for i, chosen_route in zip(group, best[1]):
+            routes[i] = chosen_route
+            placed.labels.append(chosen_route.label_rect)
+            placed.curves.append(chosen_route.points())
     return routes  # type: ignore[return-value]
 
 
@@ -169,6 +170,7 @@ def _best_label(boxes, ids, rects, placed: _Placed, u, v, label, rad, ts, offset
         cost += 3.0 * float(inside(curves, rect[None, :], 0.0).sum())
         if best is None or cost < best[0] - 1e-9:
             best = (cost, Route(u, v, label, p0, c, p2, (float(x), float(y)), wh))
+    assert best is not None  # ts is never empty
     return best
 
 
@@ -191,9 +193,9 @@ def crossings(boxes: dict[str, Box], routes: list[Route]) -> int:
     n = 0
     for i, r in enumerate(routes):
         pts = r.points(48)[2:-2]
-        hit_labels = inside(pts, labels, 0.0).any(axis=0)
+        hit_labels = np.asarray(inside(pts, labels, 0.0).any(axis=0))
         hit_labels[i] = False
-        hit_boxes = inside(pts, rects, 0.0).any(axis=0)
+        hit_boxes = np.asarray(inside(pts, rects, 0.0).any(axis=0))
         for j, name in enumerate(ids):
             if name in (r.source, r.target):
                 hit_boxes[j] = False

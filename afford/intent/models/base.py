@@ -53,7 +53,7 @@ class Predictor(ABC):
             dt = t - self._t_score if np.isfinite(self._t_score) else 0.0
             self._t_score = t
             self._probs = self._score(t, dt, np.asarray(objects, float))
-        return self._probs
+        return self._probs  # type: ignore[return-value]  # scored on the first call
 
     @abstractmethod
     def _score(self, t: float, dt: float, objects: np.ndarray) -> np.ndarray:
@@ -69,7 +69,7 @@ class IntentModel(ABC):
         self.filter_params = filter_params or FilterParams()
 
     @abstractmethod
-    def fit(self, trials: Sequence[Trial], seed: int = 0, progress: Progress = None) -> "IntentModel":
+    def fit(self, trials: Sequence[Trial], seed: int = 0, progress: Progress = None) -> IntentModel:
         """Fit on labelled trials; returns self."""
 
     @abstractmethod
@@ -82,7 +82,7 @@ class IntentModel(ABC):
 
     @classmethod
     @abstractmethod
-    def _from_params(cls, d: dict, filter_params: FilterParams) -> "IntentModel":
+    def _from_params(cls, d: dict, filter_params: FilterParams) -> IntentModel:
         """Rebuild from _params' dict; raise KeyError/ValueError/TypeError on a bad one."""
 
     def to_dict(self) -> dict:
@@ -121,7 +121,7 @@ def filter_from_dict(d) -> FilterParams:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
             raise ValueError(f"filter field {k!r} must be a non-negative number")
         vals[k] = int(v) if k == "max_rejects" else float(v)
-    return FilterParams(**vals)
+    return FilterParams(**vals)  # type: ignore[arg-type]  # each field checked above
 
 
 def check_array(v, shape: tuple, what: str) -> np.ndarray:

@@ -21,7 +21,7 @@ EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in train
 
 
 class DefaultPredictor(Predictor):
-    def __init__(self, model: "DefaultModel"):
+    def __init__(self, model: DefaultModel):
         self.m = model
         super().__init__(model.filter_params)
 

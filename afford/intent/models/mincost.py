@@ -23,7 +23,7 @@ def excess(kin, objects: np.ndarray) -> np.ndarray:
 
 
 class MinCostPredictor(Predictor):
-    def __init__(self, model: "MinCost"):
+    def __init__(self, model: MinCost):
         self.beta = model.beta
         super().__init__(model.filter_params)
 

@@ -21,7 +21,7 @@ STEPS = 10  # instants per segment
 
 
 class PaperPredictor(Predictor):
-    def __init__(self, model: "PaperModel", names):
+    def __init__(self, model: PaperModel, names):
         if len(names) != model.n_objects:
             raise InputError(f"the paper model was trained on {model.n_objects} objects; "
                              f"this scene has {len(names)}")

@@ -157,7 +157,7 @@ def _wrong(s: dict) -> list[str]:
                    f"acts only inside its own radius; the wrong intention comes when the hand enters the lid's "
                    f"funnel (that is when the intention fires), and the {g.get('wrong_goal')}'s axis is "
                    f"{g.get('axis_distance_m', float('nan')):.2f} m from the lid's (radii {g.get('wrong_radius', float('nan')):.2f} "
-                   f"and {g['radius']:.2f} m): {'the funnels do not overlap, so nothing pulled the gripper' if g.get('axis_distance_m', 0) > g['radius'] + g.get('wrong_radius', 0) else 'the funnels overlap, so the wrong one could pull the gripper'}; the "
+                   f"and {g['radius']:.2f} m): {'the funnels do not overlap, so nothing pulled the gripper' if g.get('axis_distance_m', 0) > g['radius'] + g.get('wrong_radius', 0) else 'the funnels overlap, so the wrong one could pull the gripper'}; the "  # noqa: E501
                    "leave rule for a funnel never entered (5 cm farther from its point than on entry) freed the "
                    "state, and the lid's fixture came that much later. A wrong goal whose funnel holds the hand "
                    "would pull the gripper towards the wrong axis until the hand left it laterally: the "

@@ -11,7 +11,7 @@ Optionally a sweep of the tracking noise (the figure the benefit depends on most
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -24,7 +24,7 @@ TASK_TARGET = "lid"  # the paper's task: pick the lid
 
 def extra_conditions(wrong: str | None, classifiers=("paper", "default")) -> tuple[Condition, ...]:
     """The wrong-goal and leave conditions, and the fixture switched on by each classifier."""
-    out = (Condition("wrong_goal", True, wrong_goal=wrong),) if wrong else ()
+    out: tuple[Condition, ...] = (Condition("wrong_goal", True, wrong_goal=wrong),) if wrong else ()
     out += (Condition("leave_fixture", True, excursion=True),
             Condition("leave_no_fixture", False, excursion=True))
     return out + tuple(Condition(f"classifier_{k}", True, intent=k) for k in classifiers)
@@ -92,7 +92,7 @@ def noise_sweep(spec: dict, trials: int, seed: int, params: ExperimentParams = E
     for sigma in SWEEP_SIGMA:
         p = replace(params, operator=replace(params.operator, sigma=(sigma, sigma)))
         res = run_conditions(spec, MAIN, trials, seed, p, tick)
-        row = {"sigma_m": sigma}
+        row: dict[str, Any] = {"sigma_m": sigma}
         for name, rs in res.items():
             row[name] = {"mean_time_s": float(np.mean([r.time for r in rs])),
                          "median_time_s": float(np.median([r.time for r in rs])),

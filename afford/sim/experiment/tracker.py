@@ -38,8 +38,8 @@ class Tracker:
         t = np.maximum.accumulate(t) + np.arange(n) * 1e-6
         e = rng.normal(0.0, self.sigma, (n, 3))
         rho = params.noise_corr
-        for k in range(1, n):
-            e[k] = rho * e[k - 1] + np.sqrt(1 - rho * rho) * e[k]
+        for j in range(1, n):
+            e[j] = rho * e[j - 1] + np.sqrt(1 - rho * rho) * e[j]
         for k in np.nonzero(rng.uniform(size=n) < params.outlier_rate)[0]:
             d = rng.normal(size=3)
             e[k] += u(params.outlier_size) * d / np.linalg.norm(d)

@@ -122,7 +122,7 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
     params = ExperimentParams()
     spec, names, positions = _scene_parts(scene)
     try:
-        point, axis, others = protocol.task_geometry(spec)
+        _point, _axis, others = protocol.task_geometry(spec)
     except ValueError as e:
         raise InputError(f"{scene}: {e}") from None
     folds = 2 if quick else intent_study.FOLDS
@@ -131,9 +131,9 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
     bar = Progress(2 * folds + 1 + n * len(conds) + (6 * n if sweep else 0), progress)
     try:
         bar.stage("intention study")
-        trials = intent_study.study_trials(names, positions, _rest(spec), seed)
-        study = intent_study.run_study(trials, seed, bar.tick, folds=folds)
-        models = intent_study.train_all(trials, seed)
+        study_set = intent_study.study_trials(names, positions, _rest(spec), seed)
+        study = intent_study.run_study(study_set, seed, bar.tick, folds=folds)
+        models = intent_study.train_all(study_set, seed)
         bar.tick()
         bar.stage("picking the lid")
         results = protocol.run_conditions(spec, conds, n, seed, params, bar.tick, models)
