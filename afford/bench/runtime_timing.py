@@ -16,7 +16,7 @@ from time import perf_counter_ns
 import numpy as np
 
 from afford.data import bundled_recording, bundled_scene
-from afford.runtime.supervisor import STAGES, Supervisor
+from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, STAGES, Supervisor
 from afford.sim.operator_csv import SKELETON_COLUMNS, read_skeleton, resample
 from afford.runtime.tracking import hand_in_base
 
@@ -51,8 +51,8 @@ def _replay(sup: Supervisor, stream, raw, row_of, out: dict) -> None:
             out[s].append(sup.timing[s])
         out["err"].append(float(np.linalg.norm(r.ee - r.constrained)))
         dq = np.abs(r.q - q_prev)
-        if (np.any(r.q < ik.lower - 1e-9) or np.any(r.q > ik.upper + 1e-9)
-                or np.any(dq > ik.vmax * sup.dt * (1 + 1e-6))):
+        if (np.any(r.q < ik.lower - LIMIT_TOL) or np.any(r.q > ik.upper + LIMIT_TOL)
+                or np.any(dq > ik.vmax * sup.dt * (1 + SPEED_RTOL))):
             out["violations"].append(k)
         q_prev = r.q
 

@@ -29,8 +29,9 @@ BIG = 1e6  # caps an infinite distance to a bound inside the complementarity mea
 
 # Per-plugin options: quiet, never raising (the certificate judges); tolerances at their defaults
 # except daqp's primal one (at 1e-6 it let a bound slip by 5e-6 rad, docs/ik.md).
+DAQP_PRIMAL_TOL = 1e-10
 SOLVER_OPTIONS: dict[str, dict[str, Any]] = {
-    "daqp": {"error_on_fail": False, "daqp": {"primal_tol": 1e-10}},
+    "daqp": {"error_on_fail": False, "daqp": {"primal_tol": DAQP_PRIMAL_TOL}},
     "qpoases": {"printLevel": "none", "sparse": False, "error_on_fail": False},
     "osqp": {"osqp": {"verbose": False}, "error_on_fail": False},
     "proxqp": {"error_on_fail": False},

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from afford.runtime.supervisor import Supervisor
+from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
 from afford.sim.replay_log import LogWriter
 from afford.sim.operator_csv import Recording, Stream, resample
 
@@ -132,8 +132,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())
-            if (np.any(r.q < lower - 1e-9) or np.any(r.q > upper + 1e-9)
-                    or qd_frac > 1.0 + 1e-6):
+            if (np.any(r.q < lower - LIMIT_TOL) or np.any(r.q > upper + LIMIT_TOL)
+                    or qd_frac > 1.0 + SPEED_RTOL):
                 violations += 1
             q_prev = r.q
             err = float(np.linalg.norm(r.ee - r.constrained))
