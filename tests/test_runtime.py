@@ -36,10 +36,11 @@ class PointIK:
         return q
 
 
-def test_the_stand_ins_are_ik_backends():
+def test_the_stand_ins_are_ik_backends() -> None:
     from afford.ik.backend import IKBackend
 
-    assert isinstance(PointIK(), IKBackend) and isinstance(UnsafeIK(), IKBackend)
+    backends: list[IKBackend] = [PointIK(), UnsafeIK()]  # `make lint`'s mypy checks them statically
+    assert all(isinstance(b, IKBackend) for b in backends)
 
     class NoStep:
         lower = upper = vmax = q_neutral = np.zeros(7)
