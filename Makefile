@@ -8,7 +8,7 @@ STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 SHELL := /bin/bash
 
-.PHONY: demo test quick debian-packages ros-apt generated check-generated bench clean
+.PHONY: demo test lint quick debian-packages ros-apt generated check-generated bench clean
 
 $(BIN)/python:
 	@echo "== creating $(VENV) (a Python virtual environment for afford)"
@@ -47,7 +47,7 @@ debian-packages:
 	  fi; \
 	fi
 
-test: $(STAMP_TEST) debian-packages ros-apt
+test: $(STAMP_TEST) debian-packages ros-apt lint
 	$(BIN)/python -m pytest -q -p no:cacheprovider
 
 # The live tests' ROS side: ../shared/ros installs ROS 1 itself on first use; rosbridge also
@@ -60,6 +60,12 @@ ros-apt:
 	  apt-get update -q >/dev/null 2>&1 || true; \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $(ROS_APT) >/dev/null; \
 	fi
+
+# ruff and mypy as configured in pyproject.toml (mypy: strict on scene, compiler, spec, runtime,
+# constraints, ik; ordinary elsewhere)
+lint: $(STAMP_TEST)
+	$(BIN)/ruff check .
+	$(BIN)/mypy
 
 quick: $(STAMP_TEST)
 	$(BIN)/python -m pytest -q -x -m "not slow" -p no:cacheprovider
@@ -75,4 +81,4 @@ bench: $(STAMP_BENCH)
 	$(BIN)/afford bench
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info
+	rm -rf $(VENV) build dist *.egg-info .mypy_cache .ruff_cache

@@ -22,7 +22,7 @@ from afford.errors import DataError
 class PointIK:
     """Joints 0-2 are x, y, z [m]; each moves at most vmax·dt towards the target."""
 
-    joint_names = [f"j{i}" for i in range(7)]
+    joint_names = tuple(f"j{i}" for i in range(7))
     lower, upper = np.full(7, -5.0), np.full(7, 5.0)
     vmax = np.full(7, 2.0)
     q_neutral = np.array([0.55, 0.10, 0.20, 0, 0, 0, 0])
@@ -34,6 +34,21 @@ class PointIK:
         q = np.array(q, dtype=float)
         q[:3] += np.clip(np.asarray(p_target) - q[:3], -self.vmax[:3] * dt, self.vmax[:3] * dt)
         return q
+
+
+def test_the_stand_ins_are_ik_backends() -> None:
+    from afford.ik.backend import IKBackend
+
+    backends: list[IKBackend] = [PointIK(), UnsafeIK()]  # `make lint`'s mypy checks them statically
+    assert all(isinstance(b, IKBackend) for b in backends)
+
+    class NoStep:
+        lower = upper = vmax = q_neutral = np.zeros(7)
+
+        def fk(self, q):
+            return np.zeros(3), np.eye(3)
+
+    assert not isinstance(NoStep(), IKBackend)
 
 
 @pytest.fixture(scope="module")

@@ -11,6 +11,8 @@ done) or `leave`. A state whose slot says `becomes: S` carries the effect (objec
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
+from typing import Any
 
 import networkx as nx
 
@@ -21,7 +23,7 @@ from afford.scene.model import Scene
 from afford.spec.supervisor_spec import FREE_MOTION, StateSpec, SupervisorSpec, TransitionSpec
 
 
-def _names(kind: str, pairs: list[tuple[str, str | None, str]]) -> list[str]:
+def _names(kind: str, pairs: Sequence[tuple[str | None, str, str]]) -> list[str]:
     """State names for (held, target, label) triples; the label joins only where needed."""
     base = [_base_name(kind, held, target) for held, target, _ in pairs]
     counts = Counter(base)
@@ -39,20 +41,20 @@ def _base_name(kind: str, held: str | None, target: str | None) -> str:
     return f"INTERACTION({held}, {target})"
 
 
-def compile_supervisor(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
+def compile_supervisor(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
     """Generate the supervisor specification of a scene from its affordance graph."""
     with gc_paused():
         return _compile(graph, scene)
 
 
-def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
+def _compile(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
     by_id = {f.id: f for f in facets(scene)}
     poses = {obj.name: obj.pose for obj in scene.objects}
     robot = scene.robot.name
     states = [StateSpec(FREE_MOTION, "free_motion")]
     transitions: list[TransitionSpec] = []
 
-    fixtures: dict[tuple[str, str], dict] = {}  # many states share a target's slot: resolve once
+    fixtures: dict[tuple[str, str], dict[str, Any]] = {}  # many states share a target's slot: resolve once
 
     def effect(target: str, label: str) -> tuple[str, str] | None:
         facet = by_id[target]
@@ -79,7 +81,7 @@ def _compile(graph: nx.MultiDiGraph, scene: Scene) -> SupervisorSpec:
             transitions.append(TransitionSpec("leave", name, FREE_MOTION))
     held = holdable(scene, graph)
     holding = {x: _base_name("holding", x, None) for x in held}
-    action_names = {s.target: [] for s in states if s.kind == "action"}
+    action_names: dict[str | None, list[str]] = {s.target: [] for s in states if s.kind == "action"}
     for s in states[1:]:
         if not s.contact:
             action_names[s.target].append(s.name)

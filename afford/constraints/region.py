@@ -57,12 +57,14 @@ class Region:
 
     def local(self, x: np.ndarray) -> np.ndarray:
         """x in box coordinates, R_BOᵀ (x − center) [m]."""
-        return self._rt @ (x - self.center)
+        a: np.ndarray = self._rt @ (x - self.center)
+        return a
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """The nearest point of the box to x (x itself when inside)."""
         a = self.local(x)
-        return self.center + self.rotation @ np.clip(a, -self._half, self._half)
+        nearest: np.ndarray = self.center + self.rotation @ np.clip(a, -self._half, self._half)
+        return nearest
 
     def distance(self, x: np.ndarray) -> float:
         """Distance from x to the box [m] (0 inside)."""
@@ -87,7 +89,7 @@ class Region:
         b = np.concatenate([c + self._half + margin, -c + self._half + margin])
         return A, b
 
-    def placed(self, pose: np.ndarray) -> "Region":
+    def placed(self, pose: np.ndarray) -> Region:
         if self.local_center is None:
             raise ValueError(f"region on {self.node!r} has no local centre to re-place it")
         rot, pos = pose[:3, :3], pose[:3, 3]
@@ -95,7 +97,7 @@ class Region:
                       label=self.label, local_center=self.local_center,
                       leave_margin=self.leave_margin)
 
-    def shifted(self, offset: np.ndarray) -> "Region":
+    def shifted(self, offset: np.ndarray) -> Region:
         return Region(self.center + offset, self.rotation, self.size, node=self.node,
                       label=self.label, local_center=self.local_center,
                       leave_margin=self.leave_margin)

@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import ast
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 from afford.errors import DataError
 from afford.untrusted import parse_json, read_bounded, read_json
 
 MAX_SPEC_BYTES = 64 << 20  # supervisor.json of the largest scene the compiler accepts is far smaller
 
+if TYPE_CHECKING:
+    from afford.scene.model import Scene
 
-def load_spec(source: Any) -> dict:
+
+def load_spec(source: Any) -> dict[str, Any]:
     """The supervisor spec dict (docs/artefacts.md) of `source`.
 
     Args:
@@ -27,7 +30,8 @@ def load_spec(source: Any) -> dict:
     if isinstance(source, Mapping):
         return dict(source)
     if hasattr(source, "to_dict"):
-        return source.to_dict()
+        spec: dict[str, Any] = source.to_dict()
+        return spec
     from afford.scene.model import Scene
 
     if isinstance(source, Scene):
@@ -47,7 +51,7 @@ def load_spec(source: Any) -> dict:
     return _compile(afford.load_scene(str(path)))
 
 
-def _compile(scene) -> dict:
+def _compile(scene: Scene) -> dict[str, Any]:
     import afford
 
     graph = afford.build_graph(scene)

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from afford.runtime.supervisor import Supervisor
+from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
 from afford.sim.replay_log import LogWriter
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
 
@@ -147,7 +147,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     events: list[tuple[float, str]] = []
     violations, gaps = 0, 0
     names = {name: i for i, name in enumerate(sup.spec.by_name)}
-    trace = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
+    trace: dict[str, Any] | None = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
     if trace is not None:
         trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
@@ -182,8 +182,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())
-            if (np.any(r.q < lower - 1e-9) or np.any(r.q > upper + 1e-9)
-                    or qd_frac > 1.0 + 1e-6):
+            if (np.any(r.q < lower - LIMIT_TOL) or np.any(r.q > upper + LIMIT_TOL)
+                    or qd_frac > 1.0 + SPEED_RTOL):
                 violations += 1
             q_prev = r.q
             err = float(np.linalg.norm(r.ee - r.constrained))

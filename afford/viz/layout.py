@@ -47,6 +47,7 @@ def place_and_route(build: Callable[[float], tuple[dict[str, Box], list[Frame]]]
             best = (score, boxes, frames, routes)
         if score == 0:
             break
+    assert best is not None  # the loop runs at least once
     return best[1], best[2], best[3]
 
 
@@ -116,7 +117,7 @@ def graph_diagram(graph: nx.MultiDiGraph) -> Diagram:
     n_layers = max(unit_layer.values(), default=0) + 1
     layers = [[k for k in units if unit_layer[k] == i] for i in range(n_layers)]
     layers = [ly for ly in layers if ly]
-    nbrs = {k: set() for k in units}
+    nbrs: dict[str, set[str]] = {k: set() for k in units}
     for u, v in graph.edges():
         if unit_of[u] != unit_of[v]:
             nbrs[unit_of[u]].add(unit_of[v])
