@@ -14,7 +14,6 @@ small pool per scene, so the affordance graph has edges to test.
 from __future__ import annotations
 
 import dataclasses
-
 import math
 
 from hypothesis import strategies as st

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from afford.scene.dsl_parser import grammar_text, parse_tree, parser
 from afford.errors import SceneError
+from afford.scene.dsl_parser import grammar_text, parse_tree, parser
 from afford.scene.limits import MAX_FILE_BYTES
 from afford.scene.reader import loads_scene
 from afford.scene.spanned_tree import Node, Quantity

@@ -14,8 +14,8 @@ from afford.errors import InputError
 from afford.sim.experiment import protocol, stats
 from afford.sim.experiment.closed_loop import Condition, run_trial
 from afford.sim.experiment.params import ExperimentParams, TaskParams
-from afford.sim.experiment.trials import _scene_parts, SCENE, run_experiment
 from afford.sim.experiment.success import DwellMonitor, errors, first_success
+from afford.sim.experiment.trials import SCENE, _scene_parts, run_experiment
 
 POINT = np.array([0.7, -0.05, -0.01])
 AXIS = np.array([0.0, 0.0, 1.0])

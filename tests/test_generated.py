@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from afford.compiler.pipeline import check, compile_scene, write
-from afford.compiler.emit import ARTEFACTS, supervisor_py
-from afford.errors import CheckFailed
-from afford.compiler.supervisor_rules import compile_supervisor
 from afford.compiler.affordance_graph import build_graph
+from afford.compiler.emit import ARTEFACTS, supervisor_py
+from afford.compiler.pipeline import check, compile_scene, write
+from afford.compiler.supervisor_rules import compile_supervisor
+from afford.errors import CheckFailed
 from afford.scene.reader import loads_scene
 
 SCENES = sorted(p for p in Path("scenes").iterdir() if p.suffix in (".yaml", ".afford"))

@@ -10,9 +10,9 @@ from hypothesis import HealthCheck, given, settings
 from strategies import scenes
 from transitions import MachineError
 
+from afford.compiler.affordance_graph import build_graph, facets
 from afford.compiler.emit import artefacts
 from afford.compiler.supervisor_rules import compile_supervisor
-from afford.compiler.affordance_graph import build_graph, facets
 from afford.spec.machine import build_machine
 
 # (trigger, kind of source, kind of dest): the six kinds of transition the rules give.

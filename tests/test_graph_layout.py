@@ -7,9 +7,9 @@ import re
 import xml.etree.ElementTree as ET
 
 import pytest
+import viz_samples as samples
 
 from afford.errors import InputError
-import viz_samples as samples
 from afford.viz import export_fsm, export_graph
 from afford.viz.graphviz_render import have_dot
 

@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from afford.errors import DataError, InputError
+from afford.intent.dataset import Trial
 from afford.intent.evaluate import evaluate, wilson
 from afford.intent.layouts import sample_layout, simulate_trials
 from afford.intent.models import load_model, make_model, model_from_dict, save_model
-from afford.intent.dataset import Trial
 from afford.intent.models.default import DefaultModel
 
 

@@ -13,10 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import afford
-from afford.errors import InputError
+from afford.errors import DataError, InputError
 from afford.runtime import Event, GeometricIntent, IntentSource, Supervisor
 from afford.spec.supervisor_spec import parse_spec
-from afford.errors import DataError
 
 
 class PointIK:

@@ -11,9 +11,9 @@ from afford.cli import cli
 from afford.cli.common import run_guarded
 from afford.errors import DataError
 from afford.sim import recording
-from afford.sim.replay_log import COLUMNS
 from afford.sim.operator_csv import Recording, read_operator, read_skeleton, resample
 from afford.sim.replay import simulate
+from afford.sim.replay_log import COLUMNS
 
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
 SKELETON = "scenes/recordings/kitchen_skeleton.csv"

@@ -14,12 +14,12 @@ from pathlib import Path
 
 import networkx as nx
 import pytest
+import viz_samples as samples
 from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from afford.errors import InputError
-import viz_samples as samples
 from afford.viz import FSM_FORMATS, GRAPH_FORMATS, export_fsm, export_graph
 from afford.viz.escape import dot_quote, mermaid_text
 from afford.viz.fsm_layout import fsm_diagram

@@ -8,7 +8,6 @@ import yaml
 import afford
 
 
-
 def scene_text(robot: str, actions: list[str], objects: list[dict], scene: str = "test",
                regions: dict[str, list[float]] | None = None) -> str:
     """A scene file (YAML) for the objects: dicts of name, actions, slots and optionally

@@ -11,9 +11,9 @@ GROWTH_SIZE = 2000  # one more size, only to see how time grows past 1000 object
 
 
 def _compile_once(text: str, name: str) -> tuple[float, int, int]:
+    from afford.compiler.affordance_graph import build_graph
     from afford.compiler.emit import artefacts
     from afford.compiler.supervisor_rules import compile_supervisor
-    from afford.compiler.affordance_graph import build_graph
     from afford.scene.reader import loads_scene
 
     t0 = time.perf_counter()

@@ -17,8 +17,8 @@ import numpy as np
 
 from afford.data import bundled_recording, bundled_scene
 from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, STAGES, Supervisor
-from afford.sim.operator_csv import SKELETON_COLUMNS, read_skeleton, resample
 from afford.runtime.tracking import hand_in_base
+from afford.sim.operator_csv import SKELETON_COLUMNS, read_skeleton, resample
 
 SCENE = bundled_scene()
 SKELETON = bundled_recording("kitchen_skeleton.csv")

@@ -43,8 +43,6 @@ HELP = {
     "bench": "Measure compile, tick, IK and intention timings.",
     "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
     "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
-    "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
-    "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
     "run": "Drive a robot live at 100 Hz from a tracker, a recording or the viewer.",
 }
 

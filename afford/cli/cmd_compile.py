@@ -84,6 +84,3 @@ class _Failed(click.ClickException):
 
     def show(self, file=None) -> None:  # the plain closing line, not click's "Error: "
         click.echo(self.message, err=True)
-
-    def show(self, file=None) -> None:
-        click.echo(self.format_message(), err=True)

@@ -9,7 +9,6 @@ from pathlib import Path
 import click
 
 from afford.cli.common import SuggestingGroup
-
 from afford.errors import InputError
 from afford.untrusted import refuse_input_as_output
 

@@ -68,10 +68,10 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
     """
     from afford.errors import InputError
     from afford.runtime.load import load_spec
-    from afford.spec.supervisor_spec import parse_spec
+    from afford.runtime.tracking import BaseMapping
     from afford.sim.operator_csv import read_operator, read_skeleton
     from afford.sim.replay import simulate
-    from afford.runtime.tracking import BaseMapping
+    from afford.spec.supervisor_spec import parse_spec
     from afford.untrusted import refuse_input_as_output
 
     if (operator is None) == (skeleton is None):

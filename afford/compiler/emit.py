@@ -8,9 +8,9 @@ from typing import Any
 import networkx as nx
 
 from afford import __version__
-from afford.spec.supervisor_spec import SupervisorSpec
 from afford.compiler.gcpause import gc_paused
 from afford.scene.model import Scene
+from afford.spec.supervisor_spec import SupervisorSpec
 
 GENERATOR = f"afford {__version__}"
 ARTEFACTS = ("graph.json", "graph.dot", "supervisor.json", "supervisor.py")
@@ -93,7 +93,7 @@ def supervisor_py(spec: SupervisorSpec, scene: Scene, spec_json: str | None = No
         "\n"
         "import json\n"
         "\n"
-        f"SPEC = json.loads({ascii(body)})\n"
+        f"SPEC = json.loads({body!a})\n"
         "\n"
         "\n"
         "def machine(model=None):\n"

@@ -23,7 +23,8 @@ def count_edges(scene: Scene, max_edges: int = MAX_EDGES) -> int:
         accepting.update(labels)
         own.append(labels)
     robot = scene.robot
-    sources: list[tuple[tuple[str, ...], tuple[Span, ...], set[str]]] = [(robot.actions, robot.action_spans, set())] + [(f.actions, f.action_spans, o) for f, o in zip(facets, own)]
+    sources: list[tuple[tuple[str, ...], tuple[Span, ...], set[str]]] = [(robot.actions, robot.action_spans, set())]
+    sources += [(f.actions, f.action_spans, o) for f, o in zip(facets, own)]
     total = 0
     for actions, spans, mine in sources:
         for i, label in enumerate(actions):

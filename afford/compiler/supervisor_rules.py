@@ -16,9 +16,9 @@ from typing import Any
 
 import networkx as nx
 
+from afford.compiler.affordance_graph import facets, holdable
 from afford.compiler.fixtures import constraint_spec, mat, vec
 from afford.compiler.gcpause import gc_paused
-from afford.compiler.affordance_graph import facets, holdable
 from afford.scene.model import Scene
 from afford.spec.supervisor_spec import FREE_MOTION, StateSpec, SupervisorSpec, TransitionSpec
 

@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from afford.constraints.fixture_bounds import check_lengths
 from afford.constraints.constraint_protocol import complete_frame, mat3, vec3
+from afford.constraints.fixture_bounds import check_lengths
 
 AXIS_MIN_NORM = 1e-12  # [m] an axis shorter than this has no direction
 

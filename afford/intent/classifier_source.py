@@ -20,7 +20,7 @@ sees each distinct position once, and every node there gets that position's prob
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 

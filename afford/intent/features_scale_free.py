@@ -69,7 +69,7 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     w = u * u / (u * u + V0 * V0)
     cos = np.cos(theta)
     L = kin.path
-    new_movement = L < state.path - 1e-9  # the path restarted: a new movement from a new S
+    new_movement = state.path - 1e-9 > L  # the path restarted: a new movement from a new S
     dl = max(L - state.path, 0.0)
     state.path = L
     if state.heading is None or len(state.heading) != len(d) or new_movement:

@@ -18,7 +18,6 @@ import re
 import sys
 import time
 from pathlib import Path
-from typing import Any
 
 from afford.intent.evaluate import evaluate, evaluate_trigger
 from afford.intent.layouts import simulate_trials

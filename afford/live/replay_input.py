@@ -14,8 +14,8 @@ import numpy as np
 
 from afford.errors import DataError
 from afford.live.operator_source import Sample
-from afford.sim.operator_csv import read_operator, read_skeleton
 from afford.runtime.tracking import BaseMapping
+from afford.sim.operator_csv import read_operator, read_skeleton
 
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 

@@ -117,7 +117,7 @@ class RosbridgeRobot:
         self._ros = roslibpy.Ros(host=host, port=port)
         try:
             self._ros.run(timeout=connect_timeout)
-        except Exception as e:  # noqa: BLE001 -- roslibpy raises a bare Exception on a timeout
+        except Exception as e:
             self._shut()
             raise InputError(f"--robot {self.description}: cannot reach rosbridge ({e}); is rosbridge "
                              "running on the robot's ROS system at that address?") from None
@@ -198,5 +198,5 @@ class RosbridgeRobot:
     def _shut(self) -> None:
         try:
             self._ros.close()
-        except Exception:  # noqa: BLE001, S110 -- already gone: nothing more to release
+        except Exception:
             pass

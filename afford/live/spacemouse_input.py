@@ -35,7 +35,7 @@ def _open_device() -> Any:
         raise InputError("--input spacemouse needs pyspacemouse: pip install 'afford[spacemouse]'") from None
     try:
         return pyspacemouse.open()
-    except Exception as e:  # noqa: BLE001 -- no device, no permission, no hidapi: several kinds
+    except Exception as e:
         raise InputError(f"--input spacemouse: no 3D mouse could be opened ({e}); is one plugged in "
                          "and readable (udev rule)?") from None
 
@@ -61,7 +61,7 @@ class SpaceMouseInput:
         while not self._stop.wait(1.0 / RATE):
             try:
                 s = self._dev.read()
-            except Exception as e:  # noqa: BLE001 -- unplugged: no more samples (the loop holds), say why
+            except Exception as e:
                 self.bad += 1
                 self.last_problem = f"the 3D mouse stopped answering ({e})"
                 return
@@ -98,5 +98,5 @@ class SpaceMouseInput:
         self._thread.join(timeout=1.0)
         try:
             self._dev.close()
-        except Exception:  # noqa: BLE001, S110 -- already gone
+        except Exception:
             pass

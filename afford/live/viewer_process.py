@@ -43,7 +43,7 @@ def _child(shared: Any, conn: Any, port: int, start: tuple, objects: dict, state
         import viser
 
         server = viser.ViserServer(host=HOST, port=port, verbose=False)
-    except Exception as e:  # noqa: BLE001 -- any failure to serve is reported to the parent as text
+    except Exception as e:
         conn.send(("error", f"{type(e).__name__}: {e}"))
         return
     conn.send(("ok", server.get_port()))

@@ -26,13 +26,19 @@ from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
 from afford.runtime.input_range import sample_problem
-from afford.runtime.world_state import ObjectStates
 from afford.runtime.load import load_spec
-from afford.runtime.sample_check import (checked_gripper, checked_hand, checked_intent, checked_poses,
-                                         checked_q0, checked_time)
+from afford.runtime.result import StepResult
+from afford.runtime.sample_check import (
+    checked_gripper,
+    checked_hand,
+    checked_intent,
+    checked_poses,
+    checked_q0,
+    checked_time,
+)
+from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
 from afford.spec.supervisor_spec import parse_spec
-from afford.runtime.result import StepResult
 
 if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is built
     from afford.ik.backend import IKBackend

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import lark
 
+from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.dsl_errors import syntax_error
 from afford.scene.dsl_tree import to_node
-from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.limits import MAX_FILE_BYTES
 from afford.scene.spanned_tree import Node
 

@@ -7,6 +7,7 @@ import math
 from afford.constraints.fixture_bounds import coordinate_problem, length_problem
 from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.fields import ANGLE_UNITS, LENGTH_UNITS, Reader, describe, suggest
+from afford.scene.limits import MAX_EDGES
 from afford.scene.model import (
     DEFAULT_AXIS,
     DEFAULT_DEPTH,
@@ -22,7 +23,6 @@ from afford.scene.model import (
     Shape,
     Slot,
 )
-from afford.scene.limits import MAX_EDGES
 from afford.scene.spanned_tree import Node
 
 FORMAT_VERSION = 1

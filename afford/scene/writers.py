@@ -16,7 +16,16 @@ from typing import Any
 
 import yaml
 
-from afford.scene.model import DEFAULT_AXIS, DEFAULT_DEPTH, DEFAULT_POINT, DEFAULT_RADIUS, Pose, Scene, SceneObject, Slot
+from afford.scene.model import (
+    DEFAULT_AXIS,
+    DEFAULT_DEPTH,
+    DEFAULT_POINT,
+    DEFAULT_RADIUS,
+    Pose,
+    Scene,
+    SceneObject,
+    Slot,
+)
 from afford.scene.model import Funnel as FunnelSpec
 
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}\Z")

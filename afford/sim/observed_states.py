@@ -26,7 +26,7 @@ def read_observed_states(path: str | Path) -> list[tuple[float, str, str]]:
     """
     name = str(path)
     try:
-        f = open(path, newline="", encoding="utf-8")
+        f = open(path, newline="", encoding="utf-8")  # noqa: SIM115 (closed by the `with` below)
     except OSError as e:
         raise DataError(f"cannot read the observed states ({e.strerror})", file=name) from None
     out: list[tuple[float, str, str]] = []

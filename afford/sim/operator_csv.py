@@ -15,9 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from afford.runtime.input_range import sample_problem
-
 from afford.errors import DataError
+from afford.runtime.input_range import sample_problem
 from afford.runtime.sample_check import MAX_HAND, MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
 

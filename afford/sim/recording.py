@@ -20,9 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from afford.spec.supervisor_spec import SupervisorSpec
-
 from afford.runtime.tracking import BaseMapping
+from afford.spec.supervisor_spec import SupervisorSpec
 
 RATE = 30.0  # [Hz] the Kinect's
 START = np.array([0.65, 0.20, 0.15])  # [m] near the IK's neutral end-effector position

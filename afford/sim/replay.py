@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 
 from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
-from afford.sim.replay_log import LogWriter
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
+from afford.sim.replay_log import LogWriter
 
 GAP = np.full(3, math.nan)
 BAD_ROWS_SHOWN = 5

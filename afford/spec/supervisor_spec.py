@@ -13,8 +13,8 @@ from functools import cached_property
 from typing import Any, Mapping
 
 from afford.constraints.spec_bounds import check_constraint, point3, rotation, text
-from afford.untrusted.describe import describe
 from afford.errors import DataError
+from afford.untrusted.describe import describe
 
 FREE_MOTION = "FREE_MOTION"
 KINDS = ("free_motion", "action", "holding", "interaction")

@@ -49,7 +49,7 @@ def load_mesh(file: str, base_dir: Path | None, scale: float = 1.0) -> Any:
                         file=str(path))
     try:
         mesh = trimesh.load(str(path), force="mesh", process=False)
-    except Exception as e:  # noqa: BLE001 (trimesh raises many kinds for a file it cannot read)
+    except Exception as e:
         raise DataError(f"not a mesh trimesh can read ({type(e).__name__}: {e})",
                         file=str(path)) from None
     if scale != 1.0:

@@ -176,7 +176,7 @@ def _load(path: str):
             pass  # a damaged cache entry: read the mesh again
     try:
         mesh: Any = trimesh.load(path, force="mesh", process=False)
-    except Exception as e:  # noqa: BLE001 (trimesh raises many kinds; a missing DAE reader is usual)
+    except Exception as e:
         raise IKError(f"cannot load the mesh {path} ({type(e).__name__}: {e}); "
                       "`.DAE` meshes need pycollada") from None
     if cached is not None:

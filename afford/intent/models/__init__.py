@@ -1,7 +1,8 @@
 """The intention classifiers behind one interface (base.IntentModel), and their files.
 
 A model is named by a file, or by a word: `default` (the shipped model) or a training-free
-kind (`mincost`, with its default β), so those need no training run. A model file is JSON: {"kind": "paper" | "mincost" | "default", "format": 1, "filter": {...},
+kind (`mincost`, with its default β), so those need no training run. A model file is JSON:
+{"kind": "paper" | "mincost" | "default", "format": 1, "filter": {...},
 ...the model's arrays}. Loading validates every field and raises DataError on a bad file.
 """
 

@@ -18,8 +18,8 @@ from typing import Callable
 
 import numpy as np
 
-from afford.sim.experiment.params import ExperimentParams
 from afford.intent.operator import min_jerk
+from afford.sim.experiment.params import ExperimentParams
 
 N_DRAWS = 256  # pre-drawn looks and sub-movements per trial (a trial uses a few dozen)
 

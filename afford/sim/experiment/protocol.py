@@ -15,9 +15,9 @@ from typing import Any, Callable
 
 import numpy as np
 
-from afford.spec.supervisor_spec import SupervisorSpec
 from afford.sim.experiment.closed_loop import Condition, TrialResult, WrongFirst, run_trial
 from afford.sim.experiment.params import ExperimentParams
+from afford.spec.supervisor_spec import SupervisorSpec
 
 MAIN = (Condition("fixture", True), Condition("no_fixture", False))
 TASK_TARGET = "lid"  # the paper's task: pick the lid

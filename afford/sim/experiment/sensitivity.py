@@ -12,9 +12,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from afford.spec.supervisor_spec import SupervisorSpec
 from afford.sim.experiment import protocol
 from afford.sim.experiment.params import ExperimentParams
+from afford.spec.supervisor_spec import SupervisorSpec
 
 
 def variants(base: ExperimentParams = ExperimentParams()) -> dict[str, ExperimentParams]:

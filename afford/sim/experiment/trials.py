@@ -19,10 +19,10 @@ import numpy as np
 
 from afford.data import bundled_scene
 from afford.errors import InputError
-from afford.spec.supervisor_spec import SupervisorSpec
 from afford.sim.experiment import figures, intent_study, protocol, stats
 from afford.sim.experiment.params import ExperimentParams
 from afford.sim.experiment.progress import Progress
+from afford.spec.supervisor_spec import SupervisorSpec
 
 SCENE = Path("scenes") / "kitchen.yaml"  # from the repository root, as the README runs it
 PACKAGED_SCENE = bundled_scene()

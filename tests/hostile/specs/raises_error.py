@@ -1,3 +1,4 @@
 import json
+
 raise RuntimeError('boom')
 SPEC = json.loads('{}')

@@ -1,3 +1,4 @@
 import pathlib
+
 pathlib.Path('PWNED').touch()
 SPEC = {'states': []}

@@ -1,2 +1,3 @@
 import json
+
 SPEC = json.loads(open('/etc/hostname').read())
