@@ -130,7 +130,7 @@ def remove_stale_temps(parent: Path, name: str) -> None:
         return
     for entry in entries:
         m = _TEMP.match(entry)
-        if m is None or m["name"] != name or _alive(int(m["pid"])):
+        if m is None or m["name"] != name or process_alive(int(m["pid"])):
             continue
         path = parent / entry
         if os.path.islink(path) or not os.path.isdir(path):
@@ -139,7 +139,8 @@ def remove_stale_temps(parent: Path, name: str) -> None:
             shutil.rmtree(path, ignore_errors=True)
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether a run that named a temporary after `pid` may still be writing it."""
     if pid == os.getpid():
         return False  # our own leftovers from an earlier call in this process
     try:

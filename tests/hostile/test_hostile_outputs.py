@@ -232,3 +232,12 @@ def test_check_of_a_longer_artefact_is_stale(compiled: Path) -> None:
         f.write(b" " * 10_000_000)
     res = _afford(["compile", "--check", "k.yaml", "-o", "out"], compiled.parent)
     assert res.returncode == 3 and "out/graph.json: is longer than the compiled artefact" in res.stderr
+
+
+def test_fmt_removes_the_temporary_file_of_a_killed_run(work: Path) -> None:
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, check=False,
+                          text=True).stdout.strip()
+    stale = work / f".f.yaml.afford-{dead}-0123abcd"
+    stale.write_text("half a scene")
+    assert _afford(["fmt", "k.yaml", "-o", "f.yaml"], work).returncode == 0
+    assert not stale.exists() and "scene: kitchen" in (work / "f.yaml").read_text()
