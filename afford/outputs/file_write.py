@@ -59,7 +59,9 @@ def _replace(path: Path, data: bytes, mode: int | None) -> None:
     if not parent.is_dir():
         what = "does not exist" if not parent.exists() else "is not a folder"
         raise InputError(f"{path}: the folder {parent} {what}; create it first or give another path")
-    remove_stale_files(parent, path.name)
+    from afford.outputs.folder_swap import remove_stale_temps
+
+    remove_stale_temps(parent, path.name, _TEMP_FILE)
     tmp = parent / f".{path.name}.afford-{os.getpid()}-{secrets.token_hex(4)}"
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)  # umask applies
     try:
@@ -76,24 +78,6 @@ def _replace(path: Path, data: bytes, mode: int | None) -> None:
 
 
 _TEMP_FILE = re.compile(r"\.(?P<name>.+)\.afford-(?P<pid>\d+)-[0-9a-f]{8}\Z")
-
-
-def remove_stale_files(parent: Path, name: str) -> None:
-    """Delete the temporary files of `name` left by killed runs (their PID is gone)."""
-    from afford.outputs.folder_swap import process_alive
-
-    try:
-        entries = os.listdir(parent)
-    except OSError:
-        return
-    for entry in entries:
-        m = _TEMP_FILE.match(entry)
-        if m is not None and m["name"] == name and not process_alive(int(m["pid"])):
-            try:
-                if not (parent / entry).is_dir():
-                    (parent / entry).unlink()
-            except OSError:
-                pass
 
 
 def write_all(fd: int, data: bytes) -> None:

@@ -122,21 +122,24 @@ def _exchange(a: Path, b: Path) -> bool:
     raise OSError(code, os.strerror(code), str(b))
 
 
-def remove_stale_temps(parent: Path, name: str) -> None:
-    """Delete temporary folders of `name` whose writer is dead (killed mid-write)."""
+def remove_stale_temps(parent: Path, name: str, pattern: re.Pattern[str] = _TEMP) -> None:
+    """Delete the temporaries (folders or files) of `name` whose writer is dead (killed mid-write)."""
     try:
         entries = os.listdir(parent)
     except OSError:
         return
     for entry in entries:
-        m = _TEMP.match(entry)
+        m = pattern.match(entry)
         if m is None or m["name"] != name or process_alive(int(m["pid"])):
             continue
         path = parent / entry
-        if os.path.islink(path) or not os.path.isdir(path):
-            path.unlink(missing_ok=True)
-        else:
-            shutil.rmtree(path, ignore_errors=True)
+        try:
+            if os.path.islink(path) or not os.path.isdir(path):
+                path.unlink(missing_ok=True)
+            else:
+                shutil.rmtree(path, ignore_errors=True)
+        except OSError:
+            pass  # not ours to remove after all: leave it
 
 
 def process_alive(pid: int) -> bool:
