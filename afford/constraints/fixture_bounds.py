@@ -10,10 +10,12 @@ from __future__ import annotations
 import math
 
 # Generated numbers are rounded to 12 decimals (afford.compiler.fixtures.DECIMALS): a length
-# below 1 µm would be written as (nearly) zero. 1 km is far past any arm's reach.
+# below 1 µm would be written as (nearly) zero; 1 km is far past any arm's reach. A
+# coordinate up to 1e9 m cannot overflow when a point is added to a pose, and still has
+# sub-micrometre resolution (its ulp is 1.2e-7 m).
 MIN_LENGTH = 1e-6  # [m] the least radius, depth or region edge
 MAX_LENGTH = 1e3  # [m] the largest radius, depth or region edge
-MAX_COORDINATE = 1e3  # [m] the largest |x|, |y| or |z| of a position, point or centre
+MAX_COORDINATE = 1e9  # [m] the largest |x|, |y| or |z| of a position, point or centre
 
 
 def length_problem(value: float) -> str | None:

@@ -1,4 +1,4 @@
-# expect: 17:27 region.center[0] must be within ±1000 m of the robot base; found -2000 m
+# expect: 17:27 region.center[0] must be within ±1e+09 m of the robot base; found -2e+09 m
 afford: 1
 scene: kitchen
 robot:
@@ -14,7 +14,7 @@ objects:
         approach: {point: [0, 0, 0.12], axis: [0, 0, 1], radius: 0.08, depth: 0.30}
       # the scoop pours inside the pot's opening
       - name: fill
-        region: {center: [-2e3, 0, 0.16], size: [0.12, 0.12, 0.08]}
+        region: {center: [-2e9, 0, 0.16], size: [0.12, 0.12, 0.08]}
   - name: lid
     pose: {position: [0.70, -0.05, -0.05], rpy: [0, 0, 0]}
     actions: [cover]

@@ -1,4 +1,4 @@
-# expect: 14:34 approach.point[2] must be within ±1000 m of the robot base; found 1.7e+308 m
+# expect: 14:34 approach.point[2] must be within ±1e+09 m of the robot base; found 1.7e+308 m
 afford: 1
 scene: kitchen
 robot:

@@ -1,4 +1,4 @@
-# expect: 10:23 pose.position[0] must be within ±1000 m of the robot base; found 1e+308 m
+# expect: 10:23 pose.position[0] must be within ±1e+09 m of the robot base; found 1e+308 m
 afford: 1
 scene: kitchen
 robot:
