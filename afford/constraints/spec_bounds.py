@@ -2,8 +2,8 @@
 
 The run time reads supervisor.json files it did not write, so every field is checked here
 before a Funnel or Region is built from it: the right type, finite, within the bounds below.
-The bounds are those a scene may state (a kilometre of workspace, lengths from 0.1 mm to
-100 m); a compiled file outside them did not come from a valid scene.
+The bounds are the ones a scene is validated with (afford.constraints.fixture_bounds), so
+compile time and run time agree: a compiled file outside them did not come from a valid scene.
 """
 
 from __future__ import annotations
@@ -14,12 +14,14 @@ from typing import Any
 
 import numpy as np
 
+from afford.constraints import fixture_bounds
 from afford.constraints.constraint_protocol import mat3
 from afford.untrusted.describe import describe
 
-MAX_COORDINATE = 1e3  # [m] |x|, |y|, |z| of any point
-MIN_LENGTH = 1e-4  # [m] radius, depth, region edges
-MAX_LENGTH = 100.0  # [m]
+# a base-frame point is an object position plus a rotated local offset, each within the scene's bound
+MAX_COORDINATE = 4 * fixture_bounds.MAX_COORDINATE  # [m] |x|, |y|, |z| of any point
+MIN_LENGTH = fixture_bounds.MIN_LENGTH  # [m] radius, depth, region edges
+MAX_LENGTH = fixture_bounds.MAX_LENGTH  # [m]
 MAX_TEXT = 256  # characters of a node id or label
 
 FUNNEL_FIELDS = {"type", "point", "axis", "radius", "depth", "frame", "node", "label", "local"}

@@ -55,6 +55,10 @@ def test_what_compiles_at_the_bounds_the_run_time_accepts(radius: float, coordin
     fixtures = _runtime_fixtures(spec)
     assert any(isinstance(f, Funnel) and f.radius == radius for f in fixtures)
     assert any(isinstance(f, Region) for f in fixtures)
+    # and the spec check that `afford simulate` runs on a supervisor.json accepts it too
+    from afford.spec.supervisor_spec import SupervisorSpec
+
+    assert SupervisorSpec.from_dict(spec).initial == "FREE_MOTION"
 
 
 @pytest.mark.parametrize("radius", ["1e-13", "5e-7", "1001", "1e308"])
