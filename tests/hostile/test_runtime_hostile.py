@@ -224,7 +224,7 @@ def test_simulate_refuses_a_hostile_spec_with_its_file_name(name, tmp_path, caps
     code, _out, err = run(["simulate", str(spec), "--operator", str(Path(afford.__file__).parents[1] / OPERATOR),
                           "-o", str(log)], capsys)
     assert code == 2, err
-    assert err.startswith(f"error: {spec}"), err
+    assert err.startswith(f"{spec}: "), err
     assert "Traceback" not in err and len(err) < 600
     assert not log.exists() and not (tmp_path / "PWNED").exists()
 
@@ -260,7 +260,7 @@ def test_a_recording_of_absurd_span_is_refused_at_its_row(name, line, tmp_path, 
     rec = HERE / "recordings" / name
     code, _out, err = run(["simulate", KITCHEN_JSON, "--operator", str(rec), "-o", str(tmp_path / "log.csv")], capsys)
     assert code == 2, err
-    assert err.startswith(f"error: {rec}:{line}:1: "), err
+    assert err.startswith(f"{rec}:{line}:1: "), err
     assert not (tmp_path / "log.csv").exists()
 
 
@@ -378,7 +378,7 @@ def test_a_hostile_model_file_is_a_data_error(name, tmp_path, capsys) -> None:
 def test_a_hostile_dataset_is_a_data_error(name, capsys) -> None:
     folder = HERE / "datasets" / name
     code, _, err = run(["intent", "eval", "default", str(folder)], capsys)
-    assert code == 2 and err.startswith(f"error: {folder}/trial_00000.json"), err
+    assert code == 2 and err.startswith(f"{folder}/trial_00000.json"), err
 
 
 def test_a_paper_model_on_one_object_is_refused_not_written(tmp_path, capsys) -> None:
