@@ -39,10 +39,16 @@ class LogWriter:
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
-        self._tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.partial")
+        # through a symlink to its target; a device or FIFO (/dev/null) is written as it is:
+        # replacing it with a regular file would take it away from everyone else
+        dest = Path(os.path.realpath(self.path))
+        self._dest = dest
+        self._tmp: Path | None = None
+        if not (dest.exists() and not dest.is_file()):
+            self._tmp = dest.with_name(f".{dest.name}.{os.getpid()}.partial")
         try:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._f = self._tmp.open("w", newline="", encoding="utf-8")
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            self._f = (self._tmp or dest).open("w", newline="", encoding="utf-8")
         except OSError as e:
             raise DataError(f"cannot write the log ({e.strerror})", file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
@@ -62,7 +68,8 @@ class LogWriter:
         """Finish the file and put it in place of the log (atomically: a rename)."""
         try:
             self._f.close()
-            os.replace(self._tmp, self.path)
+            if self._tmp is not None:
+                os.replace(self._tmp, self._dest)
         except OSError as e:
             self.discard()
             raise DataError(f"cannot write the log ({e.strerror})", file=str(self.path)) from None
@@ -70,6 +77,8 @@ class LogWriter:
     def discard(self) -> None:
         """Drop the rows written; the log at `path` stays as it was."""
         self._f.close()
+        if self._tmp is None:
+            return
         try:
             self._tmp.unlink()
         except FileNotFoundError:

@@ -397,3 +397,18 @@ def test_a_paper_model_on_one_object_is_refused_not_written(tmp_path, capsys) ->
 def test_a_bad_control_period_is_an_input_error(kitchen, dt) -> None:
     with pytest.raises(InputError):
         Supervisor(kitchen, ik=PointIK(), dt=dt)
+
+
+def test_a_log_to_dev_null_or_through_a_symlink_writes_through(kitchen, tmp_path) -> None:
+    from afford.sim.operator_csv import read_operator
+    from afford.sim.replay import simulate
+
+    rec = read_operator(OPERATOR)
+    simulate(kitchen, rec, log="/dev/null", ik=PointIK())
+    assert Path("/dev/null").is_char_device(), "the device must not be replaced by a file"
+    target = tmp_path / "real.csv"
+    link = tmp_path / "link.csv"
+    link.symlink_to(target)
+    simulate(kitchen, rec, log=link, ik=PointIK())
+    assert link.is_symlink() and target.read_text(encoding="utf-8").startswith("t,state,")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.csv", "real.csv"]
