@@ -19,6 +19,7 @@ import numpy as np
 
 from afford.constraints.constraint_protocol import mat3
 from afford.errors import InputError
+from afford.untrusted.describe import describe
 
 MAX_TIME = 1e12  # [s] 31 700 years: time.time() (1.7e9) fits, inf and 1e300 do not
 MAX_HAND = 10.0  # [m] per axis: a reference further from the base than this is not a hand
@@ -135,3 +136,11 @@ def checked_q0(q0: Any, n: int) -> np.ndarray:
     if np.any(np.abs(q) > 10 * math.pi):
         raise InputError("q0 has a joint beyond ±10π rad")
     return q
+
+
+def checked_period(dt: Any) -> float:
+    """The control period [s]: a real number from 1e-5 to 1 s, or InputError."""
+    v = None if isinstance(dt, (str, bytes, bool)) else checked_time(dt)
+    if v is None or not 1e-5 <= v <= 1.0:
+        raise InputError(f"dt must be a control period from 1e-5 to 1 s, not {describe(dt)}")
+    return v

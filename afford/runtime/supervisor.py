@@ -10,7 +10,6 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 
 from __future__ import annotations
 
-from numbers import Real
 from os import PathLike
 from time import perf_counter_ns
 from types import MappingProxyType
@@ -24,8 +23,8 @@ from afford.errors import InputError
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
 from afford.runtime.load import load_spec
-from afford.runtime.sample_check import (checked_gripper, checked_hand, checked_intent, checked_poses,
-                                         checked_q0, checked_time)
+from afford.runtime.sample_check import (checked_gripper, checked_hand, checked_intent, checked_period,
+                                         checked_poses, checked_q0, checked_time)
 from afford.spec.machine import build_machine
 from afford.spec.supervisor_spec import parse_spec
 from afford.runtime.result import StepResult
@@ -67,13 +66,11 @@ class Supervisor:
         self.arm = arm or self.spec.arm
         if self.arm not in ("left", "right"):
             raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
-        if not (isinstance(dt, Real) and 1e-5 <= dt <= 1.0):
-            raise InputError(f"dt must be a control period from 1e-5 to 1 s, not {dt!r}")
         if ik is None:
             from afford.ik import ArmIK
 
             ik = ArmIK(arm=self.arm)
-        self.ik, self.fixtures, self.dt, self.use_rows = ik, fixtures, float(dt), use_rows
+        self.ik, self.fixtures, self.dt, self.use_rows = ik, fixtures, checked_period(dt), use_rows
         self.profile, self.timing = profile, dict.fromkeys(STAGES, 0)
         self._nominal: dict[str, np.ndarray] = {}
         for o in self.spec.objects:
