@@ -25,6 +25,9 @@ class IntentSource(Protocol):
                allowed: frozenset[str]) -> str | None: ...
 
 
+MAX_SPEED = 5.0  # [m/s] per axis: faster than any hand (reaches peak near 1-2 m/s)
+
+
 class GeometricIntent:
     """The default source until a classifier is plugged in: "inside X's funnel, heading in".
 
@@ -39,7 +42,10 @@ class GeometricIntent:
             lacks, a default funnel (radius 0.10 m, depth 0.40 m, axis up) at the object's
             position is used.
         min_speed: speed towards the goal that counts as heading in [m/s].
-        smoothing: time constant of the velocity estimate's low-pass filter [s].
+        smoothing: time constant of the velocity estimate's low-pass filter [s]. Each
+            sample's finite-difference velocity is clipped to ±MAX_SPEED per axis first, so
+            one tracking jump (metres in a tick) unsettles the estimate for a few ticks,
+            not for seconds.
     """
 
     def __init__(self, candidates: Callable[[], Mapping[str, Constraint]] | None = None,
@@ -66,7 +72,9 @@ class GeometricIntent:
             k = dt / (self.smoothing + dt)
             v, p = self._v, self._x
             for i in range(3):
-                v[i] += k * ((x[i] - p[i]) / dt - v[i])
+                # a tracking jump is not a hand speed: clipped, it cannot swamp the filter
+                d = min(max((x[i] - p[i]) / dt, -MAX_SPEED), MAX_SPEED)
+                v[i] += k * (d - v[i])
         self._t, self._x = t, x
 
     def update(self, t, position, objects, allowed):

@@ -115,18 +115,20 @@ def _reach_into_lid(sup: Supervisor, t0: float) -> float | None:
 
 
 @pytest.mark.parametrize("bad_t, bad_hand", [(math.inf, [0.7, -0.05, 0.3]), (1e300, [0.7, -0.05, 0.3]),
-                                             (0.5, [0.7, 1e200, 0.3]), (0.5, [-1e200, 0.0, 0.3]),
-                                             (0.5, [0.7, 9.9, 0.3])])
+                                             (0.5, [0.7, -0.05, 1e200]), (0.5, [0.7, -0.05, -1e200]),
+                                             (0.5, [1e200, -0.05, 0.3]), (0.5, [0.7, -0.05, 9.9])])
 def test_one_wild_sample_does_not_disable_intention(kitchen, bad_t, bad_hand) -> None:
-    # Before: t = inf froze the velocity filter for good; a hand at 1e200 m made it ~1e202 m/s,
-    # decaying for ~48 s; either way the operator could not engage any fixture after it.
+    # Before: t = inf froze the velocity filter for good; a hand at 1e200 m up the lid's axis
+    # made it ~1e202 m/s, decaying for ~48 s, so nothing could be engaged; one at -1e200
+    # engaged the lid while the hand rested. The hand rests in the lid's funnel, then reaches.
     sup = Supervisor(kitchen, ik=PointIK(), intent=None)
     assert isinstance(sup.intent_source, GeometricIntent)
     for k in range(50):
         sup.step(0.01 * k, [0.70, -0.05, 0.30], 0)
     sup.step(bad_t, bad_hand, 0)
     for k in range(51, 60):  # a tenth of a second at rest after it
-        sup.step(0.01 * k, [0.70, -0.05, 0.30], 0)
+        r = sup.step(0.01 * k, [0.70, -0.05, 0.30], 0)
+    assert r.state == "FREE_MOTION", "a resting hand engaged the lid"
     t = _reach_into_lid(sup, 0.6)
     assert t is not None and t < 1.0, "intention did not recover within 0.4 s"
 
@@ -269,7 +271,7 @@ def test_max_duration_raises_the_bound(tmp_path, capsys) -> None:
     rec.write_text("t,x,y,z,gripper\n0,0.65,0.2,0.15,0\n5,0.65,0.2,0.15,0\n", encoding="utf-8")
     code, _, err = run(["simulate", KITCHEN_JSON, "--operator", str(rec), "--max-duration", "2",
                         "-o", str(tmp_path / "log.csv")], capsys)
-    assert code == 2 and "--max-duration" in err
+    assert code == 2 and "at most 2 s are replayed" in err and "--max-duration" in err
 
 
 @pytest.mark.parametrize("name, bad_lines", [("hand_1e155.csv", [3, 4]), ("time_1e300_row.csv", [3])])
