@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from numbers import Real
 from os import PathLike
 from time import perf_counter_ns
 from types import MappingProxyType
@@ -32,6 +31,7 @@ from afford.runtime.sample_check import (
     checked_gripper,
     checked_hand,
     checked_intent,
+    checked_period,
     checked_poses,
     checked_q0,
     checked_time,
@@ -86,13 +86,11 @@ class Supervisor:
         self.arm = arm or self.spec.arm
         if self.arm not in ("left", "right"):
             raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
-        if not (isinstance(dt, Real) and 1e-5 <= dt <= 1.0):
-            raise InputError(f"dt must be a control period from 1e-5 to 1 s, not {dt!r}")
         if ik is None:
             from afford.ik import ArmIK
 
             ik = ArmIK(arm=self.arm)
-        self.ik, self.fixtures, self.dt, self.use_rows = ik, fixtures, float(dt), use_rows
+        self.ik, self.fixtures, self.dt, self.use_rows = ik, fixtures, checked_period(dt), use_rows
         self.profile, self.timing = profile, dict.fromkeys(STAGES, 0)
         self._nominal: dict[str, np.ndarray] = {}
         for o in self.spec.objects:
