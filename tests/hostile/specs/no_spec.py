@@ -1,2 +1,2 @@
-
+import json
 X = 1

@@ -1,4 +1,3 @@
 import json
-
 raise RuntimeError('boom')
 SPEC = json.loads('{}')

@@ -1,4 +1,3 @@
 import pathlib
-
 pathlib.Path('PWNED').touch()
 SPEC = {'states': []}

@@ -1,3 +1,2 @@
 import json
-
 SPEC = json.loads('{"states": [], "initial": NaN}')

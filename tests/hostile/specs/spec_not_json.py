@@ -1,3 +1,2 @@
 import json
-
 SPEC = json.loads(open('/etc/hostname').read())
