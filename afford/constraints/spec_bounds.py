@@ -22,7 +22,9 @@ from afford.untrusted.describe import describe
 MAX_COORDINATE = 4 * fixture_bounds.MAX_COORDINATE  # [m] |x|, |y|, |z| of any point
 MIN_LENGTH = fixture_bounds.MIN_LENGTH  # [m] radius, depth, region edges
 MAX_LENGTH = fixture_bounds.MAX_LENGTH  # [m]
-MAX_TEXT = 256  # characters of a node id or label
+# characters of a state name, node id or label: a scene allows 64-character names, and the
+# longest state name, INTERACTION(held.state, target.state:label), joins five of them
+MAX_TEXT = 1024
 
 FUNNEL_FIELDS = {"type", "point", "axis", "radius", "depth", "frame", "node", "label", "local"}
 REGION_FIELDS = {"type", "center", "size", "rotation", "node", "label", "local"}

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from numbers import Real
 from os import PathLike
 from time import perf_counter_ns
 from types import MappingProxyType
@@ -285,7 +286,7 @@ class Supervisor:
         # observed states are a separate sensor, like poses: they apply in a hand-tracking gap
         seen = self.observe_states(states, now) if states and now is not None else ()
         if now is None or x is None or g is None or not checked_intent(intent):
-            return self._hold(Event("gap", reason="bad sample"))
+            return self._hold(Event("gap", reason=self._bad_sample_reason(x, gripper)))
         t = now
         problem = sample_problem(x, g)
         if problem is not None:  # the same test and words as the recording readers
@@ -320,6 +321,18 @@ class Supervisor:
             self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
         self._ref, self._cref, self._intent = x, cref, want
         return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, seen + events)
+
+    @staticmethod
+    def _bad_sample_reason(x: np.ndarray | None, gripper: Any) -> str:
+        """The readers' words for a readable sample out of range (a gripper of 2.0), else "bad sample"."""
+        if x is not None and isinstance(gripper, Real) and not isinstance(gripper, bool):
+            try:
+                problem = sample_problem(x, float(gripper))
+            except (TypeError, ValueError, OverflowError):
+                problem = None
+            if problem is not None:
+                return problem
+        return "bad sample"
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:

@@ -226,7 +226,7 @@ def test_simulate_refuses_a_hostile_spec_with_its_file_name(name, tmp_path, caps
     code, _out, err = run(["simulate", str(spec), "--operator", str(Path(afford.__file__).parents[1] / OPERATOR),
                           "-o", str(log)], capsys)
     assert code == 2, err
-    assert err.startswith(f"{spec}: "), err
+    assert err.startswith(f"{spec}:"), err
     assert "Traceback" not in err and len(err) < 600
     assert not log.exists() and not (tmp_path / "PWNED").exists()
 
