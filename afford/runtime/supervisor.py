@@ -19,7 +19,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
-from transitions import MachineError
+from transitions import Machine, MachineError
 
 from afford.constraints import Constraint, Funnel, from_spec
 from afford.errors import InputError
@@ -38,10 +38,11 @@ from afford.runtime.sample_check import (
 )
 from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
-from afford.spec.supervisor_spec import parse_spec
+from afford.spec.supervisor_spec import SupervisorSpec, parse_spec
 
 if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is built
     from afford.ik.backend import IKBackend
+    from afford.runtime.why_not import Wait
 
 STAGES = ("intent", "fsm", "constraint", "ik")
 EXPLANATIONS_KEPT = 1000
@@ -82,8 +83,8 @@ class Supervisor:
                  use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
         raw = load_spec(spec)
         where = str(spec) if isinstance(spec, (str, PathLike)) else None
-        self.spec = parse_spec(raw, where)  # checked before the machine is built from the same data
-        self.arm = arm or self.spec.arm
+        self.spec: SupervisorSpec = parse_spec(raw, where)  # checked before the machine is built from the same data
+        self.arm: str = arm or self.spec.arm
         if self.arm not in ("left", "right"):
             raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
         if not (isinstance(dt, Real) and 1e-5 <= dt <= 1.0):
@@ -92,8 +93,12 @@ class Supervisor:
             from afford.ik import ArmIK
 
             ik = ArmIK(arm=self.arm)
-        self.ik, self.fixtures, self.dt, self.use_rows = ik, fixtures, float(dt), use_rows
-        self.profile, self.timing = profile, dict.fromkeys(STAGES, 0)
+        self.ik: IKBackend = ik
+        self.fixtures: bool = fixtures
+        self.dt: float = float(dt)
+        self.use_rows: bool = use_rows
+        self.profile: bool = profile
+        self.timing: dict[str, int] = dict.fromkeys(STAGES, 0)
         self._nominal: dict[str, np.ndarray] = {}
         for o in self.spec.objects:
             pose = np.eye(4)
@@ -104,17 +109,18 @@ class Supervisor:
             name: from_spec(s.constraint, law=law)
             for name, s in self.spec.by_name.items() if s.constraint is not None
         }
-        self._allowed = {n: frozenset(v) for n, v in self.spec.intents.items()}
-        self.world = ObjectStates(self.spec)
+        self._allowed: dict[str, frozenset[str]] = {n: frozenset(v) for n, v in self.spec.intents.items()}
+        self.world: ObjectStates = ObjectStates(self.spec)
         self._allowed_now: tuple[str, int, str | None, frozenset[str]] | None = None
-        self.intent_source = intent if intent is not None else GeometricIntent(self.candidates)
-        self.detector = EventDetector(tolerances)
-        self.model = _Model()
-        self.machine = build_machine(raw, self.model)
-        self._q0 = checked_q0(ik.q_neutral if q0 is None else q0, len(ik.lower))
+        self.intent_source: IntentSource = intent if intent is not None else GeometricIntent(self.candidates)
+        self.detector: EventDetector = EventDetector(tolerances)
+        self.model: _Model = _Model()
+        self.machine: Machine = build_machine(raw, self.model)
+        self._q0: np.ndarray = checked_q0(ik.q_neutral if q0 is None else q0, len(ik.lower))
         eps = LIMIT_TOL
-        self._limits = (np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
-                        np.asarray(ik.vmax, dtype=float) * self.dt * (1 + SPEED_RTOL) + eps)
+        self._limits: tuple[np.ndarray, np.ndarray, np.ndarray] = (
+            np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
+            np.asarray(ik.vmax, dtype=float) * self.dt * (1 + SPEED_RTOL) + eps)
         self.reset()
 
     @classmethod
@@ -197,7 +203,7 @@ class Supervisor:
         trigger = "leave" if info.kind == "action" else "done"
         return (self.fire(Event(trigger, info.target, f"{why} now"), t),)
 
-    def explain(self) -> list:
+    def explain(self) -> list[Wait]:
         """Each transition that could leave the current state and what it waits for
         (afford.runtime.why_not.Wait items; docs/runtime.md "Why nothing happens")."""
         from afford.runtime.why_not import explain
