@@ -25,7 +25,7 @@ def _slot_index(nodes: list[Facet]) -> dict[str, list[Facet]]:
     return index
 
 
-def build_graph(scene: Scene, max_edges: int = MAX_EDGES) -> nx.MultiDiGraph:
+def build_graph(scene: Scene, max_edges: int = MAX_EDGES) -> nx.MultiDiGraph[str]:
     """The affordance graph of a scene, as a networkx MultiDiGraph (edge key = label).
 
     Nodes: the robot, then every object node in file order, with attributes `kind`,
@@ -35,7 +35,7 @@ def build_graph(scene: Scene, max_edges: int = MAX_EDGES) -> nx.MultiDiGraph:
     is a SceneError at the action that passes the bound, raised before any edge is made.
     """
     count_edges(scene, max_edges)
-    g = nx.MultiDiGraph(scene=scene.name)
+    g: nx.MultiDiGraph[str] = nx.MultiDiGraph(scene=scene.name)
     robot = scene.robot
     g.add_node(robot.name, kind="robot", object=robot.name, state=None, position=[0.0, 0.0, 0.0])
     nodes = facets(scene)
@@ -51,7 +51,7 @@ def build_graph(scene: Scene, max_edges: int = MAX_EDGES) -> nx.MultiDiGraph:
     return g
 
 
-def holdable(scene: Scene, g: nx.MultiDiGraph | None = None, max_edges: int = MAX_EDGES) -> list[str]:
+def holdable(scene: Scene, g: nx.MultiDiGraph[str] | None = None, max_edges: int = MAX_EDGES) -> list[str]:
     """Node ids the robot can hold (targets of robot edges of non-contact actions), in edge order."""
     g = build_graph(scene, max_edges) if g is None else g
     contact = set(scene.robot.contact)

@@ -61,7 +61,7 @@ def _compile(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
         slot = facet.slot(label)
         return None if slot is None or slot.becomes is None else (facet.object, slot.becomes)
 
-    def fixture(target: str, label: str) -> dict:
+    def fixture(target: str, label: str) -> dict[str, Any]:
         key = (target, label)
         if key not in fixtures:
             facet = by_id[target]

@@ -144,9 +144,9 @@ def syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, filename: str)
         message = f"unexpected character {_show(char)}"
         if allowed:
             message += f", expected {describe_expected(allowed)}"
-        hint = _HINTS.get(char)
-        if hint:
-            message += f" ({hint})"
+        char_hint = _HINTS.get(char)
+        if char_hint:
+            message += f" ({char_hint})"
         return Diagnostic(Span(filename, exc.line, exc.column), message)
     line, col = _end_of(text)
     expected = describe_expected(accepted(exc))

@@ -136,7 +136,7 @@ class _Builder:
             pairs.append((self.key(key, span), value))
         return mapping(pairs, self.at_tree(tree))
 
-    def slot(self, tree: Tree) -> Node:
+    def slot(self, tree: LarkTree) -> Node:
         name_tok, spec, becomes = tree.children
         if spec is None and becomes is None:
             return self.name(name_tok)
@@ -149,7 +149,7 @@ class _Builder:
             pairs.append(self.keyed(becomes))
         return mapping(pairs, self.at_tree(tree))
 
-    def shape(self, tree: Tree) -> Node:
+    def shape(self, tree: LarkTree) -> Node:
         """`shape KIND field*` -> {kind, size | radius | height | offset | file | scale}."""
         kind_tok, *fields = tree.children
         pairs = [(self.key("kind", self.at_token(kind_tok)), self.name(kind_tok))]

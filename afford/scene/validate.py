@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import cast
 
 from afford.constraints.fixture_bounds import coordinate_problem, length_problem
 from afford.errors import Diagnostic, SceneError, Span
@@ -22,6 +23,7 @@ from afford.scene.model import (
     SceneObject,
     Shape,
     Slot,
+    Vec3,
 )
 from afford.scene.spanned_tree import Node
 
@@ -165,8 +167,8 @@ class _SceneBuilder:
                 r.error(f["initial"].span, f"{where}: initial state '{initial}' is not one of its states ({names}){suggest(initial, [s.name for s in states])}")
                 initial = None
         shape = self.shape(f["shape"], where) if "shape" in f else None
-        if None in (name, pose, actions, slots, states) or ("initial" in f and initial is None) \
-                or ("shape" in f and shape is None):
+        if (name is None or pose is None or actions is None or slots is None or states is None
+                or ("initial" in f and initial is None) or ("shape" in f and shape is None)):
             return None
         self.check_slot_duplicates(where, slots, [s.slots for s in states] or [[]])
         if not self.check_effects(where, slots, states):
@@ -218,10 +220,11 @@ class _SceneBuilder:
         file = self.shape_file(f["file"], where) if "file" in f else None
         bad = (("size" in f and size is None) or None in values.values() or scale is None
                or offset is None or ("file" in f and file is None))
-        if not ok or bad:
+        if not ok or bad or scale is None:  # (`bad` holds scale is None: for mypy)
             return None
-        return Shape(kind=kind, size=size, radius=values.get("radius"), height=values.get("height"),
-                     file=file, scale=float(scale), offset=offset)  # type: ignore[arg-type]
+        # r.vector(.., 3) gives 3 numbers
+        return Shape(kind=kind, size=cast("Vec3 | None", size), radius=values.get("radius"),
+                     height=values.get("height"), file=file, scale=float(scale), offset=cast(Vec3, offset))
 
     def shape_file(self, node: Node, where: str) -> str | None:
         """A mesh file relative to the scene: no absolute path, no '..', no control characters."""
@@ -369,7 +372,7 @@ class _SceneBuilder:
         v = self.r.vector(f[key], what, 3, "length")
         if v is None:
             return None
-        items: tuple[Node, ...] = f[key].value  # type: ignore[assignment]  # a seq of 3: vector() checked
+        items: tuple[Node, ...] = f[key].value  # a seq of 3: vector() checked
         for i, x in enumerate(v):
             problem = coordinate_problem(x)
             if problem:
@@ -390,7 +393,7 @@ class _SceneBuilder:
         for i, edge in enumerate(size or ()):
             problem = length_problem(edge)
             if problem:
-                r.error(f["size"].value[i].span, f"{where}: region.size[{i}] {problem}")  # type: ignore[index]
+                r.error(f["size"].value[i].span, f"{where}: region.size[{i}] {problem}")
                 size = None
                 break
         if center is None or size is None:

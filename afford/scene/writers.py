@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, cast
 
 import yaml
 
@@ -24,6 +24,7 @@ from afford.scene.model import (
     Pose,
     Scene,
     SceneObject,
+    Shape,
     Slot,
 )
 from afford.scene.model import Funnel as FunnelSpec
@@ -124,7 +125,7 @@ def _object_dsl(obj: SceneObject) -> list[str]:
     return [f"{head} {{"] + [_INDENT + line for line in lines] + ["}"]
 
 
-def _shape_fields(shape) -> list[tuple[str, object]]:
+def _shape_fields(shape: Shape) -> list[tuple[str, object]]:
     """The shape's fields that differ from their defaults, in the format's order."""
     out: list[tuple[str, object]] = []
     if shape.size is not None:
@@ -141,7 +142,7 @@ def _shape_fields(shape) -> list[tuple[str, object]]:
     return out
 
 
-def _shape_dsl(shape) -> str:
+def _shape_dsl(shape: Shape) -> str:
     parts = [f"shape {shape.kind}"]
     for key, v in _shape_fields(shape):
         if key == "file":
@@ -149,7 +150,7 @@ def _shape_dsl(shape) -> str:
         elif isinstance(v, tuple):
             parts.append(f"{key} {_vec(v)}")
         else:
-            parts.append(f"{key} {_num(v)}")
+            parts.append(f"{key} {_num(cast(float, v))}")  # radius, height, scale
     return " ".join(parts)
 
 
@@ -200,8 +201,8 @@ def _fvec(v: Iterable[float]) -> _FlowList:
     return _FlowList(_number(x) for x in v)
 
 
-def _slot_yaml(slot: Slot):
-    out: dict = {"name": _name(slot.label)}
+def _slot_yaml(slot: Slot) -> dict[str, Any] | str:
+    out: dict[str, Any] = {"name": _name(slot.label)}
     if slot.region is not None:
         out["region"] = _FlowMap(center=_fvec(slot.region.center), size=_fvec(slot.region.size))
     elif slot.approach is not None:
@@ -238,7 +239,7 @@ def _object_yaml(obj: SceneObject) -> dict[str, Any]:
     if obj.shape is not None:
         shape = _FlowMap(kind=obj.shape.kind)
         for key, v in _shape_fields(obj.shape):
-            shape[key] = _fvec(v) if isinstance(v, tuple) else (_number(v) if key != "file" else v)
+            shape[key] = _fvec(v) if isinstance(v, tuple) else (_number(cast(float, v)) if key != "file" else v)
         out["shape"] = shape
     out.update(_facet_yaml(obj.actions, obj.slots))
     if obj.states:
