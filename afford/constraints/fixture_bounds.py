@@ -8,6 +8,7 @@ compiled spec is loaded. Bounds in metres, in the robot base frame.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 # Generated numbers are rounded to 12 decimals (afford.compiler.fixtures.DECIMALS): a length
 # below 1 µm would be written as (nearly) zero. 1 km is far past any arm's reach.
@@ -34,7 +35,7 @@ def coordinate_problem(value: float) -> str | None:
     return None
 
 
-def check_lengths(values, what: str) -> None:
+def check_lengths(values: Iterable[float], what: str) -> None:
     """ValueError naming `what` when any of `values` [m] is not a valid fixture length."""
     for v in values:
         problem = length_problem(float(v))

@@ -6,6 +6,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy as np
+
 # A box around Baxter's reach, base frame [m]: a hand mapped outside it is a tracking or
 # mapping fault (a wrong offset, a lost skeleton), never a place the operator means.
 WORKSPACE = ((-0.5, 1.5), (-1.5, 1.5), (-1.0, 1.5))
@@ -27,6 +34,6 @@ def hand_problem(x: tuple[float, float, float] | list[float]) -> str | None:
     return None
 
 
-def sample_problem(x, g: float) -> str | None:
+def sample_problem(x: Sequence[float] | np.ndarray, g: float) -> str | None:
     """The first problem of a finite sample (hand (3,), gripper), or None."""
     return gripper_problem(g) or hand_problem((float(x[0]), float(x[1]), float(x[2])))

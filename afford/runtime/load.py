@@ -13,6 +13,7 @@ MAX_SPEC_BYTES = 64 << 20  # supervisor.json of the largest scene the compiler a
 
 if TYPE_CHECKING:
     from afford.scene.model import Scene
+    from afford.spec.supervisor_spec import SupervisorSpec
 
 
 def load_spec(source: Any) -> dict[str, Any]:
@@ -55,10 +56,11 @@ def _compile(scene: Scene) -> dict[str, Any]:
     import afford
 
     graph = afford.build_graph(scene)
-    return afford.compile_supervisor(graph, scene).to_dict()
+    spec: SupervisorSpec = afford.compile_supervisor(graph, scene)  # afford's names are lazy (Any)
+    return spec.to_dict()
 
 
-def _generated_spec(path: Path) -> dict:
+def _generated_spec(path: Path) -> dict[str, Any]:
     """SPEC of a generated module, read from its source: `SPEC = json.loads('...')`.
 
     The module is never imported: a supervisor.py given to `simulate` is data, and running

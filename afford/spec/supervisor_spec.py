@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 from afford.constraints.spec_bounds import check_constraint, point3, rotation, text
 from afford.errors import DataError
@@ -167,7 +167,7 @@ def _from_dict(spec: Mapping[str, Any], source: str | None) -> SupervisorSpec:
         raise bad(str(e)) from None
 
 
-def _items(v: Any, what: str, limit: int) -> list:
+def _items(v: Any, what: str, limit: int) -> list[Any]:
     if v is None:
         return []
     if not isinstance(v, list):
@@ -275,7 +275,8 @@ def _node_states(objects: tuple[Mapping[str, Any], ...]) -> set[tuple[str, str]]
     return out
 
 
-def _initial_states(raw: Any, objects: tuple[Mapping[str, Any], ...], bad) -> dict[str, str]:
+def _initial_states(raw: Any, objects: tuple[Mapping[str, Any], ...],
+                    bad: Callable[[str], Exception]) -> dict[str, str]:
     """`initial_states`, checked against the object nodes; absent (an older file): each
     stateful object starts in its first state, the order the compiler writes them in."""
     known = _node_states(objects)
