@@ -101,7 +101,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         from afford.intent.classifier_source import ClassifierIntent
 
         source = ClassifierIntent(None if intent == "classifier" else intent)
-    observed = ()
+    observed: list[tuple[float, str, str]] | tuple[()] = ()
     if states is not None:
         from afford.sim.observed_states import read_observed_states
 

@@ -21,7 +21,7 @@ def count_line(errors: int, files: int, written: bool = False) -> str:
 class SuggestingGroup(click.Group):
     """A click group that answers a misspelt subcommand with the nearest names."""
 
-    def resolve_command(self, ctx: click.Context, args: list[str]):  # type: ignore[override]
+    def resolve_command(self, ctx: click.Context, args: list[str]):
         name = args[0] if args else None
         if name is not None and not name.startswith("-") and self.get_command(ctx, name) is None:
             known = self.list_commands(ctx)

@@ -18,14 +18,15 @@ import re
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from afford.intent.evaluate import evaluate, evaluate_trigger
 from afford.intent.layouts import simulate_trials
 from afford.intent.models import make_model, save_model, shipped_model
 from afford.intent.style_study import ship
 
-TRAIN = dict(layouts=200, trials=6, seed=1, n_objects=3)
-TESTS = {
+TRAIN: dict[str, Any] = dict(layouts=200, trials=6, seed=1, n_objects=3)
+TESTS: dict[str, dict[str, Any]] = {
     "in-distribution (3 objects)": dict(layouts=100, trials=6, seed=2, n_objects=3),
     "other operator (3 objects)": dict(layouts=100, trials=6, seed=3, n_objects=3, operator="other"),
     "5 objects": dict(layouts=100, trials=5, seed=4, n_objects=5),

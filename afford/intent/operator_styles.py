@@ -166,7 +166,7 @@ def _slow_down(rng: np.random.Generator, t: np.ndarray, x: np.ndarray):
     motion: the recorded path re-timed (a smooth dip of the time rate), resampled at the
     trial's own rate by linear interpolation."""
     sp = smoothed_speed(t, x)
-    moving = np.nonzero(sp >= 0.2 * sp.max())[0] if len(sp) and sp.max() > 0 else []
+    moving: np.ndarray | list[int] = np.nonzero(sp >= 0.2 * sp.max())[0] if len(sp) and sp.max() > 0 else []
     if len(moving) < 2:
         return t, x
     t_a, t_b = float(t[moving[0]]), float(t[moving[-1]])

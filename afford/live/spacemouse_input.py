@@ -12,6 +12,7 @@ pyspacemouse needs the hidapi library and read access to the device (a udev rule
 
 from __future__ import annotations
 
+import importlib
 import threading
 import time
 from collections.abc import Callable
@@ -30,7 +31,8 @@ DEADBAND = 0.05  # of full deflection: a resting puck does not drift
 
 def _open_device() -> Any:
     try:
-        import pyspacemouse  # type: ignore[import-untyped]
+        # an optional, untyped package: imported by name, so mypy needs neither it nor stubs
+        pyspacemouse: Any = importlib.import_module("pyspacemouse")
     except ImportError:
         raise InputError("--input spacemouse needs pyspacemouse: pip install 'afford[spacemouse]'") from None
     try:

@@ -108,8 +108,8 @@ def route(boxes: dict[str, Box], edges: list[tuple[str, str, str]], rad: float =
     ts = _TS if search else (0.5,)
     for group in _groups(edges):
         if not search:  # a large figure: the plain choice, in time linear in the edges
-            for i, r in zip(group, _plain_group(boxes, edges, group, rad, spread, ports)):
-                routes[i] = r
+            for i, plain in zip(group, _plain_group(boxes, edges, group, rad, spread, ports)):
+                routes[i] = plain
             continue
         first_u, first_v, _ = edges[group[0]]
         bar = boxes[first_u].tall or boxes[first_v].tall  # level edges: straight when alone

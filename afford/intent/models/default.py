@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import minimize, minimize_scalar
-from threadpoolctl import threadpool_limits
+from threadpoolctl import threadpool_limits  # type: ignore[import-untyped]  # no py.typed, no stubs
 
 from afford.intent.features import FEATURES, object_features
 from afford.intent.features_scale_free import (

@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -217,7 +218,8 @@ def _summary(seed, n, quick, scene, study, results, rows, params, figs, typed: S
 
 def _geometry(spec: SupervisorSpec, wrong: str | None) -> dict:
     """The task's funnel and the wrong goal's: their points, radii and the distance of their axes."""
-    f = {s.target: s.constraint for s in spec.states if s.kind == "action"}
+    # an action state always has a fixture (the compiler gives each a funnel)
+    f: dict[str | None, Any] = {s.target: s.constraint for s in spec.states if s.kind == "action"}
     lid = f[protocol.TASK_TARGET]
     out = {"target": protocol.TASK_TARGET, "point": lid["point"], "radius": lid["radius"],
            "depth": lid["depth"], "wrong_goal": wrong}
