@@ -132,6 +132,7 @@ FEATURES = (
     "miss", "miss_rel", "cos_rel", "heading", "heading_rel", "speed", "ahead", "ahead_rel",
     "bow_cos", "bow_rel",
 )
+COL = {name: i for i, name in enumerate(FEATURES)}  # column of each feature, by its name
 AHEAD = 0.2  # [s] look-ahead of the extrapolated excess (about the filter's lag and more)
 
 
@@ -168,27 +169,27 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
     excess = kin.path + d - d0
     miss = w * d * np.sin(theta)
     out = np.empty((len(d), len(FEATURES)))
-    out[:, 0] = cos
-    out[:, 1] = ddot
-    out[:, 2] = d
-    out[:, 3] = d - d.min()
-    out[:, 4] = excess
-    out[:, 5] = excess - excess.min()
-    out[:, 6] = excess / (kin.path + 0.02)
-    out[:, 7] = (d0 - d) / np.maximum(d0, 1e-3)
-    out[:, 8] = miss
-    out[:, 9] = miss - miss.min()
-    out[:, 10] = cos.max() - cos
-    out[:, 11] = heading
-    out[:, 12] = heading.max() - heading
-    out[:, 13] = u
+    out[:, COL["cos"]] = cos
+    out[:, COL["ddot"]] = ddot
+    out[:, COL["d"]] = d
+    out[:, COL["d_rel"]] = d - d.min()
+    out[:, COL["excess"]] = excess
+    out[:, COL["excess_rel"]] = excess - excess.min()
+    out[:, COL["excess_norm"]] = excess / (kin.path + 0.02)
+    out[:, COL["progress"]] = (d0 - d) / np.maximum(d0, 1e-3)
+    out[:, COL["miss"]] = miss
+    out[:, COL["miss_rel"]] = miss - miss.min()
+    out[:, COL["cos_rel"]] = cos.max() - cos
+    out[:, COL["heading"]] = heading
+    out[:, COL["heading_rel"]] = heading.max() - heading
+    out[:, COL["speed"]] = u
     av = objects - (p + AHEAD * v)
     ahead = kin.path + u * AHEAD + np.sqrt(np.einsum("ij,ij->i", av, av)) - d0
-    out[:, 14] = ahead
-    out[:, 15] = ahead - ahead.min()
+    out[:, COL["ahead"]] = ahead
+    out[:, COL["ahead_rel"]] = ahead - ahead.min()
     bc = _bow_cos(p, v, kin.start, objects, u, w)
-    out[:, 16] = np.where(np.isnan(bc), cos, bc)
-    out[:, 17] = out[:, 16].max() - out[:, 16]
+    out[:, COL["bow_cos"]] = np.where(np.isnan(bc), cos, bc)
+    out[:, COL["bow_rel"]] = out[:, COL["bow_cos"]].max() - out[:, COL["bow_cos"]]
     return out, heading
 
 
