@@ -51,6 +51,7 @@ class SessionLog:
                *(f"{v:.6f}" for v in q),
                r.intent or "", f"{gripper:.3f}", ";".join(str(e) for e in r.events),
                "1" if r.hold else "0", f"{err:.6f}", f"{qd_max:.4f}", f"{qd_frac:.4f}",
+               ";".join(e.reason.replace(";", ",") for e in r.events), "",  # why; probs (not logged live)
                f"{wall:.4f}", f"{late * 1e6:.0f}", f"{tick * 1e6:.0f}", _f(age * 1e3, 2),
                f"{cmd * 1e3:.3f}", "1" if stale else "0", "1" if sent else "0", "1" if miss else "0"]
         self._w.writerow(row)
