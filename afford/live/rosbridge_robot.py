@@ -133,7 +133,9 @@ class RosbridgeRobot:
             raise InputError(f"--robot {self.description}: no /robot/joint_states with the {arm} arm's "
                              f"joints ({', '.join(self.names)}) within {state_wait:.0f} s; is the robot up?")
         limb = f"/robot/limb/{arm}"
-        self._cmd = topic(self._ros, f"{limb}/joint_command", "baxter_core_msgs/JointCommand", queue_size=1)
+        # a short queue: rosbridge's publisher dropped up to 18 % of the 100 Hz commands with
+        # queue_size 1; 10 (0.1 s) absorbs its stalls without sending stale commands for long
+        self._cmd = topic(self._ros, f"{limb}/joint_command", "baxter_core_msgs/JointCommand", queue_size=10)
         self._gripper = topic(self._ros, f"/robot/end_effector/{arm}_gripper/command",
                               "baxter_core_msgs/EndEffectorCommand")
         if send:
