@@ -99,6 +99,22 @@ def _behind_pair(rng, rest, dist=DIST):
     return None
 
 
+def reach_tasks(rng: np.random.Generator, layouts: int, trials: int, n_objects, hard: float, sp: Space,
+                op: OperatorParams):
+    """(layout index, layout, target index, start, goal) of every reach, drawn from `rng` in
+    the order the datasets have always used: targets cycle through each layout's objects."""
+    for li in range(layouts):
+        n = n_objects if isinstance(n_objects, int) else int(rng.integers(n_objects[0], n_objects[1] + 1))
+        lay = sample_layout(rng, n, hard, sp)
+        first = int(rng.integers(n))
+        for k in range(trials):
+            i = (first + k) % n
+            start = lay.rest + rng.normal(0.0, 0.01, 3)  # the rest is never quite the same
+            goal = lay.objects[i] + np.array([0, 0, rng.uniform(*op.approach_height)])
+            goal = goal + rng.normal(0.0, op.endpoint, 3)
+            yield li, lay, i, start, goal
+
+
 def simulate_trials(layouts: int, trials: int, seed: int, n_objects=3,
                     operator: OperatorParams | str = "default", hard: float = 0.2,
                     space: Space | str = "default") -> list[Trial]:
@@ -113,19 +129,11 @@ def simulate_trials(layouts: int, trials: int, seed: int, n_objects=3,
     op = OPERATORS[operator] if isinstance(operator, str) else operator
     rng = np.random.default_rng(seed)
     out = []
-    for li in range(layouts):
-        n = n_objects if isinstance(n_objects, int) else int(rng.integers(n_objects[0], n_objects[1] + 1))
-        lay = sample_layout(rng, n, hard, sp)
-        first = int(rng.integers(n))
-        for k in range(trials):
-            i = (first + k) % n
-            start = lay.rest + rng.normal(0.0, 0.01, 3)  # the rest is never quite the same
-            goal = lay.objects[i] + np.array([0, 0, rng.uniform(*op.approach_height)])
-            goal = goal + rng.normal(0.0, op.endpoint, 3)
-            reach = plan_reach(rng, start, goal, op)
-            t, x, info = observe(rng, reach, op)
-            meta = {"layout": li, "onset": round(reach.onset + info["latency"], 4),
-                    "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
-                    "corrected": bool(reach.sub_duration > 0)}
-            out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
+    for li, lay, i, start, goal in reach_tasks(rng, layouts, trials, n_objects, hard, sp, op):
+        reach = plan_reach(rng, start, goal, op)
+        t, x, info = observe(rng, reach, op)
+        meta = {"layout": li, "onset": round(reach.onset + info["latency"], 4),
+                "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
+                "corrected": bool(reach.sub_duration > 0)}
+        out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
     return out

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afford.intent.dataset import Trial
-from afford.intent.layouts import SPACES, Space, sample_layout
+from afford.intent.layouts import SPACES, Space, reach_tasks
 from afford.intent.operator import OperatorParams, Reach, observe, plan_reach
 from afford.intent.velocity import smoothed_speed
 
@@ -140,24 +140,16 @@ def simulate_style(style: Style | str, layouts: int, trials: int, seed: int, n_o
     op = st.params
     rng = np.random.default_rng(seed)
     out = []
-    for li in range(layouts):
-        n = n_objects if isinstance(n_objects, int) else int(rng.integers(n_objects[0], n_objects[1] + 1))
-        lay = sample_layout(rng, n, hard, sp)
-        first = int(rng.integers(n))
-        for k in range(trials):
-            i = (first + k) % n
-            start = lay.rest + rng.normal(0.0, 0.01, 3)
-            goal = lay.objects[i] + np.array([0, 0, rng.uniform(*op.approach_height)])
-            goal = goal + rng.normal(0.0, op.endpoint, 3)
-            reach = styled_reach(rng, start, goal, st)
-            t, x, info = observe(rng, reach, op)  # type: ignore[arg-type]  # duck-typed Reach
-            shift = 0.0
-            if rng.uniform() < st.cut_rate:
-                t, x, shift = _cut(t, x, reach, info["latency"], _draw(rng, st.cut_speed))
-            meta = {"layout": li, "onset": round(reach.onset + info["latency"] - shift, 4),
-                    "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
-                    "style": style if isinstance(style, str) else "", "cut": shift > 0}
-            out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
+    for li, lay, i, start, goal in reach_tasks(rng, layouts, trials, n_objects, hard, sp, op):
+        reach = styled_reach(rng, start, goal, st)
+        t, x, info = observe(rng, reach, op)  # type: ignore[arg-type]  # duck-typed Reach
+        shift = 0.0
+        if rng.uniform() < st.cut_rate:
+            t, x, shift = _cut(t, x, reach, info["latency"], _draw(rng, st.cut_speed))
+        meta = {"layout": li, "onset": round(reach.onset + info["latency"] - shift, 4),
+                "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
+                "style": style if isinstance(style, str) else "", "cut": shift > 0}
+        out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
     return out
 
 
