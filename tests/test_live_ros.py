@@ -233,7 +233,7 @@ def test_killing_the_bridge_stops_the_loop_and_leaves_the_arm_holding(bridge, ro
     _out, err = run.communicate(timeout=30)
     took = time.time() - killed
     assert run.returncode == 1 and "robot lost" in err and "stopped sending" in err, err
-    assert took < 5.0 and "Traceback" not in err
+    assert took < 5.0 and "Traceback" not in err, (took, err[-2000:])
     time.sleep(0.6)
     states = _table(robot / "states.csv")
     sw, sq = np.array([float(s["wall"]) for s in states]), _q(states)

@@ -97,6 +97,7 @@ def _figures(res: Any) -> dict:
             "misses_per_10k": round(f.misses_per_10k(), 2), "tick_p50_us": round(f.tick_p50_us, 1),
             "tick_p99_us": round(f.tick_p99_us, 1), "tick_max_us": round(f.tick_max_us, 1),
             "own_p50_us": round(f.own_p50_us, 1), "own_p99_us": round(f.own_p99_us, 1),
+            "work_p50_us": round(f.work_p50_us, 1), "work_p99_us": round(f.work_p99_us, 1),
             "step_p50_us": round(f.step_p50_us, 1)}
 
 
@@ -213,11 +214,14 @@ def run(quick: bool = False) -> dict:
                 view = {"skipped": "no chromium to connect to the viewer"}
     finally:
         make_ordinary()
-    share = None
+    share = work_share = work_of_step = None
     if "own_p50_us" in sim and offline["p50"]:
         share = round(100.0 * sim["own_p50_us"] / offline["p50"], 1)
+        work_share = round(100.0 * sim["work_p50_us"] / offline["p50"], 1)
+        work_of_step = round(100.0 * sim["work_p50_us"] / max(sim["step_p50_us"], 1e-9), 1)
     return {"live": {"offline_tick_us": offline, "scheduling": got, "sim": sim, "rosbridge": ros,
-                     "viewer": view, "own_share_pct": share, "own_back_to_back_us": own_hot,
+                     "viewer": view, "own_share_pct": share, "work_share_pct": work_share,
+                     "work_of_loop_step_pct": work_of_step, "own_back_to_back_us": own_hot,
                      "own_back_to_back_share_pct": round(100.0 * own_hot / offline["p50"], 1)}}
 
 
@@ -236,10 +240,15 @@ def table(result: dict) -> list[tuple[str, str]]:
         rows.append((f"live loop, {name}",
                      f"{f['misses_per_10k']:.1f} deadline misses / 10 000 ticks ({f['misses']} in {f['ticks']}), "
                      f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max {f['tick_max_us']:.0f} µs; "
-                     f"own work p50 {f['own_p50_us']:.0f} µs p99 {f['own_p99_us']:.0f} µs"
+                     f"own work p50 {f['own_p50_us']:.0f} µs p99 {f['own_p99_us']:.0f} µs before the command, "
+                     f"{f['work_p50_us']:.0f} µs in all; step p50 {f['step_p50_us']:.0f} µs"
                      + (f"; {f['ended']}" if "ended" in f else "")))
     if live["own_share_pct"] is not None:
-        rows.append(("live: loop's own work / offline tick (sim, p50)", f"{live['own_share_pct']:.0f} % (target <= 20 %)"))
+        rows.append(("live: loop's own work / offline tick (sim, p50)",
+                     f"{live['own_share_pct']:.0f} % before the command, {live['work_share_pct']:.0f} % in all "
+                     "(target <= 20 %)"))
+        rows.append(("live: loop's own work / the step in the loop",
+                     f"{live['work_of_loop_step_pct']:.0f} % in all (both after the same sleep, caches alike)"))
     rows.append(("live: the same work back to back (warm caches)",
                  f"{live['own_back_to_back_us']:.1f} µs, {live['own_back_to_back_share_pct']:.0f} % of the offline tick"))
     return rows

@@ -3,7 +3,8 @@
 Per tick, on an absolute schedule (DeadlineClock): read the robot's state (too old, or the
 link down: stop sending, say so, end); take the input's newest sample (none for longer
 than `stale_after`: hold the last command and say so); step the supervisor, whose limit
-check every command passes; send; then log and count. SIGINT and SIGTERM end the session
+check every command passes; send; then count and keep the tick for the batched limit audit
+and log (tick_audit). SIGINT and SIGTERM end the session
 between ticks with the arm holding its last command. The figures (ticks, deadline misses,
 tick time p50/p99/max, input age, command age) are reported every second and at the end.
 """
@@ -28,6 +29,7 @@ from afford.live.loop_stats import Figures, LoopStats
 from afford.live.operator_source import OperatorInput
 from afford.live.robot_link import Robot
 from afford.live.session_log import SessionLog
+from afford.live.tick_audit import TickAudit
 from afford.runtime.supervisor import Supervisor
 
 GAP = np.full(3, math.nan)  # the supervisor holds on a non-finite hand (a tracking gap)
@@ -66,8 +68,9 @@ class LiveResult:
                 + f": {self.duration:.2f} s, ended: {self.ended}")
         out = [head, f.line(),
                (f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}; periods skipped: {f.skipped}; "
-                f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work per tick p50 {f.own_p50_us:.0f} µs "
-                f"p99 {f.own_p99_us:.0f} µs (the supervisor's step p50 {f.step_p50_us:.0f} µs)"),
+                f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work before the command p50 "
+                f"{f.own_p50_us:.0f} µs p99 {f.own_p99_us:.0f} µs, in all p50 {f.work_p50_us:.0f} µs "
+                f"(the supervisor's step p50 {f.step_p50_us:.0f} µs)"),
                (f"commands sent: {f.sent}; held ticks: {self.holds} ({f.stale_ticks} with stale input); "
                 f"refused events: {self.refused}; limit violations: {self.limit_violations}; "
                 f"input refused: {self.bad_input}"),
@@ -127,10 +130,9 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
             report(m)
 
     writer = SessionLog(log) if log is not None else None
-    lower, upper, vmax = sup.ik.lower - 1e-9, sup.ik.upper + 1e-9, sup.ik.vmax
-    violations, stale_since, bad_seen = 0, None, source.bad
+    audit = TickAudit(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, dt, writer)
+    stale_since, bad_seen = None, source.bad
     gripper, ended = 0.0, ""
-    q_prev = sup.q.copy()
     t_status = time.monotonic() + status_every
     # Everything built so far (the IK, the machine, imported libraries: ~10^6 objects) moves to
     # the collector's permanent generation, so that a full collection inside a tick only walks
@@ -184,16 +186,9 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 miss = sent_at > sched + dt
                 stats.add(tick_ns, step_ns, int((wake - sched) * 1e9), age if s is not None else math.nan,
                           sent_at - sched, miss, stale, not dry_run)
-                dq = np.abs(r.q - q_prev)
-                qd_frac = float((dq / (vmax * dt)).max())
-                if np.any(r.q < lower) or np.any(r.q > upper) or qd_frac > 1.0 + 1e-6:
-                    violations += 1
-                q_prev = r.q
-                if writer is not None:
-                    writer.write(t, r, gripper, float(np.linalg.norm(r.ee - r.constrained)),
-                                 float(dq.max()) / dt, qd_frac,
-                                 (time.time(), wake - sched, tick_ns / 1e9, age if s is not None else math.nan,
-                                  sent_at - sched, stale, not dry_run, miss))
+                audit.add(t, r, gripper, (time.time(), wake - sched, tick_ns / 1e9,
+                                          age if s is not None else math.nan, sent_at - sched, stale,
+                                          not dry_run, miss))
                 if on_tick is not None:
                     on_tick(r)
                 if source.bad != bad_seen:
@@ -211,15 +206,19 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                     f = stats.figures(clock.skipped, last=round(status_every / dt))
                     status(f"{t:7.1f} s  {sup.state}: ticks {len(stats.tick_ns)}, deadline misses "
                            f"{stats.misses + clock.skipped}; last {status_every:g} s: {f.times()}")
+                stats.busy_ns.append(time.perf_counter_ns() - wake_ns)
     finally:
         gc.unfreeze()
-        if writer is not None:
-            writer.close()
-        robot.close()
+        try:
+            audit.flush()
+        finally:
+            if writer is not None:
+                writer.close()
+            robot.close()
     figures = stats.figures(clock.skipped)
     return LiveResult(
         scene=sup.spec.scene, arm=sup.arm, input=source.description, robot=robot.description,
         dry_run=dry_run, ended=ended, figures=figures, duration=len(stats.tick_ns) * dt,
         entered=tuple(sup.entered), holds=sup.holds, refused=sup.refused,
-        limit_violations=violations, bad_input=source.bad, notices=notices,
+        limit_violations=audit.violations, bad_input=source.bad, notices=notices,
         log=None if log is None else str(log))

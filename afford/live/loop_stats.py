@@ -22,9 +22,11 @@ class Figures:
     tick_p50_us: float
     tick_p99_us: float
     tick_max_us: float
-    own_p50_us: float  # the loop's own work per tick (input, robot, counting): tick - step
+    own_p50_us: float  # the loop's own work before the command leaves (input, robot): tick - step
     own_p99_us: float
     step_p50_us: float
+    work_p50_us: float  # all the loop's own work in a period (also counting, audit, log): busy - step
+    work_p99_us: float
     late_p99_us: float
     input_age_ms: float
     input_age_max_ms: float
@@ -54,6 +56,7 @@ class LoopStats:
         self.late_ns = array("q")  # scheduled start -> wake
         self.input_age = array("d")  # [s] the newest sample's age at the tick (nan: none yet)
         self.cmd_age = array("d")  # [s] scheduled start -> command sent
+        self.busy_ns = array("q")  # wake -> the tick's work done (the loop goes back to sleep)
         self.misses = self.stale = self.sent = 0
 
     def add(self, tick_ns: int, step_ns: int, late_ns: int, input_age: float, cmd_age: float, miss: bool,
@@ -73,6 +76,9 @@ class LoopStats:
         tick = np.frombuffer(self.tick_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
         step = np.frombuffer(self.step_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
         own = tick - step
+        nb = min(len(self.busy_ns), n)
+        busy = np.frombuffer(self.busy_ns, dtype=np.int64)[lo:nb] / 1e3 if nb > lo else tick
+        work = busy - step[:busy.size]
         late = np.frombuffer(self.late_ns, dtype=np.int64)[lo:] / 1e3 if n else np.zeros(1)
         age = np.frombuffer(self.input_age, dtype=float)[lo:] * 1e3 if n else np.zeros(1)
         age = age[np.isfinite(age)]
@@ -84,6 +90,7 @@ class LoopStats:
             tick_p50_us=float(np.percentile(tick, 50)), tick_p99_us=float(np.percentile(tick, 99)),
             tick_max_us=float(tick.max()), own_p50_us=float(np.percentile(own, 50)),
             own_p99_us=float(np.percentile(own, 99)), step_p50_us=float(np.percentile(step, 50)),
+            work_p50_us=float(np.percentile(work, 50)), work_p99_us=float(np.percentile(work, 99)),
             late_p99_us=float(np.percentile(late, 99)),
             input_age_ms=float(np.median(age)), input_age_max_ms=float(age.max()),
             command_age_ms=float(np.median(cmd)), command_age_max_ms=float(cmd.max()),

@@ -7,8 +7,7 @@ the monotonic time it arrived; the loop decides from that age whether the input 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -18,9 +17,12 @@ from afford.runtime.tracking import BaseMapping
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 
 
-@dataclass(frozen=True, eq=False)
-class Sample:
-    """The newest operator sample: hand (3,) [m, base], gripper 0..1, arrival [s, monotonic]."""
+class Sample(NamedTuple):
+    """The newest operator sample: hand (3,) [m, base], gripper 0..1, arrival [s, monotonic].
+
+    A named tuple, not a dataclass: one is made every tick, and a frozen dataclass's
+    construction costs the 100 Hz loop several times as much.
+    """
 
     x: np.ndarray
     gripper: float

@@ -8,9 +8,8 @@ from an operator file by its header.
 
 from __future__ import annotations
 
+import bisect
 from pathlib import Path
-
-import numpy as np
 
 from afford.errors import DataError
 from afford.live.operator_source import Sample
@@ -42,6 +41,12 @@ class ReplayInput:
         self.last_problem = (f"{p}:{self.recording.bad[-1][0]}: {self.recording.bad[-1][1]}"
                              if self.recording.bad else "")
         self._rel = self.recording.t - self.recording.t[0]
+        # Plain lists for the per-tick lookup: bisect on a list is a few lines of C, where
+        # numpy's searchsorted and scalar indexing run much more code every tick.
+        self._rel_list = self._rel.tolist()
+        self._x_rows = list(self.recording.x)
+        self._g_list = [float(g) for g in self.recording.gripper]
+        self._t_list = self.recording.t.tolist()
         self._start: float | None = None
         self._i = -1
         self._done = False
@@ -53,12 +58,11 @@ class ReplayInput:
     def poll(self, now: float) -> Sample | None:
         if self._start is None:
             self._start = now
-        i = int(np.searchsorted(self._rel, now - self._start, side="right")) - 1
+        i = bisect.bisect_right(self._rel_list, now - self._start) - 1
         if i < 0:
             return None
-        self._done = i == len(self._rel) - 1
-        rec = self.recording
-        return Sample(rec.x[i], float(rec.gripper[i]), self._start + float(self._rel[i]), float(rec.t[i]))
+        self._done = i == len(self._rel_list) - 1
+        return Sample(self._x_rows[i], self._g_list[i], self._start + self._rel_list[i], self._t_list[i])
 
     @property
     def finished(self) -> bool:

@@ -7,8 +7,7 @@ per tick (`send`) and, on `close`, leaves the arm holding where it was last comm
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -17,8 +16,7 @@ from afford.errors import InputError
 ROBOTS_HELP = "sim or rosbridge://HOST:PORT"
 
 
-@dataclass(frozen=True, eq=False)
-class RobotState:
+class RobotState(NamedTuple):
     """The arm's measured joint positions (7,) [rad] and when they arrived [s, monotonic]."""
 
     q: np.ndarray

@@ -1,0 +1,63 @@
+"""The live loop's bookkeeping after each command: limit audit and session log, in batches.
+
+Checking each command against the joint position and speed limits, and formatting its log
+row, costs the 100 Hz loop more than its own input and robot work when done one tick at a
+time (a dozen small numpy calls, forty numbers formatted, all with cold caches after the
+sleep). A tick only keeps its result; every `every` ticks (one second) and at the end, the
+kept ticks are checked together, vectorised, and handed to the log, so a crash loses at
+most the last second, as before. The commands themselves were already checked by the
+supervisor's own limit check before they were sent: this is the independent count the
+session reports.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from afford.live.session_log import FLUSH_EVERY, SessionLog
+
+LoopValues = tuple[float, float, float, float, float, bool, bool, bool]
+
+
+class TickAudit:
+    """Counts limit violations of the commands and writes the log rows, a batch at a time."""
+
+    def __init__(self, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
+                 dt: float, writer: SessionLog | None = None, every: int = FLUSH_EVERY):
+        self._q_prev = np.array(q0, dtype=float)
+        self._lower, self._upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        self._step_max = np.asarray(vmax, dtype=float) * dt
+        self.dt = float(dt)
+        self.writer = writer
+        self.every = int(every)
+        self.violations = 0
+        self._kept: list[tuple[float, Any, float, LoopValues]] = []
+
+    def add(self, t: float, r: Any, gripper: float, loop: LoopValues) -> None:
+        """Keep one tick: r its StepResult, loop the session log's loop columns."""
+        self._kept.append((t, r, gripper, loop))
+        if len(self._kept) >= self.every:
+            self.flush()
+
+    def flush(self) -> None:
+        """Check and log the ticks kept since the last flush."""
+        if not self._kept:
+            return
+        q = np.array([k[1].q for k in self._kept], dtype=float)
+        prev = np.vstack((self._q_prev, q[:-1]))
+        dq = np.abs(q - prev)
+        qd_frac = (dq / self._step_max).max(axis=1)
+        outside = ((q < self._lower - 1e-9) | (q > self._upper + 1e-9)).any(axis=1)
+        self.violations += int(np.count_nonzero(outside | (qd_frac > 1.0 + 1e-6)))
+        if self.writer is not None:
+            ee = np.array([k[1].ee for k in self._kept], dtype=float)
+            cref = np.array([k[1].constrained for k in self._kept], dtype=float)
+            err = np.linalg.norm(ee - cref, axis=1)
+            qd_max = dq.max(axis=1) / self.dt
+            for i, (t, r, gripper, loop) in enumerate(self._kept):
+                self.writer.write(t, r, gripper, float(err[i]), float(qd_max[i]), float(qd_frac[i]), loop)
+            self.writer.flush()
+        self._q_prev = q[-1].copy()
+        self._kept.clear()
