@@ -70,9 +70,17 @@ def cli() -> None:
     """afford: from a scene file to the supervisor of an assisted teleoperation system.
 
     \b
-    Quick start:
+    Quick start, in a source checkout (scenes/ holds the paper's kitchen):
       afford compile scenes/kitchen.yaml        # writes generated/kitchen/
       afford viz fsm export scenes/kitchen.yaml --format png -o fsm.png
+      afford simulate scenes/kitchen.yaml \\
+          --operator scenes/recordings/kitchen_operator.csv -o log.csv
+      afford plot log.csv -o log.png            # states, distance, intention
+      afford view scenes/kitchen.yaml --log log.csv    # 3D replay in the browser
+      afford run scenes/kitchen.yaml --input viewer --robot sim --view
+
+    Each command's --help explains it, with examples. Exit codes: 0 done,
+    2 bad input (the message says FILE:LINE:COL), 1 an internal fault.
     """
 
 
