@@ -75,7 +75,7 @@ def cli() -> None:
       afford viz fsm export scenes/kitchen.yaml --format png -o fsm.png
       afford simulate scenes/kitchen.yaml \\
           --operator scenes/recordings/kitchen_operator.csv -o log.csv
-      afford plot log.csv -o log.png            # states, distance, intention
+      afford plot log.csv --scene scenes/kitchen.yaml -o log.png
       afford view scenes/kitchen.yaml --log log.csv    # 3D replay in the browser
       afford run scenes/kitchen.yaml --input viewer --robot sim --view
 

@@ -53,4 +53,5 @@ def plot_command(log: Path, scene: Path | None, out: Path) -> None:
         out.write_bytes(data)
     except OSError as e:
         raise DataError(f"cannot write the picture ({e.strerror})", file=str(out)) from None
-    click.echo(f"wrote {out}")
+    click.echo(f"wrote {out}" + ("" if world is not None else
+               " (without the distance to the active fixture: give --scene, the scene of the log)"))
