@@ -2,7 +2,7 @@
 
 1. compile scenes/kitchen.yaml into generated/kitchen/;
 2. draw its affordance graph and supervisor (the paper's Figs. 5 and 6);
-3. replay the bundled operator recording through supervisor, fixtures and IK;
+3. replay the bundled operator recording through supervisor, fixtures and IK, and plot it;
 4. run the paper's experiment in its quick form, when that command is installed.
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -47,12 +48,37 @@ def compile_and_draw() -> None:
         print(f"  wrote {OUT / name}")
 
 
+def _afford() -> str:
+    """How to call afford from here: `afford` if the shell finds this one, else its path."""
+    here = Path(sys.executable).parent / "afford"
+    found = shutil.which("afford")
+    if found and Path(found).resolve() == here.resolve():
+        return "afford"
+    if not here.exists():
+        return "afford"
+    try:
+        return str(here.relative_to(Path.cwd()))
+    except ValueError:
+        return str(here)
+
+
 def replay() -> None:
     _step("replay the bundled operator recording (afford simulate)")
     from afford.sim.demo_replay import run_demo
 
-    result = run_demo(OUT / "kitchen_log.csv")
+    log = OUT / "kitchen_log.csv"
+    result = run_demo(log)
     print(result.summary())
+    from afford.runtime.load import load_spec
+    from afford.viewer.log_track import read_log
+    from afford.viewer.world import World
+    from afford.viz.log_plot import plot_log
+
+    picture = OUT / "kitchen_log.png"
+    picture.write_bytes(plot_log(read_log(log), World(load_spec(SCENE)), "png"))
+    print(f"  wrote {picture} (states, distance to the fixture, intention, x/y/z over time)")
+    print(f"  in 3D, in the browser: {_afford()} view {SCENE} --log {log}")
+    print(f"  live, with no hardware: {_afford()} run {SCENE} --input viewer --robot sim --view")
 
 
 def experiment() -> None:
