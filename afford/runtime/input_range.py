@@ -6,7 +6,8 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from numbers import Real
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -37,3 +38,15 @@ def hand_problem(x: tuple[float, float, float] | list[float]) -> str | None:
 def sample_problem(x: Sequence[float] | np.ndarray, g: float) -> str | None:
     """The first problem of a finite sample (hand (3,), gripper), or None."""
     return gripper_problem(g) or hand_problem((float(x[0]), float(x[1]), float(x[2])))
+
+
+def bad_sample_reason(x: np.ndarray | None, gripper: Any) -> str:
+    """The readers' words for a readable sample out of range (a gripper of 2.0), else "bad sample"."""
+    if x is not None and isinstance(gripper, Real) and not isinstance(gripper, bool):
+        try:
+            problem = sample_problem(x, float(gripper))
+        except (TypeError, ValueError, OverflowError):
+            problem = None
+        if problem is not None:
+            return problem
+    return "bad sample"

@@ -10,9 +10,7 @@ which is checked (finite, within position and speed limits) before it leaves. A 
 
 from __future__ import annotations
 
-import math
 from collections import deque
-from numbers import Real
 from os import PathLike
 from time import perf_counter_ns
 from types import MappingProxyType
@@ -21,22 +19,25 @@ from typing import TYPE_CHECKING, Any, Mapping
 import numpy as np
 from transitions import Machine, MachineError
 
-from afford.constraints import Constraint, Funnel, from_spec
+from afford.constraints import Constraint
 from afford.errors import InputError
+from afford.runtime.command_limits import LIMIT_TOL, SPEED_RTOL, CommandLimits
+from afford.runtime.diagnosed_events import UnofferedWish, grasp_nothing
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
-from afford.runtime.input_range import sample_problem
+from afford.runtime.input_range import bad_sample_reason, sample_problem
 from afford.runtime.load import load_spec
+from afford.runtime.placed_fixtures import PlacedFixtures, approach_axis
 from afford.runtime.result import StepResult
 from afford.runtime.sample_check import (
     checked_gripper,
     checked_hand,
     checked_intent,
     checked_period,
-    checked_poses,
     checked_q0,
     checked_time,
 )
+from afford.runtime.target_offer import TargetOffer
 from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
 from afford.spec.supervisor_spec import SupervisorSpec, parse_spec
@@ -45,10 +46,10 @@ if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is
     from afford.ik.backend import IKBackend
     from afford.runtime.why_not import Wait
 
+__all__ = ["EXPLANATIONS_KEPT", "LIMIT_TOL", "SPEED_RTOL", "STAGES", "Supervisor"]
+
 STAGES = ("intent", "fsm", "constraint", "ik")
 EXPLANATIONS_KEPT = 1000
-LIMIT_TOL = 1e-9  # [rad] a command may pass a position limit, or the speed limit, by this much
-SPEED_RTOL = 1e-6  # [1] relative slack on the speed limit vmax·dt (float rounding of dt)
 
 
 class _Model:
@@ -98,28 +99,16 @@ class Supervisor:
         self.use_rows: bool = use_rows
         self.profile: bool = profile
         self.timing: dict[str, int] = dict.fromkeys(STAGES, 0)
-        self._nominal: dict[str, np.ndarray] = {}
-        for o in self.spec.objects:
-            pose = np.eye(4)
-            pose[:3, :3] = np.asarray(o.get("rotation", np.eye(3)), dtype=float)
-            pose[:3, 3] = np.asarray(o["position"], dtype=float)
-            self._nominal[str(o["id"])] = pose
-        self._base: dict[str, Constraint] = {
-            name: from_spec(s.constraint, law=law)
-            for name, s in self.spec.by_name.items() if s.constraint is not None
-        }
-        self._allowed: dict[str, frozenset[str]] = {n: frozenset(v) for n, v in self.spec.intents.items()}
+        self._fixtures_placed: PlacedFixtures = PlacedFixtures(self.spec, law)
+        self._wish: UnofferedWish = UnofferedWish()
         self.world: ObjectStates = ObjectStates(self.spec)
-        self._allowed_now: tuple[str, int, str | None, frozenset[str]] | None = None
+        self._offer: TargetOffer = TargetOffer(self.spec.intents, self.world, self._effective)
         self.intent_source: IntentSource = intent if intent is not None else GeometricIntent(self.candidates)
         self.detector: EventDetector = EventDetector(tolerances)
         self.model: _Model = _Model()
         self.machine: Machine = build_machine(raw, self.model)
         self._q0: np.ndarray = checked_q0(ik.q_neutral if q0 is None else q0, len(ik.lower))
-        eps = LIMIT_TOL
-        self._limits: tuple[np.ndarray, np.ndarray, np.ndarray] = (
-            np.asarray(ik.lower, dtype=float) - eps, np.asarray(ik.upper, dtype=float) + eps,
-            np.asarray(ik.vmax, dtype=float) * self.dt * (1 + SPEED_RTOL) + eps)
+        self._limits: CommandLimits = CommandLimits(ik.lower, ik.upper, ik.vmax, self.dt)
         self.reset()
 
     @classmethod
@@ -133,22 +122,19 @@ class Supervisor:
         """Back to the initial state, nominal poses, q0; counters cleared."""
         self.machine.set_state(self.spec.initial, self.model)
         self.world.reset()
-        self._allowed_now = None
-        self._spent: str | None = None  # the node just let go of or pressed, until the hand leaves it
+        self._offer.reset()
         # the latest refused or diagnosed events, with their reasons (bounded: a live loop runs for hours)
         self.explanations: deque[Event] = deque(maxlen=EXPLANATIONS_KEPT)
-        self._poses = {k: v.copy() for k, v in self._nominal.items()}
-        self._positions = {k: v[:3, 3].copy() for k, v in self._poses.items()}
+        self._fixtures_placed.reset()
+        self._positions = self._fixtures_placed.positions
         self.objects = MappingProxyType(self._positions)
-        self._placed: dict[str, Constraint] = dict(self._base)
         self.held_offset = np.zeros(3)
-        self._cands: dict[str, Constraint] | None = None
         self.q = self._q0.copy()
         self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
         self._ref, self._cref = self.ee.copy(), self.ee.copy()
         self._was_closed = False
         self._intent: str | None = None
-        self._wished: str | None = None  # the last unoffered target reported (once per episode)
+        self._wish.reset()
         self.refused = 0
         self.holds = 0
         self.entered: list[tuple[float, str]] = [(0.0, self.spec.initial)]
@@ -166,24 +152,16 @@ class Supervisor:
 
     def allowed(self) -> frozenset[str]:
         """Target nodes an intention may name now: the state's, whose objects are in their state."""
-        key = self._allowed_now
-        if key is None or key[0] != self.state or key[1] != self.world.version or key[2] != self._spent:
-            now = self.world.only_current(self._allowed[self.state]) - {self._spent}
-            key = (self.state, self.world.version, self._spent, now)
-            self._allowed_now = key
-        return key[3]
+        return self._offer.allowed(self.state)
 
     @property
     def spent(self) -> tuple[str, Constraint] | None:
         """The node just let go of or pressed and its fixture: not offered until the hand leaves it."""
-        dest = self.spec.intents[self.state].get(self._spent) if self._spent else None
-        c = self._effective(dest) if dest is not None else None
-        return None if c is None or self._spent is None else (self._spent, c)
+        return self._offer.spent_fixture(self.state)
 
-    def _forget_spent(self, x: np.ndarray) -> None:
-        spent = self.spent
-        if spent is None or spent[1].left(x):
-            self._spent = None
+    def candidates(self) -> Mapping[str, Constraint]:
+        """Target node -> the fixture that intending it would switch on, from this state."""
+        return self._offer.candidates(self.state)
 
     def observe_states(self, states: Mapping[str, Any], t: float = 0.0) -> tuple[Event, ...]:
         """Observed object states (object -> state), e.g. from object recognition.
@@ -194,7 +172,7 @@ class Supervisor:
         """
         if not self.world.observe(states, t):
             return ()
-        self._cands = None
+        self._offer.changed()
         info = self.spec.by_name[self.state]
         why = self.world.why_not(info.target) if info.target is not None else None
         if why is None or info.kind not in ("action", "interaction"):
@@ -215,7 +193,7 @@ class Supervisor:
         return self._current
 
     def _effective(self, name: str) -> Constraint | None:
-        c = self._placed.get(name)
+        c = self._fixtures_placed.get(name)
         if c is not None and self.spec.by_name[name].kind == "interaction":
             # The controlled point is the held object's frame origin: the fixture acts on
             # (gripper - held_offset), i.e. it is translated by held_offset for the gripper.
@@ -224,21 +202,9 @@ class Supervisor:
 
     def _enter(self, ref: np.ndarray) -> None:
         self._current = self._effective(self.state)
-        self._axis = _approach_axis(self._current)
+        self._axis = approach_axis(self._current)
         self.detector.enter(self._current, ref)
-        self._cands = None
-
-    def candidates(self) -> Mapping[str, Constraint]:
-        """Target node -> the fixture that intending it would switch on, from this state."""
-        if self._cands is None:
-            self._cands = {}
-            for target, dest in self.spec.intents[self.state].items():
-                if not self.world.current(target):
-                    continue
-                c = self._effective(dest)
-                if c is not None:
-                    self._cands[target] = c
-        return self._cands
+        self._offer.changed()
 
     def update_poses(self, poses: Mapping[str, Any]) -> None:
         """Observed object poses (node id -> position (3,) or 4x4) replace the current ones.
@@ -246,22 +212,10 @@ class Supervisor:
         All or nothing: every pose is checked and every fixture on it re-placed before any
         is applied. Raises InputError (nothing changed) on an unknown node or a bad pose.
         """
-        checked = checked_poses(poses, self._poses)
-        placed: dict[str, Constraint] = {}
-        for node, a in checked.items():
-            for name, c in self._base.items():
-                if c.node == node:
-                    try:
-                        placed[name] = c.placed(a)
-                    except (ValueError, ArithmeticError) as e:
-                        raise InputError(f"pose of {node!r}: {e}") from None
-        for node, a in checked.items():
-            self._poses[node] = a
-            self._positions[node] = a[:3, 3].copy()
-        self._placed.update(placed)
+        self._fixtures_placed.update(poses)
         self._current = self._effective(self.state)
-        self._axis = _approach_axis(self._current)
-        self._cands = None
+        self._axis = approach_axis(self._current)
+        self._offer.changed()
 
     # -- the tick ------------------------------------------------------------------------
 
@@ -292,14 +246,13 @@ class Supervisor:
         # observed states are a separate sensor, like poses: they apply in a hand-tracking gap
         seen = self.observe_states(states, now) if states and now is not None else ()
         if now is None or x is None or g is None or not checked_intent(intent):
-            return self._hold(Event("gap", reason=self._bad_sample_reason(x, gripper)))
+            return self._hold(Event("gap", reason=bad_sample_reason(x, gripper)))
         t = now
         problem = sample_problem(x, g)
         if problem is not None:  # the same test and words as the recording readers
             return self._hold(Event("gap", reason=problem))
         closed = g >= CLOSED
-        if self._spent is not None:
-            self._forget_spent(x)
+        self._offer.forget_spent(self.state, x)
         allowed = self.allowed()
         predicted = self.intent_source.update(t, x, self.objects, allowed)
         want = intent if intent is not None else predicted
@@ -328,18 +281,6 @@ class Supervisor:
         self._ref, self._cref, self._intent = x, cref, want
         return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, seen + events)
 
-    @staticmethod
-    def _bad_sample_reason(x: np.ndarray | None, gripper: Any) -> str:
-        """The readers' words for a readable sample out of range (a gripper of 2.0), else "bad sample"."""
-        if x is not None and isinstance(gripper, Real) and not isinstance(gripper, bool):
-            try:
-                problem = sample_problem(x, float(gripper))
-            except (TypeError, ValueError, OverflowError):
-                problem = None
-            if problem is not None:
-                return problem
-        return "bad sample"
-
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
         info = self.spec.by_name[self.state]
@@ -355,7 +296,7 @@ class Supervisor:
                 ev = Event("intend", want)
             elif want != info.target:
                 self.refused += 1
-                why = self.world.why_not(want) if want in self._allowed[self.state] else None
+                why = self.world.why_not(want) if want in self._offer.targets[self.state] else None
                 refused = Event("intend", want, why or "not allowed in " + self.state, applied=False)
                 self.explanations.append(refused)
                 return (refused,)
@@ -364,44 +305,28 @@ class Supervisor:
         return (self.fire(ev, t, x),)
 
     def _unoffered_wish(self, allowed: frozenset[str]) -> tuple[Event, ...]:
-        """A classifier confident about a target this state does not offer: say so, once.
+        """A classifier sure of a target this state does not offer (afford.runtime.diagnosed_events)."""
+        state = self.state
+        offered = self._offer.targets[state]
 
-        Sources with probabilities (`probs`, `trigger.p.on`: ClassifierIntent) only; the
-        trigger never returns such a target (the FSM filter), so without this event the
-        operator sees nothing happen and cannot tell why.
-        """
-        probs = getattr(self.intent_source, "probs", None)
-        trig = getattr(self.intent_source, "trigger", None)
-        if not probs or trig is None:
+        def why_not(node: str) -> str | None:
+            return self.world.why_not(node) if node in offered else None
+
+        ev = self._wish.check(self.intent_source, allowed, state, self.spec.by_name[state].target, why_not)
+        if ev is None:
             return ()
-        on = trig.p.on
-        sure = [n for n, p in probs.items() if p >= on]
-        if not sure or any(n in allowed for n in sure):
-            self._wished = None
-            return ()
-        node = max(sure, key=lambda n: (probs[n], n))
-        if node == self._wished or node == self.spec.by_name[self.state].target:
-            return ()
-        self._wished = node
-        why = self.world.why_not(node) if node in self._allowed[self.state] else None
-        ev = Event("intend", node, f"p({node}) = {probs[node]:.2f} >= {on:.2f}, but "
-                   + (why or f"{node} is not a target from {self.state}"), applied=False)
         self.explanations.append(ev)
         return (ev,)
 
     def _grasp_nothing(self) -> tuple[Event, ...]:
         """The gripper closed in FREE_MOTION: nothing is intended, so nothing can be grasped."""
-        best, best_d = None, math.inf
+        points: dict[str, Constraint] = {}
         for target in self.allowed():
             dest = self.spec.intents[self.state][target]
             c = self._effective(dest)
             if c is not None and not self.spec.by_name[dest].contact:
-                d = float(np.linalg.norm(self.ee - c.goal))
-                if d < best_d:
-                    best, best_d = target, d
-        near = f"; the nearest grasp point, of {best}, is {best_d * 100:.1f} cm away" if best else ""
-        ev = Event("grasp", best, f"closed in {self.state}: no object is intended, so no capture zone "
-                                  f"is active{near}", applied=False)
+                points[target] = c
+        ev = grasp_nothing(self.state, self.ee, points)
         self.explanations.append(ev)
         return (ev,)
 
@@ -420,11 +345,11 @@ class Supervisor:
         left = self.spec.by_name[before]
         if ev.trigger == "release" or (ev.trigger == "done" and left.contact):
             # not offered again until the hand has left it: no press loop, no re-grasp on letting go
-            self._spent = left.object if ev.trigger == "release" else left.target
+            self._offer.spent = left.object if ev.trigger == "release" else left.target
         if ev.trigger == "done" and ev.reason == "complete" and left.effect is not None:
             obj, state = left.effect
             if self.world.set(obj, state, t, f"{left.label} done"):
-                self._cands = None
+                self._offer.changed()
         info = self.spec.by_name[self.state]
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]
@@ -435,30 +360,11 @@ class Supervisor:
         return ev
 
     def _safe(self, q: Any) -> bool:
-        """Finite, within position limits, within speed limits: one vector test per tick.
-
-        A joint already beyond a limit (a q0 outside them) may stay where it is or move back
-        towards the range (afford.ik's box drives it back at full speed), never further out.
-        Comparisons with NaN are false and the limits are finite, so one `all` also
-        rejects non-finite commands.
-        """
-        try:
-            q = np.asarray(q, dtype=float)
-        except (TypeError, ValueError, OverflowError):
-            return False
-        if q.shape != self.q.shape:
-            return False
-        lo, hi, step = self._limits
-        d = q - self.q
-        return bool(((q >= np.minimum(lo, self.q)) & (q <= np.maximum(hi, self.q))
-                     & (d <= step) & (d >= -step)).all())
+        """Finite, within position and speed limits (afford.runtime.command_limits)."""
+        return self._limits.accepts(q, self.q)
 
     def _hold(self, ev: Event) -> StepResult:
         self.holds += 1
         return StepResult(self.state, self._ref.copy(), self._cref.copy(), self.q.copy(),
                           self.ee.copy(), None, (ev,), hold=True)
 
-
-def _approach_axis(c: Constraint | None) -> np.ndarray | None:
-    """Fingers along -axis in funnel states (PAPER.md §6), yaw left free; None (nominal) elsewhere."""
-    return np.asarray(c.axis, dtype=float) if isinstance(c, Funnel) else None
