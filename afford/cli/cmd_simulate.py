@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from afford.cli.common import max_edges_option
+
 BAD_ROWS_PRINTED = 20
 
 
@@ -41,10 +43,11 @@ BAD_ROWS_PRINTED = 20
               help="Longest recording replayed [s]; a longer one is refused (each second is 100 "
                    "ticks and ~20 kB of log).")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
+@max_edges_option
 def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
                      intent: str, states: Path | None, events: Path | None, out: Path,
-                     max_duration: float, quiet: bool) -> None:
+                     max_duration: float, quiet: bool, max_edges: int) -> None:
     """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
@@ -80,7 +83,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         raise click.UsageError("--offset applies to --skeleton only")
     refuse_input_as_output(out, [("scene", scene), ("recording", operator or skeleton),
                                  ("model", None if intent in ("geometric", "classifier") else intent)])
-    spec = load_spec(scene)
+    spec = load_spec(scene, max_edges)
     parse_spec(spec, str(scene))  # every field checked, errors named by the file
     arm = arm or str(spec.get("arm", "left"))
     if operator is not None:

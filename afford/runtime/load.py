@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
 from afford.errors import DataError
+from afford.scene.limits import MAX_EDGES
 from afford.untrusted import parse_json, read_bounded, read_json
 
 MAX_SPEC_BYTES = 64 << 20  # supervisor.json of the largest scene the compiler accepts is far smaller
@@ -16,7 +17,7 @@ if TYPE_CHECKING:
     from afford.spec.supervisor_spec import SupervisorSpec
 
 
-def load_spec(source: Any) -> dict[str, Any]:
+def load_spec(source: Any, max_edges: int = MAX_EDGES) -> dict[str, Any]:
     """The supervisor spec dict (docs/artefacts.md) of `source`.
 
     Args:
@@ -24,6 +25,8 @@ def load_spec(source: Any) -> dict[str, Any]:
             `afford.scene.model.Scene`; or a path to a `supervisor.json`, a generated
             `supervisor.py` (its `SPEC`, read without running the module), or a scene file
             (`.yaml`, `.yml`, `.afford`).
+        max_edges: a scene (file or Scene) that expands into more affordance edges is a
+            SceneError (afford.scene.limits.MAX_EDGES; compiled artefacts are not re-counted).
 
     Raises:
         DataError: an unreadable or malformed file; SceneError: an invalid scene.
@@ -36,7 +39,7 @@ def load_spec(source: Any) -> dict[str, Any]:
     from afford.scene.model import Scene
 
     if isinstance(source, Scene):
-        return _compile(source)
+        return _compile(source, max_edges)
     path = Path(source)
     if not path.is_file():
         raise DataError("no such file", file=str(path))
@@ -49,13 +52,13 @@ def load_spec(source: Any) -> dict[str, Any]:
         return _generated_spec(path)
     import afford
 
-    return _compile(afford.load_scene(str(path)))
+    return _compile(afford.load_scene(str(path), max_edges), max_edges)
 
 
-def _compile(scene: Scene) -> dict[str, Any]:
+def _compile(scene: Scene, max_edges: int) -> dict[str, Any]:
     import afford
 
-    graph = afford.build_graph(scene)
+    graph = afford.build_graph(scene, max_edges)
     spec: SupervisorSpec = afford.compile_supervisor(graph, scene)  # afford's names are lazy (Any)
     return spec.to_dict()
 

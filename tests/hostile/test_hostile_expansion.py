@@ -31,12 +31,27 @@ def _run(args: list[str], capsys) -> tuple[int, str]:
     return code, capsys.readouterr().err
 
 
+def _recording(tmp_path: Path) -> Path:
+    """A few samples of the hand standing still, for `afford simulate`."""
+    rec = tmp_path / "still.csv"
+    rec.write_text("t,x,y,z,gripper\n" + "".join(f"{k / 100:.2f},0.6,0.3,0.2,0\n" for k in range(5)))
+    return rec
+
+
+def _command_line(command: list[str], scene: Path, tmp_path: Path) -> list[str]:
+    if command[0] == "compile":
+        return [*command, str(scene), "-o", str(tmp_path / "out")]
+    if command[0] == "simulate":
+        return [*command, str(scene), "--operator", str(_recording(tmp_path)), "-o", str(tmp_path / "out")]
+    return [*command, str(scene)]
+
+
 @pytest.mark.parametrize("command", [["compile"], ["check"], ["viz", "graph", "export", "-f", "dot", "-o", "-"],
-                                     ["viz", "fsm", "export", "-f", "json", "-o", "-"]])
+                                     ["viz", "fsm", "export", "-f", "json", "-o", "-"], ["simulate", "-q"]])
 def test_a_scene_past_the_edge_bound_is_refused_at_the_action_that_passes_it(tmp_path: Path, capsys, command) -> None:
     scene = tmp_path / "dense.yaml"
     scene.write_text(dense(120))  # 6 KB, 14 400 edges
-    code, err = _run([*command, str(scene)] if command[0] != "compile" else [*command, str(scene), "-o", str(tmp_path / "out")], capsys)
+    code, err = _run(_command_line(command, scene, tmp_path), capsys)
     assert code == 2 and "Traceback" not in err
     assert f"{scene}:" in err and f"more than {MAX_EDGES} affordance edges" in err
     assert "--max-edges N" in err and "afford.scene.limits.MAX_EDGES" in err
@@ -57,6 +72,28 @@ def test_max_edges_raises_or_lowers_the_bound_exactly(tmp_path: Path, capsys, bo
     scene.write_text(dense(12))  # 12 robot edges + 12 x 11 object edges = 144
     got, err = _run(["compile", str(scene), "-o", str(tmp_path / "out"), "--max-edges", str(bound)], capsys)
     assert got == code, err
+
+
+@pytest.mark.parametrize(("bound", "code"), [(143, 2), (144, 0)])
+def test_simulate_takes_max_edges_with_the_same_meaning(tmp_path: Path, capsys, bound: int, code: int) -> None:
+    scene = tmp_path / "dense.yaml"
+    scene.write_text(dense(12))  # 144 edges, as above
+    args = _command_line(["simulate", "-q"], scene, tmp_path) + ["--max-edges", str(bound)]
+    got, err = _run(args, capsys)
+    assert got == code and "Traceback" not in err, err
+    assert (f"more than {bound} affordance edges" in err) == (code == 2)
+    assert (tmp_path / "out").is_file() == (code == 0)
+
+
+def test_simulate_help_names_max_edges_like_compile() -> None:
+    from click.testing import CliRunner
+
+    words = []
+    for command in ("compile", "simulate"):
+        out = CliRunner().invoke(cli, [command, "--help"]).output
+        words.append(" ".join(out.split("--max-edges N", 1)[1].split("[default")[0].split()))
+    assert words[0].startswith("Refuse a scene that expands into more affordance edges than N")
+    assert words[0] == words[1]
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
