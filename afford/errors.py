@@ -14,7 +14,9 @@ class Span(NamedTuple):
     col: int
 
     def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.col}"
+        from afford.untrusted.shown_name import shown  # (afford.untrusted imports this module)
+
+        return f"{shown(self.file)}:{self.line}:{self.col}"
 
 
 class AffordError(Exception):
@@ -55,9 +57,12 @@ class DataError(InputError):
     """A bad data file (operator CSV, dataset, model): a one-line message with its place."""
 
     def __init__(self, message: str, file: str | None = None, line: int | None = None, col: int | None = None):
-        self.file, self.line, self.col = file, line, col
+        from afford.untrusted.shown_name import shown  # (afford.untrusted imports this module)
+
+        self.file, self.line, self.col, self.message = file, line, col, message
         where = ""
         if file is not None:
+            file = shown(file)  # a name with ESC, CR or newline cannot rewrite the terminal
             where = f"{file}:{line}:{col or 1}: " if line is not None else f"{file}: "
         super().__init__(where + message)
 

@@ -8,6 +8,7 @@ import click
 
 from afford.cli.common import count_line, max_edges_option, print_warnings
 from afford.errors import SceneError
+from afford.untrusted.shown_name import shown, terminal_safe
 
 
 @click.command("compile")
@@ -38,14 +39,14 @@ def compile_command(scene: Path, out_dir: str | None, check: bool, quiet: bool, 
     if check:
         pipeline.check(result)
         if not quiet:
-            click.echo(f"{result.out_dir}: current")
+            click.echo(f"{shown(result.out_dir)}: current")
         return
     paths = pipeline.write(result)
     if not quiet:
         spec = result.spec
-        click.echo(f"{scene}: {len(spec.states)} states, {len(spec.transitions)} transitions -> {result.out_dir}/")
+        click.echo(f"{shown(scene)}: {len(spec.states)} states, {len(spec.transitions)} transitions -> {shown(result.out_dir)}/")
         for p in paths:
-            click.echo(f"  {p}")
+            click.echo(f"  {shown(p)}")
 
 
 @click.command("check")
@@ -66,11 +67,11 @@ def check_command(scenes: tuple[Path, ...], max_edges: int) -> None:
         except SceneError as err:
             failed.append(err)
             for d in err.diagnostics:
-                click.echo(str(d), err=True)
+                click.echo(terminal_safe(str(d)), err=True)
             continue
         print_warnings(warnings)
         n = sum(len(o.node_ids()) for o in scene.objects)
-        click.echo(f"{path}: OK ({len(scene.objects)} objects, {n} nodes)")
+        click.echo(f"{shown(path)}: OK ({len(scene.objects)} objects, {n} nodes)")
     if failed:
         count = sum(1 for e in failed for d in e.diagnostics if d.severity == "error")
         raise _Failed(count, len(failed))

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import click
 
+from afford.untrusted.shown_name import shown
+
 
 @click.command("experiment")
 @click.option("--trials", type=click.IntRange(2, 1000), default=None,
@@ -40,5 +42,5 @@ def experiment_command(trials, seed, quick, out) -> None:
     scene = SCENE if SCENE.is_file() else PACKAGED_SCENE
     refuse_input_as_output(out, [("scene", scene), ("scene's folder", scene.parent)])
     report = run_experiment(out, trials=trials, seed=seed, quick=quick, progress=sys.stderr.isatty())
-    click.echo(f"report: {report}")
-    click.echo(f"summary: {report.parent / 'summary.json'}")
+    click.echo(f"report: {shown(report)}")
+    click.echo(f"summary: {shown(report.parent / 'summary.json')}")

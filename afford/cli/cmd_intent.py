@@ -11,6 +11,7 @@ import click
 from afford.cli.common import SuggestingGroup
 from afford.errors import InputError
 from afford.untrusted import refuse_input_as_output
+from afford.untrusted.shown_name import shown
 
 
 def _progress():
@@ -80,7 +81,7 @@ def dataset_command(layouts, trials, seed, objects, operator, hard, space, out) 
 
     data = simulate_trials(layouts, trials, seed, _objects(objects), operator, hard, space)
     paths = write_dataset(out, data)
-    click.echo(f"{len(paths)} trials -> {out}/")
+    click.echo(f"{len(paths)} trials -> {shown(out)}/")
 
 
 @intent_group.command("train")
@@ -101,10 +102,10 @@ def train_command(dataset, kind, seed, out) -> None:
     try:
         model = make_model(kind).fit(trials, seed=seed, progress=progress)
     except ValueError as e:
-        raise InputError(f"{dataset}: cannot train: {e}") from None
+        raise InputError(f"{shown(dataset)}: cannot train: {e}") from None
     _done(progress)
     save_model(model, out)
-    click.echo(f"{kind} model trained on {len(trials)} trials -> {out}")
+    click.echo(f"{kind} model trained on {len(trials)} trials -> {shown(out)}")
 
 
 def _fractions(value: str) -> tuple[float, ...]:
@@ -132,7 +133,7 @@ def _run_eval(models, dataset, fractions=None):
     try:
         scores = [score_trials(m, trials, fractions or FRACTIONS, progress, onsets) for m in loaded]
     except InputError as e:
-        raise InputError(f"{dataset}: {e}") from None
+        raise InputError(f"{shown(dataset)}: {e}") from None
     _done(progress)
     return scores
 
@@ -255,7 +256,7 @@ def plot_command(dataset, models, out, title) -> None:
                            + [("model file", m) for m in models if m != "default"])
     results = [_summary(sc, m) for sc, m in zip(_run_eval(models, dataset), models)]
     plots.accuracy_curve(results, out, title=title)
-    click.echo(f"{out}")
+    click.echo(shown(out))
 
 
 @intent_group.command("import")
@@ -295,5 +296,5 @@ def import_command(sources, object_table, time_col, position, target_col, units,
     spec = ImportSpec(time_col, (cols[0], cols[1], cols[2]), target_col, units, time_units, object_units)
     res = import_trials(list(sources), object_table, spec)
     write_dataset(out, res.trials)
-    click.echo(f"{len(res.trials)} trials -> {out}/"
+    click.echo(f"{len(res.trials)} trials -> {shown(out)}/"
                + (f" ({res.skipped_rows} rows without a position skipped)" if res.skipped_rows else ""))

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from afford.untrusted.shown_name import shown
+
 
 @click.command("operator")
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
@@ -49,7 +51,7 @@ def operator_command(scene: Path, task: str, out: Path, skeleton: bool, seed: in
     else:
         rec.write(out)
     if not quiet:
-        click.echo(f"{out}: {len(rec.rows)} samples, {rec.rows[-1][0]:.2f} s of task '{task}'")
+        click.echo(f"{shown(out)}: {len(rec.rows)} samples, {rec.rows[-1][0]:.2f} s of task '{task}'")
         click.echo("states entered (closed loop):")
         for t, s in rec.entered:
             click.echo(f"  {t:7.2f} s  {s}")

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from afford.untrusted import cannot_write, shown
+
 
 @click.command("plot")
 @click.argument("log", type=click.Path(dir_okay=False, path_type=Path))
@@ -35,7 +37,7 @@ def plot_command(log: Path, scene: Path | None, out: Path) -> None:
 
     fmt = out.suffix.lower().lstrip(".")
     if fmt not in ("png", "svg"):
-        raise click.BadParameter(f"{out}: write a .png or an .svg", param_hint="-o")
+        raise click.BadParameter(f"{shown(out)}: the picture's format is its suffix; give a name ending in .png or .svg", param_hint="-o")
     track = read_log(log)
     world = None
     if scene is not None:
@@ -45,12 +47,12 @@ def plot_command(log: Path, scene: Path | None, out: Path) -> None:
         world = World(load_spec(scene))
         unknown = sorted(set(track.state) - set(world.states))
         if unknown:
-            raise DataError(f"states {', '.join(unknown)} are not in {scene}; give the scene "
+            raise DataError(f"states {', '.join(unknown)} are not in {shown(scene)}; give the scene "
                             "the log was made with", file=str(log))
     data = plot_log(track, world, fmt)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_bytes(data)
     except OSError as e:
-        raise DataError(f"cannot write the picture ({e.strerror})", file=str(out)) from None
-    click.echo(f"wrote {out}")
+        raise DataError(cannot_write(e, "the picture"), file=str(out)) from None
+    click.echo(f"wrote {shown(out)}")

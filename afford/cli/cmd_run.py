@@ -8,6 +8,8 @@ from pathlib import Path
 
 import click
 
+from afford.untrusted.shown_name import shown as shown_name
+
 EXIT_ROBOT_LOST = 1
 
 
@@ -119,9 +121,9 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
             closers.append(shown.close)
             on_tick = shown.update
             click.echo(f"view: {shown.url}", err=True)
-        click.echo(f"afford run: {sup.spec.scene}, {arm} arm, {inp.description} -> {link.description}"
+        click.echo(f"afford run: {shown_name(sup.spec.scene)}, {arm} arm, {inp.description} -> {link.description}"
                    + (" (dry run: nothing is sent)" if dry_run else "")
-                   + f" at {1 / sup.dt:.0f} Hz ({sched}); log {log}; Ctrl-C stops (the arm holds)", err=True)
+                   + f" at {1 / sup.dt:.0f} Hz ({sched}); log {shown_name(log)}; Ctrl-C stops (the arm holds)", err=True)
         tty = sys.stderr.isatty()
         status = None if quiet else (
             (lambda m: click.echo("\r" + m[:160].ljust(160), nl=False, err=True)) if tty

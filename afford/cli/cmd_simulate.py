@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from afford.cli.common import max_edges_option
+from afford.untrusted.shown_name import shown
 
 BAD_ROWS_PRINTED = 20
 
@@ -96,9 +97,9 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         assert skeleton is not None  # exactly one of the two, checked above
         rec = read_skeleton(skeleton, arm=arm, mapping=mapping)
     for line, msg in rec.bad[:BAD_ROWS_PRINTED]:
-        click.echo(f"{rec.source}:{line}: skipped: {msg}", err=True)
+        click.echo(f"{shown(rec.source)}:{line}: skipped: {msg}", err=True)
     if len(rec.bad) > BAD_ROWS_PRINTED:
-        click.echo(f"{rec.source}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
+        click.echo(f"{shown(rec.source)}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
     source = None
     if intent != "geometric":
         from afford.intent.classifier_source import ClassifierIntent

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from afford.untrusted.shown_name import shown
+
 
 @click.command("view")
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
@@ -54,7 +56,7 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
     if track is not None:
         unknown = sorted(set(track.state) - set(world.states))
         if unknown:
-            raise click.BadParameter(f"{log}: states {', '.join(unknown)} are not in {scene}; "
+            raise click.BadParameter(f"{shown(str(log))}: states {', '.join(unknown)} are not in {shown(scene)}; "
                                      "give the scene the log was made with", param_hint="--log")
     if export is not None and track is None:
         raise click.UsageError("--export records a replay: give --log LOG.csv too")
@@ -73,7 +75,7 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
             from afford.viewer.export import export_replay
 
             n = export_replay(viewer, frames, export, fps)
-            click.echo(f"wrote {export} ({n / 1e6:.1f} MB, {len(frames)} ticks at {fps:g} fps)")
+            click.echo(f"wrote {shown(export)} ({n / 1e6:.1f} MB, {len(frames)} ticks at {fps:g} fps)")
             return
         if frames:
             replay = Replay(viewer, frames)

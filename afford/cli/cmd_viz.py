@@ -11,6 +11,7 @@ import click
 
 from afford.cli.common import SuggestingGroup, max_edges_option
 from afford.errors import InputError
+from afford.untrusted.shown_name import shown
 from afford.viz import FSM_FORMATS, GRAPH_FORMATS, MAX_DRAWN, TEXT_FORMATS
 
 SUFFIXES = {
@@ -55,7 +56,7 @@ def _about(scene: str):
     try:
         yield
     except InputError as err:
-        raise InputError(f"{scene}: {err}") from None
+        raise InputError(f"{shown(scene)}: {err}") from None
 
 
 def _refuse(out: str, scene: str) -> None:

@@ -8,6 +8,7 @@ import traceback
 import click
 
 from afford.errors import AffordError, CheckFailed, InputError, SceneError
+from afford.untrusted.shown_name import terminal_safe
 
 EXIT_OK, EXIT_FAULT, EXIT_INPUT, EXIT_STALE = 0, 1, 2, 3
 
@@ -43,7 +44,7 @@ def max_edges_option(f):
 
 def print_warnings(diagnostics) -> None:
     for d in diagnostics:
-        click.echo(str(d), err=True)
+        click.echo(terminal_safe(str(d)), err=True)
 
 
 def run_guarded(cli: click.Command, argv: list[str] | None) -> int:
@@ -58,19 +59,20 @@ def run_guarded(cli: click.Command, argv: list[str] | None) -> int:
         click.echo("aborted", err=True)
         return EXIT_FAULT
     except click.ClickException as e:  # usage errors: bad option, missing file
+        e.message = terminal_safe(e.message)  # type: ignore[misc]  # click's own, set before show()
         e.show()
         return EXIT_INPUT
     except SceneError as e:
         for d in e.diagnostics:
-            click.echo(str(d), err=True)
+            click.echo(terminal_safe(str(d)), err=True)
         n = sum(1 for d in e.diagnostics if d.severity == "error")
         click.echo(count_line(n, 1), err=True)
         return EXIT_INPUT
     except CheckFailed as e:
-        click.echo(str(e), err=True)
+        click.echo(terminal_safe(str(e)), err=True)
         return EXIT_STALE
     except InputError as e:
-        click.echo(str(e), err=True)
+        click.echo(terminal_safe(str(e)), err=True)
         return EXIT_INPUT
     except BrokenPipeError:
         return EXIT_OK
@@ -79,6 +81,6 @@ def run_guarded(cli: click.Command, argv: list[str] | None) -> int:
         return 130
     except (AffordError, Exception) as e:  # an internal fault: say so, with the trace
         traceback.print_exc()
-        click.echo(f"internal error: {type(e).__name__}: {e}", err=True)
+        click.echo(terminal_safe(f"internal error: {type(e).__name__}: {e}"), err=True)
         return EXIT_FAULT
     return EXIT_OK

@@ -16,6 +16,7 @@ from afford.scene.limits import MAX_EDGES
 from afford.scene.model import Scene
 from afford.scene.reader import load_scene_with_warnings
 from afford.spec.supervisor_spec import SupervisorSpec
+from afford.untrusted.shown_name import shown
 
 
 @dataclass(frozen=True)
@@ -83,17 +84,17 @@ def _read_artefact(target: Path, size: int) -> bytes | None:
     """The artefact's bytes (at most `size` + 1 of them), None when missing; InputError if unreadable."""
     from afford.scene.reader import read_capped
 
-    fix = f"remove it and run: afford compile (see {target.parent}/supervisor.py's header)"
+    fix = f"remove it and run: afford compile (see {shown(target.parent)}/supervisor.py's header)"
     try:
         mode = os.stat(target).st_mode
         if not stat.S_ISREG(mode):
             what = "a folder" if stat.S_ISDIR(mode) else "not a regular file"
-            raise InputError(f"{target}: is {what}, not an artefact; {fix}")
+            raise InputError(f"{shown(target)}: is {what}, not an artefact; {fix}")
         return read_capped(target, size)
     except FileNotFoundError:
         return None
     except OSError as err:
-        raise InputError(f"{target}: cannot read ({err.strerror or err}); make it readable, or {fix}") from None
+        raise InputError(f"{shown(target)}: cannot read ({err.strerror or err}); make it readable, or {fix}") from None
 
 
 def _describe_difference(target: Path, have: bytes, want: bytes) -> str:

@@ -35,6 +35,7 @@ from afford.intent.dataset import (
     Trial,
 )
 from afford.scene.limits import MAX_NAME_LENGTH
+from afford.untrusted.file_failure import cannot_read
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 TIME_UNITS = {"s": 1.0, "ms": 0.001}
@@ -65,8 +66,10 @@ def _read_csv(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
         if size > MAX_TRIAL_BYTES:
             raise DataError(f"file too large ({size} bytes > {MAX_TRIAL_BYTES})", file=str(path))
         text = path.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as e:
-        raise DataError(f"cannot read: {e}", file=str(path)) from None
+    except OSError as e:
+        raise DataError(cannot_read(e), file=str(path)) from None
+    except UnicodeDecodeError as e:
+        raise DataError(f"cannot read: {e}; save it as UTF-8", file=str(path)) from None
     reader = csv.reader(io.StringIO(text))
     try:
         header = [h.strip() for h in next(reader)]

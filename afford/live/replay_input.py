@@ -16,6 +16,7 @@ from afford.errors import DataError
 from afford.live.operator_source import Sample
 from afford.runtime.tracking import BaseMapping
 from afford.sim.operator_csv import read_operator, read_skeleton
+from afford.untrusted.file_failure import cannot_read
 
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 
@@ -25,7 +26,7 @@ def _is_skeleton(path: Path) -> bool:
         with path.open(encoding="utf-8-sig", errors="replace") as f:
             header = f.readline(4096)
     except OSError as e:
-        raise DataError(f"cannot read ({e.strerror})", file=str(path)) from None
+        raise DataError(cannot_read(e), file=str(path)) from None
     return "ls_x" in [h.strip() for h in header.split(",")]
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from afford.errors import DataError
 from afford.sim.replay_log import COLUMNS
+from afford.untrusted.file_failure import cannot_write
 
 LOOP_COLUMNS = ("wall", "late_us", "tick_us", "input_age_ms", "cmd_age_ms", "stale", "sent", "miss")
 FLUSH_EVERY = 100  # ticks: one second at 100 Hz
@@ -35,7 +36,7 @@ class SessionLog:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._f = self.path.open("w", newline="", encoding="utf-8")
         except OSError as e:
-            raise DataError(f"cannot write the log ({e.strerror})", file=str(path)) from None
+            raise DataError(cannot_write(e, "the log"), file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
         self._w.writerow((*COLUMNS, *LOOP_COLUMNS))
         self._f.flush()

@@ -10,7 +10,9 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from afford.errors import InputError
-from afford.outputs.path_checks import reason, refuse_empty, refuse_inputs
+from afford.outputs.path_checks import refuse_empty, refuse_inputs
+from afford.untrusted.file_failure import cannot_write
+from afford.untrusted.shown_name import shown
 
 
 def write_output_file(out: str | os.PathLike, data: bytes, inputs: Iterable[str | os.PathLike] = ()) -> Path:
@@ -28,7 +30,7 @@ def write_output_file(out: str | os.PathLike, data: bytes, inputs: Iterable[str 
     try:
         if path.is_symlink():
             if not path.exists():
-                raise InputError(f"{path}: is a symbolic link to a missing file ({os.readlink(path)}); "
+                raise InputError(f"{shown(path)}: is a symbolic link to a missing file ({shown(os.readlink(path))}); "
                                  "give a real file name or fix the link")
             path = Path(os.path.realpath(path))
         try:
@@ -36,13 +38,13 @@ def write_output_file(out: str | os.PathLike, data: bytes, inputs: Iterable[str 
         except FileNotFoundError:
             st = None
         if st is not None and stat.S_ISDIR(st.st_mode):
-            raise InputError(f"{path}: is a folder; give a file name, e.g. {path / 'out'}")
+            raise InputError(f"{shown(path)}: is a folder; give a file name, e.g. {shown(path / 'out')}")
         if st is not None and not stat.S_ISREG(st.st_mode):
             _stream(path, data)
             return path
         _replace(path, data, None if st is None else stat.S_IMODE(st.st_mode))
     except OSError as err:
-        raise InputError(f"{path}: cannot write ({reason(err)}); give a path in a folder you can write to") from None
+        raise InputError(f"{shown(path)}: {cannot_write(err)}") from None
     return path
 
 
@@ -58,7 +60,7 @@ def _replace(path: Path, data: bytes, mode: int | None) -> None:
     parent = path.parent
     if not parent.is_dir():
         what = "does not exist" if not parent.exists() else "is not a folder"
-        raise InputError(f"{path}: the folder {parent} {what}; create it first or give another path")
+        raise InputError(f"{shown(path)}: the folder {shown(parent)} {what}; create it first or give another path")
     from afford.outputs.folder_swap import remove_stale_temps
 
     remove_stale_temps(parent, path.name, _TEMP_FILE)

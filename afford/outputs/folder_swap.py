@@ -20,7 +20,9 @@ from pathlib import Path
 
 from afford.errors import InputError
 from afford.outputs.file_write import write_all
-from afford.outputs.path_checks import inside_or_equal, reason, refuse_empty
+from afford.outputs.path_checks import inside_or_equal, refuse_empty
+from afford.untrusted.file_failure import cannot_write
+from afford.untrusted.shown_name import shown
 
 # what a folder may hold besides the artefacts and still be replaced: Python's cache of an
 # imported supervisor.py, and the per-file temporaries of afford before whole-folder writes
@@ -55,30 +57,30 @@ def replace_folder(out_dir: str | os.PathLike, files: dict[str, str], owned: Ite
     except InputError:
         raise
     except OSError as err:
-        raise InputError(f"{Path(out_dir)}: cannot write the output folder ({reason(err)} in {out.parent}); "
-                         "give a folder you can write to") from None
+        raise InputError(f"{shown(Path(out_dir))}: {cannot_write(err, f'the output folder (in {shown(out.parent)})')}") from None
     return [Path(out_dir) / name for name in files]
 
 
-def _check_target(out: Path, shown: Path, allowed: set[str]) -> None:
+def _check_target(out: Path, given: Path, allowed: set[str]) -> None:
+    name = shown(given)
     if out.parent == out:
-        raise InputError(f"{shown}: the root folder cannot be an output folder; give a sub-folder")
+        raise InputError(f"{name}: the root folder cannot be an output folder; give a sub-folder")
     if inside_or_equal(Path(os.path.realpath(out)), Path(os.path.realpath(os.getcwd()))):
-        raise InputError(f"{shown}: is the working folder (or holds it); afford replaces its output folder "
+        raise InputError(f"{name}: is the working folder (or holds it); afford replaces its output folder "
                          "as a whole: give a sub-folder, e.g. -o out")
     try:
         st = os.lstat(out)
     except FileNotFoundError:
         return
     if stat.S_ISLNK(st.st_mode):
-        raise InputError(f"{shown}: is a symbolic link (to {os.readlink(out)}); afford does not write through "
+        raise InputError(f"{name}: is a symbolic link (to {shown(os.readlink(out))}); afford does not write through "
                          "links out of the output folder: remove the link, or give the folder it points to")
     if not stat.S_ISDIR(st.st_mode):
-        raise InputError(f"{shown}: exists and is not a folder; give a folder name")
+        raise InputError(f"{name}: exists and is not a folder; give a folder name")
     foreign = sorted(n for n in os.listdir(out) if n not in allowed and not DERIVED.match(n))
     if foreign:
-        listed = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
-        raise InputError(f"{shown}: holds files afford did not write ({listed}); the output folder is replaced "
+        listed = ", ".join(shown(n) for n in foreign[:5]) + (", ..." if len(foreign) > 5 else "")
+        raise InputError(f"{name}: holds files afford did not write ({listed}); the output folder is replaced "
                          "as a whole, so give a new or empty folder, or move them out")
 
 

@@ -7,6 +7,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from afford.errors import InputError
+from afford.untrusted.shown_name import shown
 
 
 def refuse_empty(raw: str | os.PathLike | None, option: str = "-o") -> None:
@@ -27,13 +28,8 @@ def refuse_inputs(out: str | os.PathLike, inputs: Iterable[str | os.PathLike]) -
     """InputError when the output path is one of the inputs: writing would destroy it."""
     for source in inputs:
         if same_file(out, source):
-            raise InputError(f"{out}: this is the input {source}; writing there would overwrite it; "
+            raise InputError(f"{shown(out)}: this is the input {shown(source)}; writing there would overwrite it; "
                              "give another output path")
-
-
-def reason(err: OSError) -> str:
-    """The system's words for a failure ("Permission denied"), without Python's dressing."""
-    return err.strerror or str(err)
 
 
 def current_umask() -> int:

@@ -42,11 +42,11 @@ def load_spec(source: Any, max_edges: int = MAX_EDGES) -> dict[str, Any]:
         return _compile(source, max_edges)
     path = Path(source)
     if not path.is_file():
-        raise DataError("no such file", file=str(path))
+        raise DataError("no such file; give a scene file, a supervisor.json or a generated supervisor.py", file=str(path))
     if path.suffix == ".json":
         data = read_json(path, MAX_SPEC_BYTES)
         if not isinstance(data, dict):
-            raise DataError("a supervisor JSON file holds one object", file=str(path))
+            raise DataError("a supervisor JSON file holds one object; give the supervisor.json from `afford compile`", file=str(path))
         return data
     if path.suffix == ".py":
         return _generated_spec(path)
@@ -73,7 +73,7 @@ def _generated_spec(path: Path) -> dict[str, Any]:
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise DataError(f"not UTF-8 text (byte {e.start})", file=str(path)) from None
+        raise DataError(f"not UTF-8 text (byte {e.start}); expected a supervisor.py from `afford compile`", file=str(path)) from None
     try:
         tree = ast.parse(text, filename=str(path))
     except SyntaxError as e:
@@ -90,7 +90,12 @@ def _generated_spec(path: Path) -> dict[str, Any]:
                     and isinstance(v.func, ast.Attribute) and v.func.attr == "loads"
                     and isinstance(v.func.value, ast.Name) and v.func.value.id == "json"
                     and isinstance(v.args[0], ast.Constant) and isinstance(v.args[0].value, str)):
-                data = parse_json(v.args[0].value, str(path))
+                literal = v.args[0]
+                try:
+                    data = parse_json(str(literal.value), str(path))
+                except DataError as e:  # its place in the string literal is not one in the file
+                    raise DataError(f"in SPEC's JSON string: {e.message}", file=str(path),
+                                    line=literal.lineno, col=literal.col_offset + 1) from None
                 if isinstance(data, dict):
                     return data
             raise DataError("SPEC is not `json.loads('...')` of one JSON object; expected a "

@@ -13,6 +13,8 @@ from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.limits import MAX_EDGES, MAX_FILE_BYTES
 from afford.scene.model import Scene
 from afford.scene.spanned_tree import Node
+from afford.untrusted.file_failure import cannot_read
+from afford.untrusted.shown_name import shown
 
 YAML_SUFFIXES = (".yaml", ".yml")
 DSL_SUFFIXES = (".afford",)
@@ -48,11 +50,13 @@ def read_text(path: str | Path) -> tuple[str, str]:
     try:
         data = read_capped(path, MAX_FILE_BYTES)
     except FileNotFoundError:
-        raise SceneError([Diagnostic(None, f"{name}: no such file")]) from None
+        raise SceneError([Diagnostic(None, f"{shown(name)}: no such file; give the path of a scene file "
+                                           "(.yaml, .yml or .afford)")]) from None
     except IsADirectoryError:
-        raise SceneError([Diagnostic(None, f"{name}: is a folder, not a scene file")]) from None
+        raise SceneError([Diagnostic(None, f"{shown(name)}: is a folder, not a scene file; give a "
+                                           ".yaml, .yml or .afford file in it")]) from None
     except OSError as err:
-        raise SceneError([Diagnostic(None, f"{name}: cannot read ({err.strerror or err})")]) from None
+        raise SceneError([Diagnostic(None, f"{shown(name)}: {cannot_read(err)}")]) from None
     if len(data) > MAX_FILE_BYTES:
         raise SceneError([Diagnostic(Span(name, 1, 1), f"the file holds more than {MAX_FILE_BYTES} bytes; "
                                      f"a scene may be at most {MAX_FILE_BYTES} bytes (afford.scene.limits.MAX_FILE_BYTES)")])
@@ -86,7 +90,7 @@ def read_tree(path: str | Path) -> Node:
 def check_suffix(path: str | Path) -> None:
     name = str(path)
     if not name.endswith(YAML_SUFFIXES + DSL_SUFFIXES):
-        raise SceneError([Diagnostic(None, f"{name}: unknown scene file type; use .yaml, .yml or .afford")])
+        raise SceneError([Diagnostic(None, f"{shown(name)}: unknown scene file type; use .yaml, .yml or .afford")])
 
 
 def load_scene_with_warnings(path: str | Path, max_edges: int = MAX_EDGES) -> tuple[Scene, list[Diagnostic]]:

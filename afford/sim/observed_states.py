@@ -12,6 +12,7 @@ import math
 from pathlib import Path
 
 from afford.errors import DataError
+from afford.untrusted.file_failure import cannot_read
 
 COLUMNS = ("t", "object", "state")
 MAX_ROWS = 100_000
@@ -28,7 +29,7 @@ def read_observed_states(path: str | Path) -> list[tuple[float, str, str]]:
     try:
         f = open(path, newline="", encoding="utf-8")  # noqa: SIM115 (closed by the `with` below)
     except OSError as e:
-        raise DataError(f"cannot read the observed states ({e.strerror})", file=name) from None
+        raise DataError(cannot_read(e, "the observed states"), file=name) from None
     out: list[tuple[float, str, str]] = []
     with f:
         reader = csv.reader(f)

@@ -19,6 +19,7 @@ from afford.errors import DataError
 from afford.runtime.input_range import sample_problem
 from afford.runtime.sample_check import MAX_HAND, MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
+from afford.untrusted.file_failure import cannot_read
 
 OPERATOR_COLUMNS = ("t", "x", "y", "z", "gripper")
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")
@@ -57,10 +58,10 @@ def _open(path: str | Path):
     p = Path(path)
     try:
         if p.stat().st_size > MAX_BYTES:
-            raise DataError(f"file larger than {MAX_BYTES >> 20} MiB", file=str(p))
+            raise DataError(f"file larger than {MAX_BYTES >> 20} MiB; a recording may be at most {MAX_BYTES >> 20} MiB (split it in two)", file=str(p))
         return p.open(newline="", encoding="utf-8-sig")  # -sig: a spreadsheet's BOM is not part of "t"
     except OSError as e:
-        raise DataError(f"cannot read ({e.strerror})", file=str(p)) from None
+        raise DataError(cannot_read(e), file=str(p)) from None
 
 
 def _rows(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = ()):

@@ -243,9 +243,10 @@ def _open_events(path: str | Path | None):
     if path is None:
         return None
     from afford.errors import DataError
+    from afford.untrusted.file_failure import cannot_write
 
     try:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         return open(path, "w", encoding="utf-8")
     except OSError as e:
-        raise DataError(f"cannot write the events ({e.strerror})", file=str(path)) from None
+        raise DataError(cannot_write(e, "the events"), file=str(path)) from None

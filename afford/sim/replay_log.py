@@ -22,6 +22,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from afford.errors import AffordError, DataError
+from afford.untrusted.file_failure import cannot_write
 
 COLUMNS = (
     ["t", "state", "ref_x", "ref_y", "ref_z", "cref_x", "cref_y", "cref_z", "ee_x", "ee_y", "ee_z"]
@@ -53,7 +54,7 @@ class LogWriter:
             dest.parent.mkdir(parents=True, exist_ok=True)
             self._f = (self._tmp or dest).open("w", newline="", encoding="utf-8")
         except OSError as e:
-            raise DataError(f"cannot write the log ({e.strerror})", file=str(path)) from None
+            raise DataError(cannot_write(e, "the log"), file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
         self._w.writerow(COLUMNS)
         self.rows = 0
@@ -79,7 +80,7 @@ class LogWriter:
                 os.replace(self._tmp, self._dest)
         except OSError as e:
             self.discard()
-            raise DataError(f"cannot write the log ({e.strerror})", file=str(self.path)) from None
+            raise DataError(cannot_write(e, "the log"), file=str(self.path)) from None
 
     def discard(self) -> None:
         """Drop the rows written; the log at `path` stays as it was."""

@@ -39,6 +39,7 @@ from afford.sim.experiment.operator_loop import Draws, LoopOperator
 from afford.sim.experiment.params import ExperimentParams
 from afford.sim.experiment.success import DwellMonitor
 from afford.sim.experiment.tracker import Tracker
+from afford.untrusted.file_failure import cannot_write
 
 MAX_STEPS = 50
 MAX_STEP_TIME = 20.0  # [s] a step not done by then is reported with what the supervisor waits for
@@ -107,7 +108,7 @@ class TaskRecording:
                 for t, x, y, z, g in self.rows:
                     w.writerow([f"{t:.4f}", f"{x:.5f}", f"{y:.5f}", f"{z:.5f}", f"{g:.0f}"])
         except OSError as e:
-            raise DataError(f"cannot write the recording ({e.strerror})", file=str(path)) from None
+            raise DataError(cannot_write(e, "the recording"), file=str(path)) from None
 
     def write_skeleton(self, path: str | Path, arm: str = "left") -> None:
         """The same hand seen by a camera (afford.sim.recording's torso and camera model)."""
@@ -118,7 +119,7 @@ class TaskRecording:
         try:
             write_csv(Path(path), [*SKELETON_COLUMNS, "gripper"], skeleton_rows(r[:, 0], r[:, 1:4], r[:, 4], arm=arm))
         except OSError as e:
-            raise DataError(f"cannot write the recording ({e.strerror})", file=str(path)) from None
+            raise DataError(cannot_write(e, "the recording"), file=str(path)) from None
 
 
 class _Run:

@@ -4,7 +4,8 @@ nesting, no NaN or Infinity, no integers of thousands of digits.
 `read_bounded` reads at most cap + 1 bytes (st_size is not trusted: /dev/zero reports 0);
 `parse_json` refuses what Python's json would turn into a RecursionError, a ValueError from
 the int-digits limit, or a NaN that later reaches arithmetic. Every refusal is a DataError
-naming the file (and the line and column when the decoder knows them).
+naming the file, the line and the column of the offending token (for the size cap:
+the first byte past it).
 """
 
 from __future__ import annotations
@@ -12,11 +13,13 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import stat
 from pathlib import Path
 from typing import Any
 
 from afford.errors import DataError
+from afford.untrusted.file_failure import cannot_read
 
 MAX_DEPTH = 64  # afford's JSON files nest at most 6 deep
 MAX_INT_DIGITS = 30  # an integer longer than this is not a count or an index
@@ -28,10 +31,10 @@ def read_bounded(path: str | Path, cap: int) -> bytes:
     try:
         fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except OSError as e:
-        raise DataError(f"cannot read ({e.strerror or e})", file=str(p)) from None
+        raise DataError(cannot_read(e), file=str(p)) from None
     try:
         if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise DataError("not a regular file", file=str(p))
+            raise DataError("not a regular file (a folder, a device or a pipe); give a file", file=str(p))
         chunks, total = [], 0
         while total <= cap:
             b = os.read(fd, min(1 << 20, cap + 1 - total))
@@ -40,29 +43,72 @@ def read_bounded(path: str | Path, cap: int) -> bytes:
             chunks.append(b)
             total += len(b)
     except OSError as e:
-        raise DataError(f"cannot read ({e.strerror or e})", file=str(p)) from None
+        raise DataError(cannot_read(e), file=str(p)) from None
     finally:
         os.close(fd)
-    if total > cap:
-        raise DataError(f"file larger than {cap} bytes", file=str(p))
-    return b"".join(chunks)
+    data = b"".join(chunks)
+    if total > cap:  # the place of the first byte past the cap (the column in bytes)
+        line = data.count(b"\n", 0, cap) + 1
+        col = cap - (data.rfind(b"\n", 0, cap) + 1) + 1
+        raise DataError(f"file larger than {cap} bytes (this byte is past the cap); give a file of at most "
+                        f"{cap} bytes", file=str(p), line=line, col=col)
+    return data
 
 
 def _no_constant(name: str) -> Any:
-    raise ValueError(f"{name}: a non-finite number is not valid JSON")
+    raise ValueError(f"{name}: a non-finite number is not valid JSON; write a finite number")
 
 
 def _float(text: str) -> float:
     v = float(text)
     if not math.isfinite(v):
-        raise ValueError(f"{text[:20]} overflows to infinity")
+        raise ValueError(f"{text[:20]} overflows to infinity; write a number below 1.8e308")
     return v
 
 
 def _int(text: str) -> int:
     if len(text.lstrip("-")) > MAX_INT_DIGITS:
-        raise ValueError(f"an integer of {len(text)} digits")
+        raise ValueError(f"an integer of {len(text.lstrip('-'))} digits; afford's files hold integers "
+                         f"of at most {MAX_INT_DIGITS} digits")
     return int(text)
+
+
+# The tokens of JSON text that matter for finding a bound's place: strings (skipped whole),
+# brackets (depth), numbers and the bare words NaN, Infinity, -Infinity.
+_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"?|[\[{]|[\]}]|-?Infinity|NaN|-?\d+(?:\.\d+)?(?:[eE][+-]?\d+)?')
+
+
+def _first_offence(text: str, max_depth: int) -> int | None:
+    """The offset of the first token that passes a bound (depth, NaN, big integer, overflow)."""
+    depth = 0
+    for m in _TOKEN.finditer(text):
+        tok = m.group()
+        c = tok[0]
+        if c == '"':
+            continue
+        if c in "[{":
+            depth += 1
+            if depth > max_depth:
+                return m.start()
+        elif c in "]}":
+            depth -= 1
+        elif tok.lstrip("-")[0] in "IN":
+            return m.start()
+        else:
+            try:
+                (_int if tok.lstrip("-").isdigit() else _float)(tok)
+            except ValueError:
+                return m.start()
+    return None
+
+
+def _place(text: str, max_depth: int) -> tuple[int | None, int | None]:
+    """(line, column), 1-based, of the first token past a bound; (None, None) if not found."""
+    at = _first_offence(text, max_depth)
+    if at is None:
+        return None, None
+    line = text.count("\n", 0, at) + 1
+    return line, at - (text.rfind("\n", 0, at) + 1) + 1
 
 
 def _too_deep(value: Any, limit: int) -> bool:
@@ -89,11 +135,14 @@ def parse_json(text: str, source: str, max_depth: int = MAX_DEPTH) -> Any:
         data = None
         deep = True
     except ValueError as e:
-        raise DataError(f"invalid JSON: {e}", file=source) from None
+        line, col = _place(text, max_depth)
+        raise DataError(f"invalid JSON: {e}", file=source, line=line, col=col) from None
     else:
         deep = _too_deep(data, max_depth)
     if deep:
-        raise DataError(f"nested deeper than {max_depth}; afford's files nest a few levels", file=source)
+        line, col = _place(text, max_depth)
+        raise DataError(f"nested deeper than {max_depth}; afford's files nest a few levels, so "
+                        "give the file afford wrote", file=source, line=line, col=col)
     return data
 
 
@@ -103,5 +152,5 @@ def read_json(path: str | Path, cap: int, max_depth: int = MAX_DEPTH) -> Any:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise DataError(f"not UTF-8 text (byte {e.start})", file=str(path)) from None
+        raise DataError(f"not UTF-8 text (byte {e.start}); save it as UTF-8", file=str(path)) from None
     return parse_json(text, str(path), max_depth)

@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from afford.errors import DataError
+from afford.untrusted.file_failure import cannot_write
 from afford.viewer.app import Viewer
 from afford.viewer.world import Frame
 
@@ -38,5 +39,5 @@ def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: fl
         p.parent.mkdir(parents=True, exist_ok=True)
         p.write_bytes(data)
     except OSError as e:
-        raise DataError(f"cannot write the export ({e.strerror})", file=str(p)) from None
+        raise DataError(cannot_write(e, "the export"), file=str(p)) from None
     return len(data)

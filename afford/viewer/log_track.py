@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.errors import DataError
+from afford.untrusted.file_failure import cannot_read
 
 MAX_BYTES = 256 * 1024 * 1024  # a 100 Hz log of several hours
 MAX_ROWS = 2_000_000
@@ -84,7 +85,7 @@ def read_log(path: str | Path) -> LogTrack:
     try:
         size = p.stat().st_size
     except OSError as e:
-        raise DataError(f"cannot read the log ({e.strerror})", file=str(p)) from None
+        raise DataError(cannot_read(e, "the log"), file=str(p)) from None
     if size > MAX_BYTES:
         raise DataError(f"the log is {size} bytes; at most {MAX_BYTES} are read", file=str(p))
     try:

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from afford.errors import DataError
+from afford.untrusted.file_failure import cannot_read
 
 MAX_MESH_BYTES = 64 * 1024 * 1024
 
@@ -43,7 +44,7 @@ def load_mesh(file: str, base_dir: Path | None, scale: float = 1.0) -> Any:
     try:
         size = path.stat().st_size
     except OSError as e:
-        raise DataError(f"cannot read the shape's mesh ({e.strerror})", file=str(path)) from None
+        raise DataError(cannot_read(e, "the shape's mesh"), file=str(path)) from None
     if size > MAX_MESH_BYTES:
         raise DataError(f"the mesh is {size} bytes; at most {MAX_MESH_BYTES} are read",
                         file=str(path))

@@ -24,6 +24,7 @@ from afford.sim.experiment import figures, intent_study, protocol, stats
 from afford.sim.experiment.params import ExperimentParams
 from afford.sim.experiment.progress import Progress
 from afford.spec.supervisor_spec import SupervisorSpec
+from afford.untrusted.shown_name import shown
 
 SCENE = Path("scenes") / "kitchen.yaml"  # from the repository root, as the README runs it
 PACKAGED_SCENE = bundled_scene()
@@ -119,13 +120,13 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
         scene = SCENE if SCENE.is_file() else PACKAGED_SCENE
     scene = Path(scene)
     if not scene.is_file():
-        raise InputError(f"{scene}: no such scene file; give the path of a scene, or none for the bundled kitchen")
+        raise InputError(f"{shown(scene)}: no such scene file; give the path of a scene, or none for the bundled kitchen")
     params = ExperimentParams()
     spec, names, positions = _scene_parts(scene)
     try:
         _point, _axis, others = protocol.task_geometry(spec)
     except ValueError as e:
-        raise InputError(f"{scene}: {e}") from None
+        raise InputError(f"{shown(scene)}: {e}") from None
     folds = 2 if quick else intent_study.FOLDS
     conds = protocol.MAIN + protocol.extra_conditions(others[0] if others else None)
     sweep = not quick
