@@ -91,3 +91,27 @@ def test_each_read_failure_names_a_fix(code: int, fix: str) -> None:
 def test_each_write_failure_names_a_fix(code: int, fix: str) -> None:
     message = cannot_write(OSError(code, "why"))
     assert message.startswith("cannot write (why); ") and fix in message
+
+
+def test_a_recording_without_a_valid_row_says_what_a_row_is(tmp_path: Path) -> None:
+    (tmp_path / "r.csv").write_text("t,x,y,z,gripper\n0,a,0,0,0\n")
+    res = afford("simulate", str(KITCHEN), "--operator", "r.csv", "-o", "log.csv", cwd=tmp_path)
+    assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
+    assert "r.csv: no valid row (1 bad); give at least one row of t,x,y,z,gripper under the header" in res.stderr
+
+
+def test_observed_states_out_of_order_say_to_sort_them(tmp_path: Path) -> None:
+    (tmp_path / "s.csv").write_text("t,object,state\n1.0,lock,open\n0.5,lock,closed\n")
+    res = afford("simulate", str(ROOT / "scenes" / "locks.yaml"), "--operator", str(still_recording(tmp_path)),
+                 "--states", "s.csv", "-o", "log.csv", cwd=tmp_path)
+    assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
+    assert "s.csv:3:1: t = 0.5 is before the previous row's 1.0; sort the rows by time" in res.stderr, res.stderr
+
+
+def test_an_observed_pose_of_an_unknown_node_names_the_scenes_nodes() -> None:
+    from afford.errors import InputError
+    from afford.runtime.sample_check import checked_poses
+
+    with pytest.raises(InputError, match=r"unknown object node 'cup' in the observed poses; the scene's nodes are "
+                                         r"lid, pot"):
+        checked_poses({"cup": [0, 0, 0]}, {"pot": None, "lid": None})

@@ -102,7 +102,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     try:
         state = link.read_state()
         if state is None:
-            raise InputError(f"--robot {robot}: no joint state")
+            raise InputError(f"--robot {robot}: no joint state; check that the robot is on and publishes its joint states")
         out = [f"{n} = {v:.3f}" for n, v, lo, hi in zip(ik.joint_names, state.q, ik.lower, ik.upper)
                if not lo - 1e-6 <= v <= hi + 1e-6]
         if out:

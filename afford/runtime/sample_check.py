@@ -101,9 +101,10 @@ def checked_pose(node: str, pose: Any, current: np.ndarray) -> np.ndarray:
     if a.shape != (4, 4):
         raise InputError(f"pose of {node!r} has shape {a.shape}; expected (3,) or (4, 4)")
     if not np.all(np.isfinite(a)):
-        raise InputError(f"pose of {node!r} is not finite")
+        raise InputError(f"pose of {node!r} is not finite; give finite numbers [m]")
     if np.any(np.abs(a[:3, 3]) > MAX_POSITION):
-        raise InputError(f"pose of {node!r} is further than {MAX_POSITION:g} m from the base")
+        raise InputError(f"pose of {node!r} is further than {MAX_POSITION:g} m from the base; give it in metres "
+                         "in the robot's base frame")
     if not np.array_equal(a[3], [0.0, 0.0, 0.0, 1.0]):
         raise InputError(f"pose of {node!r}: the last row must be [0, 0, 0, 1]")
     try:
@@ -116,11 +117,13 @@ def checked_pose(node: str, pose: Any, current: np.ndarray) -> np.ndarray:
 def checked_poses(poses: Any, known: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Every observed pose checked (node -> 4x4) before any is used; InputError on the first bad one."""
     if not isinstance(poses, Mapping):
-        raise InputError(f"poses must be a mapping node -> pose, not {type(poses).__name__}")
+        raise InputError(f"poses must be a mapping node -> pose, not {type(poses).__name__}; "
+                         "pass e.g. {'pot': [0.8, 0.25, -0.05]}")
     out: dict[str, np.ndarray] = {}
     for node, pose in poses.items():
         if not isinstance(node, str) or node not in known:
-            raise InputError(f"unknown object node {node!r} in the observed poses")
+            raise InputError(f"unknown object node {describe(node)} in the observed poses; the scene's nodes are "
+                             f"{', '.join(sorted(known)[:20])}")
         out[node] = checked_pose(node, pose, known[node])
     return out
 
@@ -130,11 +133,11 @@ def checked_q0(q0: Any, n: int) -> np.ndarray:
     try:
         q = np.array(q0, dtype=float)
     except _NUMBER_ERRORS:
-        raise InputError("q0 must be joint positions [rad]") from None
+        raise InputError(f"q0 must be joint positions [rad]; give {n} numbers") from None
     if q.shape != (n,) or not np.all(np.isfinite(q)):
         raise InputError(f"q0 must be {n} finite joint positions [rad]; got shape {q.shape}")
     if np.any(np.abs(q) > 10 * math.pi):
-        raise InputError("q0 has a joint beyond ±10π rad")
+        raise InputError("q0 has a joint beyond ±10π rad; give joint positions in radians")
     return q
 
 

@@ -72,15 +72,16 @@ class ObjectStates:
             InputError: an object that has no states, or a state it does not have.
         """
         if not isinstance(states, Mapping):
-            raise InputError(f"observed states must be a mapping object -> state, not {type(states).__name__}")
+            raise InputError(f"observed states must be a mapping object -> state, not {type(states).__name__}; "
+                             "pass e.g. {'lock': 'open'}")
         checked = []
         for obj, state in states.items():
             if obj not in self._states:
                 known = ", ".join(sorted(self._states)) or "none in this scene"
-                raise InputError(f"observed state of {obj!r}: it is not a stateful object (stateful: {known})")
+                raise InputError(f"observed state of {obj!r}: it is not a stateful object; name one of {known}")
             if state not in self._states[obj]:
                 raise InputError(f"observed state of {obj!r}: {state!r} is not one of its states "
-                                 f"({', '.join(self._states[obj])})")
+                                 f"({', '.join(self._states[obj])}); give one of them")
             checked.append((obj, str(state)))
         changed = False
         for obj, state in checked:

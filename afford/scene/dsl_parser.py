@@ -106,5 +106,5 @@ def parse_tree(text: str, filename: str) -> Node:
     except lark.exceptions.UnexpectedInput as exc:
         raise SceneError([syntax_error(exc, text, filename)]) from None
     except lark.exceptions.LarkError as exc:  # never leak lark's own types
-        raise SceneError([Diagnostic(Span(filename, 1, 1), f"cannot parse: {type(exc).__name__}")]) from None
+        raise SceneError([Diagnostic(Span(filename, 1, 1), f"cannot parse: {type(exc).__name__}; check the syntax (docs/spec/SCENE-FORMAT.md)")]) from None
     return to_node(lark_tree, filename)

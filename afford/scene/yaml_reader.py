@@ -77,7 +77,7 @@ class _Converter:
         else:
             self.seen.add(id(node))
         if self.visits > MAX_NODES:
-            raise SceneError([Diagnostic(span, f"more than {MAX_NODES} values; too large for a scene")])
+            raise SceneError([Diagnostic(span, f"more than {MAX_NODES} values; a scene may hold at most {MAX_NODES}")])
         if depth > MAX_DEPTH:
             raise SceneError([Diagnostic(span, f"nested more than {MAX_DEPTH} levels deep; a scene nests at most 6")])
         if node.tag not in _ALLOWED_TAGS:
@@ -91,7 +91,7 @@ class _Converter:
             down = depth + 1
             return Node("seq", tuple(self.convert(item, down) for item in node.value), span)
         if not isinstance(node, yaml.ScalarNode):  # composed from safe events: no other kind
-            raise SceneError([Diagnostic(span, "a YAML node that is neither a map, a list nor a value")])
+            raise SceneError([Diagnostic(span, "a YAML node that is neither a map, a list nor a value; use plain maps, lists and values")])
         value = self._scalar(node)
         if isinstance(value, str) and value[-1:] in _UNIT_ENDINGS:
             q = _quantity(value)
@@ -122,7 +122,7 @@ class _Converter:
         except (ValueError, OverflowError, yaml.YAMLError) as err:
             mark = node.start_mark
             raise SceneError([Diagnostic(Span(self.filename, mark.line + 1, mark.column + 1),
-                                         f"cannot read the value {node.value[:30]!r}: {err}")]) from None
+                                         f"cannot read the value {node.value[:30]!r}: {err}; write a plain number or a quoted text")]) from None
 
 
 # YAML 1.2's float (core schema): PyYAML reads YAML 1.1, where 1e-3 and 1.5e3 (no dot, or no
@@ -155,7 +155,7 @@ def parse_yaml(text: str, filename: str) -> Node:
             _check_depth(text, filename)
         except yaml.YAMLError as err:
             raise _yaml_error(filename, err) from None
-        raise SceneError([Diagnostic(Span(filename, 1, 1), "nested too deeply")]) from None
+        raise SceneError([Diagnostic(Span(filename, 1, 1), f"nested more than {MAX_DEPTH} levels deep; a scene nests at most 6")]) from None
     if root is None:
         raise SceneError([Diagnostic(Span(filename, 1, 1), "the file is empty; a scene starts with 'afford: 1'")])
     return _Converter(filename).convert(root)

@@ -41,7 +41,7 @@ def read_observed_states(path: str | Path) -> list[tuple[float, str, str]]:
             if not row or all(not c.strip() for c in row):
                 continue
             if len(out) >= MAX_ROWS:
-                raise DataError(f"more than {MAX_ROWS} observations; too many for a replay", file=name, line=line)
+                raise DataError(f"more than {MAX_ROWS} observations; a replay takes at most {MAX_ROWS} (keep the changes of state only)", file=name, line=line)
             if len(row) != 3 or any(len(c) > MAX_FIELD for c in row):
                 raise DataError("a row is t,object,state (3 short fields)", file=name, line=line)
             try:
@@ -51,6 +51,6 @@ def read_observed_states(path: str | Path) -> list[tuple[float, str, str]]:
             if not math.isfinite(t) or t < 0:
                 raise DataError(f"t = {row[0].strip()!r} is not a time >= 0 [s]", file=name, line=line)
             if out and t < out[-1][0]:
-                raise DataError(f"t = {t} is before the previous row's {out[-1][0]}", file=name, line=line)
+                raise DataError(f"t = {t} is before the previous row's {out[-1][0]}; sort the rows by time", file=name, line=line)
             out.append((t, row[1].strip(), row[2].strip()))
     return out

@@ -71,7 +71,8 @@ def _rows(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...]
         try:
             header = next(reader, None)
         except (csv.Error, UnicodeDecodeError) as e:
-            raise DataError(f"unreadable header ({e})", file=str(path), line=1) from None
+            raise DataError(f"unreadable header ({e}); the first line must be " + ",".join(required), file=str(path),
+                            line=1) from None
         if header is None:
             raise DataError("empty file: expected a header " + ",".join(required), file=str(path))
         header = [h.strip() for h in header]
@@ -138,7 +139,8 @@ def _collect(path, required, convert, optional=()) -> Recording:
             gs.append(g)
             lines.append(line)
     if not ts:
-        raise DataError("no valid row" + (f" ({len(bad)} bad)" if bad else ""), file=str(path))
+        raise DataError("no valid row" + (f" ({len(bad)} bad)" if bad else "")
+                        + f"; give at least one row of {','.join(required)} under the header", file=str(path))
     return Recording(np.array(ts), np.array(xs, dtype=float).reshape(-1, 3), np.array(gs),
                      np.array(lines), tuple(bad), str(path))
 

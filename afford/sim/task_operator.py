@@ -79,7 +79,7 @@ def parse_task(task: str) -> list[Step]:
             continue
         words = part.split()
         if len(steps) >= MAX_STEPS:
-            raise InputError(f"--task: more than {MAX_STEPS} steps")
+            raise InputError(f"--task: more than {MAX_STEPS} steps; record a longer task in parts")
         if words == ["release"]:
             steps.append(Step("release", None, part))
         elif len(words) == 2 and all(w.isidentifier() for w in words):
@@ -223,7 +223,7 @@ def _node_of(sup: Any, obj: str) -> str:
     nodes = [str(o["id"]) for o in sup.spec.objects if str(o.get("object")) == obj]
     if not nodes:
         names = sorted({str(o.get("object")) for o in sup.spec.objects})
-        raise InputError(f"--task: no object '{obj}' in scene {sup.spec.scene} (objects: {', '.join(names)})")
+        raise InputError(f"--task: no object '{obj}' in scene {sup.spec.scene}; name one of {', '.join(names)}")
     for n in nodes:
         if sup.world.current(n):
             return n
@@ -252,7 +252,8 @@ def _fixture(sup: Any, step: Step) -> tuple[str, str, Any]:
                          + f"; possible here: {', '.join(possible) or 'release'}")
     c = sup.candidates().get(node)
     if c is None:
-        raise InputError(f"--task: '{step.text}': {node} has no fixture to approach")
+        raise InputError(f"--task: '{step.text}': {node} has no fixture to approach; give a step whose target "
+                         "has an approach or a region in the scene")
     return node, dest, c
 
 
