@@ -72,3 +72,13 @@ def test_shown_leaves_plain_names_alone_and_escapes_the_rest() -> None:
     assert shown(HOSTILE) == ESCAPED.decode()
     assert shown("a\u202eb") == "a\\u202eb"  # a bidirectional override reorders what follows
     assert terminal_safe("x\x1b[2J\ny") == "x\\x1b[2J\ny"
+
+
+def test_simulate_names_a_hostile_recording_and_log_escaped_in_its_summary(folder: Path) -> None:
+    rec = HOSTILE + b".csv"
+    (folder / os.fsdecode(rec)).write_text("t,x,y,z,gripper\n" + "".join(f"{k / 100:.2f},0.6,0.3,0.2,0\n"
+                                                                         for k in range(5)))
+    res = afford(b"simulate", str(KITCHEN).encode(), b"--operator", rec, b"-o", HOSTILE + b"-log.csv", cwd=folder)
+    assert res.returncode == 0, res.stderr
+    assert_escaped(res, "stdout")
+    assert b"from " + ESCAPED + b".csv" in res.stdout and b"log: " + ESCAPED + b"-log.csv" in res.stdout

@@ -199,7 +199,7 @@ def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -
 
 def _print_result(r, dataset) -> None:
     n = r["trials"]
-    click.echo(f"{r['model']} ({r['model_file']}) on {n} trials of {dataset}")
+    click.echo(f"{shown(r['model'])} ({shown(r['model_file'])}) on {n} trials of {shown(dataset)}")
     on = r["onset"]
     click.echo(f"  onset: {on['detected']} detected after the first sample, {on['first_sample']} at "
                f"the first sample from rest, {on['estimated']} cut while moving (onset estimated "

@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from afford.untrusted.shown_name import shown as shown_name
+from afford.untrusted.shown_name import terminal_safe
 
 EXIT_ROBOT_LOST = 1
 
@@ -142,6 +143,6 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     finally:
         for close in reversed(closers):
             close()
-    click.echo(result.summary())
+    click.echo(terminal_safe(result.summary()))  # the live loop names its scene and log
     if result.robot_lost:
         ctx.exit(EXIT_ROBOT_LOST)

@@ -20,6 +20,7 @@ import numpy as np
 from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
 from afford.sim.replay_log import LogWriter
+from afford.untrusted.shown_name import shown
 
 GAP = np.full(3, math.nan)
 BAD_ROWS_SHOWN = 5
@@ -77,9 +78,9 @@ class SimResult:
 
     def summary(self) -> str:
         """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
-        out = [f"scene {self.scene}, {self.arm} arm, fixtures {'on' if self.fixtures else 'off'}: "
+        out = [f"scene {shown(self.scene)}, {self.arm} arm, fixtures {'on' if self.fixtures else 'off'}: "
                f"{self.ticks} ticks, {self.duration:.2f} s"
-               + (f" from {self.source}" if self.source else "")]
+               + (f" from {shown(self.source)}" if self.source else "")]
         out.append("states entered:")
         out += [f"  {t:7.2f} s  {s}" for t, s in self.entered]
         if self.object_states or self.final_states:
@@ -102,7 +103,7 @@ class SimResult:
             out.append("events: " + ", ".join(f"{k} {n}" for k, n in self.event_counts)
                        + " ('!': refused or diagnosed, with a reason)")
         if self.log:
-            out.append(f"log: {self.log}")
+            out.append(f"log: {shown(self.log)}")
         if self.events_log:
             out.append(f"events log: {self.events_log}")
         return "\n".join(out)
