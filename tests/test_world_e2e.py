@@ -92,7 +92,7 @@ def test_operator_errors_say_what_is_possible(tmp_path: Path, capsys) -> None:
     assert "possible here: grasp cup, pull drawer" in err and "Traceback" not in err
     code, _, err = afford_cli(["operator", "scenes/kitchen.yaml", "--task", "grasp pan", "-o",
                                str(tmp_path / "x.csv")], capsys)
-    assert code == 2 and "no object 'pan' in scene kitchen (objects: lid, pot, scoop)" in err
+    assert code == 2 and "no object 'pan' in scene kitchen; name one of lid, pot, scoop" in err
 
 
 @pytest.mark.parametrize("skeleton", [False, True])
