@@ -8,6 +8,9 @@ from pathlib import Path
 
 import click
 
+from afford.untrusted.shown_name import shown as shown_name
+from afford.untrusted.shown_name import terminal_safe
+
 EXIT_ROBOT_LOST = 1
 
 
@@ -100,7 +103,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     try:
         state = link.read_state()
         if state is None:
-            raise InputError(f"--robot {robot}: no joint state")
+            raise InputError(f"--robot {robot}: no joint state; check that the robot is on and publishes its joint states")
         out = [f"{n} = {v:.3f}" for n, v, lo, hi in zip(ik.joint_names, state.q, ik.lower, ik.upper)
                if not lo - 1e-6 <= v <= hi + 1e-6]
         if out:
@@ -119,9 +122,9 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
             closers.append(shown.close)
             on_tick = shown.update
             click.echo(f"view: {shown.url}", err=True)
-        click.echo(f"afford run: {sup.spec.scene}, {arm} arm, {inp.description} -> {link.description}"
+        click.echo(f"afford run: {shown_name(sup.spec.scene)}, {arm} arm, {inp.description} -> {link.description}"
                    + (" (dry run: nothing is sent)" if dry_run else "")
-                   + f" at {1 / sup.dt:.0f} Hz ({sched}); log {log}; Ctrl-C stops (the arm holds)", err=True)
+                   + f" at {1 / sup.dt:.0f} Hz ({sched}); log {shown_name(log)}; Ctrl-C stops (the arm holds)", err=True)
         tty = sys.stderr.isatty()
         status = None if quiet else (
             (lambda m: click.echo("\r" + m[:160].ljust(160), nl=False, err=True)) if tty
@@ -140,6 +143,6 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     finally:
         for close in reversed(closers):
             close()
-    click.echo(result.summary())
+    click.echo(terminal_safe(result.summary()))  # the live loop names its scene and log
     if result.robot_lost:
         ctx.exit(EXIT_ROBOT_LOST)

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
 from afford.errors import DataError
+from afford.scene.limits import MAX_EDGES
 from afford.untrusted import parse_json, read_bounded, read_json
 
 MAX_SPEC_BYTES = 64 << 20  # supervisor.json of the largest scene the compiler accepts is far smaller
@@ -16,7 +17,7 @@ if TYPE_CHECKING:
     from afford.spec.supervisor_spec import SupervisorSpec
 
 
-def load_spec(source: Any) -> dict[str, Any]:
+def load_spec(source: Any, max_edges: int = MAX_EDGES) -> dict[str, Any]:
     """The supervisor spec dict (docs/artefacts.md) of `source`.
 
     Args:
@@ -24,6 +25,8 @@ def load_spec(source: Any) -> dict[str, Any]:
             `afford.scene.model.Scene`; or a path to a `supervisor.json`, a generated
             `supervisor.py` (its `SPEC`, read without running the module), or a scene file
             (`.yaml`, `.yml`, `.afford`).
+        max_edges: a scene (file or Scene) that expands into more affordance edges is a
+            SceneError (afford.scene.limits.MAX_EDGES; compiled artefacts are not re-counted).
 
     Raises:
         DataError: an unreadable or malformed file; SceneError: an invalid scene.
@@ -36,26 +39,26 @@ def load_spec(source: Any) -> dict[str, Any]:
     from afford.scene.model import Scene
 
     if isinstance(source, Scene):
-        return _compile(source)
+        return _compile(source, max_edges)
     path = Path(source)
     if not path.is_file():
-        raise DataError("no such file", file=str(path))
+        raise DataError("no such file; give a scene file, a supervisor.json or a generated supervisor.py", file=str(path))
     if path.suffix == ".json":
         data = read_json(path, MAX_SPEC_BYTES)
         if not isinstance(data, dict):
-            raise DataError("a supervisor JSON file holds one object", file=str(path))
+            raise DataError("a supervisor JSON file holds one object; give the supervisor.json from `afford compile`", file=str(path))
         return data
     if path.suffix == ".py":
         return _generated_spec(path)
     import afford
 
-    return _compile(afford.load_scene(str(path)))
+    return _compile(afford.load_scene(str(path), max_edges), max_edges)
 
 
-def _compile(scene: Scene) -> dict[str, Any]:
+def _compile(scene: Scene, max_edges: int) -> dict[str, Any]:
     import afford
 
-    graph = afford.build_graph(scene)
+    graph = afford.build_graph(scene, max_edges)
     spec: SupervisorSpec = afford.compile_supervisor(graph, scene)  # afford's names are lazy (Any)
     return spec.to_dict()
 
@@ -70,7 +73,7 @@ def _generated_spec(path: Path) -> dict[str, Any]:
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise DataError(f"not UTF-8 text (byte {e.start})", file=str(path)) from None
+        raise DataError(f"not UTF-8 text (byte {e.start}); expected a supervisor.py from `afford compile`", file=str(path)) from None
     try:
         tree = ast.parse(text, filename=str(path))
     except SyntaxError as e:
@@ -87,7 +90,12 @@ def _generated_spec(path: Path) -> dict[str, Any]:
                     and isinstance(v.func, ast.Attribute) and v.func.attr == "loads"
                     and isinstance(v.func.value, ast.Name) and v.func.value.id == "json"
                     and isinstance(v.args[0], ast.Constant) and isinstance(v.args[0].value, str)):
-                data = parse_json(v.args[0].value, str(path))
+                literal = v.args[0]
+                try:
+                    data = parse_json(str(literal.value), str(path))
+                except DataError as e:  # its place in the string literal is not one in the file
+                    raise DataError(f"in SPEC's JSON string: {e.message}", file=str(path),
+                                    line=literal.lineno, col=literal.col_offset + 1) from None
                 if isinstance(data, dict):
                     return data
             raise DataError("SPEC is not `json.loads('...')` of one JSON object; expected a "

@@ -39,6 +39,7 @@ from afford.sim.experiment.operator_loop import Draws, LoopOperator
 from afford.sim.experiment.params import ExperimentParams
 from afford.sim.experiment.success import DwellMonitor
 from afford.sim.experiment.tracker import Tracker
+from afford.untrusted.file_failure import cannot_write
 
 MAX_STEPS = 50
 MAX_STEP_TIME = 20.0  # [s] a step not done by then is reported with what the supervisor waits for
@@ -78,7 +79,7 @@ def parse_task(task: str) -> list[Step]:
             continue
         words = part.split()
         if len(steps) >= MAX_STEPS:
-            raise InputError(f"--task: more than {MAX_STEPS} steps")
+            raise InputError(f"--task: more than {MAX_STEPS} steps; record a longer task in parts")
         if words == ["release"]:
             steps.append(Step("release", None, part))
         elif len(words) == 2 and all(w.isidentifier() for w in words):
@@ -107,7 +108,7 @@ class TaskRecording:
                 for t, x, y, z, g in self.rows:
                     w.writerow([f"{t:.4f}", f"{x:.5f}", f"{y:.5f}", f"{z:.5f}", f"{g:.0f}"])
         except OSError as e:
-            raise DataError(f"cannot write the recording ({e.strerror})", file=str(path)) from None
+            raise DataError(cannot_write(e, "the recording"), file=str(path)) from None
 
     def write_skeleton(self, path: str | Path, arm: str = "left") -> None:
         """The same hand seen by a camera (afford.sim.recording's torso and camera model)."""
@@ -118,7 +119,7 @@ class TaskRecording:
         try:
             write_csv(Path(path), [*SKELETON_COLUMNS, "gripper"], skeleton_rows(r[:, 0], r[:, 1:4], r[:, 4], arm=arm))
         except OSError as e:
-            raise DataError(f"cannot write the recording ({e.strerror})", file=str(path)) from None
+            raise DataError(cannot_write(e, "the recording"), file=str(path)) from None
 
 
 class _Run:
@@ -222,7 +223,7 @@ def _node_of(sup: Any, obj: str) -> str:
     nodes = [str(o["id"]) for o in sup.spec.objects if str(o.get("object")) == obj]
     if not nodes:
         names = sorted({str(o.get("object")) for o in sup.spec.objects})
-        raise InputError(f"--task: no object '{obj}' in scene {sup.spec.scene} (objects: {', '.join(names)})")
+        raise InputError(f"--task: no object '{obj}' in scene {sup.spec.scene}; name one of {', '.join(names)}")
     for n in nodes:
         if sup.world.current(n):
             return n
@@ -251,7 +252,8 @@ def _fixture(sup: Any, step: Step) -> tuple[str, str, Any]:
                          + f"; possible here: {', '.join(possible) or 'release'}")
     c = sup.candidates().get(node)
     if c is None:
-        raise InputError(f"--task: '{step.text}': {node} has no fixture to approach")
+        raise InputError(f"--task: '{step.text}': {node} has no fixture to approach; give a step whose target "
+                         "has an approach or a region in the scene")
     return node, dest, c
 
 
