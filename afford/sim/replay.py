@@ -209,7 +209,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                                             "state": st, "reason": why, "applied": True}) + "\n")
             n_changes = len(changes)
             if writer is not None:
-                writer.write(t, r, g, err, qd_max, qd_frac, getattr(sup.intent_source, "probs", None))
+                writer.write(t, r, g, err, qd_max, qd_frac, getattr(sup.intent_source, "probs", None),
+                             sup.object_states)
             if trace is not None:
                 trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]

@@ -6,7 +6,10 @@ event (this tick's events, `!` marking a refused one, `;`-separated), hold (1 wh
 held the last command), err (|ee − cref| [m]), qd_max (largest joint speed [rad/s]),
 qd_frac (largest joint speed over its limit), why (the events' reasons, in the order of
 `event`) and probs (the intention source's probabilities, `lid=0.700;pot=0.100`, empty for a
-source without them, such as the geometric default). A non-finite number is never written.
+source without them, such as the geometric default). Then, in this log only (the live session
+log has the loop's columns there), world: each stateful object's state after the tick,
+`lock=open;drawer=closed` (empty in a scene without stateful objects); observations and
+declared effects both change it. A non-finite number is never written.
 
 The rows go to a hidden file beside the log, which replaces the log only when the replay
 has finished (`commit`): a replay that fails or is interrupted leaves the earlier log at
@@ -28,6 +31,7 @@ COLUMNS = (
     + [f"q{i}" for i in range(7)]
     + ["intent", "gripper", "event", "hold", "err", "qd_max", "qd_frac", "why", "probs"]
 )
+SIM_COLUMNS = [*COLUMNS, "world"]  # the simulate log: COLUMNS (shared with the session log), then world
 
 
 def _num(v: float, digits: int) -> str:
@@ -55,19 +59,22 @@ class LogWriter:
         except OSError as e:
             raise DataError(f"cannot write the log ({e.strerror})", file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
-        self._w.writerow(COLUMNS)
+        self._w.writerow(SIM_COLUMNS)
         self.rows = 0
 
     def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float,
-              probs: Mapping[str, float] | None = None) -> None:
-        """One tick: r is the tick's StepResult; probs the intention probabilities, if any."""
+              probs: Mapping[str, float] | None = None,
+              world: Mapping[str, str] | None = None) -> None:
+        """One tick: r is the tick's StepResult; probs the intention probabilities, if any;
+        world the stateful objects' states (Supervisor.object_states)."""
         row = [_num(t, 4), r.state]
         row += [_num(v, 6) for v in (*r.reference, *r.constrained, *r.ee, *r.q)]
         row += [r.intent or "", _num(gripper, 3), ";".join(str(e) for e in r.events),
                 "1" if r.hold else "0", _num(err, 6), _num(qd_max, 4), _num(qd_frac, 4),
                 ";".join(e.reason.replace(";", ",") for e in r.events),
                 ";".join(f"{k}={min(1.0, max(0.0, v)):.3f}" for k, v in sorted((probs or {}).items())
-                         if math.isfinite(v))]
+                         if math.isfinite(v)),
+                ";".join(f"{k}={v}" for k, v in sorted((world or {}).items()))]
         self._w.writerow(row)
         self.rows += 1
 

@@ -26,6 +26,7 @@ from afford.viewer.world import Frame, World
 
 HOST = "127.0.0.1"
 EVENTS_QUEUED = 256  # events waiting for the viewer at most; beyond, the oldest are dropped
+CHANGES_QUEUED = 64  # object state changes (with why) waiting for the viewer at most
 
 
 class _Layout:
@@ -34,9 +35,11 @@ class _Layout:
     def __init__(self, world: World):
         self.nodes = sorted(world.nominal)
         self.states = world.states
+        self.stateful = sorted(world.stateful)  # each as the index of its state in world.stateful
         n = len(self.nodes)
         sizes = [("t", 1), ("gripper", 1), ("state", 1), ("intent", 1), ("ref", 3), ("cref", 3),
-                 ("ee", 3), ("q", 7), ("offset", 3), ("objects", 3 * n), ("probs", n)]
+                 ("ee", 3), ("q", 7), ("offset", 3), ("objects", 3 * n), ("probs", n),
+                 ("world", len(self.stateful))]
         self.slices: dict[str, slice] = {}
         at = 1  # [0] is the sequence counter
         for name, size in sizes:
@@ -53,9 +56,10 @@ class LiveView:
     >>> live.close()                                             # doctest: +SKIP
 
     Args:
-        supervisor: the running afford.Supervisor; its spec, object positions, held offset
-            and intention probabilities (`intent_source.probs`, when the source has them)
-            are read by `publish`, in the control thread.
+        supervisor: the running afford.Supervisor; its spec, object positions, held offset,
+            object states (`object_states`, and `world.changes` for why they changed) and
+            intention probabilities (`intent_source.probs`, when the source has them) are
+            read by `publish`, in the control thread.
         scene: the scene file, for the objects' shapes (optional).
         rate: redraws per second, at most.
         host, port: where the viewer listens (loopback; the next free port if taken).
@@ -74,6 +78,8 @@ class LiveView:
         self._buf[0] = 0.0
         self._row = np.zeros(self.layout.size - 1)
         self._events: Any = ctx.Queue(EVENTS_QUEUED)
+        self._changes: Any = ctx.Queue(CHANGES_QUEUED)
+        self._changes_sent = 0
         self._shown = ctx.Value("i", -1, lock=False)  # state index last drawn (for tests)
         self._drawn = ctx.Value("l", 0, lock=False)
         self._clients = ctx.Value("i", 0, lock=False)  # browsers connected
@@ -81,10 +87,12 @@ class LiveView:
         self._stop = ctx.Event()
         self._node_index = {n: i for i, n in enumerate(self.layout.nodes)}
         self._state_index = {s: i for i, s in enumerate(self.layout.states)}
+        self._world_index = {o: {st: i for i, st in enumerate(self.world.stateful[o])}
+                             for o in self.layout.stateful}
         self._proc = ctx.Process(
             target=_serve, name="afford-live-view", daemon=True,
             args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
-                  host, port, robot, self._block, self._events, self._shown, self._drawn,
+                  host, port, robot, self._block, self._events, self._changes, self._shown, self._drawn,
                   self._clients, self._url, self._stop))
         self._proc.start()
         self._address: str | None = None
@@ -138,6 +146,18 @@ class LiveView:
         p0 = s["probs"].start - 1
         for i, node in enumerate(L.nodes):
             row[p0 + i] = probs.get(node, math.nan) if probs else math.nan
+        w0, now_states = s["world"].start - 1, sup.object_states
+        for i, obj in enumerate(L.stateful):
+            row[w0 + i] = self._world_index[obj].get(now_states.get(obj, ""), -1)
+        changes = sup.world.changes
+        if self._changes_sent > len(changes):  # the supervisor was reset
+            self._changes_sent = 0
+        while self._changes_sent < len(changes):  # rare: an effect or an observation
+            try:
+                self._changes.put_nowait(changes[self._changes_sent])
+            except queue.Full:
+                pass  # the panel misses why; the state itself is in the block
+            self._changes_sent += 1
         buf = self._buf
         buf[0] += 1.0  # odd: a write is under way
         buf[1:] = row
@@ -172,7 +192,7 @@ def _read(buf: np.ndarray) -> np.ndarray | None:
     return None
 
 
-def _frame(world: World, L: _Layout, a: np.ndarray) -> Frame:
+def _frame(world: World, L: _Layout, a: np.ndarray, why: dict[str, str] | None = None) -> Frame:
     s = L.slices
     state = L.states[int(a[s["state"]][0])] if a[s["state"]][0] >= 0 else world.spec.initial
     k = int(a[s["intent"]][0])
@@ -184,14 +204,19 @@ def _frame(world: World, L: _Layout, a: np.ndarray) -> Frame:
             if obj == world.object_of.get(held):
                 objects[node] = a[s["ee"]] - offset
     probs = {n: float(p) for n, p in zip(L.nodes, a[s["probs"]]) if math.isfinite(p)}
+    states = {}
+    for obj, v in zip(L.stateful, a[s["world"]]):
+        if math.isfinite(v) and 0 <= int(v) < len(world.stateful[obj]):
+            states[obj] = world.stateful[obj][int(v)]
     return Frame(t=float(a[s["t"]][0]), state=state, ref=a[s["ref"]].copy(),
                  cref=a[s["cref"]].copy(), ee=a[s["ee"]].copy(), q=a[s["q"]].copy(),
                  gripper=float(a[s["gripper"]][0]), intent=L.nodes[k] if k >= 0 else None,
-                 probs=probs, objects=objects, held_offset=offset)
+                 probs=probs, objects=objects, held_offset=offset, object_states=states,
+                 object_why={o: (why or {}).get(o, "initial") for o in states})
 
 
-def _serve(spec, arm, scene, rate, host, port, robot, block, events, shown, drawn, clients, url,
-           stop):
+def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, shown, drawn,
+           clients, url, stop):
     """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
     import sys
 
@@ -210,9 +235,17 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, shown, draw
     url.put(viewer.url)
     buf = np.frombuffer(block, dtype=np.float64)
     last_seq = None
+    why: dict[str, str] = {}
     try:
         while not stop.wait(1.0 / rate):
             clients.value = len(viewer.server.get_clients())
+            while True:
+                try:
+                    ct, obj, _st, reason = changes.get_nowait()
+                except queue.Empty:
+                    break
+                why[str(obj)] = f"{reason} at {float(ct):.2f} s"
+                last_seq = None  # redraw: the panel's reasons changed
             while True:
                 try:
                     t, e, why = events.get_nowait()
@@ -224,7 +257,7 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, shown, draw
             if a is None or a[0] == last_seq:
                 continue
             last_seq = a[0]
-            f = _frame(world, L, a)
+            f = _frame(world, L, a, why)
             viewer.show(f)
             shown.value = L.states.index(f.state)
             drawn.value += 1

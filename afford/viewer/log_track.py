@@ -2,7 +2,8 @@
 
 The log is untrusted: its size and row count are bounded, every number must be finite, and
 a bad row is reported as `FILE:LINE: what is wrong`. Optional columns (`event`, `why`,
-`probs`, `gripper`) are read when present, so logs written before they existed still load.
+`probs`, `gripper`, `world`) are read when present, so logs written before they existed (and
+live session logs, which have no `world`) still load.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ class LogTrack:
         gripper: (n,) 0 open .. 1 closed (zeros when the log lacks it).
         events: per tick, the events' texts (`!` marks a refused one); why their reasons.
         probs: per tick, {target: probability} (empty when the log has none).
+        world: per tick, {stateful object: its state after the tick}; None when the log has
+            no `world` column (World.frames then follows the declared effects of `done`).
         source: the file read.
     """
 
@@ -47,6 +50,7 @@ class LogTrack:
     events: tuple[tuple[str, ...], ...]
     why: tuple[tuple[str, ...], ...]
     probs: tuple[dict[str, float], ...]
+    world: tuple[dict[str, str], ...] | None = None
     source: str = ""
 
     def __len__(self) -> int:
@@ -70,6 +74,17 @@ def parse_probs(text: str) -> dict[str, float]:
         if not sep or not name or not (0.0 <= p <= 1.0):
             raise ValueError(f"bad probability {part!r}; expected NAME=P with P in [0, 1]")
         out[name] = p
+    return out
+
+
+def parse_world(text: str) -> dict[str, str]:
+    """`drawer=open;lock=closed` -> {"drawer": "open", "lock": "closed"}; ValueError on a bad pair."""
+    out: dict[str, str] = {}
+    for part in filter(None, text.split(";")):
+        name, sep, state = part.partition("=")
+        if not sep or not name or not state:
+            raise ValueError(f"bad object state {part!r}; expected OBJECT=STATE")
+        out[name] = state
     return out
 
 
@@ -106,9 +121,10 @@ def _parse(rows, src: str) -> LogTrack:
         raise DataError(f"missing column(s) {', '.join(missing)}; is this an `afford simulate` log?",
                         file=src, line=1)
     nums = [col[c] for c in REQUIRED if c != "state"]
-    opt = {k: col.get(k) for k in ("intent", "gripper", "event", "why", "probs")}
+    opt = {k: col.get(k) for k in ("intent", "gripper", "event", "why", "probs", "world")}
     values: list[list[float]] = []
     state, intent, events, why, probs, grip = [], [], [], [], [], []
+    world: list[dict[str, str]] = []
     last_t = -math.inf
     for line, row in enumerate(rows, start=2):
         if not row:
@@ -125,6 +141,10 @@ def _parse(rows, src: str) -> LogTrack:
             pr = parse_probs(row[opt["probs"]]) if opt["probs"] is not None else {}
         except ValueError as e:
             raise DataError(f"a bad number ({e})", file=src, line=line) from None
+        try:
+            world.append(parse_world(row[opt["world"]]) if opt["world"] is not None else {})
+        except ValueError as e:
+            raise DataError(f"the world column: {e}", file=src, line=line) from None
         if not all(math.isfinite(x) for x in v) or not math.isfinite(g):
             raise DataError("a non-finite number; the log holds finite values only",
                             file=src, line=line)
@@ -144,7 +164,8 @@ def _parse(rows, src: str) -> LogTrack:
     return LogTrack(t=a[:, 0], state=tuple(state), ref=a[:, 1:4], cref=a[:, 4:7],
                     ee=a[:, 7:10], q=a[:, 10:17], intent=tuple(intent),
                     gripper=np.asarray(grip), events=tuple(events), why=tuple(why),
-                    probs=tuple(probs), source=src)
+                    probs=tuple(probs), world=tuple(world) if opt["world"] is not None else None,
+                    source=src)
 
 
 def _split(row: list[str], i: int | None) -> tuple[str, ...]:

@@ -11,16 +11,36 @@ import html
 from collections import deque
 from typing import Any
 
+from afford.viewer.fsm_picture import CURRENT, FsmPicture
 from afford.viewer.world import Frame, World
 
 EVENTS_SHOWN = 8
 KIND_COLOUR = {"free_motion": "#9e9e9e", "action": "#1e78ff", "holding": "#2ca02c",
                "interaction": "#d62728"}
-CURRENT = "#ff8c00"
 
 
-def fsm_html(world: World, current: str) -> str:
-    """The states as a table, the current one highlighted, with where it can go from here."""
+def fsm_html(world: World, current: str, picture: FsmPicture | None = None) -> str:
+    """The state machine with the current state lit, and where it can go from here.
+
+    A drawing (states as boxes, transitions as arrows with their triggers) when `picture`
+    draws this machine; past its bound (MAX_DRAWN_STATES) the states as a list.
+    """
+    out = [t for t in world.spec.transitions if t.source == current]
+    nxt = ", ".join(f"{html.escape(t.trigger)}{':' + html.escape(t.target) if t.target else ''} → "
+                    f"{html.escape(t.dest)}" for t in out) or "none"
+    svg = picture.svg(current) if picture is not None else ""
+    if svg:
+        body = (f'<div id="afford-fsm" data-current-state="{html.escape(current)}" '
+                f'style="margin:4px 0">{svg}</div>')
+    else:
+        body = state_list_html(world, current)
+    return (f'<div id="afford-state" style="font-size:0.85em">'
+            f'<b>state</b>: <span id="afford-state-name">{html.escape(current)}</span>'
+            f'{body}<div style="color:#666">next: {nxt}</div></div>')
+
+
+def state_list_html(world: World, current: str) -> str:
+    """The states as a list, the current one lit (machines too big to draw in the panel)."""
     rows = []
     for name, s in world.spec.by_name.items():
         on = name == current
@@ -29,13 +49,7 @@ def fsm_html(world: World, current: str) -> str:
         mark = ' data-current="1"' if on else ""
         rows.append(f'<tr><td style="{style};padding:1px 6px" data-state="{html.escape(name)}"'
                     f'{mark}>{html.escape(name)}</td></tr>')
-    out = [t for t in world.spec.transitions if t.source == current]
-    nxt = ", ".join(f"{html.escape(t.trigger)}{':' + html.escape(t.target) if t.target else ''} → "
-                    f"{html.escape(t.dest)}" for t in out) or "none"
-    return (f'<div id="afford-state" style="font-size:0.85em">'
-            f'<b>state</b>: <span id="afford-state-name">{html.escape(current)}</span>'
-            f'<table style="border-collapse:collapse;margin:4px 0">{"".join(rows)}</table>'
-            f'<div style="color:#666">next: {nxt}</div></div>')
+    return f'<table style="border-collapse:collapse;margin:4px 0">{"".join(rows)}</table>'
 
 
 def probs_html(frame: Frame) -> str:
@@ -55,7 +69,8 @@ def probs_html(frame: Frame) -> str:
 
 
 def objects_html(world: World, frame: Frame) -> str:
-    """Each object: where it is, whether it is held, and its state for a stateful object."""
+    """Each object: where it is, whether it is held, and for a stateful object the state it
+    is in now (the run time's, from the log or the live supervisor) and why."""
     held = world.held(frame.state)
     held_obj = world.object_of.get(held) if held else None
     rows = []
@@ -63,8 +78,13 @@ def objects_html(world: World, frame: Frame) -> str:
         nodes = [n for n, o in world.object_of.items() if o == obj]
         p = frame.objects.get(nodes[0])
         where = "" if p is None else f"({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f})"
-        states = [str(world.node_state[n]) for n in nodes if world.node_state.get(n)]
-        state = f" · state {html.escape('/'.join(states))}" if states else ""
+        state = ""
+        if obj in world.stateful:
+            now = frame.object_states.get(obj)
+            why = frame.object_why.get(obj, "")
+            state = (f' · <span data-object-state="{html.escape(obj)}"><b>{html.escape(now)}</b></span>'
+                     + (f' <span style="color:#666">({html.escape(why)})</span>' if why else "")
+                     if now else " · state unknown")
         tag = " · <b>held</b>" if obj == held_obj else ""
         rows.append(f"<div>{html.escape(obj)} {where}{state}{tag}</div>")
     return f'<div style="font-size:0.85em"><b>objects</b>{"".join(rows)}</div>'
@@ -75,6 +95,7 @@ class Panel:
 
     def __init__(self, server: Any, world: World, title: str):
         self.world = world
+        self.picture = FsmPicture(world.spec.to_dict())  # laid out once; a picture per state, cached
         gui = server.gui
         gui.add_markdown(f"**afford** · {html.escape(title)}")
         self._time = gui.add_html("")
@@ -99,7 +120,7 @@ class Panel:
         self._time.content = (f'<div style="font-size:0.85em">t = {frame.t:7.2f} s · gripper '
                               f'{"closed" if frame.gripper >= 0.5 else "open"}</div>')
         if frame.state != self._last_state:
-            self._fsm.content = fsm_html(self.world, frame.state)
+            self._fsm.content = fsm_html(self.world, frame.state, self.picture)
             self._last_state = frame.state
         self._probs.content = probs_html(frame)
         self._objects.content = objects_html(self.world, frame)

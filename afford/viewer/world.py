@@ -2,10 +2,14 @@
 
 A `Frame` is one tick seen from outside: the state, the three points (operator reference,
 constrained reference, gripper), the arm's joints, the intention and its probabilities,
-the events, and where every object is. `World` holds what does not change (the compiled
-states, their fixtures, the objects' nominal poses) and turns a log into frames with the
-replay's own rule for objects (afford.sim.replay): a grasped object keeps its offset to the
-gripper while held and stays where it was let go.
+the events, where every object is and the state each stateful object is in (with why it
+last changed). `World` holds what does not change (the compiled states, their fixtures, the
+objects' nominal poses) and turns a log into frames with the replay's own rule for objects
+(afford.sim.replay): a grasped object keeps its offset to the gripper while held and stays
+where it was let go. The object states come from the log's `world` column through the run
+time's own ObjectStates; a log without it (a live session log, an older simulate log) gets
+them from the declared effects of its `done` events, as the supervisor applies them
+(observations are then not in the log, and not shown).
 """
 
 from __future__ import annotations
@@ -17,6 +21,8 @@ from typing import Any
 import numpy as np
 
 from afford.constraints import Constraint, from_spec
+from afford.errors import DataError
+from afford.runtime.world_state import ObjectStates
 from afford.spec.supervisor_spec import SupervisorSpec, parse_spec
 from afford.viewer.log_track import LogTrack
 
@@ -33,6 +39,8 @@ class Frame:
         events: this tick's events as text (`!` marks a refused one); why: their reasons.
         objects: node id -> (3,) position of its object [m, base].
         held_offset: gripper - held object's origin [m] (zeros when nothing is held).
+        object_states: stateful object -> its state; object_why: stateful object -> why it
+            is in that state ("unlock done at 3.20 s", "observed at 0.00 s", "initial").
     """
 
     t: float
@@ -48,6 +56,8 @@ class Frame:
     why: tuple[str, ...] = ()
     objects: Mapping[str, np.ndarray] = field(default_factory=dict)
     held_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    object_states: Mapping[str, str] = field(default_factory=dict)
+    object_why: Mapping[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,6 +90,10 @@ class World:
             self.nominal[node] = pose
             self.object_of[node] = str(o.get("object", node))
             self.node_state[node] = o.get("state")
+        self.stateful: dict[str, list[str]] = {}  # object -> its states, in scene order
+        for node, state in self.node_state.items():
+            if state is not None:
+                self.stateful.setdefault(self.object_of[node], []).append(str(state))
         # one fixture per slot (node, label, kind), and which slot each state switches on
         self.slots: dict[str, Slot] = {}
         self.slot_of_state: dict[str, str] = {}
@@ -132,10 +146,15 @@ class World:
         return s.object if s is not None and s.kind in ("holding", "interaction") else None
 
     def frames(self, track: LogTrack) -> list[Frame]:
-        """A log as frames, moving a held object with the gripper (the replay's world rule)."""
+        """A log as frames, moving a held object with the gripper (the replay's world rule).
+
+        Raises:
+            DataError: the log's `world` column names an object or state not in this scene.
+        """
         pos = {k: v[:3, 3].copy() for k, v in self.nominal.items()}
         offset = np.zeros(3)
         held: str | None = None
+        states = ObjectStates(self.spec)
         out = []
         for k in range(len(track)):
             state = track.state[k]
@@ -149,22 +168,54 @@ class World:
             elif held is not None:
                 offset = np.zeros(3)
             held = now
+            self._follow_states(states, track, k)
             intent = track.intent[k] or None
             out.append(Frame(
                 t=float(track.t[k]), state=state, ref=track.ref[k], cref=track.cref[k],
                 ee=track.ee[k], q=track.q[k], gripper=float(track.gripper[k]), intent=intent,
                 probs=track.probs[k], events=track.events[k], why=track.why[k],
-                objects={n: p.copy() for n, p in pos.items()}, held_offset=offset.copy()))
+                objects={n: p.copy() for n, p in pos.items()}, held_offset=offset.copy(),
+                object_states=dict(states.view), object_why=why_of(states)))
         return out
+
+    def _follow_states(self, states: ObjectStates, track: LogTrack, k: int) -> None:
+        """Apply tick k's object state changes: the log's `world`, else the effects of `done`."""
+        t = float(track.t[k])
+        before = self.spec.by_name.get(track.state[k - 1] if k else self.spec.initial)
+        effect = None
+        if before is not None and before.effect is not None and "done" in track.events[k]:
+            i = track.events[k].index("done")
+            if track.world is not None or (i < len(track.why[k]) and track.why[k][i] == "complete"):
+                effect = (before.effect, f"{before.label} done")
+        if track.world is None:
+            if effect is not None:
+                states.set(effect[0][0], effect[0][1], t, effect[1])
+            return
+        for obj, st in track.world[k].items():
+            if st not in self.stateful.get(obj, ()):
+                known = ", ".join(f"{o} ({'/'.join(s)})" for o, s in self.stateful.items()) or "none"
+                raise DataError(f"the world column at t = {t:g} s names {obj}={st}, which this scene "
+                                f"does not have (stateful objects: {known})", file=track.source)
+            why = effect[1] if effect is not None and effect[0] == (obj, st) else "observed"
+            states.set(obj, st, t, why)
 
     def _nodes_of(self, node: str) -> list[str]:
         obj = self.object_of.get(node, node)
         return [n for n, o in self.object_of.items() if o == obj]
 
 
+def why_of(states: ObjectStates) -> dict[str, str]:
+    """Stateful object -> why it is in its state now: its last change, else "initial"."""
+    out = {obj: "initial" for obj in states.view}
+    for t, obj, _state, why in states.changes:
+        out[obj] = f"{why} at {t:.2f} s"
+    return out
+
+
 def frame_from_step(result: Any, t: float, objects: Mapping[str, Any], gripper: float = 0.0,
                     probs: Mapping[str, float] | None = None,
-                    held_offset: Any = None) -> Frame:
+                    held_offset: Any = None, object_states: Mapping[str, str] | None = None,
+                    object_why: Mapping[str, str] | None = None) -> Frame:
     """A Frame from one `Supervisor.step` result (afford.runtime.result.StepResult).
 
     Copies every array, so the control loop may reuse its buffers after the call.
@@ -177,4 +228,5 @@ def frame_from_step(result: Any, t: float, objects: Mapping[str, Any], gripper: 
         why=tuple(e.reason for e in result.events),
         objects={str(k): np.array(v, dtype=float)[:3] if np.ndim(v) == 1
                  else np.array(v, dtype=float)[:3, 3] for k, v in objects.items()},
-        held_offset=np.zeros(3) if held_offset is None else np.array(held_offset, dtype=float))
+        held_offset=np.zeros(3) if held_offset is None else np.array(held_offset, dtype=float),
+        object_states=dict(object_states or {}), object_why=dict(object_why or {}))

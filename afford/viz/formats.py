@@ -151,13 +151,20 @@ def _start_name(names: set[str]) -> str:
     return name
 
 
-def fsm_dot(spec: dict) -> bytes:
-    """The supervisor for Graphviz: states coloured by kind, the initial one marked."""
+def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = False) -> bytes:
+    """The supervisor for Graphviz: states coloured by kind, the initial one marked.
+
+    rankdir: "LR" (the export) or "TB" (tall and narrow, for the viewer's panel); details:
+    each state's fixture under its name; ids: give each state the DOT `id` `fsm_state_K`
+    (K its index in the spec), which Graphviz writes on the state's SVG group.
+    """
+    if rankdir not in ("LR", "TB"):
+        raise ValueError(f"fsm_dot: rankdir is LR or TB, not {rankdir!r}")
     states = spec.get("states", [])
     name = str(spec.get("scene") or "supervisor")
     lines = [
         f"digraph {dot_quote(name)} {{",
-        "  graph [rankdir=LR, nodesep=0.35, ranksep=1.0];",
+        f"  graph [rankdir={rankdir}, nodesep=0.35, ranksep={'1.0' if rankdir == 'LR' else '0.45'}];",
         '  node [shape=box, style="rounded,filled", fontname="Helvetica", fontsize=11];',
         f'  edge [fontname="Helvetica", fontsize=9, color="{EDGE_COLOUR}"];',
     ]
@@ -165,13 +172,14 @@ def fsm_dot(spec: dict) -> bytes:
     start = _start_name({str(s["name"]) for s in states})
     if initial is not None:
         lines.append(f'  {dot_quote(start)} [shape=point, width=0.12, label=""];')
-    for s in states:
+    for k, s in enumerate(states):
         text = str(s["name"])
-        extra = constraint_text(s.get("constraint"))
+        extra = constraint_text(s.get("constraint")) if details else None
         if extra:
             text += "\n" + extra
         attrs = {"label": text, "fillcolor": KIND_COLOURS.get(s.get("kind"), OBJECT_COLOUR),
-                 "kind": s.get("kind"), "penwidth": "2" if s["name"] == initial else None}
+                 "kind": s.get("kind"), "penwidth": "2" if s["name"] == initial else None,
+                 "id": f"fsm_state_{k}" if ids else None}
         lines.append(f"  {dot_quote(str(s['name']))} [{_attrs(attrs)}];")
     if initial is not None:
         lines.append(f"  {dot_quote(start)} -> {dot_quote(str(initial))};")

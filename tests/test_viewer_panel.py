@@ -1,0 +1,164 @@
+"""The viewer's panel without a browser: the state machine's picture (one state lit, cached,
+the list past the bound, the fallback without Graphviz) and the run-time object states a
+replay shows (from the log's `world` column, or from the `done` effects of a log without it)."""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from afford.cli import cli
+from afford.errors import DataError
+from afford.runtime.load import load_spec
+from afford.viewer import fsm_picture
+from afford.viewer.fsm_picture import FsmPicture
+from afford.viewer.log_track import read_log
+from afford.viewer.panel import fsm_html, objects_html
+from afford.viewer.world import World
+
+WORKSHOP = "scenes/workshop.afford"
+KITCHEN = "scenes/kitchen.yaml"
+
+
+def _lit(svg: str) -> list[str]:
+    """The names of the states drawn lit in a dot picture (their <title>)."""
+    return re.findall(r'data-current="1">\s*<title>([^<]*)</title>', svg)
+
+
+@pytest.fixture(scope="module")
+def kitchen_picture() -> FsmPicture:
+    return FsmPicture(load_spec(KITCHEN))
+
+
+def test_each_state_gets_its_own_picture_with_only_it_lit(kitchen_picture):
+    from afford.viz.graphviz_render import have_dot
+
+    if not have_dot():
+        pytest.skip("Graphviz's dot is not installed (Debian: graphviz); the fallback is tested below")
+    pic = kitchen_picture
+    assert pic.engine == "dot" and pic.drawn
+    for name in pic.names:
+        svg = pic.svg(name)
+        assert _lit(svg) == [name.replace("&", "&amp;")]
+        assert svg.startswith('<svg width="100%"') and "<?xml" not in svg and "<!--" not in svg
+    assert pic.svg("ACTION(lid)") is pic.svg("ACTION(lid)")  # cached: a change swaps a string
+    svg = pic.svg("FREE_MOTION")
+    # the arrows carry their triggers
+    for trigger in ("intend lid", "grasp", "leave", "release", "intend pot", "done"):
+        assert f">{trigger}</text>" in svg
+    # the same layout for every state: only the style rule and the mark differ
+    a, b = pic.svg("FREE_MOTION"), pic.svg("ACTION(scoop)")
+    strip = re.compile(r"<style>.*?</style>| data-current=\"1\"")
+    assert strip.sub("", a) == strip.sub("", b)
+
+
+def test_the_panel_shows_the_picture_and_keeps_the_state_label(kitchen_picture):
+    world = World(load_spec(KITCHEN))
+    out = fsm_html(world, "FREE_MOTION(lid)", kitchen_picture)
+    assert '<span id="afford-state-name">FREE_MOTION(lid)</span>' in out
+    assert '<div id="afford-fsm" data-current-state="FREE_MOTION(lid)"' in out and "<svg" in out
+    assert "release → FREE_MOTION" in out and "intend:pot → INTERACTION(lid, pot)" in out
+
+
+def test_a_machine_past_the_bound_is_listed(monkeypatch):
+    world = World(load_spec("scenes/lab.yaml"))
+    monkeypatch.setattr(fsm_picture, "MAX_DRAWN_STATES", len(world.states) - 1)
+    pic = FsmPicture(world.spec)
+    assert not pic.drawn and pic.svg(world.states[0]) == ""
+    out = fsm_html(world, world.states[1], pic)
+    assert "<svg" not in out and out.count('data-current="1"') == 1
+    assert f'data-current="1">{world.states[1]}<' in out
+
+
+def test_without_graphviz_the_builtin_drawing_lights_the_state():
+    pic = FsmPicture(load_spec("scenes/button.afford"), layout="builtin")
+    assert pic.engine == "builtin"
+    lit = pic.svg("ACTION(button)")
+    plain = pic.svg("FREE_MOTION")
+    assert lit != plain and "<svg" in lit and "ACTION(button)" in lit
+    assert lit.lower().count(fsm_picture.CURRENT) == 1 and plain.lower().count(fsm_picture.CURRENT) == 1
+
+
+# -- object states in a replay ---------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def workshop_log(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("workshop")
+    run = CliRunner()
+    r = run.invoke(cli, ["operator", WORKSHOP, "--task",
+                         "grasp key; unlock lock; grasp key; lock lock; release", "-o", str(d / "op.csv")])
+    assert r.exit_code == 0, r.output
+    r = run.invoke(cli, ["simulate", WORKSHOP, "--operator", str(d / "op.csv"), "-o", str(d / "log.csv"),
+                         "--events", str(d / "events.jsonl"), "-q"])
+    assert r.exit_code == 0, r.output
+    return d / "log.csv"
+
+
+def _changes(frames) -> list[tuple[str, str]]:
+    out, last = [], None
+    for f in frames:
+        now = dict(f.object_states)
+        if now != last:
+            out.append((now["lock"], f.object_why["lock"].split(" at ")[0]))
+            last = now
+    return out
+
+
+def test_the_replay_shows_the_run_times_object_states(workshop_log):
+    world = World(load_spec(WORKSHOP))
+    track = read_log(workshop_log)
+    assert track.world is not None and track.world[0] == {"lock": "closed"}
+    frames = world.frames(track)
+    assert _changes(frames) == [("closed", "initial"), ("open", "unlock done"), ("closed", "lock done")]
+    # the panel of a frame after unlocking says so
+    f = next(f for f in frames if f.object_states["lock"] == "open")
+    out = objects_html(world, f)
+    assert '<span data-object-state="lock"><b>open</b></span>' in out and "unlock done at" in out
+
+
+def test_a_log_without_the_world_column_follows_the_done_effects(workshop_log, tmp_path):
+    with workshop_log.open(newline="") as f:
+        rows = list(csv.reader(f))
+    i = rows[0].index("world")
+    old = tmp_path / "old.csv"
+    with old.open("w", newline="") as f:
+        csv.writer(f).writerows([r[:i] + r[i + 1:] for r in rows])
+    world = World(load_spec(WORKSHOP))
+    track = read_log(old)
+    assert track.world is None
+    new = world.frames(read_log(workshop_log))
+    derived = world.frames(track)
+    assert [f.object_states for f in derived] == [f.object_states for f in new]
+    assert _changes(derived) == [("closed", "initial"), ("open", "unlock done"), ("closed", "lock done")]
+
+
+def test_an_observed_state_shows_as_observed(tmp_path):
+    states = tmp_path / "states.csv"
+    states.write_text("t,object,state\n0,lock,open\n")
+    run = CliRunner()
+    r = run.invoke(cli, ["operator", WORKSHOP, "--task", "grasp key; release", "-o", str(tmp_path / "op.csv")])
+    assert r.exit_code == 0, r.output
+    r = run.invoke(cli, ["simulate", WORKSHOP, "--operator", str(tmp_path / "op.csv"), "--states",
+                         str(states), "-o", str(tmp_path / "log.csv"), "-q"])
+    assert r.exit_code == 0, r.output
+    frames = World(load_spec(WORKSHOP)).frames(read_log(tmp_path / "log.csv"))
+    assert frames[0].object_states == {"lock": "open"}
+    assert frames[-1].object_why["lock"].startswith("observed at 0.0")
+
+
+@pytest.mark.parametrize("cell, message", [("lock=ajar", "lock=ajar"), ("door=open", "door=open"),
+                                           ("lock", "bad object state")])
+def test_a_bad_world_column_is_refused(workshop_log, tmp_path, cell, message):
+    with workshop_log.open(newline="") as f:
+        rows = list(csv.reader(f))
+    i = rows[0].index("world")
+    rows[5][i] = cell
+    bad = tmp_path / "bad.csv"
+    with bad.open("w", newline="") as f:
+        csv.writer(f).writerows(rows)
+    with pytest.raises(DataError, match=re.escape(message)):
+        World(load_spec(WORKSHOP)).frames(read_log(bad))
