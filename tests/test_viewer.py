@@ -263,7 +263,20 @@ def test_the_export_opens_in_chromium_without_afford(kitchen_log, tmp_path):
                    capture_output=True, text=True, timeout=180)
     text = out.read_text()
     assert "__VISER_EMBED_DATA__" in text and "http://" not in text.split("__VISER_EMBED")[1][:200]
+    # the panel is in the file itself, at the first frame, before any script runs
+    assert '<span id="afford-state-name">FREE_MOTION</span>' in text
+    assert text.count('class="afford-run"') == 6  # the kitchen log's six runs of states
     with Browser(out.as_uri()) as b:
+        assert b.wait_for("document.getElementById('afford-state-name') !== null", 60)
+        # the recording plays (and loops): the panel follows it, the picture lights each state
+        seen: dict[str, str] = {}
+        deadline = time.monotonic() + 150
+        while len(seen) < 4 and time.monotonic() < deadline:
+            name, lit = b.eval(
+                "[document.getElementById('afford-state-name').textContent,"
+                " (document.querySelector('#afford-fsm [data-current=\"1\"] title') || {}).textContent]")
+            seen[name] = lit
+            time.sleep(0.3)
         shot = tmp_path / "export.png"
         deadline = time.monotonic() + 200
         while True:
@@ -271,6 +284,10 @@ def test_the_export_opens_in_chromium_without_afford(kitchen_log, tmp_path):
             if _robot_pixels(img) > 2000 or time.monotonic() > deadline:
                 break
             time.sleep(2.0)
+        events = b.eval("document.getElementById('afford-events').textContent")
+    assert len(seen) >= 4 and {"FREE_MOTION", "ACTION(lid)", "FREE_MOTION(lid)"} <= set(seen), seen
+    assert all(lit == name for name, lit in seen.items()), seen
+    assert "intend:lid" in events or "none yet" in events
     assert img.std() > 10 and _robot_pixels(img) > 2000
 
 

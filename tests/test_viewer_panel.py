@@ -162,3 +162,20 @@ def test_a_bad_world_column_is_refused(workshop_log, tmp_path, cell, message):
         csv.writer(f).writerows(rows)
     with pytest.raises(DataError, match=re.escape(message)):
         World(load_spec(WORKSHOP)).frames(read_log(bad))
+
+
+def test_the_exported_panel_keeps_hostile_log_text_out_of_the_markup(kitchen_picture):
+    import numpy as np
+
+    from afford.viewer.export_panel import panel_page
+    from afford.viewer.world import Frame
+
+    world = World(load_spec(KITCHEN))
+    evil = "</script><script>alert(1)</script><!--"
+    z = np.zeros(3)
+    frames = [Frame(0.0, "FREE_MOTION", z, z, z, np.zeros(7), intent=evil, probs={evil: 0.5}),
+              Frame(0.5, "ACTION(lid)", z, z, z, np.zeros(7), events=("intend:lid",), why=(evil,))]
+    page = panel_page(world, frames, evil, kitchen_picture)
+    assert "<script>alert" not in page and "<!--" not in page
+    assert page.count("<script>") == 1 and page.count("</script>") == 1
+    assert page.count('class="afford-run"') == 2

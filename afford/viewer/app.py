@@ -39,7 +39,7 @@ class Viewer:
                  host: str = HOST, port: int = 8080):
         import viser
 
-        self.world = world
+        self.world, self.title = world, title
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.server.initial_camera.position, self.server.initial_camera.look_at = CAMERA
         self.view = SceneView(self.server, world, shapes, base_dir, arm, robot)
@@ -60,7 +60,8 @@ class Viewer:
                 for name, pts in trails.items():
                     self.view._trails[name].extend(np.asarray(pts, dtype=np.float32))
             self.view.show(frame)
-            self.state_label.text = f"{frame.state}   t = {frame.t:.2f} s"
+            aim = f"   intention {frame.intent}" if frame.intent else ""
+            self.state_label.text = f"{frame.state}{aim}   t = {frame.t:.2f} s"
             self.panel.show(frame)
 
     def stop(self) -> None:

@@ -1,6 +1,11 @@
 """A shareable file of a replay: viser's scene serializer, as a `.viser` recording or as one
 self-contained `.html` page (viser's client with the recording inside) that any browser opens
 without afford or a server.
+
+The page also carries the side panel (afford.viewer.export_panel): the serializer records
+no GUI, so the panel is HTML written into the page, moved along by one tiny RunJavascript
+message per recorded frame. The scene's own label near the robot (state and intention) is
+recorded too, so a `.viser` recording played elsewhere still names the state.
 """
 
 from __future__ import annotations
@@ -9,6 +14,7 @@ from pathlib import Path
 
 from afford.errors import DataError
 from afford.viewer.app import Viewer
+from afford.viewer.export_panel import panel_page, with_panel
 from afford.viewer.world import Frame
 
 FORMATS = (".html", ".htm", ".viser")
@@ -24,19 +30,39 @@ def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: fl
     if p.suffix.lower() not in FORMATS:
         raise DataError(f"unknown export format {p.suffix!r}; use .html (a page) or .viser "
                         "(a recording for viser's player)", file=str(p))
+    page = p.suffix.lower() != ".viser"
     ser = viewer.server.get_scene_serializer()
     step, next_t, last = 1.0 / fps, None, None
+    recorded: list[Frame] = []
     for f in frames:
         if next_t is not None and f.t < next_t:
             continue
         if last is not None:
             ser.insert_sleep(max(0.0, f.t - last))
         viewer.show(f)
+        if page:
+            _run_js(ser, f"window.affordShow&&window.affordShow({len(recorded)})")
+        recorded.append(f)
         last, next_t = f.t, f.t + step
-    data = ser.as_html().encode("utf-8") if p.suffix.lower() != ".viser" else ser.serialize()
+    if page:
+        panel = panel_page(viewer.world, recorded, viewer.title, viewer.panel.picture, frames)
+        data = with_panel(ser.as_html(), panel).encode("utf-8")
+    else:
+        data = ser.serialize()
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
         p.write_bytes(data)
     except OSError as e:
         raise DataError(f"cannot write the export ({e.strerror})", file=str(p)) from None
     return len(data)
+
+
+def _run_js(ser: object, source: str) -> None:
+    """Record a RunJavascript message at the serializer's current time (viser has no public
+    call for it; without these the page's panel stays at the first frame)."""
+    try:
+        from viser._messages import RunJavascriptMessage
+
+        ser._insert_message(RunJavascriptMessage(source=source))  # type: ignore[attr-defined]
+    except (ImportError, AttributeError, TypeError):
+        pass
