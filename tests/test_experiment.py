@@ -241,3 +241,36 @@ def test_cli_help_exits_0(capsys):
         cli_main(["experiment", "--help"])
     assert e.value.code == 0
     assert "--trials" in capsys.readouterr().out
+
+
+def test_the_distance_figure_has_a_median_band_and_marks_the_states(monkeypatch, tmp_path):
+    """Figs. 8/9 (issue 11, item 4): the median and interquartile band over the trials, and
+    a mark where each trial entered a state."""
+    from types import SimpleNamespace
+
+    from matplotlib.collections import PolyCollection
+
+    from afford.sim.experiment import figures
+
+    t = np.linspace(0.0, 4.0, 81)
+    trials = [SimpleNamespace(t=t, dist=np.maximum(0.0, 0.3 - (0.05 + 0.01 * i) * t),
+                              entered=((0.0, "FREE_MOTION"), (1.0 + 0.1 * i, "ACTION(lid)"),
+                                       (3.0, "FREE_MOTION(lid)")))
+              for i in range(5)]
+    shown = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, path: shown.setdefault("fig", fig) and path)
+    figures.distance(trials, tmp_path / "d.png", "test", 5.0)
+    ax = shown["fig"].axes[0]
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    median = lines["median"]
+    x, y = median.get_xdata(), median.get_ydata()
+    k = int(np.argmin(np.abs(x - 2.0)))
+    at = [100 * np.interp(x[k], r.t, r.dist) for r in trials]
+    assert y[k] == pytest.approx(np.median(at))
+    band = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    assert len(band) == 1 and band[0].get_label() == "interquartile band"
+    entered = [ln for ln in ax.get_lines() if ln.get_marker() == "v" and len(ln.get_xdata()) == 1]
+    grasped = [ln for ln in ax.get_lines() if ln.get_marker() == "o" and len(ln.get_xdata()) == 1]
+    assert sorted(float(ln.get_xdata()[0]) for ln in entered) == pytest.approx([1.0, 1.1, 1.2, 1.3, 1.4])
+    assert len(grasped) == 5  # FREE_MOTION(lid): holding
+    assert {"entered ACTION", "grasped"} <= set(lines)

@@ -179,6 +179,39 @@ def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
         live.close()
 
 
+def test_live_view_shows_the_supervisors_object_states(tmp_path):
+    import afford
+    from afford.viewer import LiveView
+
+    rec_file = tmp_path / "op.csv"
+    subprocess.run([sys.executable, "-m", "afford", "operator", "scenes/workshop.afford", "--task",
+                    "grasp key; unlock lock; release", "-o", str(rec_file)], check=True,
+                   capture_output=True, timeout=120)
+    sup = afford.Supervisor("scenes/workshop.afford")
+    live = LiveView(sup, scene="scenes/workshop.afford", rate=50, port=8197, robot=False)
+    try:
+        assert live.url  # waits for the viewer process
+        rec = read_operator(rec_file)
+        first = None
+        for k in range(len(rec.t)):
+            r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
+            live.publish(r, float(rec.t[k]), float(rec.gripper[k]))
+            if first is None and k > 5:
+                deadline = time.monotonic() + 30
+                while time.monotonic() < deadline and not live.shown_object_states:
+                    time.sleep(0.05)
+                first = live.shown_object_states
+            if sup.object_states["lock"] == "open":
+                break
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and live.shown_object_states != {"lock": "open"}:
+            time.sleep(0.05)
+        assert first == {"lock": "closed"} and live.shown_object_states == {"lock": "open"}
+        assert sup.world.changes[-1][1:] == ("lock", "open", "unlock done")
+    finally:
+        live.close()
+
+
 # -- in a real browser ---------------------------------------------------------------------------
 
 def _chromium_or_skip():

@@ -3,8 +3,11 @@
     .venv/bin/python tests/viewer_screenshots.py
 
 Replay: `afford view` on the kitchen log (classifier intentions) opened at t = 2.5 s, in
-ACTION(lid). Live: a Supervisor stepping the kitchen recording at 100 Hz with a LiveView,
-paused in INTERACTION(lid, pot). Both are taken in headless Debian Chromium.
+ACTION(lid). Live: a Supervisor stepping an `afford operator` recording of the workshop
+("grasp key; unlock lock; release") at 100 Hz with a LiveView, paused while the key is still held
+after unlocking: FREE_MOTION(key) lit, the lock open because "unlock done". Both are
+taken in headless Debian Chromium (1280 x 800); the recordings are deterministic, so the
+pictures change only when the viewer does.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from chromium_cdp import Browser
 ROOT = Path(__file__).resolve().parent.parent
 KITCHEN = str(ROOT / "scenes/kitchen.yaml")
 OPERATOR = str(ROOT / "scenes/recordings/kitchen_operator.csv")
+WORKSHOP = str(ROOT / "scenes/workshop.afford")
 DISMISS = ("document.querySelectorAll('.mantine-Notification-root button, "
            ".mantine-Notification-closeButton').forEach(b => b.click())")
 
@@ -57,18 +61,21 @@ def replay(out: Path) -> None:
 
 def live(out: Path) -> None:
     import afford
-    from afford.intent.classifier_source import ClassifierIntent
     from afford.sim.operator_csv import read_operator
     from afford.viewer import LiveView
 
-    sup = afford.Supervisor(KITCHEN, intent=ClassifierIntent(None))  # the shipped model
-    view = LiveView(sup, scene=KITCHEN, port=8302)
-    rec = read_operator(OPERATOR)
+    rec_file = Path(tempfile.mkdtemp()) / "workshop_operator.csv"
+    subprocess.run([sys.executable, "-m", "afford", "operator", WORKSHOP, "--task",
+                    "grasp key; unlock lock; release", "-o", str(rec_file)], check=True)
+    sup = afford.Supervisor(WORKSHOP)
+    view = LiveView(sup, scene=WORKSHOP, port=8302)
+    rec = read_operator(rec_file)
     try:
         for k in range(len(rec.t)):
             r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
             view.publish(r, float(rec.t[k]), float(rec.gripper[k]))
-            if sup.state.startswith("INTERACTION") and rec.t[k] > 6.9:
+            if sup.object_states.get("lock") == "open" and sup.state == "FREE_MOTION(key)" \
+                    and sup.entered[-1][0] < rec.t[k] - 0.5:
                 break
             time.sleep(0.01)
         shoot(view.url, out)

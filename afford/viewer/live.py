@@ -81,6 +81,7 @@ class LiveView:
         self._changes: Any = ctx.Queue(CHANGES_QUEUED)
         self._changes_sent = 0
         self._shown = ctx.Value("i", -1, lock=False)  # state index last drawn (for tests)
+        self._shown_world = ctx.Array("i", [-1] * max(1, len(self.layout.stateful)), lock=False)
         self._drawn = ctx.Value("l", 0, lock=False)
         self._clients = ctx.Value("i", 0, lock=False)  # browsers connected
         self._url: Any = ctx.Queue(1)
@@ -92,7 +93,8 @@ class LiveView:
         self._proc = ctx.Process(
             target=_serve, name="afford-live-view", daemon=True,
             args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
-                  host, port, robot, self._block, self._events, self._changes, self._shown, self._drawn,
+                  host, port, robot, self._block, self._events, self._changes, self._shown,
+                  self._shown_world, self._drawn,
                   self._clients, self._url, self._stop))
         self._proc.start()
         self._address: str | None = None
@@ -122,6 +124,16 @@ class LiveView:
         """The supervisor state in the last frame drawn."""
         k = int(self._shown.value)
         return self.layout.states[k] if 0 <= k < len(self.layout.states) else None
+
+    @property
+    def shown_object_states(self) -> dict[str, str]:
+        """The object states in the last frame drawn (stateful object -> state)."""
+        out = {}
+        for i, obj in enumerate(self.layout.stateful):
+            k = int(self._shown_world[i])
+            if 0 <= k < len(self.world.stateful[obj]):
+                out[obj] = self.world.stateful[obj][k]
+        return out
 
     def publish(self, result: Any, t: float | None = None, gripper: float = 0.0) -> None:
         """Hand one tick's StepResult to the viewer; never blocks, never draws."""
@@ -215,8 +227,8 @@ def _frame(world: World, L: _Layout, a: np.ndarray, why: dict[str, str] | None =
                  object_why={o: (why or {}).get(o, "initial") for o in states})
 
 
-def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, shown, drawn,
-           clients, url, stop):
+def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, shown,
+           shown_world, drawn, clients, url, stop):
     """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
     import sys
 
@@ -235,7 +247,7 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
     url.put(viewer.url)
     buf = np.frombuffer(block, dtype=np.float64)
     last_seq = None
-    why: dict[str, str] = {}
+    reasons: dict[str, str] = {}  # stateful object -> why it is in its state
     try:
         while not stop.wait(1.0 / rate):
             clients.value = len(viewer.server.get_clients())
@@ -244,7 +256,7 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
                     ct, obj, _st, reason = changes.get_nowait()
                 except queue.Empty:
                     break
-                why[str(obj)] = f"{reason} at {float(ct):.2f} s"
+                reasons[str(obj)] = f"{reason} at {float(ct):.2f} s"
                 last_seq = None  # redraw: the panel's reasons changed
             while True:
                 try:
@@ -257,9 +269,12 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
             if a is None or a[0] == last_seq:
                 continue
             last_seq = a[0]
-            f = _frame(world, L, a, why)
+            f = _frame(world, L, a, reasons)
             viewer.show(f)
             shown.value = L.states.index(f.state)
+            for i, obj in enumerate(L.stateful):
+                st = f.object_states.get(obj)
+                shown_world[i] = world.stateful[obj].index(st) if st is not None else -1
             drawn.value += 1
     finally:
         viewer.stop()

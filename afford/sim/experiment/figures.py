@@ -72,7 +72,7 @@ def task_time(results: dict, path: Path, limit: float) -> Path:
     return _save(fig, path)
 
 
-STATE_MARKS = {"ACTION": ("v", "entered ACTION (fixture on)"),
+STATE_MARKS = {"ACTION": ("v", "entered ACTION"),
                "FREE_MOTION": ("x", "back to FREE_MOTION (left)"),
                "holding": ("o", "grasped")}
 
