@@ -1,11 +1,11 @@
 """Make the README's viewer screenshots (docs/img/viewer_replay.png, viewer_live.png).
 
-    .venv/bin/python tests/viewer_screenshots.py
+    .venv/bin/python tests/viewer_screenshots.py [replay|live]     # both by default
 
 Replay: `afford view` on the kitchen log (classifier intentions) opened at t = 2.5 s, in
 ACTION(lid). Live: a Supervisor stepping an `afford operator` recording of the workshop
-("grasp key; unlock lock; release") at 100 Hz with a LiveView, paused while the key is still held
-after unlocking: FREE_MOTION(key) lit, the lock open because "unlock done". Both are
+("grasp key; unlock lock; release") at 100 Hz with a LiveView, paused 1 s after the lock
+opened: FREE_MOTION lit (the key let go), the lock open because "unlock done". Both are
 taken in headless Debian Chromium (1280 x 800); the recordings are deterministic, so the
 pictures change only when the viewer does.
 """
@@ -74,8 +74,7 @@ def live(out: Path) -> None:
         for k in range(len(rec.t)):
             r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
             view.publish(r, float(rec.t[k]), float(rec.gripper[k]))
-            if sup.object_states.get("lock") == "open" and sup.state == "FREE_MOTION(key)" \
-                    and sup.entered[-1][0] < rec.t[k] - 0.5:
+            if sup.object_states.get("lock") == "open" and sup.world.changes[-1][0] < rec.t[k] - 1.0:
                 break
             time.sleep(0.01)
         shoot(view.url, out)
@@ -85,5 +84,8 @@ def live(out: Path) -> None:
 
 if __name__ == "__main__":
     img = ROOT / "docs/img"
-    replay(img / "viewer_replay.png")
-    live(img / "viewer_live.png")
+    which = sys.argv[1:] or ["replay", "live"]
+    if "replay" in which:
+        replay(img / "viewer_replay.png")
+    if "live" in which:
+        live(img / "viewer_live.png")
