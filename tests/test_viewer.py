@@ -271,6 +271,10 @@ def test_the_viewer_shows_the_robot_and_the_state_in_chromium(served, tmp_path):
     with Browser(served) as b:
         assert b.wait_for("document.getElementById('afford-state-name') !== null", 40)
         assert b.eval("document.getElementById('afford-state-name').textContent") == "FREE_MOTION"
+        # the state machine is drawn, the current state lit (and only it)
+        assert b.eval("[...document.querySelectorAll('#afford-fsm [data-current=\"1\"] title')]"
+                      ".map(e => e.textContent).join('|')") == "FREE_MOTION"
+        assert b.eval("document.querySelectorAll('#afford-fsm g.node').length") == 8  # 7 + start
         # the robot's meshes arrive after the panel: wait until its red shell is drawn
         shot = tmp_path / "replay.png"
         deadline = time.monotonic() + 200
