@@ -14,8 +14,9 @@ import click
 @click.option("--port", type=click.IntRange(1, 65535), default=8080, show_default=True,
               help="The port on the loopback address (the next free one if taken).")
 @click.option("--export", "export", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write the replay to FILE.html (a page that opens in any browser) or "
-                   "FILE.viser (viser's recording) and exit.")
+              help="Write the replay to FILE.html (a page that opens in any browser, with the "
+                   "panel: state machine, intention, object states, events, a timeline) or "
+                   "FILE.viser (viser's recording; the state and intention as a scene label) and exit.")
 @click.option("--fps", type=click.FloatRange(1, 60), default=20.0, show_default=True,
               help="With --export: frames per second recorded.")
 @click.option("--time", "start", type=float, default=None, metavar="T",
@@ -26,8 +27,9 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
                  start: float | None, play: bool, no_robot: bool) -> None:
     """Show SCENE in the browser: Baxter, the objects, every fixture, and with --log a replay.
 
-    Open the printed address in a browser. The panel shows the supervisor's state machine
-    with the current state, the intention probabilities, the objects and the last events.
+    Open the printed address in a browser. The panel draws the supervisor's state machine
+    with the current state lit, the intention probabilities, the objects with their run-time
+    states, and the last events with their reasons.
     Ctrl-C stops the viewer. SCENE is a scene file (.yaml, .afford).
 
     \b
