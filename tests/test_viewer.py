@@ -179,6 +179,39 @@ def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
         live.close()
 
 
+def test_live_view_shows_the_supervisors_object_states(tmp_path):
+    import afford
+    from afford.viewer import LiveView
+
+    rec_file = tmp_path / "op.csv"
+    subprocess.run([sys.executable, "-m", "afford", "operator", "scenes/workshop.afford", "--task",
+                    "grasp key; unlock lock; release", "-o", str(rec_file)], check=True,
+                   capture_output=True, timeout=120)
+    sup = afford.Supervisor("scenes/workshop.afford")
+    live = LiveView(sup, scene="scenes/workshop.afford", rate=50, port=8197, robot=False)
+    try:
+        assert live.url  # waits for the viewer process
+        rec = read_operator(rec_file)
+        first = None
+        for k in range(len(rec.t)):
+            r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
+            live.publish(r, float(rec.t[k]), float(rec.gripper[k]))
+            if first is None and k > 5:
+                deadline = time.monotonic() + 30
+                while time.monotonic() < deadline and not live.shown_object_states:
+                    time.sleep(0.05)
+                first = live.shown_object_states
+            if sup.object_states["lock"] == "open":
+                break
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and live.shown_object_states != {"lock": "open"}:
+            time.sleep(0.05)
+        assert first == {"lock": "closed"} and live.shown_object_states == {"lock": "open"}
+        assert sup.world.changes[-1][1:] == ("lock", "open", "unlock done")
+    finally:
+        live.close()
+
+
 # -- in a real browser ---------------------------------------------------------------------------
 
 def _chromium_or_skip():
@@ -238,6 +271,10 @@ def test_the_viewer_shows_the_robot_and_the_state_in_chromium(served, tmp_path):
     with Browser(served) as b:
         assert b.wait_for("document.getElementById('afford-state-name') !== null", 40)
         assert b.eval("document.getElementById('afford-state-name').textContent") == "FREE_MOTION"
+        # the state machine is drawn, the current state lit (and only it)
+        assert b.eval("[...document.querySelectorAll('#afford-fsm [data-current=\"1\"] title')]"
+                      ".map(e => e.textContent).join('|')") == "FREE_MOTION"
+        assert b.eval("document.querySelectorAll('#afford-fsm g.node').length") == 8  # 7 + start
         # the robot's meshes arrive after the panel: wait until its red shell is drawn
         shot = tmp_path / "replay.png"
         deadline = time.monotonic() + 200
@@ -263,7 +300,20 @@ def test_the_export_opens_in_chromium_without_afford(kitchen_log, tmp_path):
                    capture_output=True, text=True, timeout=180)
     text = out.read_text()
     assert "__VISER_EMBED_DATA__" in text and "http://" not in text.split("__VISER_EMBED")[1][:200]
+    # the panel is in the file itself, at the first frame, before any script runs
+    assert '<span id="afford-state-name">FREE_MOTION</span>' in text
+    assert text.count('class="afford-run"') == 6  # the kitchen log's six runs of states
     with Browser(out.as_uri()) as b:
+        assert b.wait_for("document.getElementById('afford-state-name') !== null", 60)
+        # the recording plays (and loops): the panel follows it, the picture lights each state
+        seen: dict[str, str] = {}
+        deadline = time.monotonic() + 150
+        while len(seen) < 4 and time.monotonic() < deadline:
+            name, lit = b.eval(
+                "[document.getElementById('afford-state-name').textContent,"
+                " (document.querySelector('#afford-fsm [data-current=\"1\"] title') || {}).textContent]")
+            seen[name] = lit
+            time.sleep(0.3)
         shot = tmp_path / "export.png"
         deadline = time.monotonic() + 200
         while True:
@@ -271,6 +321,10 @@ def test_the_export_opens_in_chromium_without_afford(kitchen_log, tmp_path):
             if _robot_pixels(img) > 2000 or time.monotonic() > deadline:
                 break
             time.sleep(2.0)
+        events = b.eval("document.getElementById('afford-events').textContent")
+    assert len(seen) >= 4 and {"FREE_MOTION", "ACTION(lid)", "FREE_MOTION(lid)"} <= set(seen), seen
+    assert all(lit == name for name, lit in seen.items()), seen
+    assert "intend:lid" in events or "none yet" in events
     assert img.std() > 10 and _robot_pixels(img) > 2000
 
 

@@ -1,10 +1,13 @@
 """Make the README's viewer screenshots (docs/img/viewer_replay.png, viewer_live.png).
 
-    .venv/bin/python tests/viewer_screenshots.py
+    .venv/bin/python tests/viewer_screenshots.py [replay|live]     # both by default
 
 Replay: `afford view` on the kitchen log (classifier intentions) opened at t = 2.5 s, in
-ACTION(lid). Live: a Supervisor stepping the kitchen recording at 100 Hz with a LiveView,
-paused in INTERACTION(lid, pot). Both are taken in headless Debian Chromium.
+ACTION(lid). Live: a Supervisor stepping an `afford operator` recording of the workshop
+("grasp key; unlock lock; release") at 100 Hz with a LiveView, paused 1 s after the lock
+opened: FREE_MOTION lit (the key let go), the lock open because "unlock done". Both are
+taken in headless Debian Chromium (1280 x 800); the recordings are deterministic, so the
+pictures change only when the viewer does.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from chromium_cdp import Browser
 ROOT = Path(__file__).resolve().parent.parent
 KITCHEN = str(ROOT / "scenes/kitchen.yaml")
 OPERATOR = str(ROOT / "scenes/recordings/kitchen_operator.csv")
+WORKSHOP = str(ROOT / "scenes/workshop.afford")
 DISMISS = ("document.querySelectorAll('.mantine-Notification-root button, "
            ".mantine-Notification-closeButton').forEach(b => b.click())")
 
@@ -57,18 +61,20 @@ def replay(out: Path) -> None:
 
 def live(out: Path) -> None:
     import afford
-    from afford.intent.classifier_source import ClassifierIntent
     from afford.sim.operator_csv import read_operator
     from afford.viewer import LiveView
 
-    sup = afford.Supervisor(KITCHEN, intent=ClassifierIntent(None))  # the shipped model
-    view = LiveView(sup, scene=KITCHEN, port=8302)
-    rec = read_operator(OPERATOR)
+    rec_file = Path(tempfile.mkdtemp()) / "workshop_operator.csv"
+    subprocess.run([sys.executable, "-m", "afford", "operator", WORKSHOP, "--task",
+                    "grasp key; unlock lock; release", "-o", str(rec_file)], check=True)
+    sup = afford.Supervisor(WORKSHOP)
+    view = LiveView(sup, scene=WORKSHOP, port=8302)
+    rec = read_operator(rec_file)
     try:
         for k in range(len(rec.t)):
             r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
             view.publish(r, float(rec.t[k]), float(rec.gripper[k]))
-            if sup.state.startswith("INTERACTION") and rec.t[k] > 6.9:
+            if sup.object_states.get("lock") == "open" and sup.world.changes[-1][0] < rec.t[k] - 1.0:
                 break
             time.sleep(0.01)
         shoot(view.url, out)
@@ -78,5 +84,8 @@ def live(out: Path) -> None:
 
 if __name__ == "__main__":
     img = ROOT / "docs/img"
-    replay(img / "viewer_replay.png")
-    live(img / "viewer_live.png")
+    which = sys.argv[1:] or ["replay", "live"]
+    if "replay" in which:
+        replay(img / "viewer_replay.png")
+    if "live" in which:
+        live(img / "viewer_live.png")
