@@ -31,25 +31,28 @@ def _port():
 def test_the_viewer_hand_drives_the_arm_while_a_browser_is_connected(tmp_path):
     pytest.importorskip("viser", reason="viser is not installed")
     from afford.live.viewer_input import ViewerInput
-    from afford.live.viewer_process import wait_for_browser
 
     sup = Supervisor("scenes/kitchen.yaml")
-    inp = ViewerInput(start=sup.ee, port=_port())
+    inp = ViewerInput(sup, scene="scenes/kitchen.yaml", port=_port())
     browser = None
     try:
         assert inp.poll(0.0) is None  # no browser yet: no sample, the loop would hold
         browser = subprocess.Popen([CHROMIUM, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
                                     f"--user-data-dir={tmp_path / 'profile'}", inp.url],
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        assert wait_for_browser(inp.viewer, 90.0), "chromium never connected to the viewer"
+        assert inp.viewer.wait_for_browser(90.0), "chromium never connected to the viewer"
         target = sup.ee + np.array([0.0, 0.05, 0.03])
         inp.viewer.command("hand", tuple(target))  # as a drag of the gizmo sets it
         inp.viewer.command("click")  # as a click on the button
         time.sleep(0.2)
-        res = run_live(sup, inp, SimRobot(sup.q), seconds=1.5, on_tick=inp.show)
+        res = run_live(sup, inp, SimRobot(sup.q), seconds=1.5, on_tick=inp.viewer.publish)
         assert res.figures.stale_ticks == 0 and res.ended == "time limit"
         assert np.linalg.norm(sup.ee - target) < 0.005  # the arm went to the target
         assert inp.poll(0.0).gripper == 1.0
+        end = time.monotonic() + 30  # the page shows the run: the loop's ticks are drawn
+        while time.monotonic() < end and inp.viewer.drawn == 0:
+            time.sleep(0.1)
+        assert inp.viewer.drawn > 0 and inp.viewer.shown_state in sup.spec.by_name
         browser.terminate()
         browser.wait(timeout=30)
         end = time.monotonic() + 30

@@ -5,7 +5,8 @@
   replay of the recording to the kinematic robot;
 - rosbridge: the same to the rospy Baxter arm of tests/ through a real ROS master and
   rosbridge (../shared/ros), skipped with the reason when they cannot start;
-- viewer: the sim loop with `--view`'s viewer and a headless chromium connected.
+- viewer: the sim loop with `--view`'s viewer (afford.viewer.live: Baxter, objects,
+  fixtures, panel) and a headless chromium connected.
 
 Figures: deadline misses per 10 000 ticks, tick p50/p99/max (wake -> command sent), and
 the loop's own work per tick (tick minus the supervisor's step) as a share of the offline
@@ -30,7 +31,6 @@ from afford.live.live_loop import run_live
 from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
 from afford.live.robot_link import SimRobot
-from afford.live.viewer_process import wait_for_browser
 from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import read_operator, resample
 
@@ -105,17 +105,17 @@ def _sim(seconds: float, view: bool = False) -> dict:
     sup = Supervisor(SCENE)
     on_tick, closers = None, []
     if view:
-        from afford.live.live_view import LiveView
+        from afford.viewer.live import LiveView
 
-        shown = LiveView(sup, port=_free_port())
+        shown = LiveView(sup, scene=SCENE, port=_free_port())
         closers.append(shown.close)
         browser = _browser(shown.url)
         closers.insert(0, lambda: _end(browser))
-        if not wait_for_browser(shown.viewer, 90.0):
+        if not shown.wait_for_browser(90.0):
             for c in closers:
                 c()
             return {"skipped": "chromium did not connect to the viewer within 90 s"}
-        on_tick = shown.update
+        on_tick = shown.publish
     try:
         return _figures(run_live(sup, LoopedReplay(), SimRobot(sup.q), seconds=seconds, on_tick=on_tick))
     finally:

@@ -111,16 +111,18 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
                              "move it inside them before starting")
         sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
                          q0=state.q)
-        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, objects=dict(sup.objects),
-                         states=list(sup.spec.by_name))
+        shapes_from = scene if scene.suffix.lower() in (".yaml", ".yml", ".afford") else None
+        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, supervisor=sup, scene=shapes_from)
         closers.append(inp.close)
         on_tick = None
-        if view:
-            from afford.live.live_view import LiveView
+        shown = getattr(inp, "viewer", None)  # the viewer input's page shows the run too
+        if view or shown is not None:
+            if shown is None:
+                from afford.viewer.live import LiveView
 
-            shown = LiveView(sup, viewer=getattr(inp, "viewer", None))
-            closers.append(shown.close)
-            on_tick = shown.update
+                shown = LiveView(sup, scene=shapes_from)
+                closers.append(shown.close)
+            on_tick = shown.publish
             click.echo(f"view: {shown.url}", err=True)
         click.echo(f"afford run: {shown_name(sup.spec.scene)}, {arm} arm, {inp.description} -> {link.description}"
                    + (" (dry run: nothing is sent)" if dry_run else "")

@@ -107,7 +107,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
              state_timeout: float = STATE_TIMEOUT, log: str | Path | None = None,
              report: Callable[[str], None] | None = None, status: Callable[[str], None] | None = None,
              status_every: float = 1.0, move_objects: bool = True,
-             on_tick: Callable[[Any], None] | None = None) -> LiveResult:
+             on_tick: Callable[[Any, float, float], None] | None = None) -> LiveResult:
     """Run the loop until the input finishes, `seconds` pass, a signal comes or the robot is lost.
 
     Args:
@@ -119,7 +119,8 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
         log: the session log to write (session_log), or None.
         report: called with each notice (stale input, input back, refused messages, robot lost).
         status: called every `status_every` seconds with the live figures.
-        on_tick: called with each tick's StepResult after it is logged (e.g. a viewer).
+        on_tick: called with each tick's StepResult, its time [s] and the gripper (0..1)
+            after the command is sent, e.g. afford.viewer.LiveView.publish.
     """
     dt = sup.dt
     stats, notices = LoopStats(), []
@@ -190,7 +191,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                                           age if s is not None else math.nan, sent_at - sched, stale,
                                           not dry_run, miss))
                 if on_tick is not None:
-                    on_tick(r)
+                    on_tick(r, t, gripper)
                 if source.bad != bad_seen:
                     say(f"{t:7.2f} s  {source.description}: {source.bad - bad_seen} input(s) refused "
                         f"(last: {source.last_problem})")

@@ -7,7 +7,8 @@ the monotonic time it arrived; the loop decides from that age whether the input 
 
 from __future__ import annotations
 
-from typing import NamedTuple, Protocol
+from pathlib import Path
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
@@ -53,13 +54,13 @@ INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
 
 
 def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
-               start: np.ndarray | None = None, objects: dict | None = None,
-               states: list | None = None) -> OperatorInput:
+               start: np.ndarray | None = None, supervisor: Any = None,
+               scene: str | Path | None = None) -> OperatorInput:
     """The input that `spec` names; InputError (exit 2) for a bad one.
 
     `start` is where the arm's gripper is now [m, base]: the viewer's target and the 3D
-    mouse start there, so that the arm does not jump; the viewer also shows `objects`
-    (node -> position) and names the supervisor's `states`.
+    mouse start there, so that the arm does not jump. The viewer shows the running
+    `supervisor` (needed for `viewer`) and the shapes of the `scene` file, if given.
     """
     if spec.startswith("udp://"):
         from afford.live.udp_input import UdpInput, parse_udp
@@ -74,7 +75,10 @@ def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPP
         port = _port(spec, "viewer", 8080)
         from afford.live.viewer_input import ViewerInput
 
-        return ViewerInput(start=start, port=port, objects=objects, states=states)
+        if supervisor is None:
+            raise InputError("--input viewer: the viewer shows the running supervisor; "
+                             "give open_input(..., supervisor=sup)")
+        return ViewerInput(supervisor, scene=scene, port=port, start=start)
     if spec == "spacemouse":
         from afford.live.spacemouse_input import SpaceMouseInput
 

@@ -1,29 +1,33 @@
-"""`viewer[:PORT]`: a hand target to drag and a gripper button in the browser (viser).
+"""`viewer[:PORT]`: a hand target to drag and a gripper button in afford's 3D viewer.
 
 Open http://127.0.0.1:PORT (default 8080): the gizmo is the operator's hand in the robot
 base frame (x forward, y left, z up [m]), starting where the gripper is; the button opens
 and closes the gripper. While no browser is connected the samples age and the loop holds
-the arm, so closing the tab is a safe stop. The server runs in its own process
-(viewer_process) on the loopback address only; `--view` shows the arm on the same page.
+the arm, so closing the tab is a safe stop. The page is afford's viewer of the running
+supervisor (Baxter, objects, fixtures, the panel: afford.viewer.live), served by its own
+process on the loopback address only; `--view` draws the loop's ticks on the same page.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from afford.live.operator_source import Sample
-from afford.live.viewer_process import ViewerProcess
+
+RATE = 30.0  # [Hz] the viewer's redraws and hand readings (a tracker's rate)
 
 
 class ViewerInput:
     """The gizmo's position and the button's state, fresh while a browser is connected."""
 
-    def __init__(self, start: np.ndarray | None = None, port: int = 8080, objects: dict | None = None,
-                 states: list | None = None):
-        x0 = np.array(start if start is not None else (0.65, 0.2, 0.15), dtype=float)
-        self.viewer = ViewerProcess(x0, objects or {}, states or [], port=port, hand=True)
+    def __init__(self, supervisor: Any, scene: str | Path | None = None, port: int = 8080,
+                 start: np.ndarray | None = None):
+        from afford.viewer.live import LiveView
+
+        self.viewer = LiveView(supervisor, scene=scene, port=port, hand=True, start=start, rate=RATE)
         self.url = self.viewer.url
         self.description = f"viewer ({self.url})"
         self.bad, self.last_problem = 0, ""
@@ -46,6 +50,3 @@ class ViewerInput:
 
     def close(self) -> None:
         self.viewer.close()
-
-    def show(self, r: Any) -> None:
-        self.viewer.show(r)

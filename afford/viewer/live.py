@@ -64,10 +64,14 @@ class LiveView:
         rate: redraws per second, at most.
         host, port: where the viewer listens (loopback; the next free port if taken).
         robot: draw Baxter's meshes.
+        hand: add the operator's hand target (a gizmo to drag, starting at `start`, by
+            default the gripper) and a gripper button, read back by `hand()`: the
+            `afford run --input viewer` input.
     """
 
     def __init__(self, supervisor: Any, scene: str | Path | None = None, rate: float = 20.0,
-                 host: str = HOST, port: int = 8080, robot: bool = True):
+                 host: str = HOST, port: int = 8080, robot: bool = True, hand: bool = False,
+                 start: np.ndarray | None = None):
         self.sup = supervisor
         self.world = World(supervisor.spec)
         self.layout = _Layout(self.world)
@@ -86,6 +90,12 @@ class LiveView:
         self._clients = ctx.Value("i", 0, lock=False)  # browsers connected
         self._url: Any = ctx.Queue(1)
         self._stop = ctx.Event()
+        # the browser's side, written by the viewer process under its own sequence counter:
+        # [seq, hand x, y, z, gripper]
+        x0 = np.asarray(supervisor.ee if start is None else start, dtype=float)
+        self._hand_block = ctx.Array("d", [0.0, *(float(v) for v in x0), 0.0], lock=False)
+        self._commands: Any = ctx.Queue(8)
+        self._applied = ctx.Value("l", 0, lock=False)
         self._node_index = {n: i for i, n in enumerate(self.layout.nodes)}
         self._state_index = {s: i for i, s in enumerate(self.layout.states)}
         self._world_index = {o: {st: i for i, st in enumerate(self.world.stateful[o])}
@@ -95,7 +105,9 @@ class LiveView:
             args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
                   host, port, robot, self._block, self._events, self._changes, self._shown,
                   self._shown_world, self._drawn,
-                  self._clients, self._url, self._stop))
+                  self._clients, self._url, self._stop,
+                  (tuple(float(v) for v in x0) if hand else None), self._hand_block, self._commands,
+                  self._applied))
         self._proc.start()
         self._address: str | None = None
 
@@ -134,6 +146,41 @@ class LiveView:
             if 0 <= k < len(self.world.stateful[obj]):
                 out[obj] = self.world.stateful[obj][k]
         return out
+
+    @property
+    def alive(self) -> bool:
+        """The viewer process runs."""
+        return self._proc.is_alive()
+
+    def wait_for_browser(self, timeout: float) -> bool:
+        """True once a browser is connected, within `timeout` seconds (tests, the bench)."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if self.clients > 0:
+                return True
+            time.sleep(0.1)
+        return False
+
+    def hand(self) -> tuple[np.ndarray, float, int] | None:
+        """(hand target (3,) [m, base], gripper 0/1, browsers connected) from the viewer's
+        hand gizmo and button, or None while the viewer process is writing them."""
+        h = self._hand_block
+        seq = h[0]
+        if int(seq) % 2:
+            return None
+        x, g = np.array(h[1:4]), float(h[4])
+        return (x, g, self.clients) if h[0] == seq else None
+
+    def command(self, *msg: Any) -> None:
+        """("hand", (x, y, z)) moves the hand target as a drag does; ("click",) presses the
+        gripper button as a click does (tests, scripts). Returns once the viewer applied it."""
+        done = int(self._applied.value)
+        self._commands.put(msg, timeout=5.0)
+        end = time.monotonic() + 10.0
+        while int(self._applied.value) <= done:
+            if time.monotonic() > end or not self._proc.is_alive():
+                raise RuntimeError("the viewer process did not apply the command")
+            time.sleep(0.01)
 
     def publish(self, result: Any, t: float | None = None, gripper: float = 0.0) -> None:
         """Hand one tick's StepResult to the viewer; never blocks, never draws."""
@@ -227,14 +274,34 @@ def _frame(world: World, L: _Layout, a: np.ndarray, why: dict[str, str] | None =
                  object_why={o: (why or {}).get(o, "initial") for o in states})
 
 
+def _hand_controls(viewer: Any, start: tuple[float, float, float]) -> tuple[Any, list[float], Any]:
+    """The operator's hand target (a gizmo to drag) and the gripper button."""
+    gizmo = viewer.server.scene.add_transform_controls("/operator/hand", scale=0.15, disable_rotations=True,
+                                                       position=start)
+    grip = [0.0]
+    button = viewer.server.gui.add_button("Close the gripper")
+
+    def toggle(_event: Any = None) -> None:
+        grip[0] = 1.0 - grip[0]
+        button.label = "Open the gripper" if grip[0] else "Close the gripper"
+
+    button.on_click(toggle)
+    return gizmo, grip, toggle
+
+
 def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, shown,
-           shown_world, drawn, clients, url, stop):
+           shown_world, drawn, clients, url, stop, hand_start, hand_block, commands, applied):
     """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
     import sys
 
     from afford.viewer.app import Viewer, scene_shapes
 
     sys.stdout = sys.stderr  # the server's banner: the parent's stdout may be a JSON report
+    if hasattr(os, "sched_setscheduler"):
+        try:  # a child inherits the loop's SCHED_FIFO: the viewer must never preempt the loop
+            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+        except OSError:
+            pass
     try:
         os.nice(10)  # below the control loop: on a busy machine the tick gets the CPU first
     except OSError:
@@ -244,6 +311,9 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
     L = _Layout(world)
     shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
     viewer = Viewer(world, f"live · {spec.scene}", shapes, base, arm, robot, host, port)
+    gizmo = grip = toggle = None
+    if hand_start is not None:
+        gizmo, grip, toggle = _hand_controls(viewer, hand_start)
     url.put(viewer.url)
     buf = np.frombuffer(block, dtype=np.float64)
     last_seq = None
@@ -251,6 +321,22 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
     try:
         while not stop.wait(1.0 / rate):
             clients.value = len(viewer.server.get_clients())
+            if gizmo is not None:
+                while True:  # a drag or a click from a script or a test, as the browser's
+                    try:
+                        msg = commands.get_nowait()
+                    except queue.Empty:
+                        break
+                    if msg[0] == "hand":
+                        gizmo.position = tuple(float(v) for v in msg[1])
+                    elif msg[0] == "click":
+                        toggle()
+                    applied.value += 1
+                seq = hand_block[0]
+                hand_block[0] = seq + 1  # odd: writing
+                hand_block[1:4] = [float(v) for v in gizmo.position]
+                hand_block[4] = grip[0]
+                hand_block[0] = seq + 2
             while True:
                 try:
                     ct, obj, _st, reason = changes.get_nowait()
