@@ -141,6 +141,22 @@ def test_shipped_model_loads_and_works_for_any_count():
         assert p.sum() == pytest.approx(1.0)
 
 
+@pytest.mark.parametrize("name, features", [("intent_default_v1.json", "v1"),
+                                            ("intent_default_scale_free.json", "scale_free")])
+def test_earlier_shipped_model_files_still_load_and_predict(name, features, data):
+    """Issue 4's shipped file (v1 features) and issue 13's first one (scale-free, no gate,
+    no direction fit) are golden copies of files users may hold: they load, with the gate
+    they did not have off, and still find the target of clean reaches by their end."""
+    from pathlib import Path
+
+    m = load_model(Path(__file__).parent / "data" / name)
+    assert m.kind == "default" and m.feature_set == features and m.gate == 0.0
+    assert "gate" not in json.loads((Path(__file__).parent / "data" / name).read_text())
+    right = [int(np.argmax(m.predict_trial(tr)[-1])) == tr.label for tr in data[1]]
+    assert np.mean(right) >= 0.9
+    assert model_from_dict(m.to_dict()).to_dict() == m.to_dict()
+
+
 def test_predictions_do_not_depend_on_the_frame(models, data):
     """Features are distances and angles: rotating and shifting a trial changes nothing."""
     from afford.intent.dataset import Trial
@@ -181,7 +197,7 @@ def test_shipped_model_does_not_care_how_large_the_reach_is():
     from afford.intent.operator import OPERATORS, observe, plan_reach, with_ranges
 
     m = shipped_model()
-    assert m.feature_set == "scale_free"
+    assert m.feature_set == "scale_free_fit" and m.gate > 0
     rng = np.random.default_rng(4)
     lay = sample_layout(rng, 5, hard=0.0)
     reach = plan_reach(rng, lay.rest, lay.objects[1], OPERATORS["default"], onset=0.3)
@@ -195,3 +211,40 @@ def test_shipped_model_does_not_care_how_large_the_reach_is():
         out.append(P[np.searchsorted(t, 0.4 + np.array([0.2, 0.3, 0.4]) * reach.duration)])
     assert np.argmax(out[0][-1]) == np.argmax(out[1][-1]) == 1
     assert out[0] == pytest.approx(out[1], abs=0.05)
+
+
+def test_the_gate_leaves_the_start_of_a_movement_to_mincost(models):
+    """score = min-cost's logp + L/R / (L/R + gate) x the learned part: with nothing
+    travelled the learned part is silent, and it grows with the path."""
+    from afford.intent.features_scale_free import FEATURES_SCALE_FREE
+
+    m = models["default"]
+    assert m.gate > 0
+    tr = FEATURES_SCALE_FREE.index("travelled")
+    F = np.random.default_rng(3).normal(size=(5, m.n_features))
+    F[:, tr] = 0.0
+    np.testing.assert_allclose(m.scores(F), m.prior(F))
+    F[:, tr] = 3.0
+    learned = m.scores(F) - m.prior(F)
+    gate, m.gate = m.gate, 0.0
+    full = m.scores(F) - m.prior(F)
+    m.gate = gate
+    np.testing.assert_allclose(learned, full * 3.0 / (3.0 + gate))
+
+
+def test_a_model_file_with_a_bad_gate_is_refused(models, tmp_path):
+    d = models["default"].to_dict()
+    for bad in (-1.0, 1e9, "x"):
+        d["gate"] = bad
+        p = tmp_path / "m.json"
+        p.write_text(json.dumps(d))
+        with pytest.raises(DataError, match="gate"):
+            load_model(p)
+
+
+def test_style_study_refuses_an_unknown_style(capsys):
+    from afford.intent.style_study import cli
+
+    with pytest.raises(SystemExit) as e:
+        cli(["out", "--styles", "smooth,nope"])
+    assert e.value.code == 2 and "unknown style nope" in capsys.readouterr().err

@@ -25,6 +25,13 @@ Per object i (n objects; "_rel" = the contrast with the best other object):
                          (the default model adds its learned score to this one)
   travelled              L / R (the same for every i: context for the hidden units)
 
+With a direction fit (FEATURES_SCALE_FREE_FIT: the kinematics is a FittedKinematics):
+
+  fit_cos, fit_rel       cos between the fitted direction and the fitted start → g_i, shrunk by
+                         the fit's signal-to-noise (κ / (κ + 1))
+  fit_logp               the fit's goal log-likelihood (direction_fit.fit_evidence)
+  fit_kappa              its concentration κ / (κ + 1) (the same for every i)
+
 Left out on purpose: the speed relative to the movement's peak so far, a personal speed
 profile; it can teach "slowing down means arriving", which is wrong for a person who
 hesitates mid-reach.
@@ -36,6 +43,7 @@ import math
 
 import numpy as np
 
+from afford.intent.direction_fit import FittedKinematics, fit_evidence
 from afford.intent.features import V0, Kinematics, _bow_cos, eq5
 
 FEATURES_SCALE_FREE = (
@@ -43,6 +51,8 @@ FEATURES_SCALE_FREE = (
     "progress", "disp_cos", "disp_rel", "miss", "miss_rel", "heading", "heading_rel",
     "ahead", "ahead_rel", "bow_cos", "bow_rel", "logp", "travelled",
 )
+# with the direction fitted over the recent samples (direction_fit; issue 13's denoised evidence)
+FEATURES_SCALE_FREE_FIT = FEATURES_SCALE_FREE + ("fit_cos", "fit_rel", "fit_logp", "fit_kappa")
 MIN_SCALE = 0.05  # [m] smallest reach scale R
 DISP0 = 0.015  # [m] displacement within the tracking noise
 HEADING_PATH = 0.1  # x R: path length over which the heading is averaged
@@ -94,8 +104,13 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     logp = z - math.log(float(np.exp(z).sum()))
     norm = excess / (L / R + 0.05)
     miss = w * np.sin(theta)
-    cols = (cos, cos.max() - cos, d / R, (d - d.min()) / R, excess, excess - excess.min(),
+    cols = [cos, cos.max() - cos, d / R, (d - d.min()) / R, excess, excess - excess.min(),
             norm, norm - norm.min(), (d0 - d) / np.maximum(d0, 1e-3), disp_cos,
             disp_cos.max() - disp_cos, miss, miss - miss.min(), heading, heading.max() - heading,
-            ahead, ahead - ahead.min(), bow, bow.max() - bow, logp, np.full(len(d), L / R))
+            ahead, ahead - ahead.min(), bow, bow.max() - bow, logp, np.full(len(d), L / R)]
+    if isinstance(kin, FittedKinematics):
+        fc, flp, kappa = fit_evidence(kin.direction.fit(), objects)
+        sh = kappa / (kappa + 1.0)
+        fc = sh * fc
+        cols += [fc, fc.max() - fc, flp, np.full(len(d), sh)]
     return np.stack(cols, axis=1)

@@ -24,19 +24,27 @@ MIN_SEPARATION = 0.08  # [m] between objects: they are solid things a few cm acr
 
 @dataclass(frozen=True)
 class Space:
-    """Where layouts put things [m]: object distance from the rest, and the boxes."""
+    """Where layouts put things [m]: object distance from the rest, and the boxes; the
+    least distance between objects, and (if set) the space's own fraction of layouts with
+    one object nearly behind another (else the caller's `hard`)."""
 
     dist: tuple[float, float] = DIST
     objects: tuple = ((0.55, 0.85), (-0.35, 0.35), (-0.06, -0.04))
     rest: tuple = ((0.40, 0.50), (-0.10, 0.10), (0.10, 0.20))
+    separation: float = MIN_SEPARATION
+    hard: float | None = None
 
 
 # SPACES["wide"]: nearer and further objects, a wider table and shelves, for the shipped
 # model's training (people do not all reach as far as this project's brief says).
+# SPACES["desk"]: a desk task like issue 13's real data (objects spread over a desk, a hand
+# reach or so apart, none placed behind another): for evaluation beside the hard spaces.
 SPACES = {
     "default": Space(),
     "wide": Space((0.15, 0.65), ((0.35, 1.05), (-0.6, 0.6), (-0.15, 0.15)),
                   ((0.30, 0.55), (-0.2, 0.2), (0.0, 0.3))),
+    "desk": Space((0.25, 0.65), ((0.55, 1.00), (-0.55, 0.55), (-0.06, -0.04)),
+                  ((0.35, 0.45), (-0.10, 0.10), (0.10, 0.20)), separation=0.22, hard=0.0),
 }
 
 
@@ -61,6 +69,7 @@ def sample_layout(rng: np.random.Generator, n: int, hard: float = 0.2,
                   space: Space | None = None) -> Layout:
     """Draw a layout of n objects (rejection sampling; names from NAMES, then o12, o13, ...)."""
     sp = space or Space()
+    hard = sp.hard if sp.hard is not None else hard
     names = tuple(NAMES[i] if i < len(NAMES) else f"o{i}" for i in range(n))
     for _ in range(1000):
         rest = _draw(rng, sp.rest)
@@ -73,7 +82,7 @@ def sample_layout(rng: np.random.Generator, n: int, hard: float = 0.2,
         while len(objs) < n and tries < 500:
             tries += 1
             p = _draw(rng, sp.objects)
-            if _in_range(rest, p, sp.dist) and all(np.linalg.norm(p - q) >= MIN_SEPARATION for q in objs):
+            if _in_range(rest, p, sp.dist) and all(np.linalg.norm(p - q) >= sp.separation for q in objs):
                 objs.append(p)
         if len(objs) == n:
             order = rng.permutation(n)

@@ -1,32 +1,47 @@
 """Leave one operator style out: does a model generalise to a person it has not seen?
 
-`python -m afford.intent.style_study DIR [--ship] [MODEL.json ...]`: for each style of
-operator_styles.STYLES, trains the default model on the other styles only (both layout
-spaces, 2-6 objects) and evaluates it, `mincost` (training-free) and any extra model files
-on new layouts of the held-out style: accuracy at 0.25/0.5/1.0 s and at 10/25/50/75 % of
-the reach (by time and by path length), and the paired exact McNemar test of default
-against mincost. Never validated within one style. With --ship it first trains the shipped
-model on every style (afford/data/intent_default.json) and times it. Writes
-style_study.json and style_study.md into DIR.
+`python -m afford.intent.style_study DIR [--ship] [--styles a,b] [--layouts N] [MODEL.json ...]`:
+for each style of operator_styles.STYLES, trains the default model on the other styles
+only (the default and wide layout spaces, 2-6 objects) and evaluates it, `mincost`
+(training-free) and any extra model files on new layouts of the held-out style, in two
+test sets: the hard spaces of training (default and wide, 2-6 objects) and the `desk`
+space (six objects spread on a desk, like issue 13's real data; never trained on).
+Accuracy at 0.25/0.5/1.0 s and at 10/25/50/75 % of the reach (by time and by path length),
+and the paired exact McNemar test of default against mincost. Never validated within one
+style. With --ship it first trains the shipped model on every style
+(afford/data/intent_default.json) and times it. --styles holds out only those styles,
+--layouts sets the hard test set's layouts per space (the desk set has a third as many):
+reduced runs while iterating. Writes style_study.json and style_study.md into DIR.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 import time
 from pathlib import Path
 
 from afford.intent.evaluate import FRACTIONS, score_trials, summarise
-from afford.intent.models import load_model, make_model, save_model
+from afford.intent.models import load_model, save_model
 from afford.intent.models.default import DefaultModel
 from afford.intent.onset import trial_onset
 from afford.intent.operator_styles import STYLES, augment, simulate_style
 from afford.intent.paired import compare
 
 TRAIN_PER_SPACE = {"layouts": 15, "trials": 5, "n_objects": (2, 6)}  # per style and layout space
-TEST = {"layouts": 60, "trials": 5, "n_objects": (2, 6)}  # per held-out style
+TEST_LAYOUTS = 60  # per held-out style and space
+TEST = {"layouts": TEST_LAYOUTS, "trials": 5, "n_objects": (2, 6)}
+DESK_LAYOUTS = 20  # per held-out style, desk space
+DESK_TEST = {"layouts": DESK_LAYOUTS, "trials": 5, "n_objects": 6}
 SPACES = ("default", "wide")
+AUGMENT = {"cut": 0.25, "decimate": 0.25, "slow": 0.25}  # fractions of operator_styles.augment
+TEST_SETS = ("hard", "desk")
+
+
+def default_model() -> DefaultModel:
+    """The shipped model's recipe (DefaultModel's defaults): every fold and --ship train it."""
+    return DefaultModel()
 
 
 def _log(msg: str) -> None:
@@ -42,7 +57,7 @@ def training_set(styles, seed: int = 3000) -> list:
     """The styles' trials, augmented (operator_styles.augment: cut starts, halved rates)."""
     names = list(STYLES)
     data = [tr for s in styles for tr in style_data(s, seed + 100 * names.index(s), TRAIN_PER_SPACE)]
-    return augment(data, seed + 1)
+    return augment(data, seed + 1, **AUGMENT)
 
 
 def ship(path: Path) -> tuple[float, float]:
@@ -50,16 +65,24 @@ def ship(path: Path) -> tuple[float, float]:
     clock and this process's CPU (on a shared machine the two differ by the load)."""
     data = training_set(list(STYLES))
     t0, c0 = time.perf_counter(), time.process_time()
-    m = make_model("default").fit(data, seed=0)
+    m = default_model().fit(data, seed=0)
     dt, dc = time.perf_counter() - t0, time.process_time() - c0
     save_model(m, path)
     return dt, dc
 
 
-def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = ()) -> dict:
+def _test_sets(held: str, i: int, layouts: int) -> dict:
+    hard = {**TEST, "layouts": layouts}
+    desk = {**DESK_TEST, "layouts": max(1, round(layouts * DESK_LAYOUTS / TEST_LAYOUTS))}
+    return {"hard": style_data(held, 5000 + 100 * i, hard),
+            "desk": simulate_style(held, seed=7000 + 100 * i, space="desk", **desk)}
+
+
+def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = (), styles: tuple[str, ...] = (),
+         layouts: int = TEST_LAYOUTS) -> dict:
     out.mkdir(parents=True, exist_ok=True)
-    res: dict = {"train_per_space": TRAIN_PER_SPACE, "test": TEST, "spaces": SPACES,
-                 "styles": {k: v.note for k, v in STYLES.items()}, "folds": {}}
+    res: dict = {"train_per_space": TRAIN_PER_SPACE, "test": {**TEST, "layouts": layouts}, "desk_test": DESK_TEST,
+                 "spaces": SPACES, "styles": {k: v.note for k, v in STYLES.items()}, "folds": {}}
     if do_ship:
         target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
         wall, cpu = ship(target)
@@ -67,37 +90,45 @@ def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = ()) -> dict:
         _log(f"shipped model trained in {wall:.1f} s ({cpu:.1f} s CPU)")
     names = list(STYLES)
     for i, held in enumerate(names):
+        if styles and held not in styles:
+            continue
         train = training_set([s for s in names if s != held])
         t0, c0 = time.perf_counter(), time.process_time()
-        model = DefaultModel().fit(train, seed=0)
+        model = default_model().fit(train, seed=0)
         fit_s = round(time.perf_counter() - t0, 1)
         fit_cpu_s = round(time.process_time() - c0, 1)
-        test = style_data(held, 5000 + 100 * i, TEST)
-        onsets = [trial_onset(tr.t, tr.x) for tr in test]
         models = {"default": model, "mincost": load_model("mincost")}
         models.update({Path(e).stem: load_model(e) for e in extra})
-        scores = {k: score_trials(m, test, FRACTIONS, onsets=onsets) for k, m in models.items()}
-        r = {k: summarise(s) for k, s in scores.items()}
-        for k in models:
-            r[k].pop("curve")
-            r[k].pop("confusion")
-        res["folds"][held] = {"train_trials": len(train), "fit_s": fit_s, "fit_cpu_s": fit_cpu_s, "results": r,
-                              "paired": compare(scores["default"], scores["mincost"])}
-        _log(f"{held}: default {r['default']['accuracy_at_fraction']} mincost "
-             f"{r['mincost']['accuracy_at_fraction']} ({fit_s} s)")
+        fold: dict = {"train_trials": len(train), "fit_s": fit_s, "fit_cpu_s": fit_cpu_s}
+        for name, test in _test_sets(held, i, layouts).items():
+            onsets = [trial_onset(tr.t, tr.x) for tr in test]
+            scores = {k: score_trials(m, test, FRACTIONS, onsets=onsets) for k, m in models.items()}
+            r = {k: summarise(sc) for k, sc in scores.items()}
+            for k in models:
+                r[k].pop("curve")
+                r[k].pop("confusion")
+            fold[name] = {"results": r, "paired": compare(scores["default"], scores["mincost"])}
+            _log(f"{held} ({name}): default {r['default']['accuracy_at_fraction']} mincost "
+                 f"{r['mincost']['accuracy_at_fraction']} ({fit_s} s)")
+        res["folds"][held] = fold
     (out / "style_study.json").write_text(json.dumps(res, indent=1) + "\n")
     (out / "style_study.md").write_text(markdown(res))
     return res
 
 
 def markdown(res: dict) -> str:
-    """The leave-one-style-out table of docs/intent.md."""
+    """The leave-one-style-out tables of docs/intent.md: the hard test set's, then the desk's."""
+    return "\n".join(f"### Test set: {name}\n\n" + _tables(res, name) for name in TEST_SETS)
+
+
+def _tables(res: dict, test_set: str) -> str:
     head = ("| held-out style (trials) | model | 0.25 s | 0.5 s | 1.0 s | 10 % time | 25 % | 50 % "
             "| 75 % | 10 % path | 25 % | 50 % | 75 % |")
     rows = [head, "|" + "---|" * 13]
     pair = ["| held-out style | horizon | default − mincost [95 % CI] | default only / mincost only | p |",
             "|---|---|---|---|---|"]
-    for held, fold in res["folds"].items():
+    for held, all_sets in res["folds"].items():
+        fold = all_sets[test_set]
         for j, (k, r) in enumerate(fold["results"].items()):
             a, fr = r["accuracy_at"], r["accuracy_at_fraction"]
             cells = [f"{v:.2f}" for v in a.values()] + [f"{v:.2f}" for v in fr["time"].values()] \
@@ -114,7 +145,23 @@ def markdown(res: dict) -> str:
     return "\n".join(rows) + "\n\n" + "\n".join(pair) + "\n"
 
 
+def cli(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog="python -m afford.intent.style_study",
+                                 description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default="style-study", help="folder for style_study.json and .md")
+    ap.add_argument("models", nargs="*", help="extra model files to evaluate beside default and mincost")
+    ap.add_argument("--ship", action="store_true", help="first train the shipped model into afford/data")
+    ap.add_argument("--styles", default="", help=f"held-out styles, comma-separated (default: all of {', '.join(STYLES)})")
+    ap.add_argument("--layouts", type=int, default=TEST_LAYOUTS,
+                    help="hard test set's layouts per space and style (the desk set gets a third as many)")
+    a = ap.parse_intermixed_args(argv)
+    styles = tuple(x for x in a.styles.split(",") if x)
+    unknown = [x for x in styles if x not in STYLES]
+    if unknown or a.layouts < 1:
+        ap.error(f"unknown style {', '.join(unknown)} (expected {', '.join(STYLES)})" if unknown
+                 else "--layouts must be at least 1")
+    main(Path(a.out), a.ship, tuple(a.models), styles, a.layouts)
+
+
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    pos = [a for a in args if not a.startswith("-")]
-    main(Path(pos[0] if pos else "style-study"), "--ship" in args, tuple(pos[1:]))
+    cli()

@@ -19,9 +19,11 @@ import numpy as np
 from scipy.optimize import minimize, minimize_scalar
 from threadpoolctl import threadpool_limits  # type: ignore[import-untyped]  # no py.typed, no stubs
 
+from afford.intent.direction_fit import FittedKinematics
 from afford.intent.features import FEATURES, object_features
 from afford.intent.features_scale_free import (
     FEATURES_SCALE_FREE,
+    FEATURES_SCALE_FREE_FIT,
     ScaleFreeState,
     scale_free_features,
 )
@@ -38,7 +40,11 @@ MAX_HIDDEN = 1024  # units: a model file asking for more is refused before anyth
 HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training (v1)
 EARLY_FRACTION = 0.4  # of the reach's time: samples this early weigh `early_weight` (scale_free)
-FEATURE_SETS = {"v1": FEATURES, "scale_free": FEATURES_SCALE_FREE}
+FEATURE_SETS = {"v1": FEATURES, "scale_free": FEATURES_SCALE_FREE, "scale_free_fit": FEATURES_SCALE_FREE_FIT}
+# the recipe of `DefaultModel()` and of the shipped file (docs/intent.md: what each gave)
+SHIPPED_FEATURES = "scale_free_fit"
+SHIPPED_GATE = 0.3  # the learned part weighs L/R / (L/R + 0.3)
+SHIPPED_L2 = 0.01
 TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time scores at 30 Hz)
 
 
@@ -46,13 +52,16 @@ class DefaultPredictor(Predictor):
     def __init__(self, model: DefaultModel):
         self.m = model
         super().__init__(model.filter_params)
+        if model.feature_set == "scale_free_fit":
+            self.kin = FittedKinematics(model.filter_params)
+            self.reset()
 
     def _reset_state(self):
         self.heading: np.ndarray | None = None
         self.sf = ScaleFreeState()
 
     def features(self, dt: float, objects: np.ndarray) -> np.ndarray:
-        if self.m.feature_set == "scale_free":
+        if self.m.feature_set != "v1":
             return scale_free_features(self.kin, objects, self.sf)
         fresh = self.heading is None or dt <= 0
         k = dt / (HEADING_TAU + dt) if dt > 0 else 1.0
@@ -72,7 +81,7 @@ class _Recorder(DefaultPredictor):
     features are most of the training time."""
 
     def __init__(self, model: DefaultModel):
-        if model.feature_set == "scale_free":
+        if model.feature_set != "v1":
             self.score_rate = TRAIN_RATE
         super().__init__(model)
 
@@ -88,13 +97,14 @@ class _Recorder(DefaultPredictor):
 class DefaultModel(IntentModel):
     kind = "default"
 
-    def __init__(self, hidden: int = 12, l2: float = 1e-3, filter_params=None,
-                 early_weight: float = 2.0, feature_set: str = "scale_free"):
+    def __init__(self, hidden: int = 12, l2: float = SHIPPED_L2, filter_params=None,
+                 early_weight: float = 2.0, feature_set: str = SHIPPED_FEATURES, gate: float = SHIPPED_GATE):
         super().__init__(filter_params)
         if feature_set not in FEATURE_SETS:
             raise ValueError(f"unknown feature set {feature_set!r} (expected one of {', '.join(FEATURE_SETS)})")
         self.hidden, self.l2, self.early_weight = hidden, l2, early_weight
         self.feature_set = feature_set
+        self.gate = gate  # the learned part weighs L/R / (L/R + gate) (0: always 1)
         f = self.n_features
         self.mu, self.sd = np.zeros(f), np.ones(f)
         self.a, self.W = np.zeros(f), np.zeros((f, hidden))
@@ -114,13 +124,22 @@ class DefaultModel(IntentModel):
         The learned part adds to it, so the L2 penalty pulls the model towards `mincost`,
         not towards uniform: where the training people say nothing, min-cost's answer stands.
         """
-        if self.feature_set != "scale_free":
+        if self.feature_set == "v1":
             return np.zeros(feats.shape[:-1])
         return feats[..., FEATURES_SCALE_FREE.index("logp")]
 
+    def weight(self, feats: np.ndarray) -> np.ndarray:
+        """How much the learned part counts, per row of objects: L/R / (L/R + gate), so
+        that at the start of a reach min-cost's answer speaks alone (1 with gate 0)."""
+        if self.gate <= 0 or self.feature_set == "v1":
+            return np.ones(feats.shape[:-2])
+        tr = feats[..., 0, FEATURES_SCALE_FREE.index("travelled")]
+        return tr / (tr + self.gate)
+
     def scores(self, feats: np.ndarray) -> np.ndarray:
         z = (feats - self.mu) / self.sd
-        return self.prior(feats) + z @ self.a + np.tanh(z @ self.W + self.b) @ self.w
+        g = self.weight(feats)[..., None]
+        return self.prior(feats) + g * (z @ self.a + np.tanh(z @ self.W + self.b) @ self.w)
 
     # training ---------------------------------------------------------------------
     def _examples(self, trials, progress):
@@ -160,15 +179,15 @@ class DefaultModel(IntentModel):
     def _loss(self, th, data, n_rows):
         a, W, b, w = self._unpack(th)
         loss, ga, gW, gb, gw = 0.0, 0 * a, 0 * W, 0 * b, 0 * w
-        for Z, y, sw, base in data:
+        for Z, y, sw, base, g in data:
             A = np.tanh(Z @ W + b)
-            s = base + Z @ a + A @ w
+            s = base + g[:, None] * (Z @ a + A @ w)
             s = s - s.max(axis=1, keepdims=True)
             lse = np.log(np.exp(s).sum(axis=1))
             loss -= float(np.sum(sw * (s[np.arange(len(y)), y] - lse)))
             G = np.exp(s - lse[:, None])
             G[np.arange(len(y)), y] -= 1.0
-            G *= sw[:, None]
+            G *= (sw * g)[:, None]
             # flattened to (rows x objects, ·) so that the sums are matrix products (BLAS)
             Z2, A2, G2 = Z.reshape(-1, Z.shape[-1]), A.reshape(-1, A.shape[-1]), G.reshape(-1)
             ga += Z2.T @ G2
@@ -195,8 +214,8 @@ class DefaultModel(IntentModel):
         allrows = np.concatenate([X.reshape(-1, X.shape[-1]) for X, _, _ in data])
         self.mu = allrows.mean(axis=0)
         self.sd = np.maximum(allrows.std(axis=0), 1e-6)
-        data = [((X - self.mu) / self.sd, y, w, self.prior(X)) for X, y, w in data]
-        n_rows = float(sum(w.sum() for _, _, w, _ in data))
+        data = [((X - self.mu) / self.sd, y, w, self.prior(X), self.weight(X)) for X, y, w in data]
+        n_rows = float(sum(w.sum() for _, _, w, _, _ in data))
         rng = np.random.default_rng(seed)
         f, h = self.n_features, self.hidden
         th0 = rng.normal(0.0, 0.3, f + f * h + h + h)
@@ -204,7 +223,7 @@ class DefaultModel(IntentModel):
         # one BLAS thread: the matrices are small, and threads only contend on a shared machine
         with threadpool_limits(1):
             res = minimize(self._loss, th0, args=(data, n_rows), jac=True, method="L-BFGS-B",
-                           options={"maxiter": 300 if self.feature_set == "scale_free" else 400})
+                           options={"maxiter": 300 if self.feature_set != "v1" else 400})
         self.a, self.W, self.b, self.w = (np.array(v) for v in self._unpack(res.x))
         if progress:
             progress(f"fitted: loss {res.fun:.4f} after {res.nit} iterations")
@@ -231,7 +250,7 @@ class DefaultModel(IntentModel):
     # serialisation ----------------------------------------------------------------
     def _params(self):
         return {"features": list(FEATURE_SETS[self.feature_set]), "hidden": self.hidden, "l2": self.l2,
-                "early_weight": self.early_weight,
+                "early_weight": self.early_weight, "gate": self.gate,
                 "mu": self.mu.tolist(), "sd": self.sd.tolist(), "a": self.a.tolist(),
                 "W": self.W.tolist(), "b": self.b.tolist(), "w": self.w.tolist(),
                 "temperature": self.temperature}
@@ -245,7 +264,10 @@ class DefaultModel(IntentModel):
         h = d["hidden"]
         if isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= MAX_HIDDEN:
             raise ValueError(f"hidden must be a whole number of units from 1 to {MAX_HIDDEN}")
-        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)), sets[0])
+        gate = d.get("gate", 0.0)  # files before the gate have none: 0
+        if isinstance(gate, bool) or not isinstance(gate, (int, float)) or not 0.0 <= gate <= 100.0:
+            raise ValueError("gate must be a number from 0 to 100")
+        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)), sets[0], float(gate))
         f = m.n_features
         m.mu = check_array(d["mu"], (f,), "mu")
         m.sd = check_array(d["sd"], (f,), "sd")
