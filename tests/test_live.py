@@ -310,7 +310,7 @@ def test_sigterm_and_ctrl_c_end_the_session_cleanly(tmp_path, sig, ended):
 
 
 @pytest.mark.slow  # a subprocess that starts afford (a few seconds on a busy machine)
-def test_a_killed_session_loses_at_most_the_last_second_of_its_log(tmp_path):
+def test_a_killed_session_loses_at_most_the_last_tenth_of_a_second_of_its_log(tmp_path):
     run = start_run(tmp_path, "--input", f"replay:{OPERATOR}", "--robot", "sim")
     wait_for_log(tmp_path / "live.csv", 1)
     time.sleep(3.0)
@@ -318,7 +318,7 @@ def test_a_killed_session_loses_at_most_the_last_second_of_its_log(tmp_path):
     run.communicate(timeout=30)
     rows = read_log(tmp_path / "live.csv")
     last_wall = float(rows[-1]["wall"])
-    assert time.time() - last_wall < 1.0 + 0.5 + 0.5  # flushed every second (+ the kill's delay)
+    assert time.time() - last_wall < 0.1 + 0.5 + 0.5  # flushed every 0.1 s (+ the kill's delay)
     assert len(rows) >= 150
 
 

@@ -61,7 +61,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     the supervisor (intention, events, fixture, IK, limit check) and sends the joint
     command. A stale input holds the arm; a lost robot state or connection stops sending;
     Ctrl-C or SIGTERM ends with the arm holding. The session log has simulate's columns
-    plus the loop's (docs/live.md) and is flushed every second.
+    plus the loop's (docs/live.md) and is flushed every 0.1 s.
 
     \b
     Exit codes: 0 done, 2 bad input (scene, options, input, robot unreachable), 1 the robot

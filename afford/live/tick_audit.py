@@ -3,9 +3,11 @@
 Checking each command against the joint position and speed limits, and formatting its log
 row, costs the 100 Hz loop more than its own input and robot work when done one tick at a
 time (a dozen small numpy calls, forty numbers formatted, all with cold caches after the
-sleep). A tick only keeps its result; every `every` ticks (one second) and at the end, the
-kept ticks are checked together, vectorised, and handed to the log, so a crash loses at
-most the last second, as before. The commands themselves were already checked by the
+sleep). A tick only keeps its result; every BATCH ticks (0.1 s) and at the end, the kept
+ticks are checked together, vectorised, and handed to the log, so a crash loses at most
+the last 0.1 s. The batch is small on purpose: a second's worth (100 rows) took 5-7 ms to
+format here, a burst that a loaded machine could push past the next deadline; ten rows
+take under 1 ms, after the command has left. The commands themselves were already checked by the
 supervisor's own limit check before they were sent: this is the independent count the
 session reports.
 """
@@ -16,16 +18,17 @@ from typing import Any
 
 import numpy as np
 
-from afford.live.session_log import FLUSH_EVERY, SessionLog
+from afford.live.session_log import SessionLog
 
 LoopValues = tuple[float, float, float, float, float, bool, bool, bool]
+BATCH = 10  # ticks checked and logged together
 
 
 class TickAudit:
     """Counts limit violations of the commands and writes the log rows, a batch at a time."""
 
     def __init__(self, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
-                 dt: float, writer: SessionLog | None = None, every: int = FLUSH_EVERY):
+                 dt: float, writer: SessionLog | None = None, every: int = BATCH):
         self._q_prev = np.array(q0, dtype=float)
         self._lower, self._upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         self._step_max = np.asarray(vmax, dtype=float) * dt
