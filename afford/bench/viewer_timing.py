@@ -3,7 +3,7 @@
 The kitchen operator recording is stepped at its real pace (one tick every 10 ms, as the
 live loop does), three times: without a viewer; with a LiveView publishing every tick but
 no browser; and with headless Debian Chromium connected to it and drawing (when chromium
-is installed). Each tick is the Supervisor's step plus `publish`; the viewer's thread
+is installed). Each tick is the Supervisor's step plus `publish`; the viewer's process
 redraws at 20 Hz meanwhile, so what it costs the tick shows up here.
 """
 
