@@ -381,3 +381,14 @@ def test_a_skeleton_replay_gives_the_operator_hand():
     for now in (0.0, 1.0, 2.5, 7.0):
         a, b = sk.poll(100.0 + now), op.poll(100.0 + now)
         assert np.abs(a.x - b.x).max() < 1e-4 and a.gripper == b.gripper
+
+
+def test_a_rewound_replay_plays_again_from_its_first_row(tmp_path):
+    p = tmp_path / "rec.csv"
+    p.write_text("t,x,y,z,gripper\n0,0.6,0.2,0.1,0\n0.1,0.61,0.2,0.1,1\n")
+    inp = open_input(f"replay:{p}")
+    assert inp.poll(5.0).x[0] == 0.6 and inp.poll(5.2).x[0] == 0.61 and inp.finished
+    inp.rewind()
+    assert not inp.finished
+    s = inp.poll(9.0)
+    assert s.x[0] == 0.6 and s.received == 9.0 and inp.poll(9.15).gripper == 1.0 and inp.finished

@@ -42,7 +42,8 @@ SHARED = Path(os.environ.get("AFFORD_SHARED_DIR", ROOT.parent / "shared"))
 
 
 class LoopedReplay:
-    """The recording again and again (it starts and ends at the same rest pose)."""
+    """The recording again and again (it starts and ends at the same rest pose), read once:
+    re-reading the file at each loop took ~20 ms inside a tick, a deadline miss every 11 s."""
 
     description = "replay (looped)"
 
@@ -52,7 +53,7 @@ class LoopedReplay:
 
     def poll(self, now: float) -> Any:
         if self._r.finished:
-            self._r = ReplayInput(OPERATOR)
+            self._r.rewind()
         return self._r.poll(now)
 
     finished = False

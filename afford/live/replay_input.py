@@ -65,6 +65,10 @@ class ReplayInput:
         self._done = i == len(self._rel_list) - 1
         return Sample(self._x_rows[i], self._g_list[i], self._start + self._rel_list[i], self._t_list[i])
 
+    def rewind(self) -> None:
+        """Play the recording again from its first row, from the next `poll` on."""
+        self._start, self._i, self._done = None, -1, False
+
     @property
     def finished(self) -> bool:
         return self._done
