@@ -22,11 +22,11 @@ import math
 import threading
 import time
 from typing import Any
-from urllib.parse import urlsplit
 
 import numpy as np
 
 from afford.errors import InputError
+from afford.live.endpoint import parse_endpoint
 from afford.live.robot_link import RobotState
 from afford.runtime.events import CLOSED
 
@@ -57,14 +57,7 @@ def _quiet(robot: RosbridgeRobot) -> None:
 
 def parse_rosbridge(spec: str) -> tuple[str, int]:
     """``rosbridge://HOST:PORT`` -> (host, port)."""
-    try:
-        u = urlsplit(spec)
-        host, port = u.hostname, u.port
-    except ValueError:
-        host, port = None, None
-    if not host or port is None or u.path not in ("", "/"):
-        raise InputError(f"--robot {spec!r}: expected rosbridge://HOST:PORT, e.g. rosbridge://127.0.0.1:9090")
-    return host, port
+    return parse_endpoint(spec, "rosbridge", "--robot", "127.0.0.1:9090")
 
 
 def _arm_positions(msg: Any, names: tuple[str, ...], cache: dict) -> np.ndarray | None:

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import socket
-from urllib.parse import urlsplit
 
 from afford.errors import InputError
+from afford.live.endpoint import parse_endpoint
 from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
 from afford.live.operator_source import Sample
 from afford.runtime.tracking import BaseMapping
@@ -17,14 +17,7 @@ DRAIN = 256  # datagrams read per poll at most: a flood cannot stall the tick
 
 def parse_udp(spec: str) -> tuple[str, int]:
     """``udp://HOST:PORT`` -> (host, port); InputError naming what would be right."""
-    try:
-        u = urlsplit(spec)
-        host, port = u.hostname, u.port
-    except ValueError:
-        host, port = None, None
-    if u.scheme != "udp" or not host or port is None or u.path not in ("", "/"):
-        raise InputError(f"--input {spec!r}: expected udp://HOST:PORT, e.g. udp://127.0.0.1:5005")
-    return host, port
+    return parse_endpoint(spec, "udp", "--input", "127.0.0.1:5005")
 
 
 class UdpInput:
