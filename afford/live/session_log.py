@@ -5,10 +5,10 @@ log replays wherever a simulate log does (`afford view --log`). The loop adds: w
 time of the tick [s]), late_us (wake-up after the scheduled start), tick_us (wake -> command
 sent), input_age_ms, cmd_age_ms (scheduled start -> command sent), stale (1: no fresh
 input, holding), sent (1: a command left for the robot; 0 under --dry-run) and miss
-(1: the tick ended after its deadline). A tick only keeps its values; every FLUSH_EVERY
-ticks they are formatted and flushed together, so the control loop pays a few µs per tick
-instead of formatting 40 numbers after every command, and a crash or a kill loses at most
-the last second.
+(1: the tick ended after its deadline). The live loop hands rows over in batches after
+its commands have left (tick_audit) and flushes the file with each batch; written one row at
+a time, the file is flushed every FLUSH_EVERY rows, so a crash or a kill loses at most the
+last second.
 """
 
 from __future__ import annotations
@@ -43,27 +43,10 @@ class SessionLog:
         self._w.writerow((*COLUMNS, *LOOP_COLUMNS))
         self._f.flush()
         self.rows = 0
-        self._pending: list[tuple] = []
 
     def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float,
               loop: tuple[float, float, float, float, float, bool, bool, bool]) -> None:
         """One tick: r is its StepResult; loop the LOOP_COLUMNS values (times in s)."""
-        self._pending.append((t, r, gripper, err, qd_max, qd_frac, loop))
-        self.rows += 1
-        if len(self._pending) >= FLUSH_EVERY:
-            self.flush()
-
-    def flush(self) -> None:
-        """Format the rows kept since the last flush and push them to the file."""
-        if self._f.closed:
-            return
-        self._w.writerows(self._row(*p) for p in self._pending)
-        self._pending.clear()
-        self._f.flush()
-
-    @staticmethod
-    def _row(t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float,
-             loop: tuple[float, float, float, float, float, bool, bool, bool]) -> list[str]:
         wall, late, tick, age, cmd, stale, sent, miss = loop
         ref, cref, ee, q = r.reference, r.constrained, r.ee, r.q
         row = [f"{t:.4f}", r.state,
@@ -74,9 +57,16 @@ class SessionLog:
                ";".join(e.reason.replace(";", ",") for e in r.events), "",  # why; probs (not logged live)
                f"{wall:.4f}", f"{late * 1e6:.0f}", f"{tick * 1e6:.0f}", _f(age * 1e3, 2),
                f"{cmd * 1e3:.3f}", "1" if stale else "0", "1" if sent else "0", "1" if miss else "0"]
-        return row
+        self._w.writerow(row)
+        self.rows += 1
+        if self.rows % FLUSH_EVERY == 0:
+            self._f.flush()
+
+    def flush(self) -> None:
+        """Push the rows written so far to the file."""
+        if not self._f.closed:
+            self._f.flush()
 
     def close(self) -> None:
         if not self._f.closed:
-            self.flush()
             self._f.close()
