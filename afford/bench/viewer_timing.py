@@ -80,10 +80,7 @@ def run(quick: bool = False) -> dict:
         else:
             proc, profile = browser
             try:
-                deadline = time.monotonic() + 90
-                while not live.clients and time.monotonic() < deadline:
-                    time.sleep(0.2)
-                connected = live.clients > 0
+                connected = live.wait_for_browser(90.0)
                 time.sleep(5.0)  # the page loads its scripts and the scene before it only redraws
                 drawn0 = live.drawn
                 ticks = _paced(sup, stream, n, live)

@@ -111,8 +111,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
                              "move it inside them before starting")
         sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
                          q0=state.q)
-        shapes_from = scene if scene.suffix.lower() in (".yaml", ".yml", ".afford") else None
-        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, supervisor=sup, scene=shapes_from)
+        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, supervisor=sup, scene=scene)
         closers.append(inp.close)
         on_tick = None
         shown = getattr(inp, "viewer", None)  # the viewer input's page shows the run too
@@ -120,7 +119,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
             if shown is None:
                 from afford.viewer.live import LiveView
 
-                shown = LiveView(sup, scene=shapes_from)
+                shown = LiveView(sup, scene=scene)  # compiled artefacts carry no shapes: none drawn
                 closers.append(shown.close)
             on_tick = shown.publish
             click.echo(f"view: {shown.url}", err=True)
