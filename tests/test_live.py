@@ -325,7 +325,7 @@ def test_a_killed_session_loses_at_most_the_last_tenth_of_a_second_of_its_log(tm
 # -- the robot's messages and the 3D mouse, without their hardware ---------------------------
 
 def test_joint_states_from_the_robot_are_checked_before_use():
-    from afford.live.rosbridge_robot import _arm_positions
+    from afford.live.rosbridge_link import arm_positions as _arm_positions
 
     names = tuple(f"left_{j}" for j in ("s0", "s1", "e0", "e1", "w0", "w1", "w2"))
     cache = {}
@@ -338,6 +338,60 @@ def test_joint_states_from_the_robot_are_checked_before_use():
                 {"name": [f"j{i}" for i in range(100)], "position": [0.0] * 100},
                 [1, 2], None):
         assert _arm_positions(bad, names, cache) is None
+
+
+def test_the_shared_block_gives_the_newest_whole_state_and_never_a_half_written_one():
+    from afford.live.link_block import SEQ, new_block, open_block
+
+    mine, fd = new_block()
+    theirs = open_block(fd)  # the link process's view: the same memory
+    assert mine.read_state() is None  # nothing written yet
+    for k in range(3):
+        theirs.write_state(np.arange(7.0) + k, 10.0 + k)
+    seq, received, q = mine.read_state()
+    assert (seq, received, list(q)) == (6.0, 12.0, [2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0])
+    theirs.f[SEQ] += 1.0  # the writer is half-way through a state: the reader does not use it
+    assert mine.read_state() is None
+    theirs.f[SEQ] += 1.0
+    assert mine.read_state()[0] == 8.0
+    theirs.count_bad()
+    assert mine.bad == 1 and mine.lost == ""
+    theirs.set_lost("the rosbridge connection closed (\u00e9 " + "x" * 5000 + ")")
+    theirs.set_lost("a later reason")  # the first reason is the one kept
+    assert mine.lost.startswith("the rosbridge connection closed (\u00e9 x") and len(mine.lost.encode()) <= 1024
+
+
+def test_the_link_sends_only_the_newest_of_queued_commands_and_stops_at_close():
+    import os
+
+    from afford.live.link_block import CLOSE_FRAME, COMMAND, FRAME
+    from afford.live.rosbridge_link import serve
+
+    class Sent:
+        def __init__(self):
+            self.got = []
+
+        def send(self, q, gripper):
+            self.got.append((list(q), gripper))
+
+    r, w = os.pipe()
+    frames = [FRAME.pack(COMMAND, *([float(k)] * 7), k / 10) for k in range(5)]
+    os.write(w, b"".join(frames[:3]))  # three queued while the link was held up: one goes out
+    blob = frames[3] + frames[4] + CLOSE_FRAME + frames[0]  # after close nothing more is read
+    link = Sent()
+    os.write(w, blob[:40])  # a frame split across reads is put back together
+    pid = os.fork()
+    if pid == 0:  # the writer's second half comes a moment later
+        time.sleep(0.2)
+        os.write(w, blob[40:])
+        os._exit(0)
+    serve(link, r)
+    os.waitpid(pid, 0)
+    assert [g for _q, g in link.got] == [0.2, 0.4]  # the newest of each read
+    assert link.got[-1][0] == [4.0] * 7
+    os.close(w)
+    serve(Sent(), r)  # the writer gone (its end closed): serve returns
+    os.close(r)
 
 
 class FakeMouse:

@@ -220,6 +220,94 @@ def test_dry_run_reads_the_robot_and_sends_nothing(bridge, robot, tmp_path):
     assert len(_table(tmp_path / "live.csv")) > 150
 
 
+def _link_of(pid: int) -> int | None:
+    """The rosbridge link process that afford process `pid` started, if it runs."""
+    for d in Path("/proc").iterdir():
+        try:
+            stat = (d / "stat").read_text()
+            cmd = (d / "cmdline").read_bytes()
+        except (OSError, ValueError):
+            continue
+        if int(stat.rsplit(")", 1)[1].split()[1]) == pid and b"afford.live.rosbridge_link" in cmd:
+            return int(d.name)
+    return None
+
+
+def _start_session(bridge, robot, tmp_path, commands=300):
+    run = subprocess.Popen([EXE, "run", KITCHEN, "--robot", bridge["url"], "--input", f"replay:{OPERATOR}",
+                            "--seconds", "30", "--speed-ratio", "1", "-o", str(tmp_path / "live.csv")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    end = time.monotonic() + 60
+    while time.monotonic() < end and len(_lines(robot / "commands.csv")) < commands:
+        time.sleep(0.05)
+    link = _link_of(run.pid)
+    assert link is not None, "no rosbridge link process under the session"
+    return run, link
+
+
+def _gone(pid: int, within: float) -> bool:
+    end = time.monotonic() + within
+    while time.monotonic() < end:
+        stat = Path(f"/proc/{pid}/stat")
+        if not stat.exists() or stat.read_text().rsplit(")", 1)[1].split()[0] == "Z":
+            return True
+        time.sleep(0.02)
+    return False
+
+
+def test_the_link_process_dying_ends_the_session_saying_so(bridge, robot, tmp_path):
+    run, link = _start_session(bridge, robot, tmp_path)
+    os.kill(link, signal.SIGKILL)
+    killed = time.time()
+    _out, err = run.communicate(timeout=30)
+    assert run.returncode == 1 and "robot lost: the link process ended (exit -9)" in err, err[-2000:]
+    assert "Traceback" not in err
+    time.sleep(0.6)
+    states = _table(robot / "states.csv")
+    sw, sq = np.array([float(s["wall"]) for s in states]), _q(states)
+    still = sq[sw > killed + 0.3]  # nothing more was sent: after its command timeout the arm holds
+    assert len(still) > 20 and np.abs(still - still[0]).max() < 1e-9
+
+
+def test_a_killed_session_takes_its_link_with_it_and_the_arm_holds(bridge, robot, tmp_path):
+    run, link = _start_session(bridge, robot, tmp_path)
+    run.kill()  # SIGKILL: no clean-up in afford's process at all
+    run.communicate(timeout=30)
+    killed = time.time()
+    assert _gone(link, 5.0), "the link process outlived the session"
+    time.sleep(0.5)
+    cmds = _table(robot / "commands.csv")
+    assert max(float(c["wall"]) for c in cmds) < killed + 0.2  # it sent at most its hold, then stopped
+    states = _table(robot / "states.csv")
+    sw, sq = np.array([float(s["wall"]) for s in states]), _q(states)
+    still = sq[sw > killed + 0.3]
+    assert len(still) > 20 and np.abs(still - still[0]).max() < 1e-9
+
+
+def test_a_stalled_link_never_holds_up_the_loop(bridge, robot):
+    from afford.live.rosbridge_robot import RosbridgeRobot
+
+    link = RosbridgeRobot("127.0.0.1", bridge["port"], "left", speed_ratio=1.0)
+    try:
+        st = link.read_state()
+        assert st is not None and st.q.shape == (7,)
+        child = _link_of(os.getpid())
+        assert child is not None
+        os.kill(child, signal.SIGSTOP)  # e.g. descheduled for seconds
+        try:
+            t0 = time.monotonic()
+            for _ in range(3000):  # 30 s of commands: far more than the pipe holds
+                link.send(st.q, 0.0)
+            took = time.monotonic() - t0
+        finally:
+            os.kill(child, signal.SIGCONT)
+        assert took < 1.0 and link.dropped > 0  # frames that found no room were dropped, not waited for
+        assert link.connected
+    finally:
+        link.close()
+    assert link.lost == "closed"
+
+
 def test_killing_the_bridge_stops_the_loop_and_leaves_the_arm_holding(bridge, robot, tmp_path):
     run = subprocess.Popen([EXE, "run", KITCHEN, "--robot", bridge["url"], "--input", f"replay:{OPERATOR}",
                             "--seconds", "30", "--speed-ratio", "1", "-o", str(tmp_path / "live.csv")],

@@ -1,12 +1,13 @@
 """Ask the OS to run the control loop before ordinary work, as real-time robot loops do.
 
 On Linux with the right (root or CAP_SYS_NICE), the process gets SCHED_FIFO at a modest
-priority; the threads it starts afterwards (roslibpy's reactor) inherit it, so the loop
-never waits on a thread the scheduler has put aside. Without the right it tries a nicer
+priority; the threads and processes it starts afterwards inherit it (the rosbridge link
+process steps one priority under it, rosbridge_link), so the loop never waits on one the
+scheduler has put aside. Without the right it tries a nicer
 niceness and, failing that, says it runs with ordinary scheduling. The loop sleeps most
 of each period, so this costs the rest of the machine nothing but the loop's own work.
 Python's thread switch interval is shortened too: a waking loop waits at most that long
-for the interpreter lock.
+for the interpreter lock (the 3D mouse's reading thread is the one that shares it).
 """
 
 from __future__ import annotations

@@ -1,0 +1,114 @@
+"""The memory the loop's process shares with its robot-link process, and the command frame.
+
+The link process (rosbridge_link) writes the newest joint state under a sequence counter
+(odd while it writes), so the loop reads it without a lock and without ever waiting on the
+other process: it copies the state and keeps the copy only if the counter did not move.
+It also writes the link's status (ready, failed, lost) with a line of text saying why.
+Commands go the other way as fixed-size frames on a pipe.
+
+On x86 stores are seen in program order, which the counter relies on; where they are not,
+a torn read mixes two consecutive joint states (10 ms apart), which the loop tolerates.
+"""
+
+from __future__ import annotations
+
+import mmap
+import os
+import struct
+import tempfile
+
+import numpy as np
+
+SIZE = 4096
+SEQ, RECEIVED, Q, BAD, STATUS, LOST = 0, 1, slice(2, 9), 9, 10, 11
+STARTING, READY, FAILED = 0.0, 1.0, 2.0
+TEXT_AT, TEXT_MAX = 256, 1024  # [bytes] where the status line is, and its longest
+FRAME = struct.Struct("<9d")  # kind, q0..q6 [rad], gripper (0 open .. 1 closed)
+COMMAND, CLOSE = 1.0, 2.0
+CLOSE_FRAME = FRAME.pack(CLOSE, *([0.0] * 8))
+READS = 1000  # tries before a read gives up (the writer holds the counter odd for ~1 µs)
+
+
+class LinkBlock:
+    """The shared block, as either process sees it."""
+
+    def __init__(self, buf: mmap.mmap):
+        self.buf = buf
+        self.f = np.frombuffer(buf, dtype=np.float64, count=TEXT_AT // 8)
+
+    # -- the link's side ------------------------------------------------------------------
+
+    def write_state(self, q: np.ndarray, received: float) -> None:
+        f = self.f
+        f[SEQ] += 1.0
+        f[Q] = q
+        f[RECEIVED] = received
+        f[SEQ] += 1.0
+
+    def count_bad(self) -> None:
+        self.f[BAD] += 1.0
+
+    def _text(self, text: str) -> None:
+        raw = text.encode("utf-8", "replace")[:TEXT_MAX]
+        self.buf[TEXT_AT:TEXT_AT + 2] = len(raw).to_bytes(2, "little")
+        self.buf[TEXT_AT + 2:TEXT_AT + 2 + len(raw)] = raw
+
+    def set_ready(self) -> None:
+        self.f[STATUS] = READY
+
+    def set_failed(self, why: str) -> None:
+        self._text(why)
+        self.f[STATUS] = FAILED
+
+    def set_lost(self, why: str) -> None:
+        if not self.f[LOST]:
+            self._text(why)
+            self.f[LOST] = 1.0
+
+    # -- the loop's side ------------------------------------------------------------------
+
+    def read_state(self) -> tuple[float, float, np.ndarray] | None:
+        """(counter, received [s, monotonic], q) of the newest state, None before the first."""
+        f = self.f
+        for _ in range(READS):
+            seq = f[SEQ]
+            if seq % 2.0:
+                continue
+            q = f[Q].copy()
+            received = f[RECEIVED]
+            if f[SEQ] == seq:
+                return None if seq == 0.0 else (seq, received, q)
+        return None
+
+    @property
+    def status(self) -> float:
+        return float(self.f[STATUS])
+
+    @property
+    def bad(self) -> int:
+        return int(self.f[BAD])
+
+    @property
+    def lost(self) -> str:
+        """Why the link is down ("" while it is up)."""
+        return self.text() if self.f[LOST] else ""
+
+    def text(self) -> str:
+        n = min(int.from_bytes(self.buf[TEXT_AT:TEXT_AT + 2], "little"), TEXT_MAX)
+        return bytes(self.buf[TEXT_AT + 2:TEXT_AT + 2 + n]).decode("utf-8", "replace")
+
+
+def new_block() -> tuple[LinkBlock, int]:
+    """A zeroed block and its file descriptor (to pass to the link process)."""
+    if hasattr(os, "memfd_create"):
+        fd = os.memfd_create("afford-link", 0)  # Linux: no file anywhere
+    else:
+        with tempfile.TemporaryFile() as tmp:  # elsewhere: an unlinked file, kept by its descriptor
+            fd = os.dup(tmp.fileno())
+    os.ftruncate(fd, SIZE)
+    return LinkBlock(mmap.mmap(fd, SIZE)), fd
+
+
+def open_block(fd: int) -> LinkBlock:
+    """The block of `fd`, in the link process."""
+    return LinkBlock(mmap.mmap(fd, SIZE))
