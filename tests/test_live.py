@@ -446,3 +446,19 @@ def test_a_rewound_replay_plays_again_from_its_first_row(tmp_path):
     assert not inp.finished
     s = inp.poll(9.0)
     assert s.x[0] == 0.6 and s.received == 9.0 and inp.poll(9.15).gripper == 1.0 and inp.finished
+
+
+@pytest.mark.slow  # a few seconds of real-time loop in a subprocess
+def test_the_bench_runs_the_live_loop_for_the_seconds_asked_and_says_what_the_host_took():
+    res = subprocess.run([EXE, "bench", "--quick", "--only", "live", "--live-seconds", "2", "--json"],
+                         capture_output=True, text=True, timeout=300, check=False)
+    assert res.returncode == 0, res.stderr
+    live = json.loads(res.stdout)["live"]
+    sim = live["sim"]
+    assert sim["ticks"] == 200 and 0 <= sim["misses"] <= sim["ticks"]
+    assert sim["tick_p50_us"] <= sim["tick_p99_us"] <= sim["tick_max_us"]
+    if Path("/proc/stat").exists():
+        assert sim["host_steal_ms"] >= 0.0
+    bad = subprocess.run([EXE, "bench", "--only", "live", "--live-seconds", "0"], capture_output=True, text=True,
+                         timeout=60, check=False)
+    assert bad.returncode == 2 and "--live-seconds" in bad.stderr and "Traceback" not in bad.stderr

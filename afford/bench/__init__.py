@@ -24,8 +24,11 @@ SECTIONS = {
 REQUIRED = ("tick_us", "stages_us", "ik_step_us", "pink_step_us", "compile_s", "ik_solve")
 
 
-def run_all(quick: bool = False, only: tuple[str, ...] = (), report: Callable[[str], None] | None = None) -> dict:
-    """Run every section (or `only` those), merging their figures into one dict."""
+def run_all(quick: bool = False, only: tuple[str, ...] = (), report: Callable[[str], None] | None = None,
+            live_seconds: float | None = None) -> dict:
+    """Run every section (or `only` those), merging their figures into one dict.
+
+    `live_seconds`: the live loop's run length (the live section's default otherwise)."""
     result: dict = {key: None for key in REQUIRED}
     seconds: dict[str, float] = {}
     for name, module in SECTIONS.items():
@@ -34,7 +37,11 @@ def run_all(quick: bool = False, only: tuple[str, ...] = (), report: Callable[[s
         if report:
             report(f"bench: {name} …")
         t0 = time.perf_counter()
-        result.update(importlib.import_module(module).run(quick))
+        section = importlib.import_module(module)
+        if name == "live" and live_seconds is not None:
+            result.update(section.run(quick, seconds=live_seconds))
+        else:
+            result.update(section.run(quick))
         seconds[name] = round(time.perf_counter() - t0, 2)
     result["bench_seconds"] = seconds
     result["machine"] = _machine()

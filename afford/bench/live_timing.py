@@ -92,6 +92,31 @@ def _own_back_to_back(n: int = 2000) -> float:
     return round(float(np.percentile(np.asarray(ts) / 1e3, 50)), 1)
 
 
+def host_steal_ms() -> float | None:
+    """CPU time the host took from this virtual machine so far [ms, summed over its CPUs]
+    (/proc/stat's steal; None where there is none to read): a deadline missed while the
+    host held the CPU is the machine's, not the loop's."""
+    try:
+        with open("/proc/stat") as f:
+            fields = f.readline().split()
+        return 1e3 * int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _looped(run: Any) -> dict:
+    """run() -> LiveResult, with the host's steal over it beside the loop's figures."""
+    before = host_steal_ms()
+    out = run()
+    after = host_steal_ms()
+    fig = _figures(out)
+    if before is not None and after is not None:
+        fig["host_steal_ms"] = round(after - before, 1)
+    if out.robot_lost:
+        fig["ended"] = out.ended
+    return fig
+
+
 def _figures(res: Any) -> dict:
     f = res.figures
     return {"ticks": f.ticks + f.skipped, "misses": f.misses + f.skipped,
@@ -118,7 +143,7 @@ def _sim(seconds: float, view: bool = False) -> dict:
             return {"skipped": "chromium did not connect to the viewer within 90 s"}
         on_tick = shown.publish
     try:
-        return _figures(run_live(sup, LoopedReplay(), SimRobot(sup.q), seconds=seconds, on_tick=on_tick))
+        return _looped(lambda: run_live(sup, LoopedReplay(), SimRobot(sup.q), seconds=seconds, on_tick=on_tick))
     finally:
         for c in closers:
             c()
@@ -185,11 +210,7 @@ def _rosbridge(seconds: float) -> dict:
             return {"skipped": "the robot node's joint states never reached rosbridge"}
         st = robot.read_state()
         sup = Supervisor(SCENE, q0=st.q if st is not None else None)
-        out = run_live(sup, LoopedReplay(), robot, seconds=seconds)
-        fig = _figures(out)
-        if out.robot_lost:
-            fig["ended"] = out.ended
-        return fig
+        return _looped(lambda: run_live(sup, LoopedReplay(), robot, seconds=seconds))
     finally:
         if node is not None:
             node.terminate()
@@ -197,20 +218,22 @@ def _rosbridge(seconds: float) -> dict:
         subprocess.run([str(script), "stop", str(d)], capture_output=True, timeout=60, check=False)
 
 
-def run(quick: bool = False) -> dict:
-    """The offline tick, then the live loop for 3 s (quick) or 30 s with sim, rosbridge, viewer."""
+def run(quick: bool = False, seconds: float | None = None) -> dict:
+    """The offline tick, then the live loop for 3 s (quick) or `seconds` (30) with sim and
+    rosbridge, half as long with the viewer."""
+    seconds = (3.0 if quick else 30.0) if seconds is None else float(seconds)
     offline = _offline(quick)
     own_hot = _own_back_to_back()
     got = make_realtime()
     try:
-        sim = _sim(3.0 if quick else 30.0)
+        sim = _sim(seconds)
         if quick:
             ros = {"skipped": "--quick: rosbridge is measured by the full bench"}
             view = {"skipped": "--quick: the viewer is measured by the full bench"}
         else:
-            ros = _rosbridge(30.0)
+            ros = _rosbridge(seconds)
             if shutil.which("chromium") or shutil.which("chromium-browser"):
-                view = _sim(15.0, view=True)
+                view = _sim(seconds / 2, view=True)
             else:
                 view = {"skipped": "no chromium to connect to the viewer"}
     finally:
@@ -243,6 +266,8 @@ def table(result: dict) -> list[tuple[str, str]]:
                      f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max {f['tick_max_us']:.0f} µs; "
                      f"own work p50 {f['own_p50_us']:.0f} µs p99 {f['own_p99_us']:.0f} µs before the command, "
                      f"{f['work_p50_us']:.0f} µs in all; step p50 {f['step_p50_us']:.0f} µs"
+                     + (f"; the host took {f['host_steal_ms']:.0f} ms of CPU meanwhile (steal)"
+                        if "host_steal_ms" in f else "")
                      + (f"; {f['ended']}" if "ended" in f else "")))
     if live["own_share_pct"] is not None:
         rows.append(("live: loop's own work / offline tick (sim, p50)",

@@ -12,7 +12,10 @@ import click
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object (INTERFACES.md 'Benchmark') on stdout.")
 @click.option("--quick", is_flag=True, help="Fewer repetitions and targets: a rough figure in seconds.")
 @click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent, live, viewer.")
-def bench_command(as_json: bool, quick: bool, only: tuple[str, ...]) -> None:
+@click.option("--live-seconds", type=click.FloatRange(1.0, 3600.0), default=None, metavar="S",
+              help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as "
+                   "long): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
+def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_seconds: float | None) -> None:
     """Measure compile time, the control tick and its stages, the IK step and solve, intention.
 
     Times are wall-clock on this machine: run it on a quiet machine. Targets (issue figures):
@@ -25,7 +28,7 @@ def bench_command(as_json: bool, quick: bool, only: tuple[str, ...]) -> None:
     if unknown:
         raise click.BadParameter(f"unknown section {unknown[0]!r}; sections: {', '.join(SECTIONS)}", param_hint="--only")
     report = (lambda msg: click.echo(msg, err=True)) if sys.stderr.isatty() else None
-    result = run_all(quick=quick, only=only, report=report)
+    result = run_all(quick=quick, only=only, report=report, live_seconds=live_seconds)
     if as_json:
         click.echo(json.dumps(result, indent=2, sort_keys=True, default=float))
         return
