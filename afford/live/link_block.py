@@ -27,6 +27,8 @@ FRAME = struct.Struct("<9d")  # kind, q0..q6 [rad], gripper (0 open .. 1 closed)
 COMMAND, CLOSE = 1.0, 2.0
 CLOSE_FRAME = FRAME.pack(CLOSE, *([0.0] * 8))
 READS = 1000  # tries before a read gives up (the writer holds the counter odd for ~1 µs)
+_COUNTER = struct.Struct("<d")  # at byte 0
+_STATE = struct.Struct("<8d")  # at byte 8: received, q0..q6
 
 
 class LinkBlock:
@@ -67,16 +69,19 @@ class LinkBlock:
 
     # -- the loop's side ------------------------------------------------------------------
 
-    def read_state(self) -> tuple[float, float, np.ndarray] | None:
-        """(counter, received [s, monotonic], q) of the newest state, None before the first."""
-        f = self.f
+    def read_state(self) -> tuple[float, float, list[float]] | None:
+        """(counter, received [s, monotonic], q) of the newest state, None before the first.
+
+        The counter, the state and the counter again, as three reads in that order (one copy
+        of all of it could read its parts in any order); struct, not numpy: each numpy call
+        costs microseconds with the caches cold, as they are at a tick's start."""
+        buf = self.buf
         for _ in range(READS):
-            seq = f[SEQ]
+            seq = _COUNTER.unpack_from(buf, 0)[0]
             if seq % 2.0:
                 continue
-            q = f[Q].copy()
-            received = f[RECEIVED]
-            if f[SEQ] == seq:
+            received, *q = _STATE.unpack_from(buf, 8)
+            if _COUNTER.unpack_from(buf, 0)[0] == seq:
                 return None if seq == 0.0 else (seq, received, q)
         return None
 

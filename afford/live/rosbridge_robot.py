@@ -88,7 +88,7 @@ class RosbridgeRobot:
         got = self._block.read_state()
         if got is not None and got[0] != self._seq:
             self._seq = got[0]
-            self._state = RobotState(got[2], got[1])
+            self._state = RobotState(np.array(got[2]), got[1])
         return self._state
 
     @property
@@ -111,7 +111,7 @@ class RosbridgeRobot:
         if not self.sending or self._closed:
             return
         try:
-            os.write(self._pipe, FRAME.pack(COMMAND, *q, gripper))
+            os.write(self._pipe, FRAME.pack(COMMAND, *q.tolist(), gripper))
         except (BlockingIOError, BrokenPipeError):
             self.dropped += 1
 
