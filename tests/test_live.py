@@ -457,6 +457,8 @@ def test_the_bench_runs_the_live_loop_for_the_seconds_asked_and_says_what_the_ho
     sim = live["sim"]
     assert sim["ticks"] == 200 and 0 <= sim["misses"] <= sim["ticks"]
     assert sim["tick_p50_us"] <= sim["tick_p99_us"] <= sim["tick_max_us"]
+    hot = live["back_to_back"]  # the whole loop without sleeping, as the offline tick is timed
+    assert hot["ticks"] == 300 and 0 < hot["own_p50_us"] <= hot["work_p50_us"]
     if Path("/proc/stat").exists():
         assert sim["host_steal_ms"] >= 0.0
     bad = subprocess.run([EXE, "bench", "--only", "live", "--live-seconds", "0"], capture_output=True, text=True,

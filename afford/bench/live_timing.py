@@ -10,8 +10,8 @@
 
 Figures: deadline misses per 10 000 ticks, tick p50/p99/max (wake -> command sent), and
 the loop's own work per tick (tick minus the supervisor's step) as a share of the offline
-tick, both as it runs (after each 10 ms sleep, caches cold) and back to back (the code's
-own cost). Targets: no deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
+tick, both as it runs (after each 10 ms sleep, caches cold) and with the whole loop run
+back to back (BackToBack: no sleep, caches warm, as the offline tick is timed). Targets: no deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from afford.live.deadline_clock import DeadlineClock
 from afford.live.live_loop import run_live
 from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
@@ -76,20 +77,22 @@ def _offline(quick: bool) -> dict:
     return {"p50": round(float(np.percentile(a, 50)), 1), "p99": round(float(np.percentile(a, 99)), 1)}
 
 
-def _own_back_to_back(n: int = 2000) -> float:
-    """p50 [µs] of the loop's own per-tick work (input poll, robot state, send) with warm caches."""
-    src, robot = LoopedReplay(), SimRobot(np.zeros(7))
-    q = np.zeros(7)
-    ts = []
-    for _ in range(n):
-        t0 = time.perf_counter_ns()
+class BackToBack(DeadlineClock):
+    """A schedule that never sleeps: each tick starts as the last ends, so the loop runs as
+    the offline tick is timed (caches warm), and its own work can be set beside it."""
+
+    def wait(self) -> tuple[int, float, float]:
+        self.k += 1
         now = time.monotonic()
-        robot.read_state()
-        src.poll(now)
-        robot.send(q, 0.0)
-        time.perf_counter_ns()
-        ts.append(time.perf_counter_ns() - t0)
-    return round(float(np.percentile(np.asarray(ts) / 1e3, 50)), 1)
+        return self.k, now, now
+
+
+def _own_back_to_back(ticks: int) -> dict:
+    """The whole loop (sim robot, looped replay, the kitchen's supervisor) run back to back."""
+    sup = Supervisor(SCENE)
+    out = run_live(sup, LoopedReplay(), SimRobot(sup.q), seconds=ticks * sup.dt, clock=BackToBack(sup.dt))
+    f = _figures(out)
+    return {k: f[k] for k in ("ticks", "own_p50_us", "own_p99_us", "work_p50_us", "work_p99_us", "step_p50_us")}
 
 
 def host_steal_ms() -> float | None:
@@ -223,7 +226,7 @@ def run(quick: bool = False, seconds: float | None = None) -> dict:
     rosbridge, half as long with the viewer."""
     seconds = (3.0 if quick else 30.0) if seconds is None else float(seconds)
     offline = _offline(quick)
-    own_hot = _own_back_to_back()
+    own_hot = _own_back_to_back(300 if quick else 3000)
     got = make_realtime()
     try:
         sim = _sim(seconds)
@@ -245,8 +248,10 @@ def run(quick: bool = False, seconds: float | None = None) -> dict:
         work_of_step = round(100.0 * sim["work_p50_us"] / max(sim["step_p50_us"], 1e-9), 1)
     return {"live": {"offline_tick_us": offline, "scheduling": got, "sim": sim, "rosbridge": ros,
                      "viewer": view, "own_share_pct": share, "work_share_pct": work_share,
-                     "work_of_loop_step_pct": work_of_step, "own_back_to_back_us": own_hot,
-                     "own_back_to_back_share_pct": round(100.0 * own_hot / offline["p50"], 1)}}
+                     "work_of_loop_step_pct": work_of_step, "back_to_back": own_hot,
+                     "own_back_to_back_us": own_hot["own_p50_us"],
+                     "own_back_to_back_share_pct": round(100.0 * own_hot["own_p50_us"] / offline["p50"], 1),
+                     "work_back_to_back_share_pct": round(100.0 * own_hot["work_p50_us"] / offline["p50"], 1)}}
 
 
 def table(result: dict) -> list[tuple[str, str]]:
@@ -270,11 +275,14 @@ def table(result: dict) -> list[tuple[str, str]]:
                         if "host_steal_ms" in f else "")
                      + (f"; {f['ended']}" if "ended" in f else "")))
     if live["own_share_pct"] is not None:
-        rows.append(("live: loop's own work / offline tick (sim, p50)",
+        rows.append(("live: loop's own work as it runs / offline tick (sim, p50)",
                      f"{live['own_share_pct']:.0f} % before the command, {live['work_share_pct']:.0f} % in all "
-                     "(target <= 20 %)"))
+                     "(cold after each sleep, as the step in the loop is)"))
         rows.append(("live: loop's own work / the step in the loop",
                      f"{live['work_of_loop_step_pct']:.0f} % in all (both after the same sleep, caches alike)"))
-    rows.append(("live: the same work back to back (warm caches)",
-                 f"{live['own_back_to_back_us']:.1f} µs, {live['own_back_to_back_share_pct']:.0f} % of the offline tick"))
+    b = live["back_to_back"]
+    rows.append(("live: the loop run back to back (no sleep: caches warm, as the offline tick)",
+                 f"own work p50 {b['own_p50_us']:.1f} µs before the command "
+                 f"({live['own_back_to_back_share_pct']:.0f} % of the offline tick), {b['work_p50_us']:.1f} µs in all "
+                 f"({live['work_back_to_back_share_pct']:.0f} %; target <= 20 %); the step in it p50 {b['step_p50_us']:.0f} µs"))
     return rows

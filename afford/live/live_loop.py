@@ -107,7 +107,8 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
              state_timeout: float = STATE_TIMEOUT, log: str | Path | None = None,
              report: Callable[[str], None] | None = None, status: Callable[[str], None] | None = None,
              status_every: float = 1.0, move_objects: bool = True,
-             on_tick: Callable[[Any, float, float], None] | None = None) -> LiveResult:
+             on_tick: Callable[[Any, float, float], None] | None = None,
+             clock: DeadlineClock | None = None) -> LiveResult:
     """Run the loop until the input finishes, `seconds` pass, a signal comes or the robot is lost.
 
     Args:
@@ -121,6 +122,8 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
         status: called every `status_every` seconds with the live figures.
         on_tick: called with each tick's StepResult, its time [s] and the gripper (0..1)
             after the command is sent, e.g. afford.viewer.LiveView.publish.
+        clock: the schedule (a DeadlineClock of the supervisor's dt, started now, if None);
+            the bench passes one that never sleeps, to time the loop's own work back to back.
     """
     dt = sup.dt
     stats, notices = LoopStats(), []
@@ -140,7 +143,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
     # what the session itself makes, not the whole process.
     gc.collect()
     gc.freeze()
-    clock = DeadlineClock(dt)
+    clock = DeadlineClock(dt) if clock is None else clock
     try:
         with _Stop() as stop:
             while True:
