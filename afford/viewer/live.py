@@ -296,7 +296,9 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
 
     from afford.viewer.app import Viewer, scene_shapes
 
-    sys.stdout = sys.stderr  # the server's banner: the parent's stdout may be a JSON report
+    # viser's banner and "Server stopped": the parent prints the address itself, and its
+    # stdout may be a JSON report
+    sys.stdout = open(os.devnull, "w")  # noqa: SIM115 -- for the process's life
     if hasattr(os, "sched_setscheduler"):
         try:  # a child inherits the loop's SCHED_FIFO: the viewer must never preempt the loop
             os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
