@@ -150,8 +150,9 @@ def test_earlier_shipped_model_files_still_load_and_predict(name, features, data
     from pathlib import Path
 
     m = load_model(Path(__file__).parent / "data" / name)
-    assert m.kind == "default" and m.feature_set == features and m.gate == 0.0
-    assert "gate" not in json.loads((Path(__file__).parent / "data" / name).read_text())
+    assert m.kind == "default" and m.feature_set == features and m.gate == 0.0 and m.late_gate == 0.0
+    held = json.loads((Path(__file__).parent / "data" / name).read_text())
+    assert "gate" not in held and "late_gate" not in held
     right = [int(np.argmax(m.predict_trial(tr)[-1])) == tr.label for tr in data[1]]
     assert np.mean(right) >= 0.9
     assert model_from_dict(m.to_dict()).to_dict() == m.to_dict()
@@ -197,7 +198,7 @@ def test_shipped_model_does_not_care_how_large_the_reach_is():
     from afford.intent.operator import OPERATORS, observe, plan_reach, with_ranges
 
     m = shipped_model()
-    assert m.feature_set == "scale_free_fit" and m.gate > 0
+    assert m.feature_set == "scale_free_fit" and m.gate > 0 and m.late_gate > 0
     rng = np.random.default_rng(4)
     lay = sample_layout(rng, 5, hard=0.0)
     reach = plan_reach(rng, lay.rest, lay.objects[1], OPERATORS["default"], onset=0.3)
@@ -232,13 +233,48 @@ def test_the_gate_leaves_the_start_of_a_movement_to_mincost(models):
     np.testing.assert_allclose(learned, full * 3.0 / (3.0 + gate))
 
 
-def test_a_model_file_with_a_bad_gate_is_refused(models, tmp_path):
+def test_the_late_gate_keeps_distance_and_heading_features_out_early(models):
+    """LATE_FEATURES enter the learned part shrunk towards their training mean by
+    L/R / (L/R + late_gate): with nothing travelled they change nothing, while the other
+    features still do; at L/R = t they count t / (t + late_gate) of their deviation."""
+    from afford.intent.features_scale_free import FEATURES_SCALE_FREE
+    from afford.intent.models.default import LATE_FEATURES
+
+    m = models["default"]
+    assert m.late_gate > 0
+    tr = FEATURES_SCALE_FREE.index("travelled")
+    late = [FEATURES_SCALE_FREE.index(c) for c in LATE_FEATURES]
+    rng = np.random.default_rng(5)
+    F = m.mu + m.sd * rng.normal(size=(4, m.n_features))
+    gate, m.gate = m.gate, 0.0  # the learned part at full weight, so that only the late gate acts
+    try:
+        F[:, tr] = 0.0
+        G = F.copy()
+        G[:, late] += 3.0 * m.sd[late]
+        np.testing.assert_allclose(m.scores(G), m.scores(F))
+        G = F.copy()
+        G[:, FEATURES_SCALE_FREE.index("excess")] += 3.0
+        assert not np.allclose(m.scores(G), m.scores(F))
+        F[:, tr] = 0.7
+        k = 0.7 / (0.7 + m.late_gate)
+        G = F.copy()
+        G[:, late] = m.mu[late] + k * (F[:, late] - m.mu[late])
+        want = m.scores(F)
+        lg, m.late_gate = m.late_gate, 0.0
+        np.testing.assert_allclose(m.scores(G), want)
+        m.late_gate = lg
+    finally:
+        m.gate = gate
+
+
+@pytest.mark.parametrize("key", ["gate", "late_gate"])
+def test_a_model_file_with_a_bad_gate_is_refused(models, tmp_path, key):
     d = models["default"].to_dict()
     for bad in (-1.0, 1e9, "x"):
-        d["gate"] = bad
+        d[key] = bad
         p = tmp_path / "m.json"
         p.write_text(json.dumps(d))
-        with pytest.raises(DataError, match="gate"):
+        with pytest.raises(DataError, match=key):
             load_model(p)
 
 

@@ -2,8 +2,10 @@
 
 Each object's row of features goes through the same small network, score = a·f + w·tanh(W f + b);
 the probabilities are softmax(score / T) over however many objects the scene has, whatever
-their names. Trained once by maximum likelihood (L-BFGS, L2 penalty); the temperature T is
-then fitted on held-out trials so that the probabilities are calibrated.
+their names. With the scale-free features the score is min-cost's logp + g (a·z + w·tanh(W z + b)),
+g = L/R / (L/R + gate), and the features of LATE_FEATURES enter z shrunk by
+L/R / (L/R + late_gate). Trained once by maximum likelihood (L-BFGS, L2 penalty); the
+temperature T is then fitted on held-out trials so that the probabilities are calibrated.
 
 Two feature sets (the file names its features, so either loads):
 - `scale_free` (features_scale_free; the default since issue 13): no metres or seconds of
@@ -45,6 +47,12 @@ FEATURE_SETS = {"v1": FEATURES, "scale_free": FEATURES_SCALE_FREE, "scale_free_f
 SHIPPED_FEATURES = "scale_free_fit"
 SHIPPED_GATE = 0.3  # the learned part weighs L/R / (L/R + 0.3)
 SHIPPED_L2 = 0.01
+# features that say which of the objects along the hand's way (distance, progress) or how
+# well the velocity points at each: the learned part sees them at L/R / (L/R + late_gate)
+# of their deviation from the training mean (issue 13: early on, trained on bowed reaches,
+# they made the model pick nearer objects on straight ones; docs/intent.md)
+LATE_FEATURES = ("d", "d_rel", "progress", "cos", "cos_rel", "miss", "miss_rel", "bow_cos", "bow_rel")
+SHIPPED_LATE_GATE = 1.0
 TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time scores at 30 Hz)
 
 
@@ -98,13 +106,15 @@ class DefaultModel(IntentModel):
     kind = "default"
 
     def __init__(self, hidden: int = 12, l2: float = SHIPPED_L2, filter_params=None,
-                 early_weight: float = 2.0, feature_set: str = SHIPPED_FEATURES, gate: float = SHIPPED_GATE):
+                 early_weight: float = 2.0, feature_set: str = SHIPPED_FEATURES, gate: float = SHIPPED_GATE,
+                 late_gate: float = SHIPPED_LATE_GATE):
         super().__init__(filter_params)
         if feature_set not in FEATURE_SETS:
             raise ValueError(f"unknown feature set {feature_set!r} (expected one of {', '.join(FEATURE_SETS)})")
         self.hidden, self.l2, self.early_weight = hidden, l2, early_weight
         self.feature_set = feature_set
         self.gate = gate  # the learned part weighs L/R / (L/R + gate) (0: always 1)
+        self.late_gate = late_gate  # LATE_FEATURES count L/R / (L/R + late_gate) (0: always 1)
         f = self.n_features
         self.mu, self.sd = np.zeros(f), np.ones(f)
         self.a, self.W = np.zeros(f), np.zeros((f, hidden))
@@ -136,8 +146,19 @@ class DefaultModel(IntentModel):
         tr = feats[..., 0, FEATURES_SCALE_FREE.index("travelled")]
         return tr / (tr + self.gate)
 
-    def scores(self, feats: np.ndarray) -> np.ndarray:
+    def standardised(self, feats: np.ndarray) -> np.ndarray:
+        """(feats − mu) / sd, with LATE_FEATURES shrunk towards 0 (the training mean) by
+        L/R / (L/R + late_gate): early in a movement they say little to the learned part."""
         z = (feats - self.mu) / self.sd
+        if self.late_gate <= 0 or self.feature_set == "v1":
+            return z
+        names = FEATURE_SETS[self.feature_set]
+        tr = feats[..., names.index("travelled")]
+        z[..., [names.index(c) for c in LATE_FEATURES]] *= (tr / (tr + self.late_gate))[..., None]
+        return z
+
+    def scores(self, feats: np.ndarray) -> np.ndarray:
+        z = self.standardised(feats)
         g = self.weight(feats)[..., None]
         return self.prior(feats) + g * (z @ self.a + np.tanh(z @ self.W + self.b) @ self.w)
 
@@ -214,7 +235,7 @@ class DefaultModel(IntentModel):
         allrows = np.concatenate([X.reshape(-1, X.shape[-1]) for X, _, _ in data])
         self.mu = allrows.mean(axis=0)
         self.sd = np.maximum(allrows.std(axis=0), 1e-6)
-        data = [((X - self.mu) / self.sd, y, w, self.prior(X), self.weight(X)) for X, y, w in data]
+        data = [(self.standardised(X), y, w, self.prior(X), self.weight(X)) for X, y, w in data]
         n_rows = float(sum(w.sum() for _, _, w, _, _ in data))
         rng = np.random.default_rng(seed)
         f, h = self.n_features, self.hidden
@@ -250,7 +271,7 @@ class DefaultModel(IntentModel):
     # serialisation ----------------------------------------------------------------
     def _params(self):
         return {"features": list(FEATURE_SETS[self.feature_set]), "hidden": self.hidden, "l2": self.l2,
-                "early_weight": self.early_weight, "gate": self.gate,
+                "early_weight": self.early_weight, "gate": self.gate, "late_gate": self.late_gate,
                 "mu": self.mu.tolist(), "sd": self.sd.tolist(), "a": self.a.tolist(),
                 "W": self.W.tolist(), "b": self.b.tolist(), "w": self.w.tolist(),
                 "temperature": self.temperature}
@@ -267,7 +288,11 @@ class DefaultModel(IntentModel):
         gate = d.get("gate", 0.0)  # files before the gate have none: 0
         if isinstance(gate, bool) or not isinstance(gate, (int, float)) or not 0.0 <= gate <= 100.0:
             raise ValueError("gate must be a number from 0 to 100")
-        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)), sets[0], float(gate))
+        late = d.get("late_gate", 0.0)  # files before it have none: 0
+        if isinstance(late, bool) or not isinstance(late, (int, float)) or not 0.0 <= late <= 100.0:
+            raise ValueError("late_gate must be a number from 0 to 100")
+        m = cls(h, float(d["l2"]), filter_params, float(d.get("early_weight", 1.0)), sets[0], float(gate),
+                float(late))
         f = m.n_features
         m.mu = check_array(d["mu"], (f,), "mu")
         m.sd = check_array(d["sd"], (f,), "sd")
