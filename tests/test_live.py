@@ -191,6 +191,39 @@ def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup):
     assert any("stopped sending" in m for m in said)
 
 
+class SlowRobot(SimRobot):
+    """A sim robot whose send takes 15 ms at ticks 10, 30 and 50: asleep (off the CPU, as
+    when the host takes it) or spinning (slow on the CPU, as a slow step would be)."""
+
+    description = "slow"
+
+    def __init__(self, q0, asleep):
+        super().__init__(q0)
+        self.asleep = asleep
+
+    def send(self, q, gripper):
+        if self.sent in (10, 30, 50):
+            if self.asleep:
+                time.sleep(0.015)
+            else:
+                end = time.perf_counter() + 0.015
+                while time.perf_counter() < end:
+                    pass
+        super().send(q, gripper)
+
+
+def test_a_missed_tick_says_whether_the_loop_was_off_its_cpu_or_slow_on_it(sup):
+    sup.reset()
+    asleep = run_live(sup, ScriptedInput(sup.ee, 5.0), SlowRobot(sup.q, asleep=True), seconds=0.7).figures
+    assert asleep.misses >= 3 and asleep.misses_off_cpu >= 3  # 15 ms off the CPU, each time
+    assert "with the loop off its CPU" in asleep.miss_causes()
+    sup.reset()
+    busy = run_live(sup, ScriptedInput(sup.ee, 5.0), SlowRobot(sup.q, asleep=False), seconds=0.7).figures
+    own = busy.misses - busy.misses_off_cpu - busy.misses_late_wake
+    assert busy.misses >= 3 and own >= 1  # (the host may take the CPU inside one of them, not all)
+    assert f"{own} slow on the CPU" in busy.miss_causes()
+
+
 def test_dry_run_sends_nothing(sup):
     sup.reset()
     robot = SimRobot(sup.q)

@@ -127,7 +127,8 @@ def _figures(res: Any) -> dict:
             "tick_p99_us": round(f.tick_p99_us, 1), "tick_max_us": round(f.tick_max_us, 1),
             "own_p50_us": round(f.own_p50_us, 1), "own_p99_us": round(f.own_p99_us, 1),
             "work_p50_us": round(f.work_p50_us, 1), "work_p99_us": round(f.work_p99_us, 1),
-            "step_p50_us": round(f.step_p50_us, 1)}
+            "step_p50_us": round(f.step_p50_us, 1), "misses_off_cpu": f.misses_off_cpu,
+            "misses_late_wake": f.misses_late_wake}
 
 
 def _sim(seconds: float, view: bool = False) -> dict:
@@ -267,7 +268,9 @@ def table(result: dict) -> list[tuple[str, str]]:
             rows.append((f"live loop, {name}", f"skipped: {f['skipped']}"))
             continue
         rows.append((f"live loop, {name}",
-                     f"{f['misses_per_10k']:.1f} deadline misses / 10 000 ticks ({f['misses']} in {f['ticks']}), "
+                     f"{f['misses_per_10k']:.1f} deadline misses / 10 000 ticks ({f['misses']} in {f['ticks']}"
+                     + (f": {f['misses_off_cpu']} with the loop off its CPU > 1 ms in the tick, "
+                        f"{f['misses_late_wake']} woken > 1 ms late" if f["misses"] else "") + "), "
                      f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max {f['tick_max_us']:.0f} µs; "
                      f"own work p50 {f['own_p50_us']:.0f} µs p99 {f['own_p99_us']:.0f} µs before the command, "
                      f"{f['work_p50_us']:.0f} µs in all; step p50 {f['step_p50_us']:.0f} µs"

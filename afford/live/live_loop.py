@@ -67,7 +67,8 @@ class LiveResult:
                 + (" (dry run: nothing sent)" if self.dry_run else "")
                 + f": {self.duration:.2f} s, ended: {self.ended}")
         out = [head, f.line(),
-               (f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}; periods skipped: {f.skipped}; "
+               (f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}{f.miss_causes()}; "
+                f"periods skipped: {f.skipped}; "
                 f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work before the command p50 "
                 f"{f.own_p50_us:.0f} µs p99 {f.own_p99_us:.0f} µs, in all p50 {f.work_p50_us:.0f} µs "
                 f"(the supervisor's step p50 {f.step_p50_us:.0f} µs)"),
@@ -149,6 +150,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
             while True:
                 k, sched, wake = clock.wait()
                 wake_ns = time.perf_counter_ns()
+                cpu_ns = time.thread_time_ns()  # off the CPU inside a missed tick = the machine's doing
                 if stop.why:
                     ended = stop.why
                     break
@@ -188,8 +190,11 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 sent_at = time.monotonic()
                 tick_ns = time.perf_counter_ns() - wake_ns
                 miss = sent_at > sched + dt
-                stats.add(tick_ns, step_ns, int((wake - sched) * 1e9), age if s is not None else math.nan,
+                late_ns = int((wake - sched) * 1e9)
+                stats.add(tick_ns, step_ns, late_ns, age if s is not None else math.nan,
                           sent_at - sched, miss, stale, not dry_run)
+                if miss:
+                    stats.why_missed(tick_ns - (time.thread_time_ns() - cpu_ns), late_ns)
                 audit.add(t, r, gripper, (time.time(), wake - sched, tick_ns / 1e9,
                                           age if s is not None else math.nan, sent_at - sched, stale,
                                           not dry_run, miss))

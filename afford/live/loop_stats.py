@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+BLAME_NS = 1_000_000  # off the CPU or late this long within a missed tick: the machine's doing
+
 
 @dataclass
 class Figures:
@@ -34,9 +36,20 @@ class Figures:
     command_age_max_ms: float
     stale_ticks: int
     sent: int
+    misses_off_cpu: int = 0  # missed ticks in which the loop was off its CPU >= BLAME_NS
+    misses_late_wake: int = 0  # the others, woken >= BLAME_NS after their start
 
     def misses_per_10k(self) -> float:
         return 1e4 * (self.misses + self.skipped) / max(1, self.ticks + self.skipped)
+
+    def miss_causes(self) -> str:
+        """Why the ticks missed, where the loop can tell ("" with no miss)."""
+        if not self.misses:
+            return ""
+        own = self.misses - self.misses_off_cpu - self.misses_late_wake
+        return (f" ({self.misses} missed: {self.misses_off_cpu} with the loop off its CPU for over "
+                f"{BLAME_NS / 1e6:g} ms inside the tick (the host or the kernel held it), {self.misses_late_wake} "
+                f"woken over {BLAME_NS / 1e6:g} ms late, {own} slow on the CPU)")
 
     def line(self) -> str:
         return f"ticks {self.ticks}, deadline misses {self.misses + self.skipped}, {self.times()}"
@@ -58,6 +71,7 @@ class LoopStats:
         self.cmd_age = array("d")  # [s] scheduled start -> command sent
         self.busy_ns = array("q")  # wake -> the tick's work done (the loop goes back to sleep)
         self.misses = self.stale = self.sent = 0
+        self.misses_off_cpu = self.misses_late_wake = 0
 
     def add(self, tick_ns: int, step_ns: int, late_ns: int, input_age: float, cmd_age: float, miss: bool,
             stale: bool, sent: bool) -> None:
@@ -69,6 +83,14 @@ class LoopStats:
         self.misses += miss
         self.stale += stale
         self.sent += sent
+
+    def why_missed(self, off_cpu_ns: int, late_ns: int) -> None:
+        """A missed tick: off_cpu_ns of it the loop was not running (wall time - its CPU
+        time: the host took the CPU, or the kernel), late_ns it woke after its start."""
+        if off_cpu_ns >= BLAME_NS:
+            self.misses_off_cpu += 1
+        elif late_ns >= BLAME_NS:
+            self.misses_late_wake += 1
 
     def figures(self, skipped: int = 0, last: int | None = None) -> Figures:
         n = len(self.tick_ns)
@@ -94,4 +116,5 @@ class LoopStats:
             late_p99_us=float(np.percentile(late, 99)),
             input_age_ms=float(np.median(age)), input_age_max_ms=float(age.max()),
             command_age_ms=float(np.median(cmd)), command_age_max_ms=float(cmd.max()),
-            stale_ticks=self.stale, sent=self.sent)
+            stale_ticks=self.stale, sent=self.sent, misses_off_cpu=self.misses_off_cpu,
+            misses_late_wake=self.misses_late_wake)
