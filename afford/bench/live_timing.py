@@ -11,7 +11,8 @@
 Figures: deadline misses per 10 000 ticks, tick p50/p99/max (wake -> command sent), and
 the loop's own work per tick (tick minus the supervisor's step) as a share of the offline
 tick, both as it runs (after each 10 ms sleep, caches cold) and with the whole loop run
-back to back (BackToBack: no sleep, caches warm, as the offline tick is timed). Targets: no deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
+back to back (BackToBack: no sleep, caches warm, as the offline tick is timed). Targets: no
+deadline miss at 100 Hz with sim and rosbridge; own work <= 20 %.
 """
 
 from __future__ import annotations
@@ -23,12 +24,13 @@ import subprocess
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
+from afford.bench.headless_chromium import HeadlessChromium
 from afford.live.deadline_clock import DeadlineClock
-from afford.live.live_loop import run_live
+from afford.live.live_loop import LiveResult, run_live
 from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
 from afford.live.robot_link import SimRobot
@@ -107,7 +109,7 @@ def host_steal_ms() -> float | None:
         return None
 
 
-def _looped(run: Any) -> dict:
+def _looped(run: Callable[[], LiveResult]) -> dict:
     """run() -> LiveResult, with the host's steal over it beside the loop's figures."""
     before = host_steal_ms()
     out = run()
@@ -139,8 +141,11 @@ def _sim(seconds: float, view: bool = False) -> dict:
 
         shown = LiveView(sup, scene=SCENE, port=_free_port())
         closers.append(shown.close)
-        browser = _browser(shown.url)
-        closers.insert(0, lambda: _end(browser))
+        browser = HeadlessChromium.start(shown.url)
+        if browser is None:
+            shown.close()
+            return {"skipped": "no chromium to connect to the viewer"}
+        closers.insert(0, browser.stop)
         if not shown.wait_for_browser(90.0):
             for c in closers:
                 c()
@@ -153,22 +158,9 @@ def _sim(seconds: float, view: bool = False) -> dict:
             c()
 
 
-def _browser(url: str) -> subprocess.Popen:
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    profile = tempfile.mkdtemp(prefix="afford-bench-chromium-")
-    return subprocess.Popen(_ordinary([chromium or "chromium", "--headless=new", "--no-sandbox",
-                                       "--use-angle=swiftshader", f"--user-data-dir={profile}", url]),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-
-
 def _ordinary(cmd: list[str]) -> list[str]:
     """A child of this (SCHED_FIFO) process would inherit it: start it at ordinary scheduling."""
     return ["chrt", "-o", "0", *cmd] if shutil.which("chrt") else cmd
-
-
-def _end(p: subprocess.Popen) -> None:
-    p.kill()
-    p.wait()
 
 
 def _free_port() -> int:
@@ -236,10 +228,7 @@ def run(quick: bool = False, seconds: float | None = None) -> dict:
             view = {"skipped": "--quick: the viewer is measured by the full bench"}
         else:
             ros = _rosbridge(seconds)
-            if shutil.which("chromium") or shutil.which("chromium-browser"):
-                view = _sim(seconds / 2, view=True)
-            else:
-                view = {"skipped": "no chromium to connect to the viewer"}
+            view = _sim(seconds / 2, view=True)
     finally:
         make_ordinary()
     share = work_share = work_of_step = None

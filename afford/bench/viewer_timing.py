@@ -9,15 +9,13 @@ redraws at 20 Hz meanwhile, so what it costs the tick shows up here.
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-import tempfile
 import time
 from pathlib import Path
 from time import perf_counter_ns
 
 import numpy as np
 
+from afford.bench.headless_chromium import HeadlessChromium
 from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import read_operator, resample
 
@@ -25,10 +23,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SCENE = ROOT / "scenes" / "kitchen.yaml"
 OPERATOR = ROOT / "scenes" / "recordings" / "kitchen_operator.csv"
 PORT = 8271
-CHROMIUM_FLAGS = ["--headless=new", "--use-angle=swiftshader", "--no-sandbox", "--disable-gpu",
-                  "--disable-background-networking", "--disable-component-update",
-                  "--disable-sync", "--no-first-run", "--enable-unsafe-swiftshader",
-                  "--window-size=1280,800"]
+
 
 
 def _pct(values_ns: list[int]) -> dict[str, float]:
@@ -52,17 +47,6 @@ def _paced(sup: Supervisor, stream, n: int, live=None) -> list[int]:
     return out
 
 
-def _chromium(url: str) -> tuple[subprocess.Popen, str] | None:
-    exe = shutil.which("chromium") or shutil.which("chromium-browser")
-    if exe is None:
-        return None
-    profile = tempfile.mkdtemp(prefix="afford-bench-chromium-")
-    # niced like the viewer: on a shared machine the browser must not take the tick's CPU
-    proc = subprocess.Popen(["nice", "-n", "10", exe, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", url],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return proc, profile
-
-
 def run(quick: bool = False) -> dict:
     from afford.viewer import LiveView
 
@@ -74,11 +58,10 @@ def run(quick: bool = False) -> dict:
     try:
         _ = live.url  # the viewer process has started and loaded the meshes: it only draws now
         result["viewer_tick_us"]["viewer, no browser"] = _pct(_paced(sup, stream, n, live))
-        browser = _chromium(live.url)
+        browser = HeadlessChromium.start(live.url)
         if browser is None:
             result["viewer_tick_us"]["viewer + chromium"] = None
         else:
-            proc, profile = browser
             try:
                 connected = live.wait_for_browser(90.0)
                 time.sleep(5.0)  # the page loads its scripts and the scene before it only redraws
@@ -87,12 +70,7 @@ def run(quick: bool = False) -> dict:
                 result["viewer_tick_us"]["viewer + chromium"] = _pct(ticks) if connected else None
                 result["viewer_frames_drawn"] = live.drawn - drawn0
             finally:
-                proc.terminate()
-                try:
-                    proc.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    proc.kill()
-                shutil.rmtree(profile, ignore_errors=True)
+                browser.stop()
     finally:
         live.close()
     result["viewer_ticks"] = n
