@@ -20,7 +20,7 @@ import tempfile
 import numpy as np
 
 SIZE = 4096
-SEQ, RECEIVED, Q, BAD, STATUS, LOST = 0, 1, slice(2, 9), 9, 10, 11
+SEQ, BAD, STATUS, LOST = 0, 9, 10, 11  # float indices; 1..8 hold the state (_STATE)
 STARTING, READY, FAILED = 0.0, 1.0, 2.0
 TEXT_AT, TEXT_MAX = 256, 1024  # [bytes] where the status line is, and its longest
 FRAME = struct.Struct("<9d")  # kind, q0..q6 [rad], gripper (0 open .. 1 closed)
@@ -41,11 +41,11 @@ class LinkBlock:
     # -- the link's side ------------------------------------------------------------------
 
     def write_state(self, q: np.ndarray, received: float) -> None:
-        f = self.f
-        f[SEQ] += 1.0
-        f[Q] = q
-        f[RECEIVED] = received
-        f[SEQ] += 1.0
+        buf = self.buf
+        seq = _COUNTER.unpack_from(buf, 0)[0]
+        _COUNTER.pack_into(buf, 0, seq + 1.0)  # odd: being written
+        _STATE.pack_into(buf, 8, received, *q)
+        _COUNTER.pack_into(buf, 0, seq + 2.0)
 
     def count_bad(self) -> None:
         self.f[BAD] += 1.0

@@ -104,7 +104,6 @@ class RosbridgeLink:
 
         self._roslibpy = roslibpy
         self.block = block
-        self.where = f"rosbridge://{host}:{port}"
         self.names = tuple(f"{arm}_{j}" for j in JOINTS)
         self.sending = send
         self.link_error = ""
@@ -171,11 +170,14 @@ class RosbridgeLink:
 
     # -- commands, from the loop's frames -------------------------------------------------
 
+    def _command(self, q: list[float]) -> None:
+        self._cmd.publish(self._roslibpy.Message({"mode": 1, "command": q, "names": self.names}))
+
     def send(self, q: list[float], gripper: float) -> None:
         if not self.sending or self.block.lost:
             return
         self._last_q = q
-        self._cmd.publish(self._roslibpy.Message({"mode": 1, "command": q, "names": self.names}))
+        self._command(q)
         closed = gripper >= CLOSED
         if closed != self._closed_sent:
             self._closed_sent = closed
@@ -187,7 +189,7 @@ class RosbridgeLink:
     def hold(self) -> None:
         """The last command once more, then nothing: the robot holds there."""
         if self.sending and not self.block.lost and self._last_q is not None:
-            self._cmd.publish(self._roslibpy.Message({"mode": 1, "command": self._last_q, "names": self.names}))
+            self._command(self._last_q)
             time.sleep(0.05)  # let the reactor put it on the wire before the socket closes
 
     def shut(self) -> None:
