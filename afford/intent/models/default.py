@@ -17,6 +17,8 @@ Two feature sets (the file names its features, so either loads):
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.optimize import minimize, minimize_scalar
 from threadpoolctl import threadpool_limits  # type: ignore[import-untyped]  # no py.typed, no stubs
@@ -54,6 +56,14 @@ SHIPPED_L2 = 0.01
 LATE_FEATURES = ("d", "d_rel", "progress", "cos", "cos_rel", "miss", "miss_rel", "bow_cos", "bow_rel")
 SHIPPED_LATE_GATE = 1.0
 TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time scores at 30 Hz)
+
+
+@functools.cache
+def _late_columns(feature_set: str) -> tuple[int, list[int]]:
+    """The columns of `travelled` and of LATE_FEATURES in a feature set (looked up once, not
+    at every scoring step)."""
+    names = FEATURE_SETS[feature_set]
+    return names.index("travelled"), [names.index(c) for c in LATE_FEATURES]
 
 
 class DefaultPredictor(Predictor):
@@ -152,9 +162,9 @@ class DefaultModel(IntentModel):
         z = (feats - self.mu) / self.sd
         if self.late_gate <= 0 or self.feature_set == "v1":
             return z
-        names = FEATURE_SETS[self.feature_set]
-        tr = feats[..., names.index("travelled")]
-        z[..., [names.index(c) for c in LATE_FEATURES]] *= (tr / (tr + self.late_gate))[..., None]
+        travelled, late = _late_columns(self.feature_set)
+        tr = feats[..., travelled]
+        z[..., late] *= (tr / (tr + self.late_gate))[..., None]
         return z
 
     def scores(self, feats: np.ndarray) -> np.ndarray:
