@@ -94,6 +94,7 @@ class LiveView:
         # [seq, hand x, y, z, gripper]
         x0 = np.asarray(supervisor.ee if start is None else start, dtype=float)
         self._hand_block = ctx.Array("d", [0.0, *(float(v) for v in x0), 0.0], lock=False)
+        self._hand = np.frombuffer(self._hand_block, dtype=np.float64)
         self._commands: Any = ctx.Queue(8)
         self._applied = ctx.Value("l", 0, lock=False)
         self._node_index = {n: i for i, n in enumerate(self.layout.nodes)}
@@ -164,12 +165,8 @@ class LiveView:
     def hand(self) -> tuple[np.ndarray, float, int] | None:
         """(hand target (3,) [m, base], gripper 0/1, browsers connected) from the viewer's
         hand gizmo and button, or None while the viewer process is writing them."""
-        h = self._hand_block
-        seq = h[0]
-        if int(seq) % 2:
-            return None
-        x, g = np.array(h[1:4]), float(h[4])
-        return (x, g, self.clients) if h[0] == seq else None
+        h = _seq_copy(self._hand)
+        return None if h is None else (h[1:4], float(h[4]), self.clients)
 
     def command(self, *msg: Any) -> None:
         """("hand", (x, y, z)) moves the hand target as a drag does; ("click",) presses the
@@ -217,10 +214,7 @@ class LiveView:
             except queue.Full:
                 pass  # the panel misses why; the state itself is in the block
             self._changes_sent += 1
-        buf = self._buf
-        buf[0] += 1.0  # odd: a write is under way
-        buf[1:] = row
-        buf[0] += 1.0  # even: the tick is whole
+        _seq_write(self._buf, row)
         if result.events:
             for e in result.events:
                 try:
@@ -237,16 +231,28 @@ class LiveView:
             self._proc.join(timeout=5)
 
 
+def _seq_write(buf: np.ndarray, values: Any) -> None:
+    """Write values after the sequence counter at buf[0], which is odd while they are written."""
+    buf[0] += 1.0  # odd: a write is under way
+    buf[1:1 + len(values)] = values
+    buf[0] += 1.0  # even: the values are whole
+
+
+def _seq_copy(buf: np.ndarray) -> np.ndarray | None:
+    """One try at a whole copy of a block that _seq_write writes: None while a write is under way."""
+    seq = buf[0]
+    if seq % 2:
+        return None
+    copy = buf.copy()
+    return copy if buf[0] == seq else None
+
+
 def _read(buf: np.ndarray) -> np.ndarray | None:
     """A consistent copy of the block, or None while a write is under way or before the first."""
     for _ in range(100):
-        seq = buf[0]
-        if seq % 2 == 0:
-            copy = buf.copy()
-            if buf[0] == seq and seq > 0:
-                return copy
-            if seq == 0:
-                return None
+        copy = _seq_copy(buf)
+        if copy is not None:
+            return copy if copy[0] > 0 else None
         time.sleep(0.0005)
     return None
 
@@ -318,6 +324,7 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
         gizmo, grip, toggle = _hand_controls(viewer, hand_start)
     url.put(viewer.url)
     buf = np.frombuffer(block, dtype=np.float64)
+    hand = np.frombuffer(hand_block, dtype=np.float64)
     last_seq = None
     reasons: dict[str, str] = {}  # stateful object -> why it is in its state
     try:
@@ -334,11 +341,7 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
                     elif msg[0] == "click":
                         toggle()
                     applied.value += 1
-                seq = hand_block[0]
-                hand_block[0] = seq + 1  # odd: writing
-                hand_block[1:4] = [float(v) for v in gizmo.position]
-                hand_block[4] = grip[0]
-                hand_block[0] = seq + 2
+                _seq_write(hand, [*(float(v) for v in gizmo.position), grip[0]])
             while True:
                 try:
                     ct, obj, _st, reason = changes.get_nowait()
