@@ -133,8 +133,12 @@ def _cut(t, x, reach: StyledReach, latency: float, speed: float):
 
 
 def simulate_style(style: Style | str, layouts: int, trials: int, seed: int, n_objects=(2, 6),
-                   space: Space | str = "default", hard: float = 0.2) -> list[Trial]:
-    """`layouts` x `trials` reaches of one style, as layouts.simulate_trials makes them."""
+                   space: Space | str = "default", hard: float = 0.2, truth: bool = False) -> list[Trial]:
+    """`layouts` x `trials` reaches of one style, as layouts.simulate_trials makes them.
+
+    With `truth`, each trial's meta also keeps the hand's true start (`start` [m]), which
+    no model may use: the style oracle (style_oracle.py) is given it. The draws, and so
+    the trials, are the same either way."""
     st = STYLES[style] if isinstance(style, str) else style
     sp = SPACES[space] if isinstance(space, str) else space
     op = st.params
@@ -149,6 +153,8 @@ def simulate_style(style: Style | str, layouts: int, trials: int, seed: int, n_o
         meta = {"layout": li, "onset": round(reach.onset + info["latency"] - shift, 4),
                 "duration": round(reach.duration, 4), "sigma": round(info["sigma"], 5),
                 "style": style if isinstance(style, str) else "", "cut": shift > 0}
+        if truth:
+            meta["start"] = [float(c) for c in start]
         out.append(Trial(lay.names[i], lay.names, lay.objects.copy(), t, x, meta))
     return out
 

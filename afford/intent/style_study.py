@@ -21,13 +21,14 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from afford.intent.evaluate import FRACTIONS, score_trials, summarise
 from afford.intent.models import load_model, save_model
 from afford.intent.models.default import DefaultModel
 from afford.intent.onset import trial_onset
 from afford.intent.operator_styles import STYLES, augment, simulate_style
-from afford.intent.paired import compare
+from afford.intent.paired import compare, shown_diff
 
 TRAIN_PER_SPACE = {"layouts": 15, "trials": 5, "n_objects": (2, 6)}  # per style and layout space
 TEST_LAYOUTS = 60  # per held-out style and space
@@ -71,9 +72,11 @@ def ship(path: Path) -> tuple[float, float]:
     return dt, dc
 
 
-def _test_sets(held: str, i: int, layouts: int) -> dict:
-    hard = {**TEST, "layouts": layouts}
-    desk = {**DESK_TEST, "layouts": max(1, round(layouts * DESK_LAYOUTS / TEST_LAYOUTS))}
+def held_out_sets(held: str, i: int, layouts: int, truth: bool = False) -> dict:
+    """The held-out style's two test sets (the i-th style's seeds); `truth` keeps each
+    hand's true start in meta, for the style oracle only."""
+    hard: dict[str, Any] = {**TEST, "layouts": layouts, "truth": truth}
+    desk: dict[str, Any] = {**DESK_TEST, "layouts": max(1, round(layouts * DESK_LAYOUTS / TEST_LAYOUTS)), "truth": truth}
     return {"hard": style_data(held, 5000 + 100 * i, hard),
             "desk": simulate_style(held, seed=7000 + 100 * i, space="desk", **desk)}
 
@@ -100,7 +103,7 @@ def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = (), styles: 
         models = {"default": model, "mincost": load_model("mincost")}
         models.update({Path(e).stem: load_model(e) for e in extra})
         fold: dict = {"train_trials": len(train), "fit_s": fit_s, "fit_cpu_s": fit_cpu_s}
-        for name, test in _test_sets(held, i, layouts).items():
+        for name, test in held_out_sets(held, i, layouts).items():
             onsets = [trial_onset(tr.t, tr.x) for tr in test]
             scores = {k: score_trials(m, test, FRACTIONS, onsets=onsets) for k, m in models.items()}
             r = {k: summarise(sc) for k, sc in scores.items()}
@@ -139,9 +142,8 @@ def _tables(res: dict, test_set: str) -> str:
         for kind, label in (("time", "time"), ("path", "path")):
             for f in ("0.1", "0.25", "0.5"):
                 c = p[kind][f]
-                pair.append(f"| {held} | {100 * float(f):.0f} % {label} | {c['diff']:+.3f} "
-                            f"[{c['diff_ci'][0]:+.2f}, {c['diff_ci'][1]:+.2f}] | {c['a_only']} / "
-                            f"{c['b_only']} | {c['p']:.2g} |")
+                pair.append(f"| {held} | {100 * float(f):.0f} % {label} | {shown_diff(c)} | "
+                            f"{c['a_only']} / {c['b_only']} | {c['p']:.2g} |")
     return "\n".join(rows) + "\n\n" + "\n".join(pair) + "\n"
 
 
