@@ -45,7 +45,7 @@ def test_truth_is_kept_without_changing_the_trials():
         assert "start" not in a.meta and len(b.meta["start"]) == 3
 
 
-@pytest.mark.parametrize("knows", ["truth", "style"])
+@pytest.mark.parametrize("knows", ["truth", "style", "others"])
 def test_oracle_answers_at_each_sample_from_the_samples_before_it(knows):
     tr = simulate_style("cut", layouts=1, trials=1, seed=4, truth=True, n_objects=4)[0]
     before = StyleOracle("cut", particles=500, seed=0, knows=knows).predict_trial(tr)
@@ -75,9 +75,15 @@ def test_oracle_is_at_least_as_right_as_mincost_at_half_the_reach(knows):
     assert r >= 0.9 and r >= base
 
 
-def test_oracle_knows_only_truth_or_style():
-    with pytest.raises(ValueError, match="truth, style"):
+def test_oracle_knows_only_truth_style_or_others():
+    with pytest.raises(ValueError, match="truth, style, others"):
         StyleOracle("smooth", knows="everything")
+
+
+def test_leave_one_style_out_oracle_draws_from_the_other_styles_only():
+    oracle = StyleOracle("quick", particles=400, knows="others")
+    assert [p.style for p in oracle._priors] == [v for k, v in STYLES.items() if k != "quick"]
+    assert all(p.particles == 100 for p in oracle._priors)
 
 
 def test_study_writes_both_oracles_beside_mincost(tmp_path):

@@ -12,11 +12,15 @@ from the true start towards g and weighs each by the likelihood of the samples s
 
     P(g | samples up to k) ∝ (1/K) Σ_j p(samples up to k | reach j towards g)
 
-With every sample it is given, its expected accuracy bounds that of any model of the
+With everything it is given, its expected accuracy bounds that of any model of the
 samples alone, up to Monte Carlo error (which only lowers it: `--particles` checks that)
 and the few things it leaves out (1 ms timestamp jitter, 0.1 mm tremor, the pause's 2 %
-rate floor). It is scored only at fractions of the reach up to a half, where its
-predictions are computed; the rows after its last horizon repeat that horizon's answer.
+rate floor). Two more oracles take the truth away (StyleOracle's docstring): `style`
+knows the style only, the Bayes classifier of the samples for that person (what a model
+that had learnt this very person perfectly could do), and `others` knows only the other
+styles, the Bayes classifier of a leave-one-style-out fold (what training on the other
+people could at best give). All are scored only at fractions of the reach up to a half,
+where their predictions are computed; the rows after the last horizon repeat its answer.
 
 `python -m afford.intent.style_oracle DIR [--styles a,b] [--layouts N] [--particles K]
 [--knows truth,style]` evaluates it beside `mincost` and the shipped model on both test sets of style_study
@@ -44,7 +48,7 @@ from afford.intent.velocity import HandFilter
 
 FRACTIONS = (0.1, 0.25, 0.5)
 OUTLIER_AXIS = 0.065 / np.sqrt(3.0)  # [m] per axis, the middle of the 3-10 cm jumps
-KNOWS = ("truth", "style")
+KNOWS = ("truth", "style", "others")
 CUT_GRID = 0.005  # [s] resolution of a cut draw's start time
 CHUNK = 4000  # draws evaluated at once on the cut grid (memory)
 
@@ -59,6 +63,9 @@ class StyleOracle:
     sample; for a cut draw, the time its speed takes to reach the cut fraction of its peak
     before it), σ from the style's range, and the samples the hand filter rejects as
     outliers are left out.
+    knows="others": as "style", but with every *other* style's generator as its prior
+    (an equal mixture, `particles` split between them): the Bayes classifier of a
+    leave-one-style-out fold, what training on the other styles could at best give.
     """
 
     kind = "oracle"
@@ -71,8 +78,11 @@ class StyleOracle:
         self.particles = particles
         self.fractions = fractions
         self.knows = knows
-        self.kind = "oracle" if knows == "truth" else "oracle_style"
+        self.kind = {"truth": "oracle", "style": "oracle_style", "others": "oracle_others"}[knows]
         self._rng = np.random.default_rng(seed)
+        others = [k for k, v in STYLES.items() if v != self.style]
+        self._priors = [StyleOracle(k, max(1, particles // len(others)), seed + 1 + j, fractions, "style")
+                        for j, k in enumerate(others)] if knows == "others" else [self]
 
     def predict_trial(self, trial: Trial) -> np.ndarray:
         """P(object) at every sample up to the trial's last horizon (the rows after repeat it)."""
@@ -91,8 +101,9 @@ class StyleOracle:
         else:
             kept = _not_outliers(t, x)
             anchor = x[kept][:3].mean(axis=0)  # where the bow's frame is taken from
-            logp = np.stack([self._evidence_style(anchor, np.asarray(o, float), t, x, kept)
-                             for o in trial.objects], axis=1)
+            ev = np.stack([np.stack([p._evidence_style(anchor, np.asarray(o, float), t, x, kept)
+                                     for o in trial.objects], axis=1) for p in self._priors])
+            logp = _log_mean_exp(ev)  # the priors' equal mixture
         logp -= logp.max(axis=1, keepdims=True)
         P = np.exp(logp)
         P /= P.sum(axis=1, keepdims=True)
@@ -293,7 +304,7 @@ def cli(argv: list[str] | None = None) -> None:
     ap.add_argument("--particles", type=int, default=4000, help="reaches drawn per object (K)")
     ap.add_argument("--knows", default="truth",
                     help="oracles, comma-separated: truth (the style and the trial's start, onset "
-                         "and noise), style (the style only)")
+                         "and noise), style (the style only), others (the other styles only)")
     a = ap.parse_args(argv)
     styles = tuple(x for x in a.styles.split(",") if x)
     knows = tuple(x for x in a.knows.split(",") if x)
