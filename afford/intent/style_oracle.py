@@ -18,14 +18,15 @@ and the few things it leaves out (1 ms timestamp jitter, 0.1 mm tremor, the paus
 rate floor). Two more oracles take the truth away (StyleOracle's docstring): `style`
 knows the style only, the Bayes classifier of the samples for that person (what a model
 that had learnt this very person perfectly could do), and `others` knows only the other
-styles, the Bayes classifier of a leave-one-style-out fold (what training on the other
-people could at best give). All are scored only at fractions of the reach up to a half,
-where their predictions are computed; the rows after the last horizon repeat its answer.
+styles, the Bayes classifier of a leave-one-style-out fold (what a model trained
+perfectly on the other people converges to; not a bound). All are scored only at
+fractions of the reach up to a half, where their predictions are computed; the rows
+after the last horizon repeat its answer.
 
 `python -m afford.intent.style_oracle DIR [--styles a,b] [--layouts N] [--particles K]
-[--knows truth,style]` evaluates it beside `mincost` and the shipped model on both test sets of style_study
-(hard and desk; the same seeds, so the same trials as its tables) and writes
-style_oracle.json and style_oracle.md.
+[--knows truth,style,others]` evaluates them beside `mincost` and the shipped model on
+both test sets of style_study (hard and desk; the same seeds, so the first trials of its
+tables) and writes style_oracle.json and style_oracle.md.
 """
 
 from __future__ import annotations
@@ -65,7 +66,8 @@ class StyleOracle:
     outliers are left out.
     knows="others": as "style", but with every *other* style's generator as its prior
     (an equal mixture, `particles` split between them): the Bayes classifier of a
-    leave-one-style-out fold, what training on the other styles could at best give.
+    leave-one-style-out fold, what a model trained perfectly on the other styles converges
+    to (not a bound: a rule that ignores people can do better on the held-out one).
     """
 
     kind = "oracle"
