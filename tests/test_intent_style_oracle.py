@@ -12,7 +12,7 @@ import pytest
 from afford.intent.evaluate import score_trials, summarise
 from afford.intent.models import load_model
 from afford.intent.operator_styles import STYLES, simulate_style, styled_reach
-from afford.intent.style_oracle import StyleOracle, main
+from afford.intent.style_oracle import StyleOracle, _paths, main
 
 
 @pytest.mark.parametrize("name", ["smooth", "quick", "hesitant", "cut", "sloppy"])
@@ -31,7 +31,7 @@ def test_oracle_draws_the_reaches_the_style_makes(name):
         real.append(reach.position(reach.onset + elapsed))
     real_a = np.array(real)
     o = StyleOracle(name, particles=1500, seed=2)
-    drawn = o._paths(o._draw(start, obj), start, elapsed)
+    drawn = _paths(o._draw(start, obj), start, elapsed)
     assert np.abs(real_a.mean(axis=0) - drawn.mean(axis=0)).max() < 0.006
     assert np.abs(real_a.std(axis=0) - drawn.std(axis=0)).max() < 0.006
     assert np.allclose(drawn[:, 0], start, atol=1e-6)  # at rest before the onset

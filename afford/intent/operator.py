@@ -94,6 +94,20 @@ def min_jerk(tau: np.ndarray) -> np.ndarray:
     return tau ** 3 * (10.0 + tau * (-15.0 + 6.0 * tau))
 
 
+def reach_path(s: np.ndarray, skew: float | np.ndarray, start: np.ndarray, aim: np.ndarray, bow: np.ndarray,
+               correction: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """The hand at primary progress s (..., N): the straight line from start to aim, the
+    bow 4 s^γ(1 − s^γ) (peaking where s^γ = 1/2) and, given (s2, goal), the correction's
+    progress s2 from aim to goal. Vectors broadcast against s[..., None]."""
+    sw = np.clip(s, 1e-12, 1.0) ** skew
+    lateral = 4.0 * sw * (1.0 - sw)
+    x = start + s[..., None] * (aim - start) + lateral[..., None] * bow
+    if correction is not None:
+        s2, goal = correction
+        x = x + s2[..., None] * (goal - aim)
+    return x
+
+
 @dataclass(frozen=True)
 class Reach:
     """A planned reach from `start` to `goal`, starting at `onset` [s] (true time)."""
@@ -112,15 +126,11 @@ class Reach:
     def position(self, t) -> np.ndarray:
         """The true hand position at times t [s], shape (len(t), 3) [m]."""
         t = np.atleast_1d(np.asarray(t, float))
-        tau = (t - self.onset) / self.duration
-        s = min_jerk(tau)
-        sw = np.clip(s, 1e-12, 1.0) ** self.skew
-        lateral = 4.0 * sw * (1.0 - sw)
-        x = self.start + np.outer(s, self.aim - self.start) + np.outer(lateral, self.bow)
+        s = min_jerk((t - self.onset) / self.duration)
+        correction = None
         if self.sub_duration > 0.0:
-            s2 = min_jerk((t - self.onset - self.sub_start) / self.sub_duration)
-            x = x + np.outer(s2, self.goal - self.aim)
-        return x
+            correction = (min_jerk((t - self.onset - self.sub_start) / self.sub_duration), self.goal)
+        return reach_path(s, self.skew, self.start, self.aim, self.bow, correction)
 
 
 def plan_reach(rng: np.random.Generator, start, goal, params: OperatorParams,

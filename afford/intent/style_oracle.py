@@ -42,7 +42,7 @@ from afford.intent.dataset import Trial
 from afford.intent.evaluate import horizons, score_trials, summarise
 from afford.intent.models import load_model
 from afford.intent.onset import trial_onset
-from afford.intent.operator import min_jerk
+from afford.intent.operator import min_jerk, reach_path
 from afford.intent.operator_styles import STYLES, Style
 from afford.intent.paired import compare, shown_diff
 from afford.intent.velocity import HandFilter
@@ -69,8 +69,6 @@ class StyleOracle:
     leave-one-style-out fold, what a model trained perfectly on the other styles converges
     to (not a bound: a rule that ignores people can do better on the held-out one).
     """
-
-    kind = "oracle"
 
     def __init__(self, style: Style | str, particles: int = 4000, seed: int = 0,
                  fractions: tuple[float, ...] = FRACTIONS, knows: str = "truth"):
@@ -116,7 +114,7 @@ class StyleOracle:
 
     def _evidence_truth(self, start, obj, t, x, sigma, onset) -> np.ndarray:
         """log mean_j p(samples up to k | reach j towards obj), for every k."""
-        pred = self._paths(self._draw(start, obj), start, t - onset)  # (K, N, 3)
+        pred = _paths(self._draw(start, obj), start, t - onset)  # (K, N, 3)
         r = x[None] - pred
         op = self.style.params
         gap = np.maximum(1, np.rint(np.diff(t) * op.rate)).astype(float)
@@ -140,10 +138,10 @@ class StyleOracle:
         onset = t[0] + rng.uniform(*op.rest, K) + rng.uniform(*op.latency, K)
         cut = rng.uniform(size=K) < st.cut_rate
         if cut.any():
-            reach = _cut_time(self, draw, anchor, rng.uniform(*st.cut_speed, K))
+            reach = _cut_time(draw, anchor, rng.uniform(*st.cut_speed, K))
             onset = np.where(cut, t[0] - reach - rng.uniform(0.0, 1.0 / op.rate, K), onset)
         sigma = rng.uniform(*op.sigma, K)[:, None]
-        moved = self._paths(draw, anchor, t[None, :] - onset[:, None]) - anchor
+        moved = _paths(draw, anchor, t[None, :] - onset[:, None]) - anchor
         r = (x[None] - moved) * kept[None, :, None]  # = start + noise under this draw
         n = np.cumsum(kept)
         s1 = np.cumsum(r, axis=1)
@@ -181,32 +179,30 @@ class StyleOracle:
                 "power": u(st.speed_skew), "pause_at": u(st.pause_at) * T, "pause": u(st.pause),
                 "depth": np.where(paused, u(st.pause_depth), 0.0)}
 
-    def _paths(self, d: dict, start, elapsed) -> np.ndarray:
-        """The drawn reaches (d: _draw's, or rows of it) at the elapsed times, (K, N, 3):
-        operator.Reach.position and operator_styles.StyledReach, vectorised."""
-        K = len(d["T"])
-        col = {k: (v[:, None] if v.ndim == 1 else v) for k, v in d.items()}
-        e = np.broadcast_to(elapsed, (K, np.shape(elapsed)[-1]))  # (N,) or one row per draw
-        nominal = np.maximum(e, 0.0)
-        if d["depth"].any():  # the time rate dips by depth·cos² over the pause (closed form)
-            c, ln = col["pause_at"], col["pause"]
-            z1 = np.clip((nominal - c) / ln, -0.5, 0.5)
-            z0 = np.clip(-c / ln, -0.5, 0.5)
-            prim = lambda z: z / 2 + np.sin(2 * np.pi * z) / (4 * np.pi)  # noqa: E731
-            nominal = nominal - col["depth"] * ln * (prim(z1) - prim(z0))
-        Tc = col["T"]
-        tau = np.clip(nominal / Tc, 0.0, 1.0)
-        warped = np.where(nominal < Tc, Tc * tau ** col["power"], nominal)
-        s = min_jerk(warped / Tc)
-        sw = np.clip(s, 1e-12, 1.0) ** col["skew"]
-        lateral = 4.0 * sw * (1.0 - sw)
-        s2 = np.where(col["corrected"], min_jerk((warped - col["sub_start"]) / col["sub_T"]), 0.0)
-        goal, aim = d["goal"], d["aim"]
-        return (start + s[..., None] * (aim - start)[:, None] + lateral[..., None] * d["bow"][:, None]
-                + s2[..., None] * (goal - aim)[:, None])
+
+def _paths(d: dict, start, elapsed) -> np.ndarray:
+    """The drawn reaches (d: StyleOracle._draw's, or rows of it) at the elapsed times,
+    (K, N, 3): operator.Reach.position and operator_styles.StyledReach, vectorised."""
+    K = len(d["T"])
+    col = {k: (v[:, None] if v.ndim == 1 else v) for k, v in d.items()}
+    e = np.broadcast_to(elapsed, (K, np.shape(elapsed)[-1]))  # (N,) or one row per draw
+    nominal = np.maximum(e, 0.0)
+    if d["depth"].any():  # the time rate dips by depth·cos² over the pause (closed form)
+        c, ln = col["pause_at"], col["pause"]
+        z1 = np.clip((nominal - c) / ln, -0.5, 0.5)
+        z0 = np.clip(-c / ln, -0.5, 0.5)
+        prim = lambda z: z / 2 + np.sin(2 * np.pi * z) / (4 * np.pi)  # noqa: E731
+        nominal = nominal - col["depth"] * ln * (prim(z1) - prim(z0))
+    Tc = col["T"]
+    tau = np.clip(nominal / Tc, 0.0, 1.0)
+    warped = np.where(nominal < Tc, Tc * tau ** col["power"], nominal)
+    s2 = np.where(col["corrected"], min_jerk((warped - col["sub_start"]) / col["sub_T"]), 0.0)
+    row = lambda v: v[:, None]  # noqa: E731  # one vector per draw, against its N samples
+    return reach_path(min_jerk(warped / Tc), col["skew"], start, row(d["aim"]), row(d["bow"]),
+                      (s2, row(d["goal"])))
 
 
-def _cut_time(oracle: StyleOracle, d: dict, start, fraction: np.ndarray) -> np.ndarray:
+def _cut_time(d: dict, start, fraction: np.ndarray) -> np.ndarray:
     """Per draw, the time from its onset until its speed first reaches `fraction` of its
     peak (operator_styles._cut), on a CUT_GRID grid over its motion."""
     K = len(d["T"])
@@ -215,7 +211,7 @@ def _cut_time(oracle: StyleOracle, d: dict, start, fraction: np.ndarray) -> np.n
     out = np.empty(K)
     for a in range(0, K, CHUNK):
         rows = {k: v[a:a + CHUNK] for k, v in d.items()}
-        v = np.linalg.norm(np.diff(oracle._paths(rows, start, g), axis=1), axis=2) / CUT_GRID
+        v = np.linalg.norm(np.diff(_paths(rows, start, g), axis=1), axis=2) / CUT_GRID
         out[a:a + CHUNK] = g[np.argmax(v >= fraction[a:a + CHUNK, None] * v.max(axis=1, keepdims=True), axis=1)]
     return out
 
@@ -254,13 +250,14 @@ def main(out: Path, styles: tuple[str, ...] = (), layouts: int = 60, particles: 
             onsets = [trial_onset(tr.t, tr.x) for tr in test]
             models: dict = {o.kind: o for o in (StyleOracle(held, particles, seed=i, knows=k) for k in knows)}
             models.update({"mincost": load_model("mincost"), "shipped": load_model("default")})
-            scores = {}
+            scores, accuracy = {}, {}
             for k, m in models.items():
                 scores[k] = score_trials(m, test, FRACTIONS, onsets=onsets)
-                _log(f"{held} ({name}): {k} {summarise(scores[k])['accuracy_at_fraction']}")
+                accuracy[k] = summarise(scores[k])["accuracy_at_fraction"]
+                _log(f"{held} ({name}): {k} {accuracy[k]}")
             res["test_sets"][name][held] = {
                 "trials": len(test),
-                "accuracy_at_fraction": {k: summarise(s)["accuracy_at_fraction"] for k, s in scores.items()},
+                "accuracy_at_fraction": accuracy,
                 "against_mincost": {k: _fractions(compare(scores[k], scores["mincost"]))
                                     for k in models if k != "mincost"},
             }
