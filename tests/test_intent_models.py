@@ -276,11 +276,3 @@ def test_a_model_file_with_a_bad_gate_is_refused(models, tmp_path, key):
         p.write_text(json.dumps(d))
         with pytest.raises(DataError, match=key):
             load_model(p)
-
-
-def test_style_study_refuses_an_unknown_style(capsys):
-    from afford.intent.style_study import cli
-
-    with pytest.raises(SystemExit) as e:
-        cli(["out", "--styles", "smooth,nope"])
-    assert e.value.code == 2 and "unknown style nope" in capsys.readouterr().err

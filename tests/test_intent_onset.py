@@ -8,7 +8,6 @@ from afford.intent.dataset import Trial
 from afford.intent.evaluate import FRACTIONS, TIMES, horizons, score_trials, summarise
 from afford.intent.onset import trial_onset
 from afford.intent.operator import min_jerk
-from afford.intent.operator_styles import STYLES, Style, simulate_style
 from afford.intent.paired import mcnemar
 
 
@@ -52,18 +51,6 @@ def test_still_hand_has_no_onset():
     t = np.arange(0, 2, 1 / 30)
     on = trial_onset(t, np.zeros((len(t), 3)))
     assert on.status == "none" and not on.known
-
-
-def test_cut_style_trials_are_reported_as_cut():
-    trials = simulate_style("cut", 6, 5, seed=3)
-    ons = [trial_onset(tr.t, tr.x) for tr in trials]
-    cut = [tr.meta["cut"] for tr in trials]
-    under_way = [o.status in ("estimated", "unknown") for o in ons]
-    # most cut trials are seen as under way, and no trial recorded from rest is
-    assert sum(u and c for u, c in zip(under_way, cut)) >= 0.7 * sum(cut)
-    assert not any(u and not c for u, c in zip(under_way, cut))
-    err = [o.time - tr.meta["onset"] for o, tr in zip(ons, trials) if o.status == "estimated"]
-    assert err and np.median(np.abs(err)) < 0.15
 
 
 class _Oracle:
@@ -120,32 +107,3 @@ def test_exact_mcnemar_is_the_binomial_test_of_the_discordant_trials():
     assert r["p"] == pytest.approx(2 * binom.cdf(1, 8, 0.5))
     assert r["diff"] == pytest.approx(0.3) and r["diff_ci"][0] < 0.3 < r["diff_ci"][1]
     assert mcnemar(a, a)["p"] == 1.0
-
-
-def test_styles_differ_in_what_they_claim():
-    def peak_phase(style, seed):
-        tr = simulate_style(Style(style.params, style.speed_skew), 4, 3, seed=seed)
-        out = []
-        for t in tr:
-            on = trial_onset(t.t, t.x)
-            from afford.intent.velocity import smoothed_speed
-            sp = smoothed_speed(t.t, t.x)
-            if on.end is not None:
-                out.append((t.t[int(np.argmax(sp))] - on.time) / (on.end - on.time))
-        return np.median(out)
-
-    assert peak_phase(STYLES["quick"], 1) < peak_phase(STYLES["hesitant"], 1)
-    rates = {k: round(1 / np.median(np.diff(simulate_style(k, 1, 1, seed=0)[0].t))) for k in STYLES}
-    assert min(rates.values()) == 15 and max(rates.values()) == 60
-
-
-def test_augmented_slow_down_keeps_the_path_and_slows_the_hand():
-    from afford.intent.operator_styles import _slow_down
-
-    t, x = _reach(rate=30.0, T=1.0, rest=0.3)
-    t2, x2 = _slow_down(np.random.default_rng(5), t, x)
-    assert np.all(np.diff(t2) > 0) and t2[-1] > t[-1] + 0.05  # longer by the hesitation
-    assert np.median(np.diff(t2)) == pytest.approx(np.median(np.diff(t)))  # the same rate
-    # the same path: every new sample lies on the old polyline (a straight line here)
-    assert np.allclose(x2[:, 1:], 0.0) and np.all(np.diff(x2[:, 0]) >= -1e-12)
-    assert x2[-1, 0] == pytest.approx(x[-1, 0], abs=1e-3)

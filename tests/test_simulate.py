@@ -10,7 +10,6 @@ import pytest
 from afford.cli import cli
 from afford.cli.common import run_guarded
 from afford.errors import DataError
-from afford.sim import recording
 from afford.sim.operator_csv import Recording, read_operator, read_skeleton, resample
 from afford.sim.replay import simulate
 from afford.sim.replay_log import COLUMNS, SIM_COLUMNS
@@ -64,12 +63,6 @@ def test_skeleton_gives_back_the_operator_hand():
     assert np.abs(sk.x - op.x).max() < 1e-4  # 5-decimal rounding of the camera coordinates
     right = read_skeleton(SKELETON, arm="right")  # the other hand hangs at the side
     assert np.abs(right.x - op.x).max() > 0.1
-
-
-def test_bundled_recordings_are_what_the_generator_makes(tmp_path):
-    recording.main(out=str(tmp_path), scene=KITCHEN)
-    for name in ("kitchen_operator.csv", "kitchen_skeleton.csv"):
-        assert (tmp_path / name).read_bytes() == Path(f"scenes/recordings/{name}").read_bytes()
 
 
 @pytest.fixture(scope="module")

@@ -1,12 +1,12 @@
 """Intention classification: which object is the operator's hand heading for?
 
-features (eq. 5 and history), velocity (filter and onset), onset (cut trials), operator and
-operator_styles (the simulated operators), layouts and dataset (simulated and stored
-trials), trial_import (other layouts -> the dataset format), models (paper, mincost,
-default), trigger (FSM filter, threshold with hysteresis), evaluate and paired (metrics and
-paired comparisons), plots, intent_report (the measured results), and classifier_source
-(the run-time IntentSource `ClassifierIntent`, exported here lazily so that
-`import afford.intent` stays light).
+features (eq. 5 and history), velocity (filter and onset), onset (cut trials), operator
+(the simulated operators), layouts and dataset (simulated and stored trials),
+trial_import (other layouts -> the dataset format), models (paper, mincost, default),
+trigger (FSM filter, threshold with hysteresis), evaluate and paired (metrics and paired
+comparisons), plots, and classifier_source (the run-time IntentSource `ClassifierIntent`,
+exported here lazily so that `import afford.intent` stays light). The studies that trained
+and judged the shipped model are in the repository's studies/, not in the package.
 """
 
 from __future__ import annotations

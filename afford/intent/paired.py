@@ -64,7 +64,3 @@ def compare(a: TrialScores, b: TrialScores) -> dict:
         "path": {str(f): mcnemar(a.path[:, j], b.path[:, j]) for j, f in enumerate(a.fractions)},
     }
 
-
-def shown_diff(c: dict) -> str:
-    """One comparison's difference and its 95 % interval, as the study tables print them."""
-    return f"{c['diff']:+.3f} [{c['diff_ci'][0]:+.2f}, {c['diff_ci'][1]:+.2f}]"

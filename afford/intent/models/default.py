@@ -45,14 +45,14 @@ HEADING_TAU = 0.25  # [s] time constant of the heading's running mean
 EARLY = 0.6  # [s] after onset: samples this early weigh `early_weight` in training (v1)
 EARLY_FRACTION = 0.4  # of the reach's time: samples this early weigh `early_weight` (scale_free)
 FEATURE_SETS = {"v1": FEATURES, "scale_free": FEATURES_SCALE_FREE, "scale_free_fit": FEATURES_SCALE_FREE_FIT}
-# the recipe of `DefaultModel()` and of the shipped file (docs/intent.md: what each gave)
+# the recipe of `DefaultModel()` and of the shipped file (studies/NOTEBOOK.md: what each gave)
 SHIPPED_FEATURES = "scale_free_fit"
 SHIPPED_GATE = 0.3  # the learned part weighs L/R / (L/R + 0.3)
 SHIPPED_L2 = 0.01
 # features that say which of the objects along the hand's way (distance, progress) or how
 # well the velocity points at each: the learned part sees them at L/R / (L/R + late_gate)
 # of their deviation from the training mean (issue 13: early on, trained on bowed reaches,
-# they made the model pick nearer objects on straight ones; docs/intent.md)
+# they made the model pick nearer objects on straight ones; studies/NOTEBOOK.md)
 LATE_FEATURES = ("d", "d_rel", "progress", "cos", "cos_rel", "miss", "miss_rel", "bow_cos", "bow_rel")
 SHIPPED_LATE_GATE = 1.0
 TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time scores at 30 Hz)

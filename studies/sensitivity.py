@@ -1,6 +1,6 @@
 """The sensitivity table of docs/experiment.md: the main comparison under changed assumptions.
 
-`python -m afford.sim.experiment.sensitivity [TRIALS] [SEED]` prints it as Markdown (about a
+`python -m studies.sensitivity [TRIALS] [SEED]` prints it as Markdown (about a
 minute for 30 trials). Each variant changes one assumed number of params.py; the operator's
 draws stay the same (common random numbers), so the rows differ only by that number.
 """
@@ -12,6 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from afford.data import bundled_scene
 from afford.sim.experiment import protocol
 from afford.sim.experiment.params import ExperimentParams
 from afford.spec.supervisor_spec import SupervisorSpec
@@ -42,12 +43,13 @@ def table(spec: SupervisorSpec, trials: int = 30, seed: int = 0) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    from afford.sim.experiment.trials import SCENE, _scene_parts
+    from afford import build_graph, compile_supervisor, load_scene
 
     args = sys.argv[1:] if argv is None else argv
     trials = int(args[0]) if args else 30
     seed = int(args[1]) if len(args) > 1 else 0
-    print("\n".join(table(_scene_parts(SCENE)[0], trials, seed)))
+    scene = load_scene(bundled_scene())
+    print("\n".join(table(compile_supervisor(build_graph(scene), scene), trials, seed)))
 
 
 if __name__ == "__main__":

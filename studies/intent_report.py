@@ -1,4 +1,4 @@
-"""The measured results of docs/intent.md, reproducible: `python -m afford.intent.intent_report DIR`.
+"""Issue 4's measured results (studies/NOTEBOOK.md), reproducible: `python -m studies.intent_report DIR`.
 
 Generates the datasets (fixed seeds, layouts never shared between training and testing),
 trains paper, mincost and default on three-object layouts of the default operator, and
@@ -23,7 +23,7 @@ from typing import Any
 from afford.intent.evaluate import evaluate, evaluate_trigger
 from afford.intent.layouts import simulate_trials
 from afford.intent.models import make_model, save_model, shipped_model
-from afford.intent.style_study import ship
+from studies.style_study import SHIPPED, ship
 
 TRAIN: dict[str, Any] = dict(layouts=200, trials=6, seed=1, n_objects=3)
 TESTS: dict[str, dict[str, Any]] = {
@@ -45,8 +45,7 @@ def main(out: Path, do_ship: bool = False) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     res: dict = {"train": TRAIN, "tests": TESTS, "train_s": {}, "results": {}}
     if do_ship:
-        target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
-        res["ship_train_s"], res["ship_train_cpu_s"] = ship(target)
+        res["ship_train_s"], res["ship_train_cpu_s"] = ship(SHIPPED)
         _log(f"shipped model trained in {res['ship_train_s']:.1f} s ({res['ship_train_cpu_s']:.1f} s CPU)")
     train = simulate_trials(**TRAIN)
     models = {}
@@ -85,7 +84,7 @@ def _f(v) -> str:
 
 
 def markdown(res: dict) -> str:
-    """The accuracy and trigger tables of docs/intent.md."""
+    """The accuracy and trigger tables of studies/NOTEBOOK.md (issue 4's results)."""
     acc = ["| test set | model | 0.25 s | 0.5 s | 1.0 s | overall (0-1.5 s) "
            "| at true onset + 0.25 / 0.5 / 1.0 s | NLL at 0.25 / 0.5 s |", "|---|---|---|---|---|---|---|---|"]
     trig = ["| test set | model | right | wrong | none | delay median / p90 [s] |", "|---|---|---|---|---|---|"]

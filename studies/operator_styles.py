@@ -14,7 +14,7 @@ rate) plus what that module's minimum-jerk reach lacks:
   at 0 at the first kept sample, and `meta.onset` is negative.
 
 No style is "the" human; together they span what a learned model must not memorise
-(docs/intent.md, "Operator styles"). The sampling rates span 15-60 Hz.
+(NOTEBOOK.md, "Operator styles"). The sampling rates span 15-60 Hz.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The style oracle (afford.intent.style_oracle): the Bayes classifier that bounds what any
+"""The style oracle (studies.style_oracle): the Bayes classifier that bounds what any
 model can do on a simulated operator style. It must simulate the style it claims to know,
 use no sample past the one it answers at, and be right where the answer is plain."""
 
@@ -11,8 +11,9 @@ import pytest
 
 from afford.intent.evaluate import score_trials, summarise
 from afford.intent.models import load_model
-from afford.intent.operator_styles import STYLES, simulate_style, styled_reach
-from afford.intent.style_oracle import StyleOracle, _paths, main
+from studies.operator_styles import STYLES, simulate_style, styled_reach
+from studies.style_oracle import StyleOracle, _paths, main
+from studies.tests.conftest import ROOT
 
 
 @pytest.mark.parametrize("name", ["smooth", "quick", "hesitant", "cut", "sloppy"])
@@ -98,6 +99,6 @@ def test_study_writes_both_oracles_beside_mincost(tmp_path):
 
 @pytest.mark.parametrize("args", [["--knows", "all"], ["--styles", "lazy"], ["--particles", "0"]])
 def test_study_refuses_what_it_cannot_do(tmp_path, args):
-    run = subprocess.run([sys.executable, "-m", "afford.intent.style_oracle", str(tmp_path), *args],
-                         capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-m", "studies.style_oracle", str(tmp_path), *args],
+                         capture_output=True, text=True, cwd=ROOT)
     assert run.returncode == 2 and "error:" in run.stderr and not list(tmp_path.iterdir())

@@ -1,13 +1,14 @@
 """Which conic plugin for the tick's QP: time and correctness, one subprocess per plugin.
 
-Not part of `afford bench` (it takes a minute, and a plugin may crash the process: hpipm
-does): `python -m afford.bench.ik_solvers [--problems N]` prints a JSON table that
-docs/ik.md records. Per plugin, over the same random ticks (random q inside the limits,
-near and far targets, dt 0.01 s): the full tick's time (and, apart, the tick's time while
-tracking a slow circle, the common case: few bounds active), the largest bound violation, the
-largest KKT residual (the certificate the tick checks), the largest distance of dq from
-an exact reference (bounded-variable least squares, scipy's BVLS, an active-set method
-that is exact for this box QP), and the ticks the certificate would send to the fallback.
+A design study, not part of `afford bench` (it takes a minute, and a plugin may crash the
+process: hpipm does): `python -m studies.ik_solvers [--problems N]`, from the repository
+root, prints a JSON table that docs/ik.md records. Per plugin, over the same random ticks
+(random q inside the limits, near and far targets, dt 0.01 s): the full tick's time (and,
+apart, the tick's time while tracking a slow circle, the common case: few bounds active),
+the largest bound violation, the largest KKT residual (the certificate the tick checks),
+the largest distance of dq from an exact reference (bounded-variable least squares,
+scipy's BVLS, an active-set method that is exact for this box QP), and the ticks the
+certificate would send to the fallback.
 """
 
 from __future__ import annotations
@@ -17,9 +18,11 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
+ROOT = Path(__file__).resolve().parents[1]  # where `python -m studies.…` finds the package
 PLUGINS = ("daqp", "qpoases", "osqp", "proxqp", "hpipm", "qrqp", "piqp", "highs")
 
 
@@ -90,8 +93,8 @@ def main(argv=None) -> int:
         return 0
     rows = []
     for plugin in PLUGINS:
-        proc = subprocess.run([sys.executable, "-m", "afford.bench.ik_solvers", "--one", plugin,
-                               "--problems", str(n)], capture_output=True, text=True, timeout=600)
+        proc = subprocess.run([sys.executable, "-m", "studies.ik_solvers", "--one", plugin,
+                               "--problems", str(n)], capture_output=True, text=True, timeout=600, cwd=ROOT)
         if proc.returncode == 0 and proc.stdout.strip():
             rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
         else:

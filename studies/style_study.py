@@ -1,6 +1,6 @@
 """Leave one operator style out: does a model generalise to a person it has not seen?
 
-`python -m afford.intent.style_study DIR [--ship] [--styles a,b] [--layouts N] [MODEL.json ...]`:
+`python -m studies.style_study DIR [--ship] [--styles a,b] [--layouts N] [MODEL.json ...]`:
 for each style of operator_styles.STYLES, trains the default model on the other styles
 only (the default and wide layout spaces, 2-6 objects) and evaluates it, `mincost`
 (training-free) and any extra model files on new layouts of the held-out style, in two
@@ -23,12 +23,13 @@ import time
 from pathlib import Path
 from typing import Any
 
+from afford.data import data_file
 from afford.intent.evaluate import FRACTIONS, score_trials, summarise
 from afford.intent.models import load_model, save_model
 from afford.intent.models.default import DefaultModel
 from afford.intent.onset import trial_onset
-from afford.intent.operator_styles import STYLES, augment, simulate_style
-from afford.intent.paired import compare, shown_diff
+from afford.intent.paired import compare
+from studies.operator_styles import STYLES, augment, simulate_style
 
 TRAIN_PER_SPACE = {"layouts": 15, "trials": 5, "n_objects": (2, 6)}  # per style and layout space
 TEST_LAYOUTS = 60  # per held-out style and space
@@ -38,11 +39,17 @@ DESK_TEST = {"layouts": DESK_LAYOUTS, "trials": 5, "n_objects": 6}
 SPACES = ("default", "wide")
 AUGMENT = {"cut": 0.25, "decimate": 0.25, "slow": 0.25}  # fractions of operator_styles.augment
 TEST_SETS = ("hard", "desk")
+SHIPPED = data_file("intent_default.json")  # the editable install's afford/data: --ship rewrites it
 
 
 def default_model() -> DefaultModel:
     """The shipped model's recipe (DefaultModel's defaults): every fold and --ship train it."""
     return DefaultModel()
+
+
+def shown_diff(c: dict) -> str:
+    """One comparison's difference and its 95 % interval, as the study tables print them."""
+    return f"{c['diff']:+.3f} [{c['diff_ci'][0]:+.2f}, {c['diff_ci'][1]:+.2f}]"
 
 
 def _log(msg: str) -> None:
@@ -87,8 +94,7 @@ def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = (), styles: 
     res: dict = {"train_per_space": TRAIN_PER_SPACE, "test": {**TEST, "layouts": layouts}, "desk_test": DESK_TEST,
                  "spaces": SPACES, "styles": {k: v.note for k, v in STYLES.items()}, "folds": {}}
     if do_ship:
-        target = Path(__file__).resolve().parents[1] / "data" / "intent_default.json"
-        wall, cpu = ship(target)
+        wall, cpu = ship(SHIPPED)
         res["ship_train_s"], res["ship_train_cpu_s"] = round(wall, 1), round(cpu, 1)
         _log(f"shipped model trained in {wall:.1f} s ({cpu:.1f} s CPU)")
     names = list(STYLES)
@@ -120,7 +126,7 @@ def main(out: Path, do_ship: bool = False, extra: tuple[str, ...] = (), styles: 
 
 
 def markdown(res: dict) -> str:
-    """The leave-one-style-out tables of docs/intent.md: the hard test set's, then the desk's."""
+    """The leave-one-style-out tables of NOTEBOOK.md: the hard test set's, then the desk's."""
     return "\n".join(f"### Test set: {name}\n\n" + _tables(res, name) for name in TEST_SETS)
 
 
@@ -148,7 +154,7 @@ def _tables(res: dict, test_set: str) -> str:
 
 
 def cli(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(prog="python -m afford.intent.style_study",
+    ap = argparse.ArgumentParser(prog="python -m studies.style_study",
                                  description=__doc__.split("\n\n")[0])
     ap.add_argument("out", nargs="?", default="style-study", help="folder for style_study.json and .md")
     ap.add_argument("models", nargs="*", help="extra model files to evaluate beside default and mincost")

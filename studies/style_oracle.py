@@ -23,7 +23,7 @@ perfectly on the other people converges to; not a bound). All are scored only at
 fractions of the reach up to a half, where their predictions are computed; the rows
 after the last horizon repeat its answer.
 
-`python -m afford.intent.style_oracle DIR [--styles a,b] [--layouts N] [--particles K]
+`python -m studies.style_oracle DIR [--styles a,b] [--layouts N] [--particles K]
 [--knows truth,style,others]` evaluates them beside `mincost` and the shipped model on
 both test sets of style_study (hard and desk; the same seeds, so the first trials of its
 tables) and writes style_oracle.json and style_oracle.md.
@@ -43,9 +43,10 @@ from afford.intent.evaluate import horizons, score_trials, summarise
 from afford.intent.models import load_model
 from afford.intent.onset import trial_onset
 from afford.intent.operator import min_jerk, reach_path
-from afford.intent.operator_styles import STYLES, Style
-from afford.intent.paired import compare, shown_diff
+from afford.intent.paired import compare
 from afford.intent.velocity import HandFilter
+from studies.operator_styles import STYLES, Style
+from studies.style_study import TEST_SETS, held_out_sets, shown_diff
 
 FRACTIONS = (0.1, 0.25, 0.5)
 OUTLIER_AXIS = 0.065 / np.sqrt(3.0)  # [m] per axis, the middle of the 3-10 cm jumps
@@ -237,8 +238,6 @@ def _log(msg: str) -> None:
 
 def main(out: Path, styles: tuple[str, ...] = (), layouts: int = 60, particles: int = 4000,
          knows: tuple[str, ...] = ("truth",)) -> dict:
-    from afford.intent.style_study import TEST_SETS, held_out_sets
-
     out.mkdir(parents=True, exist_ok=True)
     res: dict = {"particles": particles, "layouts_per_space": layouts, "fractions": FRACTIONS,
                  "knows": list(knows), "test_sets": {name: {} for name in TEST_SETS}}
@@ -295,7 +294,7 @@ def _tables(res: dict, by_style: dict) -> str:
 
 
 def cli(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(prog="python -m afford.intent.style_oracle",
+    ap = argparse.ArgumentParser(prog="python -m studies.style_oracle",
                                  description=__doc__.split("\n\n")[0])
     ap.add_argument("out", nargs="?", default="style-oracle", help="folder for style_oracle.json and .md")
     ap.add_argument("--styles", default="", help=f"styles, comma-separated (default: all of {', '.join(STYLES)})")
