@@ -34,7 +34,7 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml
 	@touch $@ $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/python -m afford.demo
+	$(BIN)/afford demo
 
 # Debian's chromium (the viewer's browser tests) and graphviz (graph layout), where apt-get
 # is available and we are root (CI); elsewhere the tests that need them skip and say why.
@@ -75,6 +75,12 @@ generated: $(STAMP)
 
 check-generated: $(STAMP)
 	for s in scenes/*.yaml scenes/*.afford; do [ -f "$$s" ] && $(BIN)/afford compile --check "$$s" || exit 1; done
+
+# studies/ (operator styles, oracles, sweeps, the recording generator): not shipped, and
+# their tests run apart from `make test` (the style oracle's take over a minute)
+.PHONY: studies
+studies: $(STAMP_TEST)
+	$(BIN)/python -m pytest -q -p no:cacheprovider studies/tests
 
 # the bench extra brings pink (and a QP solver for it) to measure the IK step against
 bench: $(STAMP_BENCH)

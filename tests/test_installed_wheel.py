@@ -52,7 +52,7 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     for data in ("afford/grammar/afford.lark", "afford/data/intent_default.json", "afford/scenes/kitchen.yaml",
                  "afford/scenes/recordings/kitchen_operator.csv", "afford/sim/__init__.py"):
         assert data in names, data
-    assert not any(n.startswith(("tests/", "generated/")) for n in names)
+    assert not any(n.startswith(("tests/", "generated/", "studies/")) for n in names)  # studies are not shipped
     env_dir = base / "venv"
     venv.create(env_dir, with_pip=True)
     bin_dir = env_dir / "bin"
@@ -88,6 +88,8 @@ def test_the_installed_commands_run_from_another_folder(installed: Path, tmp_pat
     assert 0.0 <= ev["accuracy"] <= 1.0
     _run(installed, work, "experiment", "--quick", "-o", "exp")
     assert (work / "exp" / "summary.json").is_file()
+    _run(installed, work, "demo", "-o", "demo")  # the bundled kitchen and its recording
+    assert (work / "demo" / "kitchen_log.png").is_file() and (work / "demo" / "experiment" / "report.md").is_file()
     bench = json.loads(_run(installed, work, "bench", "--quick", "--json", "--only", "compile", "--only",
                             "runtime").stdout)
     assert bench["tick_us"]["p50"] > 0

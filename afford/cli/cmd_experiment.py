@@ -36,10 +36,11 @@ def experiment_command(trials, seed, quick, out) -> None:
     Example:
       afford experiment --quick -o out/experiment
     """
-    from afford.sim.experiment.trials import PACKAGED_SCENE, SCENE, run_experiment
+    from afford.data import kitchen_scene
+    from afford.sim.experiment.trials import run_experiment
     from afford.untrusted import refuse_input_as_output
 
-    scene = SCENE if SCENE.is_file() else PACKAGED_SCENE
+    scene = kitchen_scene()
     refuse_input_as_output(out, [("scene", scene), ("scene's folder", scene.parent)])
     report = run_experiment(out, trials=trials, seed=seed, quick=quick, progress=sys.stderr.isatty())
     click.echo(f"report: {shown(report)}")

@@ -38,6 +38,13 @@ def bundled_scene(name: str = KITCHEN) -> Path:
     return _scenes() / name
 
 
+def kitchen_scene() -> Path:
+    """scenes/kitchen.yaml of the working folder when it has one (a checkout, as the README
+    runs the commands), else the bundled copy: the kitchen's commands run from any folder."""
+    local = Path("scenes") / KITCHEN
+    return local if local.is_file() else bundled_scene()
+
+
 def bundled_recording(name: str) -> Path:
     """An operator or skeleton recording of `scenes/recordings/`, as installed."""
     return _scenes() / "recordings" / name

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from afford.data import bundled_scene
+from afford.data import kitchen_scene
 from afford.errors import InputError
 from afford.sim.experiment import figures, intent_study, protocol, stats
 from afford.sim.experiment.params import ExperimentParams
@@ -27,7 +27,6 @@ from afford.spec.supervisor_spec import SupervisorSpec
 from afford.untrusted.shown_name import shown
 
 SCENE = Path("scenes") / "kitchen.yaml"  # from the repository root, as the README runs it
-PACKAGED_SCENE = bundled_scene()
 DEFAULT_TRIALS, QUICK_TRIALS = 30, 6
 MAX_TRIALS = 1000
 PAPER = {"task_time_s": {"no_fixture": 6.0, "fixture": 3.0}, "segments": 93,
@@ -117,7 +116,7 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if scene is None:
-        scene = SCENE if SCENE.is_file() else PACKAGED_SCENE
+        scene = kitchen_scene()
     scene = Path(scene)
     if not scene.is_file():
         raise InputError(f"{shown(scene)}: no such scene file; give the path of a scene, or none for the bundled kitchen")
