@@ -18,7 +18,7 @@ def run(args: list[str], capsys) -> tuple[int, str, str]:
     return code, out.out, out.err
 
 
-@pytest.mark.slow  # the whole demo with the experiment's quick form: about a minute
+@pytest.mark.slow  # the whole demo with the experiment's quick form: 20 s or more
 def test_the_demo_runs_from_any_folder_and_writes_what_it_says(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     code, out, err = run(["demo", "-o", "results"], capsys)
