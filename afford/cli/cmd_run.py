@@ -44,6 +44,9 @@ EXIT_ROBOT_LOST = 1
               show_default=True, help="rosbridge: Baxter's joint speed ratio.")
 @click.option("--command-timeout", "command_timeout", type=click.FloatRange(min=0.02, max=2.0), default=0.2,
               show_default=True, help="rosbridge: Baxter stops following after this long without a command [s].")
+@click.option("--track-latency", "track_latency", type=click.FloatRange(min=0.05, max=2.0), default=0.25,
+              show_default=True, help="How far [s] the measured arm may lag its commands before the "
+                                      "session ends as robot lost (docs/live.md).")
 @click.option("-o", "--log", "log", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="The session log (default afford-live-YYYYmmdd-HHMMSS.csv here).")
 @click.option("--realtime/--no-realtime", default=True, show_default=True,
@@ -53,7 +56,8 @@ EXIT_ROBOT_LOST = 1
 def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: bool, dry_run: bool,
                 arm: str | None, intent: str, no_fixture: bool, law: str,
                 offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
-                state_timeout: float, speed_ratio: float, command_timeout: float, log: Path | None,
+                state_timeout: float, speed_ratio: float, command_timeout: float, track_latency: float,
+                log: Path | None,
                 realtime: bool, quiet: bool) -> None:
     """Drive a robot live from an operator input at 100 Hz, through SCENE's supervisor.
 
@@ -81,7 +85,13 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     from afford.runtime.load import load_spec
     from afford.runtime.supervisor import Supervisor
     from afford.runtime.tracking import BaseMapping
+    from afford.untrusted import refuse_input_as_output
 
+    if log is None:
+        log = Path(time.strftime("afford-live-%Y%m%d-%H%M%S.csv"))
+    refuse_input_as_output(log, [("scene", scene),
+                                 ("recording", source[len("replay:"):] if source.startswith("replay:") else None),
+                                 ("model", None if intent in ("geometric", "classifier") else intent)])
     spec = load_spec(scene)
     arm = arm or str(spec.get("arm", "left"))
     try:
@@ -93,8 +103,6 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
         from afford.intent.classifier_source import ClassifierIntent
 
         intent_source = ClassifierIntent(None if intent == "classifier" else intent)
-    if log is None:
-        log = Path(time.strftime("afford-live-%Y%m%d-%H%M%S.csv"))
     ik = ArmIK(arm=arm)
     sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
@@ -136,7 +144,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
             click.echo(("\n" if tty and status else "") + m, err=True)
 
         result = run_live(sup, inp, link, dry_run=dry_run, seconds=seconds, stale_after=stale_after,
-                          state_timeout=state_timeout, log=log, report=notice, status=status,
+                          state_timeout=state_timeout, track_latency=track_latency, log=log, report=notice, status=status,
                           status_every=every, on_tick=on_tick)
         closers.remove(link.close)  # run_live closed it, holding
         if tty and status:

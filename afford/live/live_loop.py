@@ -3,10 +3,12 @@
 Per tick, on an absolute schedule (DeadlineClock): read the robot's state (too old, or the
 link down: stop sending, say so, end); take the input's newest sample (none for longer
 than `stale_after`: hold the last command and say so); step the supervisor, whose limit
-check every command passes; send; then count and keep the tick for the batched limit audit
-and log (tick_audit). SIGINT and SIGTERM end the session
-between ticks with the arm holding its last command. The figures (ticks, deadline misses,
-tick time p50/p99/max, input age, command age) are reported every second and at the end.
+check every command passes; send; then check the measured state against the commands and
+the limits (joint_watch: a robot that does not follow ends the session as lost), count
+and keep the tick for the batched limit audit and log (tick_audit). SIGINT and SIGTERM end
+the session between ticks with the arm holding its last command. The figures (ticks,
+deadline misses, tick time p50/p99/max, input age, command age) are reported every second
+and at the end; refused inputs and joint states at most once a second (refusal_notice).
 """
 
 from __future__ import annotations
@@ -25,8 +27,10 @@ import numpy as np
 from typing_extensions import Self
 
 from afford.live.deadline_clock import DeadlineClock
+from afford.live.joint_watch import TRACK_LATENCY, JointWatch
 from afford.live.loop_stats import Figures, LoopStats
 from afford.live.operator_source import OperatorInput
+from afford.live.refusal_notice import RefusalNotice
 from afford.live.robot_link import Robot
 from afford.live.session_log import SessionLog
 from afford.live.tick_audit import TickAudit
@@ -35,6 +39,7 @@ from afford.runtime.supervisor import Supervisor
 GAP = np.full(3, math.nan)  # the supervisor holds on a non-finite hand (a tracking gap)
 STALE_AFTER = 0.25  # [s] without a new sample: hold (a 30 Hz tracker is 33 ms a sample)
 STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (Baxter publishes at 100 Hz)
+STATE_REFUSED = "not the arm's seven joints as finite numbers in range"
 
 
 @dataclass
@@ -56,6 +61,8 @@ class LiveResult:
     bad_input: int
     notices: list[str] = field(default_factory=list)
     log: str | None = None
+    bad_states: int = 0  # joint states the robot link refused
+    log_problem: str = ""  # why the log stopped before the end ("" if it did not)
 
     @property
     def robot_lost(self) -> bool:
@@ -74,11 +81,11 @@ class LiveResult:
                 f"(the supervisor's step p50 {f.step_p50_us:.0f} µs)"),
                (f"commands sent: {f.sent}; held ticks: {self.holds} ({f.stale_ticks} with stale input); "
                 f"refused events: {self.refused}; limit violations: {self.limit_violations}; "
-                f"input refused: {self.bad_input}"),
+                f"input refused: {self.bad_input}; robot states refused: {self.bad_states}"),
                "states entered:"]
         out += [f"  {t:7.2f} s  {s}" for t, s in self.entered]
         if self.log:
-            out.append(f"log: {self.log}")
+            out.append(f"log: {self.log}" + (f" (stopped early: {self.log_problem})" if self.log_problem else ""))
         return "\n".join(out)
 
 
@@ -105,7 +112,8 @@ class _Stop:
 
 def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: bool = False,
              seconds: float | None = None, stale_after: float = STALE_AFTER,
-             state_timeout: float = STATE_TIMEOUT, log: str | Path | None = None,
+             state_timeout: float = STATE_TIMEOUT, track_latency: float = TRACK_LATENCY,
+             log: str | Path | None = None,
              report: Callable[[str], None] | None = None, status: Callable[[str], None] | None = None,
              status_every: float = 1.0, move_objects: bool = True,
              on_tick: Callable[[Any, float, float], None] | None = None,
@@ -118,8 +126,11 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
         dry_run: step everything but never call robot.send.
         stale_after: input age [s] from which the arm holds; state_timeout: robot state age
             [s] from which sending stops and the session ends.
-        log: the session log to write (session_log), or None.
-        report: called with each notice (stale input, input back, refused messages, robot lost).
+        track_latency: how far [s] behind the commands a following robot may be (joint_watch).
+        log: the session log to write (session_log), or None; if it fails mid-session,
+            logging stops and the session goes on (said once).
+        report: called with each notice (stale input, input back, refused messages, robot
+            lost, the log stopped).
         status: called every `status_every` seconds with the live figures.
         on_tick: called with each tick's StepResult, its time [s] and the gripper (0..1)
             after the command is sent, e.g. afford.viewer.LiveView.publish.
@@ -136,7 +147,13 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
 
     writer = SessionLog(log) if log is not None else None
     audit = TickAudit(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, dt, writer)
-    stale_since, bad_seen = None, source.bad
+    names = getattr(sup.ik, "joint_names", None) or tuple(f"q{i}" for i in range(7))  # (a test's IK has none)
+    watch = JointWatch(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, names,
+                       speed_ratio=getattr(robot, "speed_ratio", 1.0), latency=track_latency, track=not dry_run)
+    refused_inputs = RefusalNotice(source.description, "input(s)", source.bad)
+    refused_states = RefusalNotice(robot.description, "joint state(s)", getattr(robot, "bad_states", 0))
+    log_said = False
+    stale_since = None
     gripper, ended = 0.0, ""
     t_status = time.monotonic() + status_every
     # Everything built so far (the IK, the machine, imported libraries: ~10^6 objects) moves to
@@ -188,6 +205,9 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 if not dry_run:
                     robot.send(r.q, gripper)
                 sent_at = time.monotonic()
+                not_following = watch.check(t, st.q)  # the state read this tick, the commands before it
+                if not dry_run:
+                    watch.sent(r.q)
                 tick_ns = time.perf_counter_ns() - wake_ns
                 miss = sent_at > sched + dt
                 late_ns = int((wake - sched) * 1e9)
@@ -200,10 +220,17 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                                           not dry_run, miss))
                 if on_tick is not None:
                     on_tick(r, t, gripper)
-                if source.bad != bad_seen:
-                    say(f"{t:7.2f} s  {source.description}: {source.bad - bad_seen} input(s) refused "
-                        f"(last: {source.last_problem})")
-                    bad_seen = source.bad
+                if not_following:
+                    ended = f"robot lost: {not_following}"
+                    say(f"{t:7.2f} s  {ended}: stopped sending; the arm holds its last command")
+                    break
+                if refused_inputs.due(wake, source.bad):
+                    say(refused_inputs.say(wake, t, source.bad, source.last_problem))
+                if refused_states.due(wake, getattr(robot, "bad_states", 0)):
+                    say(refused_states.say(wake, t, getattr(robot, "bad_states", 0), STATE_REFUSED))
+                if writer is not None and writer.problem and not log_said:
+                    log_said = True
+                    say(f"{t:7.2f} s  logging stopped: {writer.problem}; the session goes on without the log")
                 if source.finished:
                     ended = "input finished"
                     break
@@ -223,11 +250,20 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
         finally:
             if writer is not None:
                 writer.close()
+            bad_states = getattr(robot, "bad_states", 0)
             robot.close()
+    end = len(stats.tick_ns) * dt
+    if refused_inputs.due(math.inf, source.bad):  # what came since the last notice
+        say(refused_inputs.say(math.inf, end, source.bad, source.last_problem))
+    if refused_states.due(math.inf, bad_states):
+        say(refused_states.say(math.inf, end, bad_states, STATE_REFUSED))
+    log_problem = writer.problem if writer is not None else ""
+    if log_problem and not log_said:
+        say(f"{end:7.2f} s  logging stopped: {log_problem}")
     figures = stats.figures(clock.skipped)
     return LiveResult(
         scene=sup.spec.scene, arm=sup.arm, input=source.description, robot=robot.description,
-        dry_run=dry_run, ended=ended, figures=figures, duration=len(stats.tick_ns) * dt,
+        dry_run=dry_run, ended=ended, figures=figures, duration=end,
         entered=tuple(sup.entered), holds=sup.holds, refused=sup.refused,
         limit_violations=audit.violations, bad_input=source.bad, notices=notices,
-        log=None if log is None else str(log))
+        log=None if log is None else str(log), bad_states=bad_states, log_problem=log_problem)

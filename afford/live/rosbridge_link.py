@@ -19,8 +19,9 @@ the pipe closes) the last command is sent once more and nothing after it: the ro
 that position (its command timeout ends position mode), and it is never disabled, so the
 arm does not drop.
 
-Messages from the robot are untrusted: a joint state with the wrong shape, non-finite
-values or more than MAX_JOINTS entries is ignored (and counted).
+Messages from the robot are untrusted: a joint state with the wrong shape, more than
+MAX_JOINTS entries, or an arm position that is not a number within MAX_POSITION (NaN, an
+infinity, a 400-digit integer, a string) is ignored and counted; the loop goes on.
 
 Run by rosbridge_robot as `python -m afford.live.rosbridge_link HOST PORT ARM SEND SPEED
 TIMEOUT CONNECT_WAIT STATE_WAIT BLOCK_FD`; not a user command.
@@ -30,7 +31,6 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import os
 import signal
 import sys
@@ -45,6 +45,9 @@ from afford.runtime.events import CLOSED
 
 JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 MAX_JOINTS = 64  # Baxter publishes 17 (head, torso, both arms and grippers)
+# [rad] Baxter's joints travel within ±3.1 rad; a reading past that but within this bound is
+# a state the loop's joint watch refuses by name, beyond it no joint angle at all
+MAX_POSITION = 10.0
 GRIPPER_ID = 65538  # Baxter's electric gripper; replaced by the id its state reports
 
 
@@ -89,7 +92,8 @@ def arm_positions(msg: Any, names: tuple[str, ...], cache: dict) -> np.ndarray |
     out = np.empty(len(names))
     for k, i in enumerate(index):
         v = pos[i]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        # compared before any float(): an int too large for a float compares exactly; NaN fails
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not -MAX_POSITION <= v <= MAX_POSITION:
             return None
         out[k] = v
     return out

@@ -41,6 +41,7 @@ class RosbridgeRobot:
         self.description = f"rosbridge://{host}:{port}"
         self.arm = arm
         self.sending = send
+        self.speed_ratio = float(speed_ratio)  # how fast the arm follows (the loop's joint watch)
         self.dropped = 0  # command frames the link process had no room for
         self._closed = False
         self._seq = -1.0
