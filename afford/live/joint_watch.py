@@ -8,7 +8,8 @@ does), give or take what the model cannot know: the commands' and states' way ov
 and the controller's ramp (TRACK_LATENCY at the model's speed) and its settling error
 (TRACK_TOLERANCE). Outside that band for TRACK_TICKS ticks in a row, or a measured joint
 beyond its limits by more than LIMIT_MARGIN, the watch says why; the loop then holds the
-arm and ends the session as "robot lost".
+arm and ends the session as "robot lost". Plain floats, not numpy: a dozen numpy calls on
+seven numbers cost the loop more than all its other work of a tick.
 """
 
 from __future__ import annotations
@@ -34,12 +35,13 @@ class JointWatch:
                  tolerance: float = TRACK_TOLERANCE, ticks: int = TRACK_TICKS, track: bool = True):
         """q0: the measured start [rad]; speed_ratio: the robot's (Baxter's position mode);
         track: False when nothing is sent (a dry run), so only the limits are checked."""
-        self._model = np.array(q0, dtype=float)
-        self._cmd = self._model.copy()
-        self._speed = float(speed_ratio) * np.asarray(vmax, dtype=float)  # [rad/s]
-        self.bound = tolerance + latency * self._speed  # [rad] the band's width beyond model and command
-        self._lower = np.asarray(lower, dtype=float) - LIMIT_MARGIN
-        self._upper = np.asarray(upper, dtype=float) + LIMIT_MARGIN
+        self._model = np.asarray(q0, dtype=float).tolist()
+        self._cmd = list(self._model)
+        speed = float(speed_ratio) * np.asarray(vmax, dtype=float)
+        self.bound = tolerance + latency * speed  # [rad] the band's width beyond model and command
+        self._speed, self._bound = speed.tolist(), self.bound.tolist()  # [rad/s], [rad]
+        self._lower = (np.asarray(lower, dtype=float) - LIMIT_MARGIN).tolist()
+        self._upper = (np.asarray(upper, dtype=float) + LIMIT_MARGIN).tolist()
         self._names = tuple(names)
         self._ticks, self._track = int(ticks), track
         self._t: float | None = None
@@ -47,33 +49,40 @@ class JointWatch:
 
     def sent(self, q: np.ndarray) -> None:
         """The command that just left for the robot."""
-        self._cmd = np.asarray(q, dtype=float)
+        self._cmd = q.tolist() if isinstance(q, np.ndarray) else [float(v) for v in q]
+
+    def _beyond(self, q: list[float]) -> str:
+        j = next(i for i, (v, lo, hi) in enumerate(zip(q, self._lower, self._upper)) if not lo <= v <= hi)
+        return (f"the measured {self._names[j]} = {q[j]:.3f} rad is beyond its limits "
+                f"[{self._lower[j] + LIMIT_MARGIN:.3f}, {self._upper[j] - LIMIT_MARGIN:.3f}] by more than "
+                f"{LIMIT_MARGIN} rad")
 
     def check(self, t: float, q: np.ndarray) -> str:
         """Why the state `q` measured at `t` [s] means the robot is lost, or "" if it does not."""
-        q = np.asarray(q, dtype=float)
-        beyond = (q < self._lower) | (q > self._upper)
-        if beyond.any():
-            j = int(np.argmax(beyond))
-            lo, hi = self._lower[j] + LIMIT_MARGIN, self._upper[j] - LIMIT_MARGIN
-            return (f"the measured {self._names[j]} = {q[j]:.3f} rad is beyond its limits "
-                    f"[{lo:.3f}, {hi:.3f}] by more than {LIMIT_MARGIN} rad")
-        if not self._track:
-            return ""
+        qs = q.tolist() if isinstance(q, np.ndarray) else [float(v) for v in q]
         elapsed = 0.0 if self._t is None else t - self._t
         self._t = t
-        step = self._speed * elapsed
-        self._model += np.clip(self._cmd - self._model, -step, step)
-        near = np.minimum(self._model, self._cmd) - self.bound
-        far = np.maximum(self._model, self._cmd) + self.bound
-        off = np.maximum(near - q, q - far)  # [rad] > 0: outside the band
-        if off.max() <= 0.0:
+        model, cmd, worst, j, inside = [], self._cmd, 0.0, -1, True
+        for i, (v, lo, hi, m, c, speed, b) in enumerate(zip(qs, self._lower, self._upper, self._model, cmd,
+                                                            self._speed, self._bound)):
+            inside = inside and lo <= v <= hi
+            step = speed * elapsed
+            m += max(-step, min(step, c - m))  # the model's move towards the command
+            model.append(m)
+            off = max(min(m, c) - b - v, v - max(m, c) - b)  # > 0: outside the band
+            if off > worst:
+                worst, j = off, i
+        self._model = model
+        if not inside:
+            return self._beyond(qs)
+        if not self._track:
+            return ""
+        if j < 0:
             self.off_for = 0
             return ""
         self.off_for += 1
         if self.off_for < self._ticks:
             return ""
-        j = int(np.argmax(off))
-        return (f"the measured {self._names[j]} is {abs(q[j] - self._cmd[j]):.3f} rad from its command "
+        return (f"the measured {self._names[j]} is {abs(qs[j] - cmd[j]):.3f} rad from its command "
                 f"for {self.off_for} ticks (an arm following it stays within {self.bound[j]:.3f} rad of "
                 "its speed-limited path)")
