@@ -52,11 +52,12 @@ def test_hand_and_skeleton_messages_give_the_hand_in_the_base_frame():
 
 @pytest.mark.parametrize("data, why", [
     (b"x" * (MAX_BYTES + 1), "more than"),
-    (b"\xff\xfe", "not UTF-8"),
+    (b'{"t": "\xff\xfe"}', "not UTF-8"),
     (b"{", "not JSON"),
     (b"[" * 3000 + b"]" * 3000, "more than"),
-    (b"[" * 1500 + b"]" * 1500, "not JSON"),  # deep nesting: refused, not a crash
+    (b'{"t": ' + b"[" * 1500 + b"]" * 1500 + b"}", "not JSON"),  # deep nesting: refused, not a crash
     (b"[1, 2]", "expected an object"),
+    (b"\xff\xfe", "expected an object"),  # refused by its first byte, before any decoding
     (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1}', "missing: gripper"),
     (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0, "w": 1}', "unknown: w"),
     (b'{"t": 0, "x": NaN, "y": 0.2, "z": 0.1, "gripper": 0}', "x is not finite"),
@@ -312,7 +313,7 @@ def test_udp_hand_stream_from_another_process_drives_the_arm(tmp_path):
     wait_for_log(tmp_path / "live.csv", 20)  # the loop is up (holding: no sample yet)
     junk = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     junk.sendto(b'{"t": 0, "x": "left"}', ("127.0.0.1", port))
-    sender = subprocess.run([sys.executable, "-m", "afford.live.udp_sender", "--to", f"udp://127.0.0.1:{port}",
+    sender = subprocess.run([EXE, "send", "--to", f"udp://127.0.0.1:{port}",
                              "--replay", OPERATOR, "--seconds", "2.5"], capture_output=True, text=True, timeout=60, check=False)
     assert sender.returncode == 0 and "sent 7" in sender.stdout  # 76 samples at 30 Hz
     _out, err = run.communicate(timeout=60)

@@ -189,7 +189,7 @@ def test_stopping_the_input_leaves_the_arm_holding(bridge, robot, tmp_path):
     end = time.monotonic() + 60
     while time.monotonic() < end and len(_lines(tmp_path / "live.csv")) < 50:
         time.sleep(0.05)  # the loop is up, holding (no sample yet)
-    sender = subprocess.run([sys.executable, "-m", "afford.live.udp_sender", "--to", f"udp://127.0.0.1:{port}",
+    sender = subprocess.run([EXE, "send", "--to", f"udp://127.0.0.1:{port}",
                              "--circle", "--seconds", "1.5"], capture_output=True, text=True, timeout=60, check=False)
     assert sender.returncode == 0, sender.stderr
     stopped = time.time()

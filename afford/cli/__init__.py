@@ -28,6 +28,7 @@ COMMANDS = {
     "view": "afford.cli.cmd_view:view_command",
     "plot": "afford.cli.cmd_plot:plot_command",
     "run": "afford.cli.cmd_run:run_command",
+    "send": "afford.cli.cmd_send:send_command",
 }
 
 HELP = {
@@ -44,6 +45,7 @@ HELP = {
     "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
     "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
     "run": "Drive a robot live at 100 Hz from a tracker, a recording or the viewer.",
+    "send": "Send hand samples to `afford run --input udp://...` (an example tracker).",
 }
 
 

@@ -17,9 +17,16 @@ EXIT_ROBOT_LOST = 1
 @click.command("run")
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--input", "source", required=True, metavar="SRC",
-              help="The operator: udp://HOST:PORT (JSON datagrams, docs/live.md), replay:FILE.csv "
+              help="The operator: udp://HOST:PORT (JSON datagrams, docs/live.md; e.g. udp://127.0.0.1:5005, "
+                   "port 0 for any free one), replay:FILE.csv "
                    "(an operator or skeleton recording in real time), viewer[:PORT] (a draggable hand "
                    "in the browser) or spacemouse (needs pyspacemouse).")
+@click.option("--key", "key", type=click.Path(dir_okay=False, path_type=Path), default=None, metavar="FILE",
+              help="UDP input: take only datagrams signed with the key in FILE (HMAC-SHA256; "
+                   "`afford send --key FILE` signs).")
+@click.option("--allow-remote", "allow_remote", is_flag=True,
+              help="UDP input: listen on an address beyond this machine's loopback (e.g. 0.0.0.0): "
+                   "whoever reaches the port drives the arm, so give --key too.")
 @click.option("--robot", "robot", default="sim", show_default=True, metavar="DST",
               help="sim (the kinematic Baxter of `simulate`) or rosbridge://HOST:PORT (a Baxter "
                    "through rosbridge).")
@@ -50,7 +57,7 @@ EXIT_ROBOT_LOST = 1
               help="Ask for SCHED_FIFO scheduling (or a lower niceness) for the loop where allowed.")
 @click.option("-q", "--quiet", is_flag=True, help="No live status line (notices and the summary stay).")
 @click.pass_context
-def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: bool, dry_run: bool,
+def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, allow_remote: bool, robot: str, view: bool, dry_run: bool,
                 arm: str | None, intent: str, no_fixture: bool, law: str,
                 offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
                 state_timeout: float, speed_ratio: float, command_timeout: float, log: Path | None,
@@ -69,19 +76,21 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
     \b
     Examples:
       afford run scenes/kitchen.yaml --input viewer --robot sim --view
-      afford run scenes/kitchen.yaml --input udp://0.0.0.0:5005 --robot rosbridge://baxter:9090
+      afford run scenes/kitchen.yaml --input udp://127.0.0.1:5005 --robot rosbridge://baxter:9090
+      afford run scenes/kitchen.yaml --input udp://0.0.0.0:5005 --allow-remote --key afford.key
       afford run scenes/kitchen.yaml --input replay:scenes/recordings/kitchen_operator.csv --dry-run
     """
     from afford.errors import InputError
     from afford.ik import ArmIK
     from afford.live.live_loop import run_live
-    from afford.live.operator_source import open_input
+    from afford.live.operator_source import check_input, open_input
     from afford.live.realtime import make_realtime
     from afford.live.robot_link import open_robot
     from afford.runtime.load import load_spec
     from afford.runtime.supervisor import Supervisor
     from afford.runtime.tracking import BaseMapping
 
+    check_input(source, key, allow_remote)
     spec = load_spec(scene)
     arm = arm or str(spec.get("arm", "left"))
     try:
@@ -111,8 +120,12 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
                              "move it inside them before starting")
         sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
                          q0=state.q)
-        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, supervisor=sup, scene=scene)
+        inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, supervisor=sup, scene=scene,
+                         key=key, allow_remote=allow_remote, stale_after=stale_after)
         closers.append(inp.close)
+        warning = getattr(inp, "warning", "")  # a UDP input open to the network
+        if warning:
+            click.echo(f"warning: {terminal_safe(warning)}", err=True)
         on_tick = None
         shown = getattr(inp, "viewer", None)  # the viewer input's page shows the run too
         if view or shown is not None:

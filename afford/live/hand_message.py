@@ -8,9 +8,11 @@ Two shapes, told apart by their keys:
   ... ``rhand_z`` and optionally ``gripper`` (open when absent); the torso frame is
   estimated as `afford simulate --skeleton` does.
 
-A message is untrusted: at most MAX_BYTES, UTF-8 JSON, an object with exactly the keys of
-one shape, every value a finite number (``t`` >= 0, ``gripper`` in [0, 1]). Anything else
-is refused with a reason and changes nothing (the loop then holds when samples stop).
+A message is untrusted: at most MAX_BYTES, UTF-8 JSON, an object (its first byte ``{``)
+with exactly the keys of one shape, every value a finite number in range (``t`` in
+[0, MAX_TIME], coordinates within ±MAX_HAND [m], ``gripper`` in [0, 1]; no integer of more
+than MAX_INT_DIGITS digits). Anything else is refused with a reason and changes nothing (the
+loop then holds when samples stop).
 """
 
 from __future__ import annotations
@@ -21,13 +23,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from afford.runtime.sample_check import MAX_HAND, MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
+from afford.untrusted import MAX_INT_DIGITS
 
 MAX_BYTES = 4096  # a skeleton message is ~600 bytes
 HAND_KEYS = frozenset(("t", "x", "y", "z", "gripper"))
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")  # the skeleton CSV's joints
 SKELETON_KEYS = frozenset(("t",) + tuple(f"{j}_{a}" for j in JOINTS for a in "xyz"))
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
+EXAMPLE = '{"t": 0.0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0}'
 
 
 class MessageError(ValueError):
@@ -43,38 +48,56 @@ class HandSample:
     gripper: float
 
 
-def _number(d: dict, key: str) -> float:
+def _int(text: str) -> int:
+    """json's integers, refused before Python converts thousands of digits."""
+    if len(text.lstrip("-")) > MAX_INT_DIGITS:
+        raise MessageError(f"an integer of {len(text.lstrip('-'))} digits; send numbers such as 0.65")
+    return int(text)
+
+
+def _number(d: dict, key: str, bound: float) -> float:
+    """d[key] as a float within ±bound; MessageError for anything else."""
     v = d[key]
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise MessageError(f"{key} must be a number, not {type(v).__name__}")
-    f = float(v)
+    f = float(v)  # (integers are at most MAX_INT_DIGITS long: no OverflowError)
     if not math.isfinite(f):
         raise MessageError(f"{key} is not finite")
+    if abs(f) > bound:
+        raise MessageError(f"{key} = {f:.3g} is beyond ±{bound:g}")
     return f
+
+
+def _coordinate(d: dict, key: str) -> float:
+    return _number(d, key, MAX_HAND)
 
 
 def parse_message(data: bytes, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING) -> HandSample:
     """A datagram -> HandSample, or MessageError saying what is wrong and what would be right."""
     if len(data) > MAX_BYTES:
         raise MessageError(f"{len(data)} bytes, more than {MAX_BYTES}")
+    if data[:1] != b"{" and data.lstrip()[:1] != b"{":  # before any decoding: the cheapest refusal
+        raise MessageError(f"starts with {data[:1]!r}, not with {{: expected an object like {EXAMPLE}")
     try:
-        obj = json.loads(data.decode("utf-8"))
+        obj = json.loads(data.decode("utf-8"), parse_int=_int)
     except UnicodeDecodeError:
         raise MessageError("not UTF-8 text") from None
+    except MessageError:
+        raise
     except (ValueError, RecursionError):
-        raise MessageError('not JSON; send one object like {"t": 0.0, "x": 0.6, "y": 0.2, '
-                           '"z": 0.1, "gripper": 0}') from None
+        raise MessageError(f"not JSON; send one object like {EXAMPLE}") from None
     if not isinstance(obj, dict):
         raise MessageError(f"a JSON {type(obj).__name__}, expected an object with t, x, y, z, gripper")
     keys = set(obj)
     if keys == HAND_KEYS:
-        t, x, y, z, g = (_number(obj, k) for k in ("t", "x", "y", "z", "gripper"))
-        hand = np.array([x, y, z])
+        t = _number(obj, "t", MAX_TIME)
+        hand = np.array([_coordinate(obj, k) for k in "xyz"])
+        g = _number(obj, "gripper", math.inf)
     elif keys - {"gripper"} == SKELETON_KEYS:
-        t = _number(obj, "t")
-        g = _number(obj, "gripper") if "gripper" in keys else 0.0
+        t = _number(obj, "t", MAX_TIME)
+        g = _number(obj, "gripper", math.inf) if "gripper" in keys else 0.0
         side = "lhand" if arm == "left" else "rhand"
-        p = [tuple(_number(obj, f"{j}_{a}") for a in "xyz") for j in ("ls", "rs", "neck", "torso", side)]
+        p = [tuple(_coordinate(obj, f"{j}_{a}") for a in "xyz") for j in ("ls", "rs", "neck", "torso", side)]
         got = hand_in_base(p[0], p[1], p[2], p[3], p[4], mapping)
         if got is None:
             raise MessageError("the skeleton gives no torso frame (shoulders or neck and torso coincide)")

@@ -1,7 +1,8 @@
 """The operator input of the live loop: one interface, one adapter per source.
 
 `open_input(spec)` reads the `--input` text: ``udp://HOST:PORT``, ``replay:FILE.csv``,
-``viewer`` or ``spacemouse``. Every adapter answers `poll(now)` with its newest sample and
+``viewer`` or ``spacemouse``; an input may carry a `warning` for the user (a UDP input open
+to the network). Every adapter answers `poll(now)` with its newest sample and
 the monotonic time it arrived; the loop decides from that age whether the input is stale.
 """
 
@@ -55,18 +56,25 @@ INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
 
 def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
                start: np.ndarray | None = None, supervisor: Any = None,
-               scene: str | Path | None = None) -> OperatorInput:
+               scene: str | Path | None = None, key: str | Path | None = None,
+               allow_remote: bool = False, stale_after: float = 0.25) -> OperatorInput:
     """The input that `spec` names; InputError (exit 2) for a bad one.
 
     `start` is where the arm's gripper is now [m, base]: the viewer's target and the 3D
     mouse start there, so that the arm does not jump. The viewer shows the running
     `supervisor` (needed for `viewer`) and the shapes of the `scene` file, if given.
+    A UDP input listens beyond this machine's loopback only with `allow_remote`, takes only
+    datagrams signed with the key in the file `key` if one is given, and lets a restarted
+    tracker in once it has been stale for `stale_after` [s] (the loop's).
     """
+    check_input(spec, key, allow_remote)
     if spec.startswith("udp://"):
         from afford.live.udp_input import UdpInput, parse_udp
+        from afford.live.udp_key import read_key
 
         host, port = parse_udp(spec)
-        return UdpInput(host, port, arm=arm, mapping=mapping)
+        return UdpInput(host, port, arm=arm, mapping=mapping, key=None if key is None else read_key(key),
+                        resync_after=stale_after)
     if spec.startswith("replay:"):
         from afford.live.replay_input import ReplayInput
 
@@ -84,6 +92,22 @@ def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPP
 
         return SpaceMouseInput(start=start)
     raise InputError(f"--input {spec!r}: unknown input; give {INPUTS_HELP}")
+
+
+def check_input(spec: str, key: str | Path | None = None, allow_remote: bool = False) -> None:
+    """Refuse, before anything starts, a UDP input open to the network without `allow_remote`
+    and a key or `allow_remote` given to another input (InputError, exit 2)."""
+    if not spec.startswith("udp://"):
+        if key is not None or allow_remote:
+            raise InputError(f"--input {spec!r}: --key and --allow-remote are for --input udp://HOST:PORT")
+        return
+    from afford.live.udp_input import is_loopback, parse_udp
+
+    host, _port = parse_udp(spec)
+    if not allow_remote and not is_loopback(host):
+        raise InputError(f"--input {spec!r} listens beyond this machine: whoever can reach the port "
+                         "would drive the arm; give udp://127.0.0.1:PORT for a tracker on this machine, "
+                         "or add --allow-remote (and --key FILE, docs/live.md) for one on the network")
 
 
 def _port(spec: str, name: str, default: int) -> int:

@@ -1,30 +1,39 @@
-"""An example tracker script: send the hand to `afford run --input udp://HOST:PORT`.
-
-    python -m afford.live.udp_sender --to udp://127.0.0.1:5005 --replay scenes/recordings/kitchen_operator.csv
-    python -m afford.live.udp_sender --to udp://127.0.0.1:5005 --circle   # a 5 cm circle, no file needed
+"""An example tracker: send hand samples to `afford run --input udp://HOST:PORT` (`afford send`).
 
 Each datagram is one JSON object (docs/live.md): ``{"t", "x", "y", "z", "gripper"}`` for a
-hand in the robot base frame, or a skeleton row's columns. A real tracker replaces the
-sample source below by its own and keeps the three lines that send.
+hand in the robot base frame, or a skeleton row's columns, signed when a key is given
+(udp_key). `t` is sent as the Unix time of sending. A real tracker replaces the sample
+source by its own and keeps `send`.
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
 import socket
 import time
 from collections.abc import Iterator
-from urllib.parse import urlsplit
+from pathlib import Path
+
+from afford.errors import DataError, InputError
+from afford.live.endpoint import parse_endpoint
+from afford.live.udp_key import sign
+from afford.untrusted.file_failure import cannot_read
 
 
-def replay_rows(path: str) -> Iterator[dict]:
+def replay_rows(path: str | Path) -> Iterator[dict]:
     """The rows of an operator or skeleton CSV as message dicts (every column a number)."""
-    with open(path, newline="", encoding="utf-8-sig") as f:
-        for row in csv.DictReader(f):
-            yield {k.strip(): float(v) for k, v in row.items()}
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as f:
+            for line, row in enumerate(csv.DictReader(f), start=2):
+                try:
+                    yield {k.strip(): float(v) for k, v in row.items()}
+                except (AttributeError, TypeError, ValueError):
+                    raise DataError("a row whose columns are not all numbers; give an operator or skeleton "
+                                    "CSV (a header, then numbers)", file=str(path), line=line) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise DataError(cannot_read(e) if isinstance(e, OSError) else "not UTF-8 text", file=str(path)) from None
 
 
 def circle(center: tuple[float, float, float] = (0.65, 0.20, 0.15), radius: float = 0.05,
@@ -36,37 +45,32 @@ def circle(center: tuple[float, float, float] = (0.65, 0.20, 0.15), radius: floa
                "y": center[1] + radius * math.sin(a), "z": center[2], "gripper": 0.0}
 
 
-def send(to: str, samples: Iterator[dict], seconds: float | None = None) -> int:
-    """Send each sample at its own time `t` (real time); returns the count sent."""
-    u = urlsplit(to)
-    if u.scheme != "udp" or not u.hostname or not u.port:
-        raise SystemExit(f"--to {to!r}: expected udp://HOST:PORT")
-    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    start, t0, n = time.monotonic(), None, 0
-    for s in samples:
-        t0 = s["t"] if t0 is None else t0
-        if seconds is not None and s["t"] - t0 > seconds:
-            break
-        delay = start + (s["t"] - t0) - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        sock.sendto(json.dumps(s).encode(), (u.hostname, u.port))
-        n += 1
-    sock.close()
+def open_sender(to: str) -> tuple[socket.socket, tuple]:
+    """A UDP socket and the address of ``udp://HOST:PORT`` (IPv4 or IPv6)."""
+    host, port = parse_endpoint(to, "udp", "--to", "127.0.0.1:5005")
+    try:
+        family, _, _, _, address = socket.getaddrinfo(host, port, type=socket.SOCK_DGRAM)[0]
+    except (OSError, UnicodeError) as e:
+        raise InputError(f"--to {to!r}: cannot resolve {host!r} ({e}); give an address or a known host name") from None
+    return socket.socket(family, socket.SOCK_DGRAM), address
+
+
+def send(to: str, samples: Iterator[dict], seconds: float | None = None, key: bytes | None = None) -> int:
+    """Send each sample at its own time `t` (real time), stamped with the Unix time of sending
+    and signed with `key` if given; returns the count sent."""
+    sock, address = open_sender(to)
+    start, wall, t0, n = time.monotonic(), time.time(), None, 0
+    try:
+        for s in samples:
+            t0 = s["t"] if t0 is None else t0
+            if seconds is not None and s["t"] - t0 > seconds:
+                break
+            delay = start + (s["t"] - t0) - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            message = json.dumps({**s, "t": round(wall + s["t"] - t0, 6)}).encode()
+            sock.sendto(message if key is None else sign(message, key), address)
+            n += 1
+    finally:
+        sock.close()
     return n
-
-
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--to", required=True, help="udp://HOST:PORT of `afford run --input`")
-    g = ap.add_mutually_exclusive_group(required=True)
-    g.add_argument("--replay", metavar="FILE.csv", help="send an operator or skeleton recording")
-    g.add_argument("--circle", action="store_true", help="send a hand drawing a circle")
-    ap.add_argument("--seconds", type=float, default=None, help="stop after this long")
-    a = ap.parse_args()
-    n = send(a.to, replay_rows(a.replay) if a.replay else circle(), a.seconds)
-    print(f"sent {n} samples to {a.to}")
-
-
-if __name__ == "__main__":
-    main()
