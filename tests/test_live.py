@@ -55,7 +55,9 @@ def test_hand_and_skeleton_messages_give_the_hand_in_the_base_frame():
     (b'{"t": "\xff\xfe"}', "not UTF-8"),
     (b"{", "not JSON"),
     (b"[" * 3000 + b"]" * 3000, "more than"),
-    (b'{"t": ' + b"[" * 1500 + b"]" * 1500 + b"}", "not JSON"),  # deep nesting: refused, not a crash
+    (b'{"t": ' + b"[" * 1500 + b"]" * 1500 + b"}", "not a flat object"),  # deep nesting: refused unparsed
+    (b'{"t": [' + b",".join([b"1e5"] * 900) + b"]}", "not a flat object"),  # costly to parse: refused unparsed
+    (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0', "not JSON"),
     (b"[1, 2]", "expected an object"),
     (b"\xff\xfe", "expected an object"),  # refused by its first byte, before any decoding
     (b'{"t": 0, "x": 0.6, "y": 0.2, "z": 0.1}', "missing: gripper"),

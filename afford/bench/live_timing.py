@@ -6,7 +6,11 @@
 - rosbridge: the same to the rospy Baxter arm of tests/ through a real ROS master and
   rosbridge (../shared/ros), skipped with the reason when they cannot start;
 - viewer: the sim loop with `--view`'s viewer (afford.viewer.live: Baxter, objects,
-  fixtures, panel) and a headless chromium connected.
+  fixtures, panel) and a headless chromium connected;
+- flood: the sim loop from a UDP input that a tracker drives at 30 Hz while 2500 hostile
+  4 KB datagrams a second arrive from another source, then from the tracker's own address
+  (udp_flood, in a process of its own, its datagrams the costliest to parse and the
+  costliest the input's cheap checks let through): the tick's p99 under a flood.
 
 Figures: deadline misses per 10 000 ticks, tick p50/p99/max (wake -> command sent), and
 the loop's own work per tick (tick minus the supervisor's step) as a share of the offline
@@ -21,6 +25,7 @@ import os
 import shutil
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -34,6 +39,7 @@ from afford.live.live_loop import LiveResult, run_live
 from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
 from afford.live.robot_link import SimRobot
+from afford.live.udp_input import UdpInput
 from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import read_operator, resample
 
@@ -130,7 +136,7 @@ def _figures(res: Any) -> dict:
             "own_p50_us": round(f.own_p50_us, 1), "own_p99_us": round(f.own_p99_us, 1),
             "work_p50_us": round(f.work_p50_us, 1), "work_p99_us": round(f.work_p99_us, 1),
             "step_p50_us": round(f.step_p50_us, 1), "misses_off_cpu": f.misses_off_cpu,
-            "misses_late_wake": f.misses_late_wake}
+            "misses_late_wake": f.misses_late_wake, "stale_ticks": f.stale_ticks}
 
 
 def _sim(seconds: float, view: bool = False) -> dict:
@@ -156,6 +162,36 @@ def _sim(seconds: float, view: bool = False) -> dict:
     finally:
         for c in closers:
             c()
+
+
+FLOOD_RATE = 2500  # hostile datagrams a second
+
+
+def _flood(seconds: float, from_tracker: bool) -> dict:
+    """The sim loop from a UDP input under a flood (udp_flood) for `seconds`."""
+    sup = Supervisor(SCENE)
+    inp = UdpInput("127.0.0.1", 0)
+    code = (f"from afford.bench.udp_flood import flood; "
+            f"flood({inp.port}, {seconds + 5.0}, {FLOOD_RATE}, from_tracker={from_tracker})")
+    sender = subprocess.Popen(_ordinary([sys.executable, "-c", code]), stdout=subprocess.PIPE, text=True)
+    try:
+        end = time.monotonic() + 30.0  # the sender's start (its interpreter and imports)
+        while inp.poll(time.monotonic()) is None and time.monotonic() < end:
+            time.sleep(0.01)
+        if inp.received == 0:
+            return {"skipped": "the flood's tracker sent nothing within 30 s"}
+        bad0, taken0 = inp.bad, inp.received
+        fig = _looped(lambda: run_live(sup, inp, SimRobot(sup.q), seconds=seconds))
+        fig["refused"], fig["taken"] = inp.bad - bad0, inp.received - taken0
+        out = sender.communicate(timeout=seconds + 60.0)[0].split()
+        if len(out) == 3:
+            fig["flood_per_s"] = round(int(out[1]) / float(out[2]))
+        return fig
+    finally:
+        if sender.poll() is None:
+            sender.kill()
+            sender.wait(timeout=10)
+        inp.close()
 
 
 def _ordinary(cmd: list[str]) -> list[str]:
@@ -223,6 +259,8 @@ def run(quick: bool = False, seconds: float | None = None) -> dict:
     got = make_realtime()
     try:
         sim = _sim(seconds)
+        flood = {"from another source": _flood(seconds / 3, from_tracker=False),
+                 "from the tracker's address": _flood(seconds / 3, from_tracker=True)}
         if quick:
             ros = {"skipped": "--quick: rosbridge is measured by the full bench"}
             view = {"skipped": "--quick: the viewer is measured by the full bench"}
@@ -237,7 +275,7 @@ def run(quick: bool = False, seconds: float | None = None) -> dict:
         work_share = round(100.0 * sim["work_p50_us"] / offline["p50"], 1)
         work_of_step = round(100.0 * sim["work_p50_us"] / max(sim["step_p50_us"], 1e-9), 1)
     return {"live": {"offline_tick_us": offline, "scheduling": got, "sim": sim, "rosbridge": ros,
-                     "viewer": view, "own_share_pct": share, "work_share_pct": work_share,
+                     "viewer": view, "udp_flood": flood, "own_share_pct": share, "work_share_pct": work_share,
                      "work_of_loop_step_pct": work_of_step, "back_to_back": own_hot,
                      "own_back_to_back_us": own_hot["own_p50_us"],
                      "own_back_to_back_share_pct": round(100.0 * own_hot["own_p50_us"] / offline["p50"], 1),
@@ -266,6 +304,17 @@ def table(result: dict) -> list[tuple[str, str]]:
                      + (f"; the host took {f['host_steal_ms']:.0f} ms of CPU meanwhile (steal)"
                         if "host_steal_ms" in f else "")
                      + (f"; {f['ended']}" if "ended" in f else "")))
+    for name, f in live.get("udp_flood", {}).items():
+        label = f"live loop, sim from udp under a flood {name}"
+        if "skipped" in f:
+            rows.append((label, f"skipped: {f['skipped']}"))
+            continue
+        rows.append((label, f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max "
+                            f"{f['tick_max_us']:.0f} µs; {f['misses']} deadline misses in {f['ticks']} ticks"
+                            + (f" ({f['misses_off_cpu']} with the loop off its CPU > 1 ms in the tick, "
+                               f"{f['misses_late_wake']} woken > 1 ms late)" if f["misses"] else "") + "; "
+                            f"{f.get('flood_per_s', '?')} hostile 4 KB datagrams a second sent, {f['refused']} "
+                            f"refused; {f['taken']} tracker samples taken, {f['stale_ticks']} ticks stale"))
     if live["own_share_pct"] is not None:
         rows.append(("live: loop's own work as it runs / offline tick (sim, p50)",
                      f"{live['own_share_pct']:.0f} % before the command, {live['work_share_pct']:.0f} % in all "

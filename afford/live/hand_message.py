@@ -8,11 +8,13 @@ Two shapes, told apart by their keys:
   ... ``rhand_z`` and optionally ``gripper`` (open when absent); the torso frame is
   estimated as `afford simulate --skeleton` does.
 
-A message is untrusted: at most MAX_BYTES, UTF-8 JSON, an object (its first byte ``{``)
-with exactly the keys of one shape, every value a finite number in range (``t`` in
-[0, MAX_TIME], coordinates within ±MAX_HAND [m], ``gripper`` in [0, 1]; no integer of more
-than MAX_INT_DIGITS digits). Anything else is refused with a reason and changes nothing (the
-loop then holds when samples stop).
+A message is untrusted: at most MAX_BYTES, UTF-8 JSON, a flat object (its first byte
+``{``, no other ``{``, no ``[``, fewer than MAX_FIELDS commas; checked before parsing, so
+that parsing any datagram costs about what a message costs) with exactly the keys of one
+shape, every value a finite number in range (``t`` in [0, MAX_TIME], coordinates within
+±MAX_HAND [m], ``gripper`` in [0, 1]; no integer of more than MAX_INT_DIGITS digits, no
+number of more than MAX_NUMBER characters). Anything else is refused with a reason and
+changes nothing (the loop then holds when samples stop).
 """
 
 from __future__ import annotations
@@ -28,6 +30,8 @@ from afford.runtime.tracking import BaseMapping, hand_in_base
 from afford.untrusted import MAX_INT_DIGITS
 
 MAX_BYTES = 4096  # a skeleton message is ~600 bytes
+MAX_FIELDS = 32  # a skeleton message has 20; the count bounds what parsing a datagram costs
+MAX_NUMBER = 40  # characters of a number: a measurement needs 17 digits, converting hundreds is slow
 HAND_KEYS = frozenset(("t", "x", "y", "z", "gripper"))
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")  # the skeleton CSV's joints
 SKELETON_KEYS = frozenset(("t",) + tuple(f"{j}_{a}" for j in JOINTS for a in "xyz"))
@@ -55,6 +59,13 @@ def _int(text: str) -> int:
     return int(text)
 
 
+def _float(text: str) -> float:
+    """json's other numbers, refused before Python converts a long one."""
+    if len(text) > MAX_NUMBER:
+        raise MessageError(f"a number of {len(text)} characters; send numbers such as 0.65")
+    return float(text)
+
+
 def _number(d: dict, key: str, bound: float) -> float:
     """d[key] as a float within ±bound; MessageError for anything else."""
     v = d[key]
@@ -78,8 +89,10 @@ def parse_message(data: bytes, arm: str = "left", mapping: BaseMapping = DEFAULT
         raise MessageError(f"{len(data)} bytes, more than {MAX_BYTES}")
     if data[:1] != b"{" and data.lstrip()[:1] != b"{":  # before any decoding: the cheapest refusal
         raise MessageError(f"starts with {data[:1]!r}, not with {{: expected an object like {EXAMPLE}")
+    if data.count(b",") >= MAX_FIELDS or data.count(b"{") != 1 or b"[" in data:
+        raise MessageError(f"not a flat object of at most {MAX_FIELDS} numbers: expected an object like {EXAMPLE}")
     try:
-        obj = json.loads(data.decode("utf-8"), parse_int=_int)
+        obj = json.loads(data.decode("utf-8"), parse_int=_int, parse_float=_float)
     except UnicodeDecodeError:
         raise MessageError("not UTF-8 text") from None
     except MessageError:

@@ -24,9 +24,10 @@ from afford.runtime.tracking import BaseMapping
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 
 DRAIN = 256  # datagrams read per poll at most: a flood cannot stall the tick
-READ_BUDGET = 0.001  # [s] of reading per poll at most, whatever the datagrams cost
-RATE = 500  # datagrams a second from one source (a tracker sends 30 to 240)
-MAX_SOURCES = 64  # sources counted per second; datagrams from more are refused unread
+READ_BUDGET = 0.0005  # [s] of reading per poll, then one datagram more at most (a parse: <= 0.5 ms)
+RATE = 500  # datagrams a second from one source (a tracker sends 30 to 240) ...
+BURST = 50  # ... of which this many at once (a tracker's backlog after a pause)
+MAX_SOURCES = 64  # sources whose rate is kept; more, and every count starts again
 AHEAD = 1.0  # [s] a sample's t may run ahead of the source's clock as first seen
 MAX_SKEW = 30.0  # [s] signed messages: t is the sender's Unix time, this close to ours
 RESYNC_AFTER = 0.25  # [s] without a good sample: the input is stale (the loop's stale_after)
@@ -54,22 +55,20 @@ def shown_address(host: str, port: int) -> str:
     return f"[{host}]:{port}" if ":" in host else f"{host}:{port}"
 
 
-class _RateCount:
-    """Datagrams per source in the current second; at most MAX_SOURCES sources counted."""
+class _RateLimit:
+    """A token bucket per source: RATE datagrams a second, BURST at once."""
 
     def __init__(self) -> None:
-        self.since = -math.inf
-        self.counts: dict[tuple, int] = {}
+        self.buckets: dict[tuple, tuple[float, float]] = {}  # source -> (tokens, at)
 
     def allows(self, source: tuple, now: float) -> bool:
-        if now - self.since >= 1.0:
-            self.since = now
-            self.counts.clear()
-        n = self.counts.get(source, 0)
-        if n == 0 and len(self.counts) >= MAX_SOURCES:
-            return False
-        self.counts[source] = n + 1
-        return n < RATE
+        got = self.buckets.get(source)
+        if got is None and len(self.buckets) >= MAX_SOURCES:
+            self.buckets.clear()
+        tokens, at = got if got is not None else (BURST, now)
+        tokens = min(BURST, tokens + (now - at) * RATE)
+        self.buckets[source] = (tokens - 1.0, now) if tokens >= 1.0 else (tokens, now)
+        return tokens >= 1.0
 
 
 class UdpInput:
@@ -94,7 +93,7 @@ class UdpInput:
         self._pinned: tuple | None = None
         self._offset: float | None = None  # the source's clock minus the arrival clock [s]
         self._floor = -math.inf  # t must pass this: the newest t (with a key: the session's)
-        self._rate = _RateCount()
+        self._rate = _RateLimit()
         self._limit = MAX_BYTES + (TAG_BYTES if key else 0)
         want = shown_address(host, port)
         try:

@@ -24,7 +24,7 @@ from afford.cli import cli
 from afford.cli.common import run_guarded
 from afford.live import udp_input
 from afford.live.hand_message import MAX_BYTES
-from afford.live.udp_input import AHEAD, RATE, UdpInput, is_loopback
+from afford.live.udp_input import AHEAD, BURST, RATE, UdpInput, is_loopback
 from afford.live.udp_key import sign
 
 KITCHEN = "scenes/kitchen.yaml"
@@ -90,6 +90,21 @@ def test_a_401_digit_integer_is_a_bad_message_and_the_input_goes_on(inp, field):
 def test_values_out_of_range_are_bad_messages(inp, over, why):
     a = sender()
     a.sendto(message(**{"t": 1.0, **over}), ("127.0.0.1", inp.port))
+    a.sendto(message(2.0), ("127.0.0.1", inp.port))
+    poll_until(inp, 10.0, 2)
+    assert inp.bad == 1 and why in inp.last_problem and inp.poll(10.0).t == 2.0
+
+
+@pytest.mark.parametrize("data, why", [
+    (b'{"t": [' + b",".join([b"1e5"] * 990) + b"]}", "not a flat object"),
+    (("{" + ",".join(f'"k{i}": 1' for i in range(400)) + "}").encode(), "not a flat object"),
+    (b'{"t": ' + b"[" * 1900 + b"]" * 1900 + b"}", "not a flat object"),
+    (("{" + ",".join(f'"k{i}": 0.{"1" * 120}' for i in range(30)) + "}").encode(), "a number of 122 characters"),
+])
+def test_datagrams_costly_to_parse_are_refused_before_parsing(inp, data, why):
+    a = sender()
+    assert len(data) <= MAX_BYTES
+    a.sendto(data, ("127.0.0.1", inp.port))
     a.sendto(message(2.0), ("127.0.0.1", inp.port))
     poll_until(inp, 10.0, 2)
     assert inp.bad == 1 and why in inp.last_problem and inp.poll(10.0).t == 2.0
@@ -175,15 +190,20 @@ def test_one_source_is_parsed_at_most_rate_times_a_second(inp):
     a = sender()
     to = ("127.0.0.1", inp.port)
     n = 0
-    for _ in range(6):  # in batches the socket's buffer holds, all inside one second
-        for _ in range(100):
+
+    def batch(now: float, count: int) -> None:
+        nonlocal n
+        for _ in range(count):
             n += 1
-            a.sendto(message(1.0 + 0.001 * n), to)
-        poll_until(inp, 10.5, n)
-    assert inp.received == RATE and inp.bad == n - RATE and "datagrams a second" in inp.last_problem
-    a.sendto(message(1.0 + 0.001 * (n + 1)), to)  # the next second
-    poll_until(inp, 11.5, n + 1)
-    assert inp.received == RATE + 1
+            a.sendto(message(1.0 + 0.0001 * n), to)
+        poll_until(inp, now, n)
+
+    batch(10.0, 2 * BURST)  # a burst: BURST of it parsed
+    assert inp.received == BURST and inp.bad == BURST and "datagrams a second" in inp.last_problem
+    batch(10.0625, 100)  # 62.5 ms later: RATE x 62.5 ms more
+    assert inp.received == BURST + int(RATE * 0.0625)
+    batch(12.0, 10)  # a quiet source is not held back
+    assert inp.received == BURST + int(RATE * 0.0625) + 10
 
 
 def test_a_poll_stops_reading_when_its_time_budget_is_spent(inp, monkeypatch):
