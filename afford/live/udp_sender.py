@@ -69,7 +69,11 @@ def send(to: str, samples: Iterator[dict], seconds: float | None = None, key: by
             if delay > 0:
                 time.sleep(delay)
             message = json.dumps({**s, "t": round(wall + s["t"] - t0, 6)}).encode()
-            sock.sendto(message if key is None else sign(message, key), address)
+            try:
+                sock.sendto(message if key is None else sign(message, key), address)
+            except OSError as e:
+                raise InputError(f"--to {to!r}: cannot send ({e}); give the address where "
+                                 "`afford run --input udp://…` listens") from None
             n += 1
     finally:
         sock.close()
