@@ -474,3 +474,18 @@ def test_a_live_session_under_mixed_hostile_datagrams_holds_safely_and_still_fol
     assert followed(live, np.array(sent))  # nothing but the tracker's samples ever drove the arm
     end = [r for r in live if float(r["t"]) > float(live[-1]["t"]) - 1.0]
     assert len(end) > 50 and followed(end, np.array(at_the_end))  # and at the end it still does
+
+
+@pytest.mark.slow  # builds the IK and runs the loop for a moment, in this process
+@pytest.mark.parametrize("key, says", [(False, "any sender, and a sender's address can be forged"),
+                                       (True, "holds the key drives the arm")])
+def test_an_input_open_to_the_network_warns(tmp_path, capsys, monkeypatch, key_file, key, says):
+    # (tests listen on the loopback only: here the loopback plays an address of the network)
+    monkeypatch.setattr(udp_input, "is_loopback", lambda host: False)
+    args = ["run", KITCHEN, "--input", "udp://127.0.0.1:0", "--robot", "sim", "--no-realtime", "-q",
+            "--seconds", "0.2", "-o", str(tmp_path / "l.csv")]
+    assert run_guarded(cli, args) == 2  # without --allow-remote
+    assert "--allow-remote" in capsys.readouterr().err
+    code = run_guarded(cli, [*args, "--allow-remote", *(["--key", str(key_file)] if key else [])])
+    err = capsys.readouterr().err
+    assert code == 0 and "warning: udp://127.0.0.1:" in err and says in err, err
