@@ -13,8 +13,8 @@ import click
 @click.option("--quick", is_flag=True, help="Fewer repetitions and targets: a rough figure in seconds.")
 @click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent, live, viewer.")
 @click.option("--live-seconds", type=click.FloatRange(1.0, 3600.0), default=None, metavar="S",
-              help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as "
-                   "long): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
+              help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as long, "
+                   "each UDP flood a third): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
 def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_seconds: float | None) -> None:
     """Measure compile time, the control tick and its stages, the IK step and solve, intention.
 
