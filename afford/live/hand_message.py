@@ -27,7 +27,7 @@ import numpy as np
 
 from afford.runtime.sample_check import MAX_HAND, MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
-from afford.untrusted import MAX_INT_DIGITS
+from afford.untrusted import MAX_INT_DIGITS, shown
 
 MAX_BYTES = 4096  # a skeleton message is ~600 bytes
 MAX_FIELDS = 32  # a skeleton message has 20; the count bounds what parsing a datagram costs
@@ -116,10 +116,10 @@ def parse_message(data: bytes, arm: str = "left", mapping: BaseMapping = DEFAULT
             raise MessageError("the skeleton gives no torso frame (shoulders or neck and torso coincide)")
         hand = np.asarray(got, dtype=float)
     else:
-        extra = sorted(k for k in keys if k not in HAND_KEYS | SKELETON_KEYS)[:3]
+        extra = [shown(k[:40]) for k in sorted(k for k in keys if k not in HAND_KEYS | SKELETON_KEYS)[:3]]
         missing = sorted(HAND_KEYS - keys) if keys & {"x", "y", "z"} else sorted(SKELETON_KEYS - keys)[:3]
         raise MessageError("keys do not make a hand (t, x, y, z, gripper) or a skeleton message"
-                           + (f"; unknown: {', '.join(map(str, extra))}" if extra else "")
+                           + (f"; unknown: {', '.join(extra)}" if extra else "")
                            + (f"; missing: {', '.join(missing)}" if missing else ""))
     if t < 0:
         raise MessageError(f"t = {t} is negative")

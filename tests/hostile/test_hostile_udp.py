@@ -110,6 +110,14 @@ def test_datagrams_costly_to_parse_are_refused_before_parsing(inp, data, why):
     assert inp.bad == 1 and why in inp.last_problem and inp.poll(10.0).t == 2.0
 
 
+def test_a_key_with_terminal_escapes_is_reported_escaped_and_cut(inp):
+    a = sender()
+    a.sendto(message(1.0, **{"\x1bc\x1b]0;pwned\x07" + "k" * 3000: 1}), ("127.0.0.1", inp.port))
+    poll_until(inp, 10.0, 1)
+    assert "unknown: \\x1bc\\x1b]0;pwned\\x07kk" in inp.last_problem and "\x1b" not in inp.last_problem
+    assert len(inp.last_problem) < 300
+
+
 def test_a_sample_far_ahead_of_the_source_clock_is_refused_and_cannot_lock_the_operator_out(inp):
     a = sender()
     to = ("127.0.0.1", inp.port)
