@@ -122,7 +122,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, robot: str, view: 
                 shown = LiveView(sup, scene=scene)  # compiled artefacts carry no shapes: none drawn
                 closers.append(shown.close)
             on_tick = shown.publish
-            click.echo(f"view: {shown.url}", err=True)
+            click.echo(f"view: {shown.url}" + (f" ({shown.notice})" if shown.notice else ""), err=True)
         click.echo(f"afford run: {shown_name(sup.spec.scene)}, {arm} arm, {inp.description} -> {link.description}"
                    + (" (dry run: nothing is sent)" if dry_run else "")
                    + f" at {1 / sup.dt:.0f} Hz ({sched}); log {shown_name(log)}; Ctrl-C stops (the arm holds)", err=True)

@@ -72,13 +72,13 @@ def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPP
 
         return ReplayInput(spec[len("replay:"):], arm=arm, mapping=mapping)
     if spec == "viewer" or spec.startswith("viewer:"):
-        port = _port(spec, "viewer", 8080)
+        asked = None if spec == "viewer" else _port(spec, "viewer", 8080)  # none: it may move
         from afford.live.viewer_input import ViewerInput
 
         if supervisor is None:
             raise InputError("--input viewer: the viewer shows the running supervisor; "
                              "give open_input(..., supervisor=sup)")
-        return ViewerInput(supervisor, scene=scene, port=port, start=start)
+        return ViewerInput(supervisor, scene=scene, port=asked, start=start)
     if spec == "spacemouse":
         from afford.live.spacemouse_input import SpaceMouseInput
 

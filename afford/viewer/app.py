@@ -14,11 +14,14 @@ from typing import Any
 
 import numpy as np
 
+from afford.errors import InputError
+from afford.viewer.drive_gate import DriveGate
 from afford.viewer.panel import EVENTS_SHOWN, Panel
 from afford.viewer.scene_view import TRAIL, SceneView
 from afford.viewer.world import Frame, World
 
 HOST = "127.0.0.1"  # loopback only: the viewer is for the operator's own machine
+DEFAULT_PORT = 8080
 SPEEDS = ("0.25", "0.5", "1", "2", "4")
 CAMERA = ((2.05, -1.25, 1.05), (0.4, 0.1, 0.1))  # (position, look-at) [m, base]
 
@@ -31,16 +34,25 @@ class Viewer:
         shapes: object name -> scene shape (or None); base_dir: the scene file's folder.
         arm: the teleoperated arm; robot: draw Baxter's meshes.
         host, port: where the server listens (loopback by default; a busy port is
-            replaced by the next free one, see `url`).
+            replaced by the next free one, see `url`, unless `exact_port`: then refused,
+            InputError).
+        token: the session token a page must present to drive (afford.viewer.drive_gate);
+            None: no page drives. Pages from other sites are disconnected either way.
     """
 
     def __init__(self, world: World, title: str = "", shapes: Mapping[str, Any] | None = None,
                  base_dir: Path | None = None, arm: str = "left", robot: bool = True,
-                 host: str = HOST, port: int = 8080):
+                 host: str = HOST, port: int = DEFAULT_PORT, exact_port: bool = False,
+                 token: str | None = None):
         import viser
 
         self.world, self.title = world, title
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        if exact_port and self.server.get_port() != port:  # viser moved on to the next free port
+            self.server.stop()
+            raise InputError(f"port {port} on {host} is taken (another program listens there); "
+                             "stop it or choose another port")
+        self.gate = DriveGate(self.server, host, token)  # before anything is drawn
         self.server.initial_camera.position, self.server.initial_camera.look_at = CAMERA
         self.view = SceneView(self.server, world, shapes, base_dir, arm, robot)
         self.state_label = self.server.scene.add_label(

@@ -7,7 +7,8 @@ are rare, go through a bounded queue so none is lost between redraws. The viewer
 (viser, pinocchio's forward kinematics for the meshes, the panel) reads the latest tick at
 most `rate` times a second. Because it is a separate process, its drawing never holds the
 control loop's GIL: a viewer thread inside the control process would stall the tick for
-the interpreter's switch interval (5 ms) whenever it draws.
+the interpreter's switch interval (5 ms) whenever it draws. The viewer process ends with the
+process that started it, even one killed without a chance to stop it.
 """
 
 from __future__ import annotations
@@ -16,15 +17,20 @@ import math
 import multiprocessing as mp
 import os
 import queue
+import threading
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from afford.errors import InputError
+from afford.viewer.app import DEFAULT_PORT
+from afford.viewer.drive_gate import drive_url, new_token
 from afford.viewer.world import Frame, World
 
 HOST = "127.0.0.1"
+START_TIMEOUT = 120.0  # [s] for the viewer process to listen (loading Baxter's meshes on a busy machine)
 EVENTS_QUEUED = 256  # events waiting for the viewer at most; beyond, the oldest are dropped
 CHANGES_QUEUED = 64  # object state changes (with why) waiting for the viewer at most
 
@@ -48,6 +54,11 @@ class _Layout:
         self.size = at
 
 
+def _shared_count(name: str, doc: str) -> property:
+    """A read-only property: the integer in the shared value `name` of the viewer process."""
+    return property(lambda self: int(getattr(self, name).value), doc=doc)
+
+
 class LiveView:
     """The viewer of a running Supervisor (the live loop's `afford run --view`).
 
@@ -62,15 +73,17 @@ class LiveView:
             read by `publish`, in the control thread.
         scene: the scene file, for the objects' shapes (optional).
         rate: redraws per second, at most.
-        host, port: where the viewer listens (loopback; the next free port if taken).
+        host, port: where the viewer listens (loopback). A port given and taken is refused
+            (`url` raises InputError); none given: 8080, or the next free one if taken.
         robot: draw Baxter's meshes.
         hand: add the operator's hand target (a gizmo to drag, starting at `start`, by
             default the gripper) and a gripper button, read back by `hand()`: the
-            `afford run --input viewer` input.
+            `afford run --input viewer` input. Only a page opened at `url`, which carries
+            a token of this session, drives them; other pages on the same address watch.
     """
 
     def __init__(self, supervisor: Any, scene: str | Path | None = None, rate: float = 20.0,
-                 host: str = HOST, port: int = 8080, robot: bool = True, hand: bool = False,
+                 host: str = HOST, port: int | None = None, robot: bool = True, hand: bool = False,
                  start: np.ndarray | None = None):
         self.sup = supervisor
         self.world = World(supervisor.spec)
@@ -88,6 +101,10 @@ class LiveView:
         self._shown_world = ctx.Array("i", [-1] * max(1, len(self.layout.stateful)), lock=False)
         self._drawn = ctx.Value("l", 0, lock=False)
         self._clients = ctx.Value("i", 0, lock=False)  # browsers connected
+        self._drivers = ctx.Value("i", 0, lock=False)  # of them, the ones that drive the hand
+        self._refused = ctx.Value("l", 0, lock=False)  # foreign pages and watchers' drive messages
+        self._token = new_token() if hand else None
+        self._host, self._asked_port = host, port
         self._url: Any = ctx.Queue(1)
         self._stop = ctx.Event()
         # the browser's side, written by the viewer process under its own sequence counter:
@@ -104,33 +121,57 @@ class LiveView:
         self._proc = ctx.Process(
             target=_serve, name="afford-live-view", daemon=True,
             args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
-                  host, port, robot, self._block, self._events, self._changes, self._shown,
+                  host, port, self._token, robot, self._block, self._events, self._changes, self._shown,
                   self._shown_world, self._drawn,
-                  self._clients, self._url, self._stop,
+                  self._clients, self._drivers, self._refused, self._url, self._stop,
                   (tuple(float(v) for v in x0) if hand else None), self._hand_block, self._commands,
                   self._applied))
         self._proc.start()
-        self._address: str | None = None
+        self._port: int | None = None
+
+    @property
+    def port(self) -> int:
+        """The port the viewer listens on (waits for the viewer process to listen); InputError
+        if the port asked for is taken."""
+        end = time.monotonic() + START_TIMEOUT
+        while self._port is None:
+            try:
+                said = self._url.get(timeout=0.2)
+            except queue.Empty:
+                if not self._proc.is_alive() or time.monotonic() > end:
+                    raise RuntimeError("the viewer process did not start") from None
+                continue
+            if said[0] == "refused":
+                raise InputError(said[1])
+            self._port = int(said[1])
+        return self._port
+
+    @property
+    def address(self) -> str:
+        """The viewer's address: a page opened here watches."""
+        return f"http://{self._host}:{self.port}/"
 
     @property
     def url(self) -> str:
-        """The viewer's address (waits for the viewer process to listen, at most 120 s)."""
-        if self._address is None:
-            try:
-                self._address = self._url.get(timeout=120)
-            except queue.Empty:
-                raise RuntimeError("the viewer process did not start") from None
-        return self._address
+        """The page to open: with the hand, the address that drives it (it carries the
+        session's token: only for the operator's eyes); without, `address`."""
+        return self.address if self._token is None else drive_url(self._host, self.port, self._token)
 
     @property
-    def drawn(self) -> int:
-        """Frames the viewer has drawn."""
-        return int(self._drawn.value)
+    def notice(self) -> str:
+        """What to say beside `url`: that it drives (keep it to yourself), that the default
+        port was taken and the viewer took the next free one; "" for nothing."""
+        said = ["only this address drives the hand; other pages watch"] if self._token else []
+        if self._asked_port is None and self.port != DEFAULT_PORT:
+            said.append(f"port {DEFAULT_PORT} was taken: the next free one")
+        return "; ".join(said)
 
-    @property
-    def clients(self) -> int:
-        """Browsers connected to the viewer."""
-        return int(self._clients.value)
+    drawn = _shared_count("_drawn", "Frames the viewer has drawn.")
+    clients = _shared_count("_clients", "Browsers connected to the viewer.")
+    drivers = _shared_count("_drivers", "Browsers connected that drive the hand (opened at `url`, "
+                                        "with the token).")
+    refused = _shared_count("_refused", "Pages from other sites disconnected, and drive messages "
+                                        "from watching pages ignored.")
 
     @property
     def shown_state(self) -> str | None:
@@ -163,10 +204,10 @@ class LiveView:
         return False
 
     def hand(self) -> tuple[np.ndarray, float, int] | None:
-        """(hand target (3,) [m, base], gripper 0/1, browsers connected) from the viewer's
-        hand gizmo and button, or None while the viewer process is writing them."""
+        """(hand target (3,) [m, base], gripper 0/1, browsers connected that drive) from the
+        viewer's hand gizmo and button, or None while the viewer process is writing them."""
         h = _seq_copy(self._hand)
-        return None if h is None else (h[1:4], float(h[4]), self.clients)
+        return None if h is None else (h[1:4], float(h[4]), self.drivers)
 
     def command(self, *msg: Any) -> None:
         """("hand", (x, y, z)) moves the hand target as a drag does; ("click",) presses the
@@ -280,28 +321,32 @@ def _frame(world: World, L: _Layout, a: np.ndarray, why: dict[str, str] | None =
                  object_why={o: (why or {}).get(o, "initial") for o in states})
 
 
-def _hand_controls(viewer: Any, start: tuple[float, float, float]) -> tuple[Any, list[float], Any]:
-    """The operator's hand target (a gizmo to drag) and the gripper button."""
-    gizmo = viewer.server.scene.add_transform_controls("/operator/hand", scale=0.15, disable_rotations=True,
-                                                       position=start)
-    grip = [0.0]
-    button = viewer.server.gui.add_button("Close the gripper")
+def _end_with_parent() -> None:
+    """End this process as soon as the process that started it is gone, however it went (a
+    daemon process is ended only by a parent that exits normally)."""
+    parent = mp.parent_process()
+    if parent is None:
+        return
 
-    def toggle(_event: Any = None) -> None:
-        grip[0] = 1.0 - grip[0]
-        button.label = "Open the gripper" if grip[0] else "Close the gripper"
+    def watch() -> None:
+        from multiprocessing.connection import wait
 
-    button.on_click(toggle)
-    return gizmo, grip, toggle
+        wait([parent.sentinel])
+        os._exit(0)  # nobody is left to stop the viewer: free its port at once
+
+    threading.Thread(target=watch, name="afford-viewer-parent", daemon=True).start()
 
 
-def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, shown,
-           shown_world, drawn, clients, url, stop, hand_start, hand_block, commands, applied):
+def _serve(spec, arm, scene, rate, host, port, token, robot, block, events, changes, shown,
+           shown_world, drawn, clients, drivers, refused, url, stop, hand_start, hand_block,
+           commands, applied):
     """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
     import sys
 
     from afford.viewer.app import Viewer, scene_shapes
+    from afford.viewer.hand_controls import HandControls
 
+    _end_with_parent()
     # viser's banner and "Server stopped": the parent prints the address itself, and its
     # stdout may be a JSON report
     sys.stdout = open(os.devnull, "w")  # noqa: SIM115 -- for the process's life
@@ -318,11 +363,14 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
     world = World(spec)
     L = _Layout(world)
     shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
-    viewer = Viewer(world, f"live · {spec.scene}", shapes, base, arm, robot, host, port)
-    gizmo = grip = toggle = None
-    if hand_start is not None:
-        gizmo, grip, toggle = _hand_controls(viewer, hand_start)
-    url.put(viewer.url)
+    try:
+        viewer = Viewer(world, f"live · {spec.scene}", shapes, base, arm, robot, host,
+                        DEFAULT_PORT if port is None else port, exact_port=port is not None, token=token)
+    except InputError as refusal:
+        url.put(("refused", str(refusal)))
+        return
+    controls = None if hand_start is None else HandControls(viewer.server, viewer.gate, hand_start)
+    url.put(("listening", viewer.server.get_port()))
     buf = np.frombuffer(block, dtype=np.float64)
     hand = np.frombuffer(hand_block, dtype=np.float64)
     last_seq = None
@@ -330,18 +378,19 @@ def _serve(spec, arm, scene, rate, host, port, robot, block, events, changes, sh
     try:
         while not stop.wait(1.0 / rate):
             clients.value = len(viewer.server.get_clients())
-            if gizmo is not None:
-                while True:  # a drag or a click from a script or a test, as the browser's
+            drivers.value, refused.value = len(viewer.gate.drivers), viewer.gate.refused
+            if controls is not None:
+                while True:  # a drag or a click from a script or a test, as a driving page's
                     try:
                         msg = commands.get_nowait()
                     except queue.Empty:
                         break
                     if msg[0] == "hand":
-                        gizmo.position = tuple(float(v) for v in msg[1])
+                        controls.move(msg[1])
                     elif msg[0] == "click":
-                        toggle()
+                        controls.toggle()
                     applied.value += 1
-                _seq_write(hand, [*(float(v) for v in gizmo.position), grip[0]])
+                _seq_write(hand, [*controls.position, controls.grip])
             while True:
                 try:
                     ct, obj, _st, reason = changes.get_nowait()

@@ -1,0 +1,77 @@
+"""Who may drive a viewer: each websocket client's Origin and session token, read at its handshake.
+
+A page from another site (a foreign `Origin`) is disconnected before it is sent anything.
+A client that presents the session's token, as the websocket path that the printed address
+makes viser's page connect to, may drive the operator's hand; every other client watches.
+viser has no public hook on the handshake: the request is read from its websocket server's
+table of open connections (`WebsockServer._live_connections`), and a viser without that
+table is refused at start, so that nobody drives unchecked.
+"""
+
+from __future__ import annotations
+
+import hmac
+import secrets
+from typing import Any
+
+FOREIGN_ORIGIN = 1008  # websocket close code: policy violation
+TOKEN_BYTES = 16  # 128 random bits: not to be guessed by a local process or a web page
+
+
+def new_token() -> str:
+    """A fresh session token (URL-safe characters only)."""
+    return secrets.token_urlsafe(TOKEN_BYTES)
+
+
+def drive_url(host: str, port: int, token: str) -> str:
+    """The page's address that drives: viser's page connects its websocket to the address in
+    its `websocket` query parameter, whose path carries the token to the handshake."""
+    return f"http://{host}:{port}/?websocket=ws://{host}:{port}/{token}"
+
+
+class DriveGate:
+    """Checks every client of a viser server as it connects.
+
+    Args:
+        server: the viser.ViserServer, already listening.
+        host: the address it serves (its Origin, and localhost's, are the page's own).
+        token: the session's token; None: nobody drives (a viewer without controls).
+    """
+
+    def __init__(self, server: Any, host: str, token: str | None):
+        port = server.get_port()
+        self._origins = {f"http://{host}:{port}", f"http://localhost:{port}"}
+        self._path = None if token is None else f"/{token}".encode()
+        self.drivers: set[int] = set()  # client ids that presented the token
+        self.refused = 0  # connections from a foreign Origin, and drive messages ignored
+        websock = getattr(server, "_websock_server", None)
+        self._connections = getattr(websock, "_live_connections", None)
+        if websock is None or not isinstance(self._connections, dict):
+            raise RuntimeError("this viser does not show afford its clients' handshakes "
+                               "(viser.infra.WebsockServer._live_connections); install viser 1.1")
+        websock.on_client_connect(self._admit)
+        websock.on_client_disconnect(self._leave)
+
+    def may_drive(self, client_id: int | None) -> bool:
+        return client_id in self.drivers
+
+    def refuse(self) -> None:
+        """Count a drive message from a client that may only watch (the caller ignores it)."""
+        self.refused += 1
+
+    async def _admit(self, client: Any) -> None:
+        ws = self._connections.get(client.client_id) if self._connections is not None else None
+        request = getattr(ws, "request", None)
+        if ws is None or request is None:
+            return  # no handshake to read: the client watches
+        origin = request.headers.get("Origin")
+        if origin is not None and origin not in self._origins:
+            self.refused += 1
+            await ws.close(FOREIGN_ORIGIN, "afford: a page from another site may not use this viewer")
+            return
+        path = request.path.encode("utf-8", "surrogateescape")
+        if self._path is not None and hmac.compare_digest(path, self._path):
+            self.drivers.add(client.client_id)
+
+    def _leave(self, client: Any) -> None:
+        self.drivers.discard(client.client_id)
