@@ -259,3 +259,34 @@ def test_the_viewer_ends_when_run_view_is_killed(tmp_path):
         if proc.poll() is None:
             proc.kill()
         proc.wait(timeout=10)
+
+
+BUTTON_JS = "[...document.querySelectorAll('button')].find(e => e.textContent.includes('the gripper'))"
+
+
+@pytest.mark.slow  # software WebGL in headless chromium on a shared machine: a minute or more
+def test_in_chromium_the_printed_address_drives_and_the_plain_one_only_watches():
+    from chromium_cdp import Browser, find_chromium
+
+    if find_chromium() is None:
+        pytest.skip("Debian's chromium is not installed (`apt-get install chromium`); this test "
+                    "clicks the real page")
+    sup = Supervisor("scenes/kitchen.yaml")
+    view = LiveView(sup, port=_free_port(), robot=False, hand=True, rate=30.0)
+    try:
+        with Browser(view.address) as b:  # the address without the token
+            assert b.wait_for(f"!!({BUTTON_JS})", 180), "the page never showed the gripper button"
+            assert b.wait_for("document.body.innerText.includes('watching')", 30)
+            refused = view.refused
+            b.eval(f"{BUTTON_JS}.click()")
+            assert _until(lambda: view.refused > refused, 30), "the click never reached the viewer"
+            assert _hand(view)[1] == 0.0 and view.drivers == 0
+            b.open(view.url)  # the printed address
+            assert b.wait_for(f"!!({BUTTON_JS})", 180)
+            assert _until(lambda: view.drivers == 1, 30)
+            b.eval(f"{BUTTON_JS}.click()")
+            assert _until(lambda: _hand(view)[1] == 1.0, 30), "the printed address does not drive"
+            assert b.wait_for(f"{BUTTON_JS}.textContent.includes('Open the gripper')", 30)
+            assert not b.eval("document.body.innerText.includes('watching')")
+    finally:
+        view.close()
