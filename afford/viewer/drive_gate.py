@@ -2,10 +2,13 @@
 
 A page from another site (a foreign `Origin`) is disconnected before it is sent anything.
 A client that presents the session's token, as the websocket path that the printed address
-makes viser's page connect to, may drive the operator's hand; every other client watches.
-viser has no public hook on the handshake: the request is read from its websocket server's
-table of open connections (`WebsockServer._live_connections`), and a viser without that
-table is refused at start, so that nobody drives unchecked.
+makes viser's page connect to, may drive the operator's hand; every other client watches:
+of its messages only its camera's reach viser, the rest are dropped and counted. Nobody
+may ask viser to share the viewer beyond this machine (its share tunnel).
+viser has no public hook on the handshake nor on a client's messages: the request is read
+from its websocket server's table of open connections (`WebsockServer._live_connections`)
+and the client's connection's `recv` is wrapped before viser reads from it; a viser
+without that table is refused at start, so that nobody drives unchecked.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from typing import Any
 
 FOREIGN_ORIGIN = 1008  # websocket close code: policy violation
 TOKEN_BYTES = 16  # 128 random bits: not to be guessed by a local process or a web page
+WATCHING = frozenset({"ViewerCameraMessage"})  # what a watching page sends that viser may read
+NOBODY = frozenset({"ShareUrlRequest", "ShareUrlDisconnect"})  # the viewer stays on this machine
 
 
 def new_token() -> str:
@@ -46,6 +51,9 @@ class DriveGate:
         self.refused = 0  # connections from a foreign Origin, and drive messages ignored
         websock = getattr(server, "_websock_server", None)
         self._connections = getattr(websock, "_live_connections", None)
+        from viser.infra import Message
+
+        self._decode = Message.deserialize
         if websock is None or not isinstance(self._connections, dict):
             raise RuntimeError("this viser does not show afford its clients' handshakes "
                                "(viser.infra.WebsockServer._live_connections); install viser 1.1")
@@ -58,6 +66,29 @@ class DriveGate:
     def refuse(self) -> None:
         """Count a drive message from a client that may only watch (the caller ignores it)."""
         self.refused += 1
+
+    def allows(self, client_id: int, raw: Any) -> bool:
+        """Whether viser may read this message of this client (a websocket frame)."""
+        try:
+            kind = type(self._decode(raw)).__name__ if isinstance(raw, bytes) else None
+        except Exception:  # anything viser cannot read (it would end the connection): dropped
+            kind = None
+        if kind is None or kind in NOBODY:
+            return False
+        return kind in WATCHING or self.may_drive(client_id)
+
+    def _screen(self, ws: Any, client_id: int) -> None:
+        """Drop the messages this client may not send before viser reads them."""
+        recv = ws.recv
+
+        async def screened(*args: Any, **kwargs: Any) -> Any:
+            while True:
+                raw = await recv(*args, **kwargs)
+                if self.allows(client_id, raw):
+                    return raw
+                self.refuse()
+
+        ws.recv = screened
 
     async def _admit(self, client: Any) -> None:
         ws = self._connections.get(client.client_id) if self._connections is not None else None
@@ -72,6 +103,7 @@ class DriveGate:
         path = request.path.encode("utf-8", "surrogateescape")
         if self._path is not None and hmac.compare_digest(path, self._path):
             self.drivers.add(client.client_id)
+        self._screen(ws, client.client_id)
 
     def _leave(self, client: Any) -> None:
         self.drivers.discard(client.client_id)

@@ -149,13 +149,45 @@ def test_a_client_without_the_token_watches_but_does_not_drive(live, origin, pat
         uuid = page.button_id()  # it watches: the scene and the controls reach it
         page.drag(x0 + np.array([0.2, -0.2, 0.1]))
         page.click(uuid)
-        _until(lambda: live.refused >= refused + 2 or _hand(live)[1] != grip0)
+        _until(lambda: live.refused >= refused + 4 or _hand(live)[1] != grip0)
         time.sleep(0.2)  # a few of the viewer's readings more
         x, grip = _hand(live)
         assert np.array_equal(x, x0) and grip == grip0
-        assert live.refused == refused + 2 and live.drivers == 0  # the drag's update and the click
+        assert live.refused == refused + 4 and live.drivers == 0  # the drag's three messages, the click
     finally:
         page.close()
+
+
+def test_frames_viser_cannot_read_are_dropped_and_the_client_still_watches(live):
+    refused = live.refused
+    page = Page(live.port, "/", origin=None)
+    try:
+        page.ws.send("a text frame")
+        page.ws.send(b"\xc1 not msgpack")
+        page.ws.send(msgspec.msgpack.encode({"type": "NoSuchMessage"}))
+        page.look()
+        page.button_id()
+        assert _until(lambda: live.refused >= refused + 3)
+    finally:
+        page.close()
+
+
+def test_nobody_may_share_the_viewer_beyond_this_machine():
+    """viser's share tunnel (a public address) is asked for by a message any page may send."""
+    from afford.viewer.app import Viewer
+    from afford.viewer.world import World
+
+    viewer = Viewer(World(Supervisor("scenes/kitchen.yaml").spec), robot=False, port=_free_port(),
+                    token="t")
+    try:
+        gate = viewer.gate
+        gate.drivers.add(7)
+        share = msgspec.msgpack.encode(vm.ShareUrlRequest().as_serializable_dict())
+        assert not gate.allows(7, share) and not gate.allows(8, share)
+        click = msgspec.msgpack.encode(vm.GuiUpdateMessage(uuid="u", updates={}).as_serializable_dict())
+        assert gate.allows(7, click) and not gate.allows(8, click)
+    finally:
+        viewer.stop()
 
 
 @pytest.mark.parametrize("with_token", [False, True])
