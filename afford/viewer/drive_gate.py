@@ -59,6 +59,7 @@ class DriveGate:
                                "(viser.infra.WebsockServer._live_connections); install viser 1.1")
         websock.on_client_connect(self._admit)
         websock.on_client_disconnect(self._leave)
+        websock.disconnect_all_clients()  # any that came before the check: they reconnect through it
 
     def may_drive(self, client_id: int | None) -> bool:
         return client_id in self.drivers

@@ -1,8 +1,9 @@
 """The operator's hand in the live viewer: a gizmo to drag and a gripper button.
 
-Only a client that may drive (afford.viewer.drive_gate) moves the hand or the gripper; a
-drag from a watching client is undone before viser sends it on to the other pages, and its
-clicks are ignored, both counted as refused.
+Only a client that may drive (afford.viewer.drive_gate) moves the hand or the gripper. The
+gate drops a watching client's drags and clicks before viser reads them; should one reach
+these callbacks all the same, the drag is undone before viser sends it on to the other
+pages and the click is ignored, both counted as refused.
 """
 
 from __future__ import annotations
