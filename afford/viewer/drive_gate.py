@@ -17,10 +17,25 @@ import hmac
 import secrets
 from typing import Any
 
+import numpy as np
+
 FOREIGN_ORIGIN = 1008  # websocket close code: policy violation
 TOKEN_BYTES = 16  # 128 random bits: not to be guessed by a local process or a web page
 WATCHING = frozenset({"ViewerCameraMessage"})  # what a watching page sends that viser may read
 NOBODY = frozenset({"ShareUrlRequest", "ShareUrlDisconnect"})  # the viewer stays on this machine
+POSE = {"position": 3, "wxyz": 4}  # a gizmo drag's numbers, which viser applies unchecked
+
+
+def finite_pose(message: Any) -> bool:
+    """A gizmo drag's position and orientation: 3 and 4 finite numbers."""
+    for field, n in POSE.items():
+        try:
+            v = np.asarray(getattr(message, field), dtype=float)
+        except (TypeError, ValueError):
+            return False
+        if v.shape != (n,) or not np.all(np.isfinite(v)):
+            return False
+    return True
 
 
 def new_token() -> str:
@@ -71,10 +86,13 @@ class DriveGate:
     def allows(self, client_id: int, raw: Any) -> bool:
         """Whether viser may read this message of this client (a websocket frame)."""
         try:
-            kind = type(self._decode(raw)).__name__ if isinstance(raw, bytes) else None
+            message = self._decode(raw) if isinstance(raw, bytes) else None
         except Exception:  # anything viser cannot read (it would end the connection): dropped
-            kind = None
-        if kind is None or kind in NOBODY:
+            message = None
+        kind = type(message).__name__
+        if message is None or kind in NOBODY:
+            return False
+        if kind == "TransformControlsUpdateMessage" and not finite_pose(message):
             return False
         return kind in WATCHING or self.may_drive(client_id)
 

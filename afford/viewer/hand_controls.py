@@ -44,7 +44,7 @@ class HandControls:
         self._button.label = "Open the gripper" if self.grip else "Close the gripper"
 
     async def _dragged(self, event: Any) -> None:
-        if self.gate.may_drive(event.client_id):
+        if self.gate.may_drive(event.client_id):  # the gate let through only finite poses
             self.position = tuple(float(v) for v in event.target.position)
         elif event.phase == "update":
             self.gate.refuse()

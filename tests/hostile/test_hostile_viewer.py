@@ -82,8 +82,9 @@ class Page:
 
     def drag(self, position) -> None:
         self.send(vm.TransformControlsDragStartMessage(name=HAND))
-        self.send(vm.TransformControlsUpdateMessage(name=HAND, wxyz=(1.0, 0.0, 0.0, 0.0),
-                                                    position=tuple(float(v) for v in position)))
+        self.ws.send(msgspec.msgpack.encode({"type": "TransformControlsUpdateMessage", "name": HAND,
+                                             "wxyz": [1.0, 0.0, 0.0, 0.0], "position": list(position),
+                                             "owner": ""}))  # as the page builds it
         self.send(vm.TransformControlsDragEndMessage(name=HAND))
 
     def click(self, uuid: str) -> None:
@@ -123,9 +124,14 @@ def test_the_printed_address_drives_the_hand_and_the_gripper(live):
         uuid = page.button_id()
         assert _until(lambda: live.drivers >= 1)
         target = x0 + np.array([0.0, 0.04, 0.02])
-        page.drag(target)
+        page.drag(tuple(float(v) for v in target))
         page.click(uuid)
         assert _until(lambda: _hand(live)[1] != grip0 and np.allclose(_hand(live)[0], target))
+        for bad in [(float("nan"), 0.0, 0.0), (0.1, 0.2), (0.1, 0.2, 0.3, 0.4), ("a", "b", "c")]:
+            refused = live.refused
+            page.drag(bad)  # even from the driver: the hand stays where it was
+            assert _until(lambda before=refused: live.refused > before), bad
+            assert np.allclose(_hand(live)[0], target), bad
     finally:
         page.close()
     assert _until(lambda: live.drivers == 0)
@@ -147,7 +153,7 @@ def test_a_client_without_the_token_watches_but_does_not_drive(live, origin, pat
     try:
         page.look()
         uuid = page.button_id()  # it watches: the scene and the controls reach it
-        page.drag(x0 + np.array([0.2, -0.2, 0.1]))
+        page.drag(tuple(float(v) for v in x0 + np.array([0.2, -0.2, 0.1])))
         page.click(uuid)
         _until(lambda: live.refused >= refused + 4 or _hand(live)[1] != grip0)
         time.sleep(0.2)  # a few of the viewer's readings more
@@ -198,7 +204,7 @@ def test_a_page_from_another_site_is_disconnected_before_it_sees_or_drives_anyth
     try:
         with pytest.raises(ConnectionClosed) as closed:
             page.look()
-            page.drag(x0 + np.array([0.2, -0.2, 0.1]))
+            page.drag(tuple(float(v) for v in x0 + np.array([0.2, -0.2, 0.1])))
             page.button_id(timeout=10)
         assert closed.value.rcvd is not None and closed.value.rcvd.code == 1008
         assert _until(lambda: live.refused >= refused + 1)
