@@ -8,7 +8,7 @@ writes them through viser's scene serializer (afford.viewer.export).
 Live, for a control loop (`afford run --view`)::
 
     from afford.viewer import LiveView
-    live = LiveView(supervisor, scene="scenes/kitchen.yaml", rate=20, port=8080)
+    live = LiveView(supervisor, scene="scenes/kitchen.yaml", rate=20)  # 8080 or the next free port
     print("viewer at", live.url)
     while running:                       # the 100 Hz control thread
         r = supervisor.step(t, hand, gripper, poses)

@@ -55,7 +55,8 @@ class DriveGate:
     Args:
         server: the viser.ViserServer, already listening.
         host: the address it serves (its Origin, and localhost's, are the page's own).
-        token: the session's token; None: nobody drives (a viewer without controls).
+        token: the session's token; None: a viewer without the hand (a replay's, or `--view`
+            alone), whose other controls (the replay's slider) any page of the right Origin uses.
     """
 
     def __init__(self, server: Any, host: str, token: str | None):
@@ -94,7 +95,7 @@ class DriveGate:
             return False
         if kind == "TransformControlsUpdateMessage" and not finite_pose(message):
             return False
-        return kind in WATCHING or self.may_drive(client_id)
+        return kind in WATCHING or self._path is None or self.may_drive(client_id)
 
     def _screen(self, ws: Any, client_id: int) -> None:
         """Drop the messages this client may not send before viser reads them."""

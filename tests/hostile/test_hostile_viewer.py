@@ -179,21 +179,23 @@ def test_frames_viser_cannot_read_are_dropped_and_the_client_still_watches(live)
 
 
 def test_nobody_may_share_the_viewer_beyond_this_machine():
-    """viser's share tunnel (a public address) is asked for by a message any page may send."""
+    """viser's share tunnel (a public address) is asked for by a message any page may send.
+    Without the hand (a replay's viewer) the other controls stay every page's."""
     from afford.viewer.app import Viewer
     from afford.viewer.world import World
 
-    viewer = Viewer(World(Supervisor("scenes/kitchen.yaml").spec), robot=False, port=_free_port(),
-                    token="t")
-    try:
-        gate = viewer.gate
-        gate.drivers.add(7)
-        share = msgspec.msgpack.encode(vm.ShareUrlRequest().as_serializable_dict())
-        assert not gate.allows(7, share) and not gate.allows(8, share)
-        click = msgspec.msgpack.encode(vm.GuiUpdateMessage(uuid="u", updates={}).as_serializable_dict())
-        assert gate.allows(7, click) and not gate.allows(8, click)
-    finally:
-        viewer.stop()
+    world = World(Supervisor("scenes/kitchen.yaml").spec)
+    share = msgspec.msgpack.encode(vm.ShareUrlRequest().as_serializable_dict())
+    click = msgspec.msgpack.encode(vm.GuiUpdateMessage(uuid="u", updates={}).as_serializable_dict())
+    for token in ("t", None):
+        viewer = Viewer(world, robot=False, port=_free_port(), token=token)
+        try:
+            gate = viewer.gate
+            gate.drivers.add(7)  # as a client with the token
+            assert not gate.allows(7, share) and not gate.allows(8, share)
+            assert gate.allows(7, click) and gate.allows(8, click) == (token is None)
+        finally:
+            viewer.stop()
 
 
 @pytest.mark.parametrize("with_token", [False, True])
