@@ -128,6 +128,7 @@ class LiveView:
                   self._applied))
         self._proc.start()
         self._port: int | None = None
+        self._refusal = ""  # why the viewer process did not listen
 
     @property
     def port(self) -> int:
@@ -135,6 +136,8 @@ class LiveView:
         if the port asked for is taken."""
         end = time.monotonic() + START_TIMEOUT
         while self._port is None:
+            if self._refusal:
+                raise InputError(self._refusal)
             try:
                 said = self._url.get(timeout=0.2)
             except queue.Empty:
@@ -142,8 +145,9 @@ class LiveView:
                     raise RuntimeError("the viewer process did not start") from None
                 continue
             if said[0] == "refused":
-                raise InputError(said[1])
-            self._port = int(said[1])
+                self._refusal = str(said[1])
+            else:
+                self._port = int(said[1])
         return self._port
 
     @property
