@@ -286,6 +286,9 @@ def import_command(sources, object_table, time_col, position, target_col, units,
     places the objects, for every trial or per trial. Then evaluate on it:
       afford intent import lab/trials --objects lab/objects.csv --units mm -o data/lab
       afford intent eval default data/lab --against mincost
+
+    The dataset folder is written afresh and swapped in whole: trials of an earlier import
+    there are replaced, not kept.
     """
     from afford.intent.dataset import write_dataset
     from afford.intent.trial_import import ImportSpec, import_trials
@@ -294,6 +297,8 @@ def import_command(sources, object_table, time_col, position, target_col, units,
     if len(cols) != 3 or not all(cols):
         raise click.BadParameter("three column names, e.g. x,y,z", param_hint="--position")
     spec = ImportSpec(time_col, (cols[0], cols[1], cols[2]), target_col, units, time_units, object_units)
+    refuse_input_as_output(out, [("object table", object_table)]
+                           + [("trial folder" if s.is_dir() else "trial file", s) for s in sources])
     res = import_trials(list(sources), object_table, spec)
     write_dataset(out, res.trials)
     click.echo(f"{len(res.trials)} trials -> {shown(out)}/"

@@ -60,6 +60,7 @@ def holdable(scene: Scene, g: nx.MultiDiGraph[str] | None = None, max_edges: int
 
 def graph_warnings(scene: Scene, max_edges: int = MAX_EDGES) -> list[Diagnostic]:
     """Things that are legal but probably not meant: unused actions, edges no state can use."""
+    count_edges(scene, max_edges)  # before any node is made: the bounds hold first
     out: list[Diagnostic] = []
     nodes = facets(scene)
     accepted = {s.label for f in nodes for s in f.slots}

@@ -19,7 +19,7 @@ import networkx as nx
 from afford.compiler.affordance_graph import facets, holdable
 from afford.compiler.fixtures import constraint_spec, mat, vec
 from afford.compiler.gcpause import gc_paused
-from afford.scene.model import Scene
+from afford.scene.model import Scene, Slot
 from afford.spec.supervisor_spec import FREE_MOTION, StateSpec, SupervisorSpec, TransitionSpec
 
 
@@ -55,19 +55,26 @@ def _compile(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
     transitions: list[TransitionSpec] = []
 
     fixtures: dict[tuple[str, str], dict[str, Any]] = {}  # many states share a target's slot: resolve once
+    slot_index: dict[str, dict[str, Slot]] = {}  # per target, its slots by label (the first of each, as Facet.slot)
+
+    def slot_of(target: str, label: str) -> Slot | None:
+        if target not in slot_index:
+            index: dict[str, Slot] = {}
+            for s in by_id[target].slots:
+                index.setdefault(s.label, s)
+            slot_index[target] = index
+        return slot_index[target].get(label)
 
     def effect(target: str, label: str) -> tuple[str, str] | None:
-        facet = by_id[target]
-        slot = facet.slot(label)
-        return None if slot is None or slot.becomes is None else (facet.object, slot.becomes)
+        slot = slot_of(target, label)
+        return None if slot is None or slot.becomes is None else (by_id[target].object, slot.becomes)
 
     def fixture(target: str, label: str) -> dict[str, Any]:
         key = (target, label)
         if key not in fixtures:
-            facet = by_id[target]
-            slot = facet.slot(label)
+            slot = slot_of(target, label)
             assert slot is not None, key
-            fixtures[key] = constraint_spec(target, label, slot.constraint, poses[facet.object])
+            fixtures[key] = constraint_spec(target, label, slot.constraint, poses[by_id[target].object])
         return fixtures[key]
 
     robot_edges = [(None, v, k) for _, v, k in graph.out_edges(robot, keys=True)]

@@ -8,6 +8,9 @@ Reading checks every file and raises DataError naming it and what is wrong.
 from __future__ import annotations
 
 import json
+import os
+import re
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -129,13 +132,74 @@ def read_dataset(folder: str | Path) -> list[Trial]:
     return [read_trial(f) for f in files]
 
 
-def write_dataset(folder: str | Path, trials) -> list[Path]:
-    """Write trials as `trial_00000.json`, ... (deterministic bytes for the same trials)."""
-    d = Path(folder)
-    d.mkdir(parents=True, exist_ok=True)
-    out = []
-    for i, tr in enumerate(trials):
-        p = d / f"trial_{i:05d}.json"
-        p.write_text(json.dumps(tr.to_json(), separators=(",", ":")) + "\n", encoding="utf-8")
-        out.append(p)
+TRIAL_FILE = re.compile(r"trial_\d{5,}\.json\Z")  # what write_dataset names its files
+
+
+_CHUNK = 1 << 16  # samples formatted at once
+
+
+def rounded(values: np.ndarray, digits: int = 6) -> list[float]:
+    """`round(v, digits)` of each value, as Python gives it, at numpy's speed.
+
+    numpy's rint(v * 10**digits) / 10**digits is the same double except where v * 10**digits
+    lies within a few ulps of a half (the product's own rounding may pick the other integer)
+    or is too large for rint to matter: those few go through Python's round.
+    """
+    v = np.asarray(values, dtype=float).ravel()
+    scale = 10.0 ** digits
+    scaled = v * scale
+    out = (np.rint(scaled) / scale).tolist()
+    frac = np.abs(scaled - np.floor(scaled))
+    unsure = ~(np.abs(frac - 0.5) > 4 * np.spacing(np.abs(scaled))) | ~(np.abs(scaled) < 2.0 ** 52)
+    for i in np.flatnonzero(unsure).tolist():
+        out[i] = round(float(v[i]), digits)
     return out
+
+
+def trial_text(trial: Trial) -> str:
+    """`json.dumps(trial.to_json(), separators=(",", ":"))`, byte for byte, made from the arrays
+    without building a list per sample (a million samples: seconds and tens of MB, not a GB)."""
+    head = {"target": trial.target,
+            "objects": {n: [round(float(c), 6) for c in p] for n, p in zip(trial.names, trial.objects)}}
+    parts = [json.dumps(head, separators=(",", ":"))[:-1], ',"t":[']
+    for i in range(0, len(trial.t), _CHUNK):  # a chunk at a time: one chunk's strings at once
+        parts += ["," if i else "", ",".join(map(repr, rounded(trial.t[i:i + _CHUNK])))]
+    parts.append('],"x":[')
+    for i in range(0, len(trial.x), _CHUNK):
+        xs = iter(map(repr, rounded(trial.x[i:i + _CHUNK])))
+        parts += ["," if i else "", ",".join(map("[{},{},{}]".format, xs, xs, xs))]
+    parts.append("]")
+    if trial.meta:
+        parts += [',"meta":', json.dumps(trial.meta, separators=(",", ":"))]
+    return "".join(parts) + "}"
+
+
+class _TrialTexts(Mapping[str, str]):
+    """File name -> text of each trial, each made when its file is written, not all at once."""
+
+    def __init__(self, trials: Iterable[Trial]) -> None:
+        self._trials = list(trials)
+        self._index = {f"trial_{i:05d}.json": i for i in range(len(self._trials))}
+
+    def __getitem__(self, name: str) -> str:
+        return trial_text(self._trials[self._index[name]]) + "\n"
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+
+def write_dataset(folder: str | Path, trials: Iterable[Trial]) -> list[Path]:
+    """Write trials as `trial_00000.json`, ... (deterministic bytes for the same trials).
+
+    The folder is built afresh and swapped in whole, as `afford compile` writes its folder:
+    an older dataset there is replaced, never mixed with the new trials; a folder holding
+    other files, a link or the working folder is refused (InputError); no link is followed.
+    """
+    from afford.outputs import replace_folder
+
+    d = Path(folder)
+    old = [n for n in os.listdir(d) if TRIAL_FILE.match(n)] if d.is_dir() and not d.is_symlink() else []
+    return replace_folder(d, _TrialTexts(trials), old)

@@ -20,6 +20,8 @@ from __future__ import annotations
 import csv
 import io
 import math
+from array import array
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,10 +37,13 @@ from afford.intent.dataset import (
     Trial,
 )
 from afford.scene.limits import MAX_NAME_LENGTH
-from afford.untrusted.file_failure import cannot_read
+from afford.untrusted import read_text
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 TIME_UNITS = {"s": 1.0, "ms": 0.001}
+# samples of all the trials of one import: they are held together until the dataset is
+# written (~60 bytes a sample in memory, ~30 in the dataset's files)
+MAX_IMPORT_SAMPLES = 5_000_000
 
 
 @dataclass(frozen=True)
@@ -59,34 +64,33 @@ class ImportResult:
     skipped_rows: int  # rows without a position (tracking lost)
 
 
-def _read_csv(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    """Header and (line number, cells) rows of a bounded CSV file."""
-    try:
-        size = path.stat().st_size
-        if size > MAX_TRIAL_BYTES:
-            raise DataError(f"file too large ({size} bytes > {MAX_TRIAL_BYTES})", file=str(path))
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as e:
-        raise DataError(cannot_read(e), file=str(path)) from None
-    except UnicodeDecodeError as e:
-        raise DataError(f"cannot read: {e}; save it as UTF-8", file=str(path)) from None
-    reader = csv.reader(io.StringIO(text))
+def _csv_rows(path: Path) -> tuple[list[str], Iterator[tuple[int, list[str]]]]:
+    """Header and the (line number, stripped cells) of each non-blank row, read as they come.
+
+    The file is read through the size cap whatever it is (a link to /dev/zero or a FIFO is
+    refused before any read); rows past MAX_SAMPLES are refused at their line.
+    """
+    reader = csv.reader(io.StringIO(read_text(path, MAX_TRIAL_BYTES)))
     try:
         header = [h.strip() for h in next(reader)]
     except StopIteration:
         raise DataError("empty file; expected a header line", file=str(path), line=1) from None
     except csv.Error as e:
         raise DataError(f"not CSV: {e}", file=str(path), line=1) from None
-    rows: list[tuple[int, list[str]]] = []
-    try:
-        for cells in reader:
-            if len(rows) >= MAX_SAMPLES:
-                raise DataError(f"too many rows (> {MAX_SAMPLES})", file=str(path), line=reader.line_num)
-            if any(c.strip() for c in cells):
-                rows.append((reader.line_num, [c.strip() for c in cells]))
-    except csv.Error as e:
-        raise DataError(f"not CSV: {e}", file=str(path), line=reader.line_num) from None
-    return header, rows
+
+    def rows() -> Iterator[tuple[int, list[str]]]:
+        n = 0
+        try:
+            for cells in reader:
+                if "".join(cells).strip():
+                    n += 1
+                    if n > MAX_SAMPLES:
+                        raise DataError(f"too many rows (> {MAX_SAMPLES}); one trial per file",
+                                        file=str(path), line=reader.line_num)
+                    yield reader.line_num, list(map(str.strip, cells))
+        except csv.Error as e:
+            raise DataError(f"not CSV: {e}", file=str(path), line=reader.line_num) from None
+    return header, rows()
 
 
 def _columns(header: list[str], names, path: Path) -> list[int]:
@@ -110,7 +114,7 @@ def _number(cells: list[str], i: int, path: Path, line: int, what: str) -> float
 
 def read_object_table(path: Path, scale: float) -> dict[str, dict[str, np.ndarray]]:
     """{trial stem or "": {name: position [m]}} from the object table."""
-    header, rows = _read_csv(path)
+    header, rows = _csv_rows(path)
     cols = _columns(header, ("name", "x", "y", "z"), path)
     tcol = header.index("trial") if "trial" in header else None
     out: dict[str, dict[str, np.ndarray]] = {}
@@ -135,44 +139,106 @@ def read_object_table(path: Path, scale: float) -> dict[str, dict[str, np.ndarra
     return out
 
 
-def read_trial_csv(path: Path, spec: ImportSpec, objects: dict[str, np.ndarray]) -> tuple[Trial, int]:
-    """One trial CSV as a Trial, and the number of rows skipped for a missing position."""
-    header, rows = _read_csv(path)
-    ti, xi, yi, zi, gi = _columns(header, (spec.time, *spec.position, spec.target), path)
-    tscale, pscale = TIME_UNITS[spec.time_units], UNITS[spec.units]
-    t: list[float] = []
-    x: list[list[float]] = []
-    target: str | None = None
-    skipped = 0
-    for line, cells in rows:
-        g = cells[gi] if gi < len(cells) else ""
-        if g:
-            if target is not None and g != target:
-                raise DataError(f"a second target {g[:40]!r} (the trial's target is {target!r}); "
-                                "one trial per file, one target per trial", file=str(path), line=line, col=gi + 1)
-            target = g
-        if all((cells[i] if i < len(cells) else "") == "" for i in (xi, yi, zi)):
-            skipped += 1
-            continue
-        tv = _number(cells, ti, path, line, "time") * tscale
+class _Samples:
+    """A trial's samples as they are read: rows gathered a chunk at a time, converted and
+    checked with numpy, kept in flat arrays (a million rows: tens of MB, not a list per row).
+
+    A chunk that fails a check is read again row by row to report the first fault exactly
+    where and as a row-by-row reader would.
+    """
+
+    CHUNK = 1 << 15
+
+    def __init__(self, path: Path, spec: ImportSpec, cols: tuple[int, int, int, int], max_samples: int):
+        self.path, self.cols, self.max_samples = path, cols, max_samples
+        self.tscale, self.pscale = TIME_UNITS[spec.time_units], UNITS[spec.units]
+        self.t, self.x = array("d"), array("d")
+        self.pending: list[tuple[int, list[str]]] = []
+
+    def add(self, line: int, cells: list[str]) -> None:
+        if len(self.t) + len(self.pending) >= self.max_samples:
+            self.flush()
+            raise DataError(f"with this row the trials hold more than {MAX_IMPORT_SAMPLES} samples, the most "
+                            "one import holds; import the trials in parts", file=str(self.path), line=line)
+        self.pending.append((line, cells))
+        if len(self.pending) >= self.CHUNK:
+            self.flush()
+
+    def flush(self) -> None:
+        rows, self.pending = self.pending, []
+        if not rows:
+            return
+        ti, xi, yi, zi = self.cols
+        try:
+            block = np.array([(c[ti], c[xi], c[yi], c[zi]) for _, c in rows], dtype=float)
+        except ValueError:
+            block = None
+        if block is not None:
+            block[:, 0] *= self.tscale
+            block[:, 1:] *= self.pscale
+            times = block[:, 0]
+            after = times[0] > self.t[-1] if self.t else True
+            good = (after and bool(np.isfinite(block).all()) and bool((np.diff(times) > 0).all())
+                    and bool((np.abs(block[:, 1:]) <= MAX_COORD).all()))
+            if good:
+                self.t.extend(times.tolist())
+                self.x.extend(block[:, 1:].ravel().tolist())
+                return
+        for line, cells in rows:
+            self._row(line, cells)
+
+    def _row(self, line: int, cells: list[str]) -> None:
+        path, (ti, xi, yi, zi), t = self.path, self.cols, self.t
+        tv = _number(cells, ti, path, line, "time") * self.tscale
         if t and tv <= t[-1]:
             raise DataError(f"time {tv:g} s does not increase (previous row {t[-1]:g} s)",
                             file=str(path), line=line, col=ti + 1)
-        p = [_number(cells, i, path, line, a) * pscale for i, a in zip((xi, yi, zi), "xyz")]
+        p = [_number(cells, i, path, line, a) * self.pscale for i, a in zip((xi, yi, zi), "xyz")]
         if max(abs(c) for c in p) > MAX_COORD:
             raise DataError("position further than a kilometre; check --units", file=str(path), line=line)
         t.append(tv)
-        x.append(p)
+        self.x.extend(p)
+
+
+def read_trial_csv(path: Path, spec: ImportSpec, objects: dict[str, np.ndarray],
+                   max_samples: int = MAX_IMPORT_SAMPLES) -> tuple[Trial, int]:
+    """One trial CSV as a Trial, and the number of rows skipped for a missing position.
+
+    More than `max_samples` (what is left of the import's bound) is a DataError at the row
+    past it.
+    """
+    header, rows = _csv_rows(path)
+    ti, xi, yi, zi, gi = _columns(header, (spec.time, *spec.position, spec.target), path)
+    samples = _Samples(path, spec, (ti, xi, yi, zi), max_samples)
+    width = max(ti, xi, yi, zi, gi) + 1
+    target: str | None = None
+    skipped = 0
+    for line, cells in rows:
+        if len(cells) < width:
+            cells = cells + [""] * (width - len(cells))
+        g = cells[gi]
+        if g and g != target:
+            if target is not None:
+                samples.flush()  # a fault in an earlier row is reported first
+                raise DataError(f"a second target {g[:40]!r} (the trial's target is {target!r}); "
+                                "one trial per file, one target per trial", file=str(path), line=line, col=gi + 1)
+            target = g
+        if cells[xi] == "" and cells[yi] == "" and cells[zi] == "":
+            skipped += 1
+            continue
+        samples.add(line, cells)
+    samples.flush()
     if target is None:
         raise DataError(f"the target column {spec.target!r} is empty in every row", file=str(path))
     if target not in objects:
         raise DataError(f"target {target[:40]!r} is not in the object table ({', '.join(sorted(objects)[:10])})",
                         file=str(path))
-    if len(t) < 2:
+    if len(samples.t) < 2:
         raise DataError("a trial needs at least 2 samples with a position", file=str(path))
     names = tuple(objects)
-    trial = Trial(target, names, np.array([objects[n] for n in names]), np.array(t) - t[0],
-                  np.array(x), {"imported_from": path.name}, str(path))
+    times = np.frombuffer(samples.t, dtype=float)
+    trial = Trial(target, names, np.array([objects[n] for n in names]), times - times[0],
+                  np.frombuffer(samples.x, dtype=float).reshape(-1, 3).copy(), {"imported_from": path.name}, str(path))
     return trial, skipped
 
 
@@ -200,12 +266,13 @@ def import_trials(sources: list[Path], object_table: Path, spec: ImportSpec | No
     if unknown:
         raise DataError(f"the object table names trials that are not among the files: {', '.join(unknown[:5])}",
                         file=str(object_table))
-    trials, skipped = [], 0
+    trials, skipped, samples = [], 0, 0
     for f in files:
         objs = {**shared, **table.get(f.stem, {})}
         if not objs:
             raise DataError(f"no objects for trial {f.stem!r} in the object table", file=str(object_table))
-        tr, k = read_trial_csv(f, spec, objs)
+        tr, k = read_trial_csv(f, spec, objs, MAX_IMPORT_SAMPLES - samples)
         trials.append(tr)
         skipped += k
+        samples += len(tr.t)
     return ImportResult(trials, skipped)

@@ -50,6 +50,18 @@ class FilterParams:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
+# What a model file's filter may hold: (lowest, highest, lowest allowed). Far beyond any
+# tracker, and small enough that squares and products stay finite (1e308 overflows them).
+FILTER_RANGES: dict[str, tuple[float, float, bool]] = {
+    "rate": (0.0, 1e4, False),  # [Hz]; 0 would divide by zero
+    "sigma": (0.0, 10.0, True),  # [m]
+    "accel_psd": (0.0, 1e6, True),  # [m²/s³]
+    "gate": (0.0, 1e3, True),  # [standard deviations]
+    "max_rejects": (0.0, 1e6, True),
+    "max_gap": (0.0, 1e6, True),  # [s]
+}
+
+
 class HandFilter:
     """Causal position/velocity estimate of the hand from samples (t [s], x [m])."""
 

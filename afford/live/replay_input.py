@@ -14,29 +14,25 @@ from pathlib import Path
 from afford.errors import DataError
 from afford.live.operator_source import Sample
 from afford.runtime.tracking import BaseMapping
-from afford.sim.operator_csv import read_operator, read_skeleton
-from afford.untrusted.file_failure import cannot_read
+from afford.sim.operator_csv import MAX_DURATION, check_span, read_recording
 
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 
 
-def _is_skeleton(path: Path) -> bool:
-    try:
-        with path.open(encoding="utf-8-sig", errors="replace") as f:
-            header = f.readline(4096)
-    except OSError as e:
-        raise DataError(cannot_read(e), file=str(path)) from None
-    return "ls_x" in [h.strip() for h in header.split(",")]
-
-
 class ReplayInput:
-    """Plays a recording from the first `poll` on; `finished` after its last row."""
+    """Plays a recording from the first `poll` on; `finished` after its last row.
 
-    def __init__(self, path: str | Path, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING):
+    A recording longer than `max_duration` [s], or pausing longer than a recording may,
+    is refused as `afford simulate` refuses it (`check_span`): it would never end.
+    """
+
+    def __init__(self, path: str | Path, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
+                 max_duration: float = MAX_DURATION):
         p = Path(path)
         if not str(path):
             raise DataError("replay: needs a file, e.g. replay:scenes/recordings/kitchen_operator.csv")
-        self.recording = read_skeleton(p, arm=arm, mapping=mapping) if _is_skeleton(p) else read_operator(p)
+        self.recording = read_recording(p, arm=arm, mapping=mapping)
+        check_span(self.recording, max_duration, option=None)
         self.description = f"replay:{p}"
         self.bad = len(self.recording.bad)
         self.last_problem = (f"{p}:{self.recording.bad[-1][0]}: {self.recording.bad[-1][1]}"

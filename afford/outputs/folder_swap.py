@@ -15,7 +15,7 @@ import re
 import secrets
 import shutil
 import stat
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from afford.errors import InputError
@@ -30,12 +30,13 @@ DERIVED = re.compile(r"__pycache__\Z|\.(graph\.json|graph\.dot|supervisor\.json|
 _TEMP = re.compile(r"\.(?P<name>.+)\.afford-(new|old)-(?P<pid>\d+)-[0-9a-f]+\Z")
 
 
-def replace_folder(out_dir: str | os.PathLike, files: dict[str, str], owned: Iterable[str] = ()) -> list[Path]:
+def replace_folder(out_dir: str | os.PathLike, files: Mapping[str, str], owned: Iterable[str] = ()) -> list[Path]:
     """Make `out_dir` hold exactly `files` (name -> text, written as UTF-8 with LF).
 
     `owned` names what an existing folder may hold and still be replaced (the artefacts);
     anything else in it (a scene, someone's notes) makes this refuse rather than delete it.
     Returns the paths written, in the order of `files`. InputError for every path problem.
+    Each text is taken from `files` as its file is written (a lazy mapping holds one at a time).
     """
     refuse_empty(out_dir)
     out = Path(os.path.abspath(out_dir))

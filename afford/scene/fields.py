@@ -40,8 +40,15 @@ def describe(node: Node) -> str:
     return f"'{text[:40]}…'" if len(text) > 40 else f"'{text}'"
 
 
+MAX_SUGGEST = 500  # choices compared for "did you mean": more, and many errors would be quadratic
+
+
 def suggest(word: str, choices: Iterable[str]) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    """'; did you mean X?' for the closest of `choices` (none among more than MAX_SUGGEST)."""
+    options = choices if isinstance(choices, (list, tuple)) else list(choices)
+    if len(options) > MAX_SUGGEST:
+        return ""
+    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
     return f"; did you mean '{close[0]}'?" if close else ""
 
 

@@ -10,3 +10,6 @@ MAX_NAME_LENGTH = 64
 # <= 3 x edges) and about 2 KB of artefacts; the 2000-object benchmark scene has ~4600 edges.
 # Raise it with `--max-edges N` (afford compile, check, viz) or the max_edges argument.
 MAX_EDGES = 10_000
+# The actions and slots of all graph nodes together (a state repeats its object's shared
+# ones, so states x labels): at most this many per allowed edge, so --max-edges raises both.
+LABELS_PER_EDGE = 20

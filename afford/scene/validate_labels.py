@@ -8,13 +8,13 @@ from afford.scene.fields import Reader
 
 def dedupe_actions(r: Reader, actions: list[tuple[str, Span]], where: str) -> list[str]:
     """The labels in order, each once; a repeat is a warning, not an error."""
-    out: list[str] = []
+    kept: dict[str, None] = {}  # a dict, not a list: a label is looked up once, not against all
     for label, span in actions:
-        if label in out:
+        if label in kept:
             r.warn(span, f"{where}: action '{label}' is listed twice; the second is ignored")
         else:
-            out.append(label)
-    return out
+            kept[label] = None
+    return list(kept)
 
 
 def spans_of(written: list[tuple[str, Span]], kept: list[str]) -> tuple[Span, ...]:

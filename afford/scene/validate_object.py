@@ -6,6 +6,8 @@ one; a slot's `becomes` names one of its object's states (issue 10).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from afford.errors import Span
 from afford.scene.fields import Reader, describe, suggest
 from afford.scene.model import ObjectState, Pose, Robot, SceneObject, Slot
@@ -17,6 +19,7 @@ from afford.scene.validate_slot import read_slot_list
 
 OBJECT_FIELDS = ("name", "pose", "actions", "slots", "states", "initial", "shape")
 STATE_FIELDS = ("actions", "slots")
+MAX_LISTED = 20  # names listed in one message: each of many errors must not list thousands
 
 
 def read_objects(r: Reader, node: Node, robot: Robot | None) -> list[SceneObject] | None:
@@ -129,6 +132,8 @@ def read_states(r: Reader, node: Node, where: str) -> list[ObjectState] | None:
 def check_effects(r: Reader, where: str, shared: list[Slot], states: list[ObjectState]) -> bool:
     """`becomes` names one of the object's own states, and only a stateful object has one."""
     names = [s.name for s in states]
+    known = set(names)
+    listed = ", ".join(names[:MAX_LISTED]) + (", ..." if len(names) > MAX_LISTED else "")
     ok = True
     for slot in list(shared) + [x for s in states for x in s.slots]:
         if slot.becomes is None:
@@ -137,25 +142,38 @@ def check_effects(r: Reader, where: str, shared: list[Slot], states: list[Object
             r.error(slot.becomes_span, f"{where}: slot '{slot.label}' has 'becomes: {slot.becomes}' but {where} "
                                        f"has no states; give it states and initial, or remove becomes")
             ok = False
-        elif slot.becomes not in names:
+        elif slot.becomes not in known:
             r.error(slot.becomes_span, f"{where}: slot '{slot.label}' becomes '{slot.becomes}', which is not one of "
-                                       f"its states ({', '.join(names)}){suggest(slot.becomes, names)}")
+                                       f"its states ({listed}){suggest(slot.becomes, names)}")
             ok = False
     return ok
 
 
 def check_slot_duplicates(r: Reader, where: str, shared: list[Slot],
                           per_state: list[tuple[Slot, ...] | list[Slot]]) -> None:
-    """One slot per label, in the shared slots plus each state's own."""
+    """One slot per label, in the shared slots plus each state's own.
+
+    The shared slots are checked once, each state's own against them: linear in the slots
+    written, not in states x shared slots.
+    """
+    common = _first_of_each(r, where, shared, {})
     for extra in per_state:
-        seen: dict[str, Slot] = {}
-        for slot in list(shared) + list(extra):
-            if slot.label in seen:
-                first = seen[slot.label].span
-                at = f" (first at {first.line}:{first.col})" if first else ""
-                r.error(slot.span, f"{where}: slot '{slot.label}' is given twice{at}; one slot per label")
-            else:
-                seen[slot.label] = slot
+        _first_of_each(r, where, extra, common)
+
+
+def _first_of_each(r: Reader, where: str, slots: Iterable[Slot], before: dict[str, Slot]) -> dict[str, Slot]:
+    """The first slot of each label of `slots`; a label already seen, here or in `before`
+    (left as it is), is an error at the slot that repeats it."""
+    seen: dict[str, Slot] = {}
+    for slot in slots:
+        first_slot = before.get(slot.label) or seen.get(slot.label)
+        if first_slot is not None:
+            first = first_slot.span
+            at = f" (first at {first.line}:{first.col})" if first else ""
+            r.error(slot.span, f"{where}: slot '{slot.label}' is given twice{at}; one slot per label")
+        else:
+            seen[slot.label] = slot
+    return seen
 
 
 def _peek(node: Node, key: str) -> Node | None:

@@ -9,6 +9,7 @@ shoulders, neck on the torso) is reported and skipped the same way.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +20,7 @@ from afford.errors import DataError
 from afford.runtime.input_range import sample_problem
 from afford.runtime.sample_check import MAX_HAND, MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
-from afford.untrusted.file_failure import cannot_read
+from afford.untrusted.bounded_json import read_bounded
 
 OPERATOR_COLUMNS = ("t", "x", "y", "z", "gripper")
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")
@@ -54,19 +55,27 @@ class Recording:
         return len(self.t)
 
 
-def _open(path: str | Path):
-    p = Path(path)
+def _text(path: str | Path) -> io.TextIOWrapper:
+    """The file's text, read whole through the size cap (a link to /dev/zero, a FIFO: refused)."""
+    data = read_bounded(path, MAX_BYTES)
+    # decoded as it is read, so a row that is not UTF-8 is a bad row, not a bad file;
+    # -sig: a spreadsheet's BOM is not part of "t"
+    return io.TextIOWrapper(io.BytesIO(data), encoding="utf-8-sig", newline="")
+
+
+def _header(data: io.TextIOWrapper) -> list[str]:
+    """The first line's column names, the file left at its start."""
     try:
-        if p.stat().st_size > MAX_BYTES:
-            raise DataError(f"file larger than {MAX_BYTES >> 20} MiB; a recording may be at most {MAX_BYTES >> 20} MiB (split it in two)", file=str(p))
-        return p.open(newline="", encoding="utf-8-sig")  # -sig: a spreadsheet's BOM is not part of "t"
-    except OSError as e:
-        raise DataError(cannot_read(e), file=str(p)) from None
+        line = data.readline(1 << 16)
+    except UnicodeDecodeError:
+        line = ""
+    data.seek(0)
+    return [h.strip() for h in line.split(",")]
 
 
-def _rows(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = ()):
+def _rows(path: str | Path, data: io.TextIOWrapper, required: tuple[str, ...], optional: tuple[str, ...] = ()):
     """Yield (line, {column: text}) after checking the header has every required column."""
-    with _open(path) as f:
+    with data as f:
         reader = csv.reader(f)
         try:
             header = next(reader, None)
@@ -110,10 +119,10 @@ def _floats(fields: dict[str, str], names) -> list[float] | str:
     return out
 
 
-def _collect(path, required, convert, optional=()) -> Recording:
+def _collect(path, data, required, convert, optional=()) -> Recording:
     ts: list[float] = []
     xs, gs, lines, bad = [], [], [], []
-    for line, fields in _rows(path, required, optional):
+    for line, fields in _rows(path, data, required, optional):
         if isinstance(fields, str):
             bad.append((line, fields))
             continue
@@ -145,12 +154,24 @@ def _collect(path, required, convert, optional=()) -> Recording:
                      np.array(lines), tuple(bad), str(path))
 
 
+def read_recording(path: str | Path, arm: str = "left", mapping: BaseMapping = BaseMapping()) -> Recording:
+    """An operator file or a skeleton file, told apart by the header (a skeleton has `ls_x`)."""
+    data = _text(path)
+    if "ls_x" in _header(data):
+        return _skeleton(path, data, arm, mapping)
+    return _operator(path, data)
+
+
 def read_operator(path: str | Path) -> Recording:
     """An operator file: `t,x,y,z,gripper`, positions already in the robot base frame [m]."""
+    return _operator(path, _text(path))
+
+
+def _operator(path: str | Path, data: io.TextIOWrapper) -> Recording:
     def convert(fields):
         v = _floats(fields, OPERATOR_COLUMNS)
         return v if isinstance(v, str) else (v[0], v[1:4], v[4])
-    return _collect(path, OPERATOR_COLUMNS, convert)
+    return _collect(path, data, OPERATOR_COLUMNS, convert)
 
 
 def read_skeleton(path: str | Path, arm: str = "left", mapping: BaseMapping = BaseMapping()) -> Recording:
@@ -161,6 +182,10 @@ def read_skeleton(path: str | Path, arm: str = "left", mapping: BaseMapping = Ba
     frame is estimated per row (PAPER.md §5); the hand of `arm` ("left": lhand) is expressed
     in it and mapped to the base by `mapping`.
     """
+    return _skeleton(path, _text(path), arm, mapping)
+
+
+def _skeleton(path: str | Path, data: io.TextIOWrapper, arm: str, mapping: BaseMapping) -> Recording:
     hand = "lhand" if arm == "left" else "rhand"
     names = [f"{j}_{a}" for j in ("ls", "rs", "neck", "torso", hand) for a in "xyz"]
 
@@ -178,7 +203,7 @@ def read_skeleton(path: str | Path, arm: str = "left", mapping: BaseMapping = Ba
         if x is None:
             return "the skeleton gives no torso frame (shoulders or neck and torso coincide)"
         return v[0], x, v[-1]
-    return _collect(path, SKELETON_COLUMNS, convert, optional=("gripper",))
+    return _collect(path, data, SKELETON_COLUMNS, convert, optional=("gripper",))
 
 
 @dataclass(frozen=True, eq=False)
@@ -191,10 +216,12 @@ class Stream:
     valid: np.ndarray
 
 
-def check_span(rec: Recording, max_duration: float = MAX_DURATION, max_silence: float = MAX_SILENCE) -> None:
+def check_span(rec: Recording, max_duration: float = MAX_DURATION, max_silence: float = MAX_SILENCE,
+               option: str | None = "--max-duration SECONDS") -> None:
     """DataError at the row that makes the recording longer than max_duration [s] or that
     comes more than max_silence [s] after the previous good row: replayed, either would be
-    millions of ticks (and a log of gigabytes) for what is not one recording."""
+    millions of ticks (and a log of gigabytes) for what is not one recording. `option`
+    names the command's option that raises max_duration (None: it has none)."""
     if len(rec.t) == 0:
         return
     gaps = np.diff(rec.t)
@@ -206,8 +233,9 @@ def check_span(rec: Recording, max_duration: float = MAX_DURATION, max_silence: 
     span = rec.t[-1] - rec.t[0]
     if span > max_duration:
         k = int(np.searchsorted(rec.t, rec.t[0] + max_duration, side="right"))
+        fix = f"raise it with {option}" if option else "split the recording"
         raise DataError(f"the recording spans {span:g} s; at most {max_duration:g} s are replayed "
-                        f"(from this row on it is longer; raise it with --max-duration SECONDS)",
+                        f"(from this row on it is longer; {fix})",
                         file=rec.source or None, line=int(rec.lines[min(k, len(rec.t) - 1)]))
 
 

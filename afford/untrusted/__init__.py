@@ -6,6 +6,7 @@ from afford.untrusted.bounded_json import (
     parse_json,
     read_bounded,
     read_json,
+    read_text,
 )
 from afford.untrusted.describe import describe
 from afford.untrusted.file_failure import cannot_read, cannot_write
@@ -13,4 +14,4 @@ from afford.untrusted.same_file import refuse_input_as_output
 from afford.untrusted.shown_name import shown, terminal_safe
 
 __all__ = ["MAX_DEPTH", "MAX_INT_DIGITS", "cannot_read", "cannot_write", "describe", "parse_json", "read_bounded",
-           "read_json", "refuse_input_as_output", "shown", "terminal_safe"]
+           "read_json", "read_text", "refuse_input_as_output", "shown", "terminal_safe"]

@@ -146,11 +146,15 @@ def parse_json(text: str, source: str, max_depth: int = MAX_DEPTH) -> Any:
     return data
 
 
-def read_json(path: str | Path, cap: int, max_depth: int = MAX_DEPTH) -> Any:
-    """`parse_json` of a file read with `read_bounded`, decoded as UTF-8."""
+def read_text(path: str | Path, cap: int) -> str:
+    """A file read with `read_bounded`, decoded as UTF-8 (a leading BOM dropped)."""
     raw = read_bounded(path, cap)
     try:
-        text = raw.decode("utf-8-sig")
+        return raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         raise DataError(f"not UTF-8 text (byte {e.start}); save it as UTF-8", file=str(path)) from None
-    return parse_json(text, str(path), max_depth)
+
+
+def read_json(path: str | Path, cap: int, max_depth: int = MAX_DEPTH) -> Any:
+    """`parse_json` of a file read with `read_text`."""
+    return parse_json(read_text(path, cap), str(path), max_depth)

@@ -26,7 +26,7 @@ FRAME_PAD = 0.09  # [in] between a frame and its boxes
 V_GAP = 0.32  # [in] between units of a layer
 H_GAP = 0.8  # [in] between layers, beyond the widest edge label
 SCALES = (1.0, 1.35, 1.8, 2.4)  # spacing tried in turn until no label overlaps
-MAX_SEARCH = 300  # edges; beyond this the label search is skipped (it is quadratic)
+MAX_SEARCH = 100  # edges; beyond this the label search is skipped (it is quadratic in the edges)
 MAX_PUSHES = 40  # passes that move acted-on objects right; cycles never settle, so stop
 
 

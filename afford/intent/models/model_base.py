@@ -19,7 +19,8 @@ import numpy as np
 from afford.errors import DataError
 from afford.intent.dataset import Trial
 from afford.intent.features import Kinematics
-from afford.intent.velocity import FilterParams, detect_onset
+from afford.intent.velocity import FILTER_RANGES, FilterParams, detect_onset
+from afford.untrusted.describe import describe
 
 FORMAT = 1
 SCORE_RATE = 30.0  # [Hz] model evaluations per second at most
@@ -121,8 +122,11 @@ def filter_from_dict(d) -> FilterParams:
         raise ValueError(f"unknown filter fields {sorted(unknown)}")
     vals = {}
     for k, v in d.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
-            raise ValueError(f"filter field {k!r} must be a non-negative number")
+        low, high, low_ok = FILTER_RANGES[k]
+        if (isinstance(v, bool) or not isinstance(v, (int, float)) or not (low <= v <= high)
+                or (v == low and not low_ok)):
+            raise ValueError(f"filter field {k!r} is {describe(v)}; it must be a number in "
+                             f"{'[' if low_ok else '('}{low:g}, {high:g}]")
         vals[k] = int(v) if k == "max_rejects" else float(v)
     return FilterParams(**vals)  # type: ignore[arg-type]  # each field checked above
 
