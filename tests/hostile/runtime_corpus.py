@@ -140,6 +140,9 @@ MODELS: dict[str, str] = {
     "paper_n_1e9.json": '{"kind": "paper", "format": 1, "n_objects": 1000000000, "mu": [], "sd": []}',
     "mincost_beta_nan.json": '{"kind": "mincost", "format": 1, "beta": NaN}',
     "temperature_1e400.json": None,  # type: ignore[dict-item]
+    # finite, but their squares are not: the filter's arithmetic overflowed
+    "filter_sigma_1e308.json": None,  # type: ignore[dict-item]
+    "mincost_filter_gate_1e308.json": '{"kind": "mincost", "format": 1, "beta": 20.0, "filter": {"gate": 1e308}}',
 }
 
 TRIAL = '{"target": "a", "objects": {"a": [0.5, 0.1, 0.0], "b": [0.6, -0.1, 0.0]}, "t": [0, 0.1], "x": [[0.5, 0.0, 0.2], X]}'
@@ -179,7 +182,9 @@ def corpus() -> dict[str, str]:
         "hidden_1e12.json": model.replace(hidden, '"hidden": 1000000000000'),
         "hidden_5000_digits.json": model.replace(hidden, '"hidden": 1' + "0" * 5000),
         "temperature_1e400.json": model.replace('"temperature":', '"temperature":1e400,"x":'),
+        "filter_sigma_1e308.json": model.replace('"sigma":0.008', '"sigma":1e308'),
     }
+    assert filled["filter_sigma_1e308.json"] != model
     for name, src in MODELS.items():
         out[f"models/{name}"] = filled.get(name, src)
     for name, src in DATASETS.items():
