@@ -252,7 +252,7 @@ def import_trials(sources: list[Path], object_table: Path, spec: ImportSpec | No
     for s in sources:
         if s.is_dir():
             files.extend(sorted(p for p in s.glob("*.csv") if p.resolve() != object_table.resolve()))
-        elif s.is_file():
+        elif s.exists() or s.is_symlink():  # a device or a pipe: refused, with why, when read
             files.append(s)
         else:
             raise DataError("no such file or folder", file=str(s))

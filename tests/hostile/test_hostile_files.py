@@ -86,13 +86,14 @@ def test_a_replay_of_a_device_or_a_pipe_is_refused_before_it_is_read(tmp_path: P
 
 
 @pytest.mark.parametrize("kind", ["zero", "fifo"])
-@pytest.mark.parametrize("which", ["trial", "object table"])
+@pytest.mark.parametrize("which", ["trial in the folder", "trial given itself", "object table"])
 def test_an_import_of_a_device_or_a_pipe_is_refused_before_it_is_read(tmp_path: Path, kind: str, which: str,
                                                                         capsys) -> None:
     trials, table = _lab(tmp_path)
-    bad = _hostile(trials if which == "trial" else tmp_path, kind, "r9.csv" if which == "trial" else "t.csv")
+    bad = _hostile(tmp_path if which == "object table" else trials, kind, "t.csv" if which == "object table" else "r9.csv")
+    source = bad if which == "trial given itself" else trials
     with unblocked(bad):
-        code, err = _import(trials, table if which == "trial" else bad, tmp_path / "out", capsys)
+        code, err = _import(source, bad if which == "object table" else table, tmp_path / "out", capsys)
     assert code == 2 and "Traceback" not in err, err
     assert f"{bad}: not a regular file" in err
     assert not (tmp_path / "out").exists()
