@@ -73,7 +73,7 @@ def intent_group() -> None:
 @click.option("--space", type=click.Choice(["default", "wide"]), default="default", show_default=True,
               help="Where objects go: the brief's 0.25-0.45 m, or wide (0.15-0.65 m, shelves).")
 @click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Folder to write trial_NNNNN.json files into.")
+              help="Folder to write trial_NNNNN.json files into (replaced as a whole).")
 def dataset_command(layouts, trials, seed, objects, operator, hard, space, out) -> None:
     """Simulate reaches of the operator model and write them as a dataset."""
     from afford.intent.dataset import write_dataset
@@ -275,7 +275,7 @@ def plot_command(dataset, models, out, title) -> None:
 @click.option("--object-units", type=click.Choice(["m", "cm", "mm"]), default=None,
               help="Units of the object table's positions [default: --units].")
 @click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Dataset folder to write trial_NNNNN.json files into.")
+              help="Dataset folder to write trial_NNNNN.json files into (replaced as a whole).")
 def import_command(sources, object_table, time_col, position, target_col, units, time_units,
                    object_units, out) -> None:
     """Import recordings: one CSV per trial (SOURCES: files or folders of *.csv) -> a dataset.
