@@ -158,7 +158,7 @@ def rounded(values: np.ndarray, digits: int = 6) -> list[float]:
 
 def trial_text(trial: Trial) -> str:
     """`json.dumps(trial.to_json(), separators=(",", ":"))`, byte for byte, made from the arrays
-    without building a list per sample (a million samples: seconds and tens of MB, not a GB)."""
+    without building a list per sample."""
     head = {"target": trial.target,
             "objects": {n: [round(float(c), 6) for c in p] for n, p in zip(trial.names, trial.objects)}}
     parts = [json.dumps(head, separators=(",", ":"))[:-1], ',"t":[']

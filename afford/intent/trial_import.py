@@ -41,8 +41,8 @@ from afford.untrusted import read_text
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 TIME_UNITS = {"s": 1.0, "ms": 0.001}
-# samples of all the trials of one import: they are held together until the dataset is
-# written (~60 bytes a sample in memory, ~30 in the dataset's files)
+# samples of all the trials of one import: they are held in memory together until the
+# dataset is written
 MAX_IMPORT_SAMPLES = 5_000_000
 
 
@@ -141,7 +141,7 @@ def read_object_table(path: Path, scale: float) -> dict[str, dict[str, np.ndarra
 
 class _Samples:
     """A trial's samples as they are read: rows gathered a chunk at a time, converted and
-    checked with numpy, kept in flat arrays (a million rows: tens of MB, not a list per row).
+    checked with numpy, kept in flat arrays (not a list per row).
 
     A chunk that fails a check is read again row by row to report the first fault exactly
     where and as a row-by-row reader would.
