@@ -1,4 +1,6 @@
-# The README's quick start: `make demo` and `make test`. Each creates .venv on first use.
+# The README's quick start: `make demo` and `make test` (the default suite, a few minutes);
+# `make test-slow` runs the slow tests (browser, ROS, the wheel, long stress runs, studies).
+# Each creates .venv on first use.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -8,7 +10,7 @@ STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 SHELL := /bin/bash
 
-.PHONY: demo test lint quick debian-packages ros-apt generated check-generated bench clean
+.PHONY: demo test test-slow lint quick graphviz debian-packages ros-apt generated check-generated bench clean
 
 $(BIN)/python:
 	@echo "== creating $(VENV) (a Python virtual environment for afford)"
@@ -36,19 +38,32 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml
 demo: $(STAMP)
 	$(BIN)/python -m afford.demo
 
-# Debian's chromium (the viewer's browser tests) and graphviz (graph layout), where apt-get
-# is available and we are root (CI); elsewhere the tests that need them skip and say why.
-debian-packages:
-	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
-	  if ! command -v chromium >/dev/null 2>&1 || ! command -v dot >/dev/null 2>&1; then \
-	    { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q \
-	      --no-install-recommends chromium graphviz fonts-dejavu-core; } \
-	    || echo "apt-get could not install chromium/graphviz: their tests will skip"; \
-	  fi; \
-	fi
+# Debian's graphviz (graph layout, in the default suite) and chromium (the viewer's browser
+# tests, slow), where apt-get is available and we are root (CI); elsewhere the tests that
+# need them skip and say why.
+define apt_install
+if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+  if ! { $(1); }; then \
+    { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q \
+      --no-install-recommends $(2); } \
+    || echo "apt-get could not install $(2): their tests will skip"; \
+  fi; \
+fi
+endef
 
-test: $(STAMP_TEST) debian-packages ros-apt lint
-	$(BIN)/python -m pytest -q -p no:cacheprovider
+graphviz:
+	@$(call apt_install,command -v dot >/dev/null 2>&1,graphviz fonts-dejavu-core)
+
+debian-packages:
+	@$(call apt_install,command -v chromium >/dev/null 2>&1 && command -v dot >/dev/null 2>&1,chromium graphviz fonts-dejavu-core)
+
+# the default suite: everything not marked slow (pyproject.toml's markers)
+test: $(STAMP_TEST) graphviz lint
+	$(BIN)/python -m pytest -q -p no:cacheprovider -m "not slow"
+
+# the slow tests: the browser, ROS, the wheel, the long stress runs and the studies
+test-slow: $(STAMP_TEST) debian-packages ros-apt
+	$(BIN)/python -m pytest -q -p no:cacheprovider -m slow
 
 # The live tests' ROS side: ../shared/ros installs ROS 1 itself on first use; rosbridge also
 # needs the package.xml of std_msgs and sensor_msgs to load their types, which Debian ships in

@@ -4,11 +4,10 @@ FILE: first, through the CLI as a user runs it (exit 2, no traceback)."""
 from __future__ import annotations
 
 import errno
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from cli_in_process import afford
 
 from afford.errors import SceneError
 from afford.scene.reader import load_scene
@@ -17,10 +16,6 @@ from afford.untrusted.file_failure import cannot_read, cannot_write
 ROOT = Path(__file__).resolve().parent.parent
 KITCHEN = ROOT / "scenes" / "kitchen.yaml"
 
-
-def afford(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "afford", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=300)
 
 
 def still_recording(folder: Path) -> Path:

@@ -17,13 +17,13 @@ SAFE_TOL = 1e-12  # [rad] float slack on the bounds a command must keep
 
 
 @pytest.fixture(scope="module")
-def ik() -> ArmIK:
-    return ArmIK("left")
+def ik(left_ik) -> ArmIK:
+    return left_ik
 
 
 @pytest.fixture(scope="module")
-def ik_right() -> ArmIK:
-    return ArmIK("right")
+def ik_right(right_ik) -> ArmIK:
+    return right_ik
 
 
 @pytest.fixture(scope="module")

@@ -4,11 +4,10 @@ is refused with FILE:LINE:COL of the offending token: specs, models and datasets
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from cli_in_process import afford
 
 from afford.errors import DataError
 from afford.untrusted import MAX_DEPTH, parse_json, read_bounded
@@ -19,10 +18,6 @@ MODEL = ROOT / "afford" / "data" / "intent_default.json"
 KITCHEN = ROOT / "scenes" / "kitchen.yaml"
 RECORDING = ROOT / "scenes" / "recordings" / "kitchen_operator.csv"
 
-
-def afford(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "afford", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=300)
 
 
 def place(text: str, needle: str) -> str:

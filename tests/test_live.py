@@ -16,7 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from afford.live import deadline_clock
+from afford.live import deadline_clock, live_loop, robot_link
 from afford.live.deadline_clock import DeadlineClock
 from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
 from afford.live.live_loop import run_live
@@ -33,8 +33,8 @@ EXE = shutil.which("afford", path=str(Path(sys.executable).parent))
 
 
 @pytest.fixture(scope="module")
-def sup():
-    return Supervisor(KITCHEN)
+def sup(kitchen_spec, left_ik):
+    return Supervisor(kitchen_spec, ik=left_ik)
 
 
 # -- the message ---------------------------------------------------------------------------
@@ -86,22 +86,50 @@ def test_any_datagram_is_a_finite_sample_or_a_message_error(data):
 # -- the schedule --------------------------------------------------------------------------
 
 class FakeTime:
-    """time.monotonic / time.sleep of deadline_clock, driven by the test."""
+    """The `time` of the live loop's modules, driven by the test: every wake-up is 0.2 ms late,
+    and a tick's own work takes no time unless the test says so (`work`). The loop's timing
+    rules are then checked exactly, whatever else the host is doing."""
 
     def __init__(self):
-        self.now = 100.0
+        self.now = 100.0  # [s] the monotonic clock
+        self.cpu = 0.0  # [s] the loop thread's CPU time
 
     def monotonic(self):
         return self.now
 
+    def perf_counter(self):
+        return self.now
+
+    def perf_counter_ns(self):
+        return round(self.now * 1e9)
+
+    def thread_time_ns(self):
+        return round(self.cpu * 1e9)
+
+    def time(self):
+        return 1.7e9 + self.now
+
     def sleep(self, s):
         assert s >= 0
-        self.now += s + 0.0002  # every wake-up is 0.2 ms late
+        self.now += s + 0.0002
+
+    def work(self, s, on_cpu):
+        """`s` seconds pass inside a tick: on the loop's CPU, or off it (the host took it)."""
+        self.now += s
+        self.cpu += s if on_cpu else 0.0
 
 
-def test_the_schedule_is_absolute_and_skips_overrun_periods(monkeypatch):
+@pytest.fixture
+def fake_time(monkeypatch):
+    """The schedule, the loop and the sim robot on one FakeTime."""
     fake = FakeTime()
-    monkeypatch.setattr(deadline_clock, "time", fake)
+    for module in (deadline_clock, live_loop, robot_link):
+        monkeypatch.setattr(module, "time", fake)
+    return fake
+
+
+def test_the_schedule_is_absolute_and_skips_overrun_periods(fake_time):
+    fake = fake_time
     clock = DeadlineClock(0.01)
     starts = []
     for k in range(200):
@@ -161,7 +189,7 @@ def read_log(path):
         return list(csv.DictReader(f))
 
 
-def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path):
+def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path, fake_time):
     sup.reset()
     robot = SimRobot(sup.q)
     said = []
@@ -169,10 +197,12 @@ def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path):
                    log=tmp_path / "log.csv", report=said.append)
     rows = read_log(tmp_path / "log.csv")
     assert list(rows[0]) == list(COLUMNS) + list(LOOP_COLUMNS)
-    f = res.figures  # a busy machine may skip a period: the schedule stays on its grid
-    assert res.ended == "time limit" and len(rows) == f.ticks and f.ticks + f.skipped >= 90  # (an overrun at the end may pass 0.9 s)
+    f = res.figures
+    assert res.ended == "time limit" and len(rows) == f.ticks == 90 and f.skipped == f.misses == 0
     stale = [r for r in rows if r["stale"] == "1"]
-    assert stale and all(r["hold"] == "1" for r in stale) and float(stale[0]["t"]) > 0.35
+    # the last sample at 0.3 s, stale 0.1 s later: held from then to the end
+    assert stale and all(r["hold"] == "1" for r in stale) and 0.35 < float(stale[0]["t"]) < 0.45
+    assert rows[-1]["stale"] == "1"
     q = np.array([[float(r[f"q{i}"]) for i in range(7)] for r in stale])
     assert np.abs(q - q[0]).max() == 0.0  # the same command every held tick
     moving = np.array([[float(r[f"q{i}"]) for i in range(7)] for r in rows if r["stale"] == "0"])
@@ -181,7 +211,7 @@ def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path):
     assert f.sent == robot.sent == f.ticks and res.limit_violations == 0
 
 
-def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup):
+def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup, fake_time):
     sup.reset()
     robot = FlakyRobot(sup.q, lose_after=20)
     said = []
@@ -192,43 +222,40 @@ def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup):
 
 
 class SlowRobot(SimRobot):
-    """A sim robot whose send takes 15 ms at ticks 10, 30 and 50: asleep (off the CPU, as
-    when the host takes it) or spinning (slow on the CPU, as a slow step would be)."""
+    """A sim robot whose send takes 15 ms of the fake clock at ticks 10, 30 and 50: asleep (off
+    the CPU, as when the host takes it) or spinning (slow on the CPU, as a slow step would be)."""
 
     description = "slow"
 
-    def __init__(self, q0, asleep):
+    def __init__(self, q0, fake, asleep):
         super().__init__(q0)
-        self.asleep = asleep
+        self.fake, self.asleep = fake, asleep
 
     def send(self, q, gripper):
         if self.sent in (10, 30, 50):
-            if self.asleep:
-                time.sleep(0.015)
-            else:
-                end = time.perf_counter() + 0.015
-                while time.perf_counter() < end:
-                    pass
+            self.fake.work(0.015, on_cpu=not self.asleep)
         super().send(q, gripper)
 
 
-def test_a_missed_tick_says_whether_the_loop_was_off_its_cpu_or_slow_on_it(sup):
+def test_a_missed_tick_says_whether_the_loop_was_off_its_cpu_or_slow_on_it(sup, fake_time):
     sup.reset()
-    asleep = run_live(sup, ScriptedInput(sup.ee, 5.0), SlowRobot(sup.q, asleep=True), seconds=0.7).figures
-    assert asleep.misses >= 3 and asleep.misses_off_cpu >= 3  # 15 ms off the CPU, each time
-    assert "with the loop off its CPU" in asleep.miss_causes()
+    slow = SlowRobot(sup.q, fake_time, asleep=True)
+    asleep = run_live(sup, ScriptedInput(sup.ee, 5.0), slow, seconds=0.7).figures
+    # each 15 ms send missed its deadline; the next tick, its period begun, started late, at once
+    assert (asleep.misses, asleep.misses_off_cpu, asleep.misses_late_wake, asleep.skipped) == (3, 3, 0, 0)
+    assert "3 with the loop off its CPU" in asleep.miss_causes() and "0 slow on the CPU" in asleep.miss_causes()
     sup.reset()
-    busy = run_live(sup, ScriptedInput(sup.ee, 5.0), SlowRobot(sup.q, asleep=False), seconds=0.7).figures
-    own = busy.misses - busy.misses_off_cpu - busy.misses_late_wake
-    assert busy.misses >= 3 and own >= 1  # (the host may take the CPU inside one of them, not all)
-    assert f"{own} slow on the CPU" in busy.miss_causes()
+    busy = run_live(sup, ScriptedInput(sup.ee, 5.0), SlowRobot(sup.q, fake_time, asleep=False), seconds=0.7).figures
+    assert (busy.misses, busy.misses_off_cpu, busy.misses_late_wake, busy.skipped) == (3, 0, 0, 0)
+    assert "0 with the loop off its CPU" in busy.miss_causes() and "3 slow on the CPU" in busy.miss_causes()
+    assert busy.ticks == 70  # back on the grid after each miss
 
 
-def test_dry_run_sends_nothing(sup):
+def test_dry_run_sends_nothing(sup, fake_time):
     sup.reset()
     robot = SimRobot(sup.q)
     res = run_live(sup, ScriptedInput(sup.ee, 5.0), robot, seconds=0.3, dry_run=True)
-    assert robot.sent == 0 and res.figures.sent == 0 and res.figures.ticks + res.figures.skipped >= 30
+    assert robot.sent == 0 and res.figures.sent == 0 and res.figures.ticks == 30
 
 
 def test_replay_input_plays_the_recording_in_real_time(tmp_path):
@@ -414,8 +441,10 @@ def test_the_link_sends_only_the_newest_of_queued_commands_and_stops_at_close():
     link = Sent()
     os.write(w, blob[:40])  # a frame split across reads is put back together
     pid = os.fork()
-    if pid == 0:  # the writer's second half comes a moment later
-        time.sleep(0.2)
+    if pid == 0:  # the writer's second half comes once the link has read the first
+        end = time.monotonic() + 60
+        while unread(w) and time.monotonic() < end:
+            time.sleep(0.005)
         os.write(w, blob[40:])
         os._exit(0)
     serve(link, r)
@@ -425,6 +454,15 @@ def test_the_link_sends_only_the_newest_of_queued_commands_and_stops_at_close():
     os.close(w)
     serve(Sent(), r)  # the writer gone (its end closed): serve returns
     os.close(r)
+
+
+def unread(fd):
+    """Bytes waiting in the pipe of `fd` (either end)."""
+    import fcntl
+    import struct
+    import termios
+
+    return struct.unpack("i", fcntl.ioctl(fd, termios.FIONREAD, b"\0" * 4))[0]
 
 
 class FakeMouse:

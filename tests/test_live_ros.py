@@ -3,7 +3,7 @@ rospy node playing Baxter's arm (tests/ros_fake_baxter.py), and checks from the 
 
 The machinery needs Debian's ROS 1 packages (the shared script installs them as root with
 apt-get) and the message manifests rosbridge loads types by (libstd-msgs-dev,
-libsensor-msgs-dev; `make test` installs them). Where any of that cannot be had, the tests
+libsensor-msgs-dev; `make test-slow` installs them). Where any of that cannot be had, the tests
 skip and say which.
 """
 
@@ -43,7 +43,7 @@ def _why_not() -> str:
         return "ROS 1 is not installed and cannot be (needs root and apt-get)"
     if not all(Path(m).exists() for m in MANIFESTS):
         return ("rosbridge cannot load std_msgs and sensor_msgs without their package.xml: install "
-                "libstd-msgs-dev libsensor-msgs-dev (`make test` does, as root)")
+                "libstd-msgs-dev libsensor-msgs-dev (`make test-slow` does, as root)")
     return ""
 
 

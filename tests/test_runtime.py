@@ -51,9 +51,11 @@ def test_the_stand_ins_are_ik_backends() -> None:
 
 
 @pytest.fixture(scope="module")
-def kitchen():
+def kitchen(kitchen_spec):
     scene = afford.load_scene("scenes/kitchen.yaml")
-    return afford.compile_supervisor(afford.build_graph(scene), scene).to_dict()
+    compiled = afford.compile_supervisor(afford.build_graph(scene), scene).to_dict()
+    assert compiled == kitchen_spec  # (the session's spec is the scene's, compiled as here)
+    return kitchen_spec
 
 
 def path(*legs):

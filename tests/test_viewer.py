@@ -37,8 +37,8 @@ def kitchen_log(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def world() -> World:
-    return World(load_spec(KITCHEN))
+def world(kitchen_spec) -> World:
+    return World(kitchen_spec)
 
 
 # -- the log ---------------------------------------------------------------------------------
@@ -152,41 +152,57 @@ def test_the_panel_marks_the_current_state_and_escapes(world):
 
 # -- live --------------------------------------------------------------------------------------
 
-def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
+def test_live_view_publish_never_waits_for_the_viewer_and_the_viewer_follows(tmp_path):
+    import os
+    import signal
+    import threading
+
     import afford
     from afford.viewer import LiveView
 
     sup = afford.Supervisor(KITCHEN)
     live = LiveView(sup, scene=KITCHEN, rate=50, port=8190, robot=False)  # its own process
-    try:
-        rec = read_operator(OPERATOR)
-        costs = []
+    rec = read_operator(OPERATOR)
+    published = []
+
+    def loop():
         for k in range(len(rec.t)):
             r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
-            t0 = time.perf_counter()
             live.publish(r, float(rec.t[k]), float(rec.gripper[k]))
-            costs.append(time.perf_counter() - t0)
-            if sup.state == "ACTION(lid)" and len(costs) > 50:
+            published.append(k)
+            if sup.state == "ACTION(lid)" and len(published) > 50:
                 break
+
+    try:
         assert live.url.startswith("http://127.0.0.1:")  # waits for the viewer process
+        viewer = live._proc.pid
+        os.kill(viewer, signal.SIGSTOP)  # the viewer frozen (a copy into shared memory needs no reader)
+        try:
+            ticks = threading.Thread(target=loop, daemon=True)
+            ticks.start()
+            ticks.join(timeout=120)
+            assert not ticks.is_alive(), f"publish waited for a stopped viewer after {len(published)} ticks"
+        finally:
+            os.kill(viewer, signal.SIGCONT)
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and live.shown_state != sup.state:
             time.sleep(0.05)
         assert live.shown_state == sup.state == "ACTION(lid)"
         assert live.drawn >= 1
-        assert float(np.median(costs)) < 1e-4  # a copy into shared memory, no drawing
     finally:
         live.close()
 
 
+@pytest.mark.slow  # the viewer's own process and a recording made for it: about 10 s
 def test_live_view_shows_the_supervisors_object_states(tmp_path):
     import afford
+    from afford.cli import cli
+    from afford.cli.common import run_guarded
     from afford.viewer import LiveView
 
     rec_file = tmp_path / "op.csv"
-    subprocess.run([sys.executable, "-m", "afford", "operator", "scenes/workshop.afford", "--task",
-                    "grasp key; unlock lock; release", "-o", str(rec_file)], check=True,
-                   capture_output=True, timeout=120)
+    assert run_guarded(cli, ["operator", "scenes/workshop.afford", "--task", "grasp key; unlock lock; release",
+                             "-o", str(rec_file)]) == 0
     sup = afford.Supervisor("scenes/workshop.afford")
     live = LiveView(sup, scene="scenes/workshop.afford", rate=50, port=8197, robot=False)
     try:
@@ -218,7 +234,7 @@ def _chromium_or_skip():
     from chromium_cdp import find_chromium
 
     if find_chromium() is None:
-        pytest.skip("Debian's chromium is not installed (`make test` installs it as root with "
+        pytest.skip("Debian's chromium is not installed (`make test-slow` installs it as root with "
                     "apt-get); the viewer's browser test needs a real browser")
 
 

@@ -30,8 +30,8 @@ def _lit(svg: str) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def kitchen_picture() -> FsmPicture:
-    return FsmPicture(load_spec(KITCHEN))
+def kitchen_picture(kitchen_spec) -> FsmPicture:
+    return FsmPicture(kitchen_spec)
 
 
 def test_each_state_gets_its_own_picture_with_only_it_lit(kitchen_picture):

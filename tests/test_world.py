@@ -127,8 +127,8 @@ def test_contact_actions_give_action_states_that_end_with_done_and_hold_nothing(
     assert "contact" not in kinds["ACTION(cup)"] and spec["initial_states"] == {"drawer": "closed"}
 
 
-def test_the_kitchen_gains_only_the_empty_initial_states() -> None:
-    spec = spec_of("scenes/kitchen.yaml")
+def test_the_kitchen_gains_only_the_empty_initial_states(kitchen_spec) -> None:
+    spec = kitchen_spec
     assert spec["initial_states"] == {}
     assert all(set(s) == {"name", "kind", "object", "target", "label", "constraint"} for s in spec["states"])
 
@@ -260,10 +260,10 @@ def test_explain_names_an_object_in_another_state(workshop) -> None:
     assert "region of lock.closed" in by_target["lock.closed"].waiting_for
 
 
-def test_explain_gives_the_classifier_probability_against_the_threshold() -> None:
+def test_explain_gives_the_classifier_probability_against_the_threshold(kitchen_spec) -> None:
     from afford.intent.classifier_source import ClassifierIntent
 
-    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK(), intent=ClassifierIntent(threshold=0.95, hold=10.0))
+    sup = Supervisor(kitchen_spec, ik=PointIK(), intent=ClassifierIntent(threshold=0.95, hold=10.0))
     for i, (x, g) in enumerate(path(([0.6, 0.0, 0.2], 0.3, 0))):
         sup.step(i * 0.01, x, g)
     w = next(w for w in sup.explain() if w.target == "lid")
@@ -271,8 +271,8 @@ def test_explain_gives_the_classifier_probability_against_the_threshold() -> Non
     assert f"p(lid) = {p:.2f} against the threshold 0.95, held for 10.00 s" in w.waiting_for
 
 
-def test_closing_the_gripper_in_free_motion_says_why_nothing_is_grasped() -> None:
-    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK())
+def test_closing_the_gripper_in_free_motion_says_why_nothing_is_grasped(kitchen_spec) -> None:
+    sup = Supervisor(kitchen_spec, ik=PointIK())
     sup.step(0.0, sup.ee, 0)
     r = sup.step(0.01, sup.ee, 1)
     (ev,) = r.events
@@ -283,8 +283,8 @@ def test_closing_the_gripper_in_free_motion_says_why_nothing_is_grasped() -> Non
 
 # -- inputs checked the same way everywhere -------------------------------------------------
 
-def test_gripper_out_of_range_is_held_with_the_readers_words(tmp_path: Path) -> None:
-    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK())
+def test_gripper_out_of_range_is_held_with_the_readers_words(tmp_path: Path, kitchen_spec) -> None:
+    sup = Supervisor(kitchen_spec, ik=PointIK())
     r = sup.step(0.0, sup.ee, 2.0)
     assert r.hold and r.events[0].reason == "gripper = 2.0 is outside [0, 1]"
     csv = tmp_path / "op.csv"
@@ -292,8 +292,8 @@ def test_gripper_out_of_range_is_held_with_the_readers_words(tmp_path: Path) -> 
     assert read_operator(csv).bad == ((3, "gripper = 2.0 is outside [0, 1]"),)
 
 
-def test_a_hand_outside_the_workspace_is_held_not_followed(tmp_path: Path) -> None:
-    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK())
+def test_a_hand_outside_the_workspace_is_held_not_followed(tmp_path: Path, kitchen_spec) -> None:
+    sup = Supervisor(kitchen_spec, ik=PointIK())
     q = sup.q.copy()
     r = sup.step(0.0, [5.0, 0.0, 0.2], 0)
     assert r.hold and np.array_equal(r.q, q) and r.events[0].reason.startswith("hand x = 5 m is outside the workspace")
@@ -392,11 +392,11 @@ def test_tracking_summary_leaves_out_the_move_to_the_first_sample(tmp_path: Path
     assert "approach funnel of lid (radius 10.0 cm, depth 40.0 cm); it is outside, 25.0 cm from the goal" in res.summary()
 
 
-def test_a_confident_classifier_towards_an_unoffered_target_gives_one_event() -> None:
+def test_a_confident_classifier_towards_an_unoffered_target_gives_one_event(kitchen_spec) -> None:
     """Heading for the pot with nothing held: the classifier is sure, the FSM filter refuses."""
     from afford.intent.classifier_source import ClassifierIntent
 
-    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK(), intent=ClassifierIntent())
+    sup = Supervisor(kitchen_spec, ik=PointIK(), intent=ClassifierIntent())
     results, _ = run(sup, path(([0.80, 0.25, 0.30], 0.6, 0), ([0.80, 0.25, 0.10], 0.8, 0)))
     wishes = [e for r in results for e in r.events if e.trigger == "intend" and not e.applied]
     assert len(wishes) == 1 and wishes[0].target == "pot"

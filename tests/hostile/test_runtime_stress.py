@@ -6,11 +6,11 @@ raises, times that jump to 1e300 and back, rotations that are not rotations, unk
 The guarantees checked on every tick: the only exception is InputError, and only for bad
 poses; every command is finite, within the joint limits, and within vmax·dt of the last.
 
-The IK: the real ArmIK for the 10⁵ ticks of `make test` (measured: 36 s of CPU per 10⁵
-ticks on the shared 2-core machine, of which the IK is about a third; a stand-in IK was not
-faster: 32 s); and `ChaoticIK`, a stand-in that moves like a bounded point arm but answers
-garbage one call in ten (NaN, beyond a limit, too fast, the wrong shape), so the
-supervisor's own output check is exercised too. The slow test runs 5·10⁵ ticks.
+The IK: the real ArmIK (10⁴ ticks in `make test`, 10⁵ in `make test-slow`; the supervisor,
+not the IK, takes most of a tick); and `ChaoticIK`, a stand-in that moves like a bounded
+point arm but answers garbage one call in ten (NaN, beyond a limit, too fast, the wrong
+shape), so the supervisor's own output check is exercised too. The slowest test runs 5·10⁵
+ticks.
 """
 
 from __future__ import annotations
@@ -206,15 +206,14 @@ def _run(n: int, seed: int, ik=None) -> dict[str, int]:
     return counts
 
 
-@pytest.fixture(scope="module")
-def arm_ik():
-    from afford.ik import ArmIK
-
-    return ArmIK(arm="left")
+def test_10_000_random_ticks_with_the_real_ik(left_ik) -> None:
+    counts = _run(10_000, seed=3, ik=left_ik)
+    assert counts["ticks"] + counts["input_errors"] == 10_000
 
 
-def test_100_000_random_ticks_with_the_real_ik(arm_ik) -> None:
-    counts = _run(100_000, seed=1, ik=arm_ik)
+@pytest.mark.slow
+def test_100_000_random_ticks_with_the_real_ik(left_ik) -> None:
+    counts = _run(100_000, seed=1, ik=left_ik)
     assert counts["ticks"] + counts["input_errors"] == 100_000
 
 
@@ -223,8 +222,8 @@ def test_10_000_random_ticks_with_an_ik_that_answers_garbage() -> None:
 
 
 @pytest.mark.slow
-def test_half_a_million_random_ticks(arm_ik) -> None:
+def test_half_a_million_random_ticks(left_ik) -> None:
     for seed in range(10, 12):
-        _run(100_000, seed=seed, ik=arm_ik)
+        _run(100_000, seed=seed, ik=left_ik)
     for seed in range(20, 23):
         _run(100_000, seed=seed)
