@@ -1,7 +1,8 @@
 """Tests run from the repository root, so scene paths read as in the README. The session's
-shared fixtures: the kitchen's supervisor spec and Baxter's arm IK, each built once."""
+shared fixtures: the kitchen's supervisor spec, Baxter's arm IK and the wheel, each built once."""
 
 import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -37,3 +38,14 @@ def right_ik():
     from afford.ik import ArmIK
 
     return ArmIK("right")
+
+
+@pytest.fixture(scope="session")
+def built_wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """afford's wheel, built once (`pip wheel --no-deps`) for the packaging tests (slow)."""
+    wheels = tmp_path_factory.mktemp("wheels")
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-w", str(wheels), str(ROOT)],
+                           capture_output=True, text=True, cwd=wheels)
+    assert build.returncode == 0, build.stderr
+    assert "warning" not in build.stderr.lower().replace("location 'file", ""), build.stderr
+    return next(wheels.glob("afford-*.whl"))

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_in_process import afford
 
 from afford.cli import COMMANDS, cli
 from afford.cli.common import run_guarded
@@ -127,7 +128,7 @@ def test_every_closing_error_line_has_one_form(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("afford: 1\nscene: x\n")
     for args in (["check", str(bad)], ["compile", str(bad), "-o", str(tmp_path / "o")]):
-        out = subprocess.run([sys.executable, "-m", "afford", *args], capture_output=True, text=True)
+        out = afford(*args)
         assert out.returncode == 2
         assert out.stderr.splitlines()[-1] == "2 errors in 1 file; nothing written"
         assert all(line.startswith(str(bad) + ":1:1: ") for line in out.stderr.splitlines()[:-1])

@@ -164,6 +164,7 @@ def _describe_ok(d, n):
     assert min(d["values"]) <= d["median"] <= max(d["values"])
 
 
+@pytest.mark.slow  # the experiment's quick run: about 15 s
 def test_summary_schema(quick_run):
     out, _ = quick_run
     s = json.loads((out / "summary.json").read_text())
@@ -191,6 +192,7 @@ def test_summary_schema(quick_run):
         assert 0 <= c["wrong_first"] <= 2 and c["time_in_wrong_action_s"] >= 0.0
 
 
+@pytest.mark.slow  # the experiment's quick run: about 15 s
 def test_report_and_figures(quick_run):
     out, report = quick_run
     text = report.read_text()

@@ -177,9 +177,10 @@ objects:
                      "INTERACTION(cup, bowl:pour)", "INTERACTION(cup, bowl:tip)"]
 
 
-def test_the_same_bytes_whatever_the_hash_seed(tmp_path) -> None:
+def test_the_same_bytes_whatever_the_hash_seed(tmp_path, monkeypatch) -> None:
     """Set and dict orders that follow str hashes would differ between processes: compile and
-    draw each shipped scene under three hash seeds and compare every byte."""
+    draw each shipped scene here (this process's hash seed, random unless PYTHONHASHSEED is set)
+    and in a process with another seed, and compare every byte."""
     import os
     import subprocess
     import sys
@@ -195,12 +196,13 @@ def test_the_same_bytes_whatever_the_hash_seed(tmp_path) -> None:
             "    files['graph.svg'] = afford.export_graph(afford.build_graph(r.scene), 'svg').decode()\n"
             "    for name, text in files.items():\n"
             "        (out / f'{s.stem}-{name}').write_text(text)\n")
-    outs = []
-    for seed in ("0", "1", "12345"):
-        out = tmp_path / f"seed{seed}"
-        env = {**os.environ, "PYTHONHASHSEED": seed}
-        done = subprocess.run([sys.executable, "-c", code, str(out)], env=env, capture_output=True, text=True)
-        assert done.returncode == 0, done.stderr
-        outs.append({p.name: p.read_bytes() for p in sorted(Path(out).iterdir())})
+    here, there = tmp_path / "here", tmp_path / "there"
+    monkeypatch.setattr(sys, "argv", ["-c", str(here)])
+    exec(compile(code, "<hash seed probe>", "exec"), {"__name__": "__probe__"})
+    seed = "1" if os.environ.get("PYTHONHASHSEED") == "0" else "0"
+    done = subprocess.run([sys.executable, "-c", code, str(there)], env={**os.environ, "PYTHONHASHSEED": seed},
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    outs = [{p.name: p.read_bytes() for p in sorted(Path(out).iterdir())} for out in (here, there)]
     assert len(outs[0]) >= 4 * 6
-    assert outs[0] == outs[1] == outs[2]
+    assert outs[0] == outs[1]

@@ -11,7 +11,6 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import venv
 import zipfile
 from pathlib import Path
@@ -20,15 +19,12 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
-pytestmark = pytest.mark.slow
-
-
 def _packages_in_tree() -> set[str]:
     return {str(p.parent.relative_to(ROOT)).replace(os.sep, ".") for p in (ROOT / "afford").rglob("*.py")
             if "__pycache__" not in p.parts}
 
 
-def test_every_code_folder_is_a_listed_package() -> None:
+def test_every_code_folder_is_a_listed_package() -> None:  # (no wheel: in the default suite)
     import tomllib
 
     listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
@@ -39,15 +35,10 @@ def test_every_code_folder_is_a_listed_package() -> None:
 
 
 @pytest.fixture(scope="module")
-def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def installed(tmp_path_factory: pytest.TempPathFactory, built_wheel: Path) -> Path:
     """A fresh venv with the wheel (and its dependencies) installed; returns its bin folder."""
     base = tmp_path_factory.mktemp("wheel")
-    wheels = base / "wheels"
-    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-w", str(wheels), str(ROOT)],
-                           capture_output=True, text=True, cwd=base)
-    assert build.returncode == 0, build.stderr
-    assert "warning" not in build.stderr.lower().replace("location 'file", ""), build.stderr
-    wheel = next(wheels.glob("afford-*.whl"))
+    wheel = built_wheel
     names = set(zipfile.ZipFile(wheel).namelist())
     for data in ("afford/grammar/afford.lark", "afford/data/intent_default.json", "afford/scenes/kitchen.yaml",
                  "afford/scenes/recordings/kitchen_operator.csv", "afford/sim/__init__.py"):
@@ -72,6 +63,7 @@ def _run(bin_dir: Path, cwd: Path, *args: str, timeout: float = 300) -> subproce
     return out
 
 
+@pytest.mark.slow  # a venv with the wheel and its dependencies installed: minutes
 def test_the_installed_commands_run_from_another_folder(installed: Path, tmp_path: Path) -> None:
     work = tmp_path / "elsewhere"
     work.mkdir()

@@ -278,6 +278,7 @@ def test_a_model_file_with_a_bad_gate_is_refused(models, tmp_path, key):
             load_model(p)
 
 
+@pytest.mark.slow  # the style study's tests run with the studies (make test-slow)
 def test_style_study_refuses_an_unknown_style(capsys):
     from afford.intent.style_study import cli
 

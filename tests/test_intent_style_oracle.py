@@ -3,8 +3,6 @@ model can do on a simulated operator style. It must simulate the style it claims
 use no sample past the one it answers at, and be right where the answer is plain."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -12,7 +10,9 @@ import pytest
 from afford.intent.evaluate import score_trials, summarise
 from afford.intent.models import load_model
 from afford.intent.operator_styles import STYLES, simulate_style, styled_reach
-from afford.intent.style_oracle import StyleOracle, _paths, main
+from afford.intent.style_oracle import StyleOracle, _paths, cli, main
+
+pytestmark = pytest.mark.slow  # a study: thousands of simulated reaches per test
 
 
 @pytest.mark.parametrize("name", ["smooth", "quick", "hesitant", "cut", "sloppy"])
@@ -96,8 +96,11 @@ def test_study_writes_both_oracles_beside_mincost(tmp_path):
     assert json.loads((tmp_path / "style_oracle.json").read_text())["knows"] == ["truth", "style"]
 
 
-@pytest.mark.parametrize("args", [["--knows", "all"], ["--styles", "lazy"], ["--particles", "0"]])
-def test_study_refuses_what_it_cannot_do(tmp_path, args):
-    run = subprocess.run([sys.executable, "-m", "afford.intent.style_oracle", str(tmp_path), *args],
-                         capture_output=True, text=True)
-    assert run.returncode == 2 and "error:" in run.stderr and not list(tmp_path.iterdir())
+@pytest.mark.parametrize("args, why", [(["--knows", "all"], "--knows takes truth, style, others"),
+                                       (["--styles", "lazy"], "unknown style lazy"),
+                                       (["--particles", "0"], "--particles must be at least 1")])
+def test_study_refuses_what_it_cannot_do(tmp_path, capsys, args, why):
+    with pytest.raises(SystemExit) as e:
+        cli([str(tmp_path), *args])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and "error:" in err and why in err and not list(tmp_path.iterdir())

@@ -14,11 +14,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.mark.slow
-def test_wheel_ships_the_grammar_and_runs_from_elsewhere(tmp_path: Path) -> None:
-    wheels, target = tmp_path / "wheels", tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels),
-                    str(ROOT)], check=True, capture_output=True, cwd=tmp_path)
-    wheel = next(wheels.glob("afford-*.whl"))
+def test_wheel_ships_the_grammar_and_runs_from_elsewhere(tmp_path: Path, built_wheel: Path) -> None:
+    target, wheel = tmp_path / "site", built_wheel
     names = zipfile.ZipFile(wheel).namelist()
     assert "afford/grammar/afford.lark" in names
     assert not any(n.startswith(("tests/", "scenes/", "generated/")) for n in names)

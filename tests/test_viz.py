@@ -5,8 +5,6 @@ from __future__ import annotations
 import io
 import json
 import re
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from collections import Counter
 from functools import cache
@@ -15,6 +13,7 @@ from pathlib import Path
 import networkx as nx
 import pytest
 import viz_samples as samples
+from cli_in_process import afford
 from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -432,8 +431,7 @@ def test_cli_format_errors_exit_2(args, message, tmp_path):
 
 
 def test_cli_missing_scene_exits_2_without_traceback(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "afford", "viz", "fsm", "export", str(tmp_path / "nope.yaml"),
-                           "-o", str(tmp_path / "x.svg")], capture_output=True, text=True, cwd=tmp_path)
+    proc = afford("viz", "fsm", "export", str(tmp_path / "nope.yaml"), "-o", str(tmp_path / "x.svg"), cwd=tmp_path)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "nope.yaml" in proc.stderr
     assert not (tmp_path / "x.svg").exists()
@@ -442,8 +440,7 @@ def test_cli_missing_scene_exits_2_without_traceback(tmp_path):
 def test_cli_invalid_scene_exits_2_with_its_place(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("afford: 1\nscene: bad\nrobot: {name: baxter, actions: [grasp]}\nobjects:\n  - name: 1lid\n")
-    proc = subprocess.run([sys.executable, "-m", "afford", "viz", "graph", "export", str(bad), "-o", str(tmp_path / "g.dot")],
-                          capture_output=True, text=True, cwd=tmp_path)
+    proc = afford("viz", "graph", "export", str(bad), "-o", str(tmp_path / "g.dot"), cwd=tmp_path)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "bad.yaml:5:" in proc.stderr
     assert not (tmp_path / "g.dot").exists()

@@ -10,11 +10,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_in_process import afford
 
 from afford.compiler.emit import ARTEFACTS
 
 KITCHEN = Path("scenes/kitchen.yaml").resolve()
-EXE = str(Path(sys.executable).with_name("afford"))
 UTF7 = "x coding:utf-7 +ACc- +- str(__import__(+ACc-os+ACc-).system(+ACc-touch PWNED+ACc-)) +- +ACc-#.yaml"
 NAMES = {
     "utf7_cookie": UTF7,
@@ -31,8 +31,8 @@ NAMES = {
 
 def _compile(tmp_path: Path, name: str) -> Path:
     shutil.copy(KITCHEN, tmp_path / name)
-    res = subprocess.run([EXE, "compile", name, "-o", "out"], cwd=tmp_path, capture_output=True, check=False)
-    assert res.returncode == 0, res.stderr.decode(errors="replace")
+    res = afford("compile", name, "-o", "out", cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
     return tmp_path / "out"
 
 

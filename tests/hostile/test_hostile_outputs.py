@@ -10,17 +10,16 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_in_process import afford
 
 from afford.compiler.emit import ARTEFACTS
 
-EXE = str(Path(sys.executable).with_name("afford"))
 ROOT = Path.cwd()
 IS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0
 
 
 def _afford(args: list[str], cwd: Path, umask: int | None = None) -> subprocess.CompletedProcess:
-    pre = (lambda: os.umask(umask)) if umask is not None else None
-    return subprocess.run([EXE, *args], cwd=cwd, capture_output=True, check=False, text=True, timeout=120, preexec_fn=pre)
+    return afford(*args, cwd=cwd, umask=umask)  # in process; the kills below need real ones
 
 
 @pytest.fixture
