@@ -177,6 +177,7 @@ objects:
                      "INTERACTION(cup, bowl:pour)", "INTERACTION(cup, bowl:tip)"]
 
 
+@pytest.mark.slow  # a second interpreter compiles and draws every scene: 10-25 s on a shared host
 def test_the_same_bytes_whatever_the_hash_seed(tmp_path, monkeypatch) -> None:
     """Set and dict orders that follow str hashes would differ between processes: compile and
     draw each shipped scene here (this process's hash seed, random unless PYTHONHASHSEED is set)

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_in_process import afford
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -284,7 +285,6 @@ def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
     assert np.isfinite(q).all() and max(float(r["qd_frac"]) for r in rows) <= 1.0 + 1e-6
 
 
-@pytest.mark.slow  # each case starts afford in a subprocess
 @pytest.mark.parametrize("args, why", [
     (["--input", "tcp://x"], "unknown input"),
     (["--input", "udp://127.0.0.1"], "expected udp://HOST:PORT"),
@@ -294,9 +294,9 @@ def test_the_cli_plays_a_replay_on_the_sim_robot_and_logs_it(tmp_path):
     (["--input", f"replay:{OPERATOR}", "--robot", "rosbridge://127.0.0.1"], "expected rosbridge://HOST:PORT"),
 ])
 def test_bad_inputs_and_robots_exit_2_with_what_would_be_right(args, why, tmp_path):
-    res = subprocess.run([EXE, "run", KITCHEN, *args, "-o", str(tmp_path / "l.csv")],
-                         capture_output=True, text=True, timeout=120, check=False)
+    res = afford("run", KITCHEN, *args, "-o", str(tmp_path / "l.csv"))
     assert res.returncode == 2 and why in res.stderr and "Traceback" not in res.stderr
+    assert not (tmp_path / "l.csv").exists()
 
 
 @pytest.mark.slow  # a subprocess that starts afford (a few seconds on a busy machine)
