@@ -21,8 +21,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from afford.ik import ArmIK
-
 pytestmark = pytest.mark.slow
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -80,11 +78,11 @@ def bridge(tmp_path_factory):
 
 
 @pytest.fixture
-def robot(bridge, tmp_path):
+def robot(bridge, tmp_path, left_ik):
     """The fake Baxter node, at the IK's neutral pose; yields its output folder."""
     out = tmp_path / "robot"
     out.mkdir()
-    q0 = " ".join(f"{v:.6f}" for v in ArmIK("left").q_neutral)
+    q0 = " ".join(f"{v:.6f}" for v in left_ik.q_neutral)
     cmd = f"source {bridge['dir']}/env.sh && exec {_realtime_prefix()} /usr/bin/python3 {FAKE} --q0 {q0} --out {out}"
     with (tmp_path / "node.log").open("w") as log:  # the child keeps its own copy of the descriptor
         node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=log)
@@ -134,7 +132,7 @@ def _q(rows, key="q"):
     return np.array([[float(r[f"{key}{i}"]) for i in range(7)] for r in rows])
 
 
-def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, robot, tmp_path):
+def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, robot, tmp_path, left_ik):
     res = _run(bridge, tmp_path, "--input", f"replay:{OPERATOR}", "--seconds", "7", "--speed-ratio", "1")
     assert res.returncode == 0, res.stderr
     assert "ended: time limit" in res.stdout
@@ -161,7 +159,7 @@ def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, ro
     assert 95 <= rate <= 101 and np.median(np.diff(wall)) == pytest.approx(0.01, abs=0.002)
     assert np.diff(wall).max() < 0.1
     # within the limits of position and speed
-    ik = ArmIK("left")
+    ik = left_ik
     assert (qc >= ik.lower - 1e-9).all() and (qc <= ik.upper + 1e-9).all()
     assert (np.abs(np.diff(qc, axis=0)) <= ik.vmax * 0.01 * 2 + 1e-9).all()  # one tick (two if one was lost)
     # the robot followed the constrained reference: its measured joints, through FK, near cref
