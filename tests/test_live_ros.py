@@ -3,7 +3,7 @@ rospy node playing Baxter's arm (tests/ros_fake_baxter.py), and checks from the 
 
 The machinery needs Debian's ROS 1 packages (the shared script installs them as root with
 apt-get) and the message manifests rosbridge loads types by (libstd-msgs-dev,
-libsensor-msgs-dev; `make test` installs them). Where any of that cannot be had, the tests
+libsensor-msgs-dev; `make test-slow` installs them). Where any of that cannot be had, the tests
 skip and say which.
 """
 
@@ -20,8 +20,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from afford.ik import ArmIK
 
 pytestmark = pytest.mark.slow
 
@@ -43,7 +41,7 @@ def _why_not() -> str:
         return "ROS 1 is not installed and cannot be (needs root and apt-get)"
     if not all(Path(m).exists() for m in MANIFESTS):
         return ("rosbridge cannot load std_msgs and sensor_msgs without their package.xml: install "
-                "libstd-msgs-dev libsensor-msgs-dev (`make test` does, as root)")
+                "libstd-msgs-dev libsensor-msgs-dev (`make test-slow` does, as root)")
     return ""
 
 
@@ -80,11 +78,11 @@ def bridge(tmp_path_factory):
 
 
 @pytest.fixture
-def robot(bridge, tmp_path):
+def robot(bridge, tmp_path, left_ik):
     """The fake Baxter node, at the IK's neutral pose; yields its output folder."""
     out = tmp_path / "robot"
     out.mkdir()
-    q0 = " ".join(f"{v:.6f}" for v in ArmIK("left").q_neutral)
+    q0 = " ".join(f"{v:.6f}" for v in left_ik.q_neutral)
     cmd = f"source {bridge['dir']}/env.sh && exec {_realtime_prefix()} /usr/bin/python3 {FAKE} --q0 {q0} --out {out}"
     with (tmp_path / "node.log").open("w") as log:  # the child keeps its own copy of the descriptor
         node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=log)
@@ -134,7 +132,7 @@ def _q(rows, key="q"):
     return np.array([[float(r[f"{key}{i}"]) for i in range(7)] for r in rows])
 
 
-def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, robot, tmp_path):
+def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, robot, tmp_path, left_ik):
     res = _run(bridge, tmp_path, "--input", f"replay:{OPERATOR}", "--seconds", "7", "--speed-ratio", "1")
     assert res.returncode == 0, res.stderr
     assert "ended: time limit" in res.stdout
@@ -161,7 +159,7 @@ def test_a_replay_drives_the_robot_through_rosbridge_at_the_loop_rate(bridge, ro
     assert 95 <= rate <= 101 and np.median(np.diff(wall)) == pytest.approx(0.01, abs=0.002)
     assert np.diff(wall).max() < 0.1
     # within the limits of position and speed
-    ik = ArmIK("left")
+    ik = left_ik
     assert (qc >= ik.lower - 1e-9).all() and (qc <= ik.upper + 1e-9).all()
     assert (np.abs(np.diff(qc, axis=0)) <= ik.vmax * 0.01 * 2 + 1e-9).all()  # one tick (two if one was lost)
     # the robot followed the constrained reference: its measured joints, through FK, near cref
