@@ -18,7 +18,8 @@ $(BIN)/python:
 # pip's own progress is hidden (-q); these lines say what is happening and for how long
 $(STAMP): $(BIN)/python pyproject.toml
 	@echo "== installing afford and its dependencies into $(VENV): numpy, networkx, transitions, lark,"
-	@echo "   CasADi, pinocchio with Baxter's model, scikit-learn, matplotlib (about 2 minutes the first time)"
+	@echo "   CasADi, pinocchio with Baxter's model, scikit-learn, scipy, matplotlib, pygraphviz (with Graphviz)"
+	@echo "   (about 2 minutes the first time)"
 	@SECONDS=0; $(BIN)/pip install -q -e . && echo "   installed in $${SECONDS} s"
 	@touch $@
 
@@ -36,14 +37,14 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml
 demo: $(STAMP)
 	$(BIN)/python -m afford.demo
 
-# Debian's chromium (the viewer's browser tests) and graphviz (graph layout), where apt-get
-# is available and we are root (CI); elsewhere the tests that need them skip and say why.
+# Debian's chromium (the viewer's browser tests), where apt-get is available and we are root
+# (CI); elsewhere the tests that need it skip and say why. Graphviz comes with pygraphviz.
 debian-packages:
 	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
-	  if ! command -v chromium >/dev/null 2>&1 || ! command -v dot >/dev/null 2>&1; then \
+	  if ! command -v chromium >/dev/null 2>&1; then \
 	    { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q \
-	      --no-install-recommends chromium graphviz fonts-dejavu-core; } \
-	    || echo "apt-get could not install chromium/graphviz: their tests will skip"; \
+	      --no-install-recommends chromium fonts-dejavu-core; } \
+	    || echo "apt-get could not install chromium: its tests will skip"; \
 	  fi; \
 	fi
 

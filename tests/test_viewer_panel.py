@@ -1,5 +1,5 @@
 """The viewer's panel without a browser: the state machine's picture (one state lit, cached,
-the list past the bound, the fallback without Graphviz) and the run-time object states a
+the list past the bound) and the run-time object states a
 replay shows (from the log's `world` column, or from the `done` effects of a log without it)."""
 
 from __future__ import annotations
@@ -35,12 +35,8 @@ def kitchen_picture() -> FsmPicture:
 
 
 def test_each_state_gets_its_own_picture_with_only_it_lit(kitchen_picture):
-    from afford.viz.graphviz_render import have_dot
-
-    if not have_dot():
-        pytest.skip("Graphviz's dot is not installed (Debian: graphviz); the fallback is tested below")
     pic = kitchen_picture
-    assert pic.engine == "dot" and pic.drawn
+    assert pic.drawn
     for name in pic.names:
         svg = pic.svg(name)
         assert _lit(svg) == [name.replace("&", "&amp;")]
@@ -74,13 +70,12 @@ def test_a_machine_past_the_bound_is_listed(monkeypatch):
     assert f'data-current="1">{world.states[1]}<' in out
 
 
-def test_without_graphviz_the_builtin_drawing_lights_the_state():
-    pic = FsmPicture(load_spec("scenes/button.afford"), layout="builtin")
-    assert pic.engine == "builtin"
+def test_a_small_machine_lights_its_one_state_in_the_current_colour():
+    pic = FsmPicture(load_spec("scenes/button.afford"))
     lit = pic.svg("ACTION(button)")
-    plain = pic.svg("FREE_MOTION")
-    assert lit != plain and "<svg" in lit and "ACTION(button)" in lit
-    assert lit.lower().count(fsm_picture.CURRENT) == 1 and plain.lower().count(fsm_picture.CURRENT) == 1
+    plain = pic.svg("NO SUCH STATE")  # a state the spec lacks: the picture with none lit
+    assert lit != plain and "<svg" in lit and _lit(lit) == ["ACTION(button)"] and _lit(plain) == []
+    assert lit.lower().count(fsm_picture.CURRENT) == 1 and plain.lower().count(fsm_picture.CURRENT) == 0
 
 
 # -- object states in a replay ---------------------------------------------------------------

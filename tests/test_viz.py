@@ -1,7 +1,8 @@
-"""afford.viz and `afford viz`: every export format, determinism, hostile names, figure layout."""
+"""afford.viz and `afford viz`: every export format, determinism, hostile names, what a picture shows."""
 
 from __future__ import annotations
 
+import html
 import io
 import json
 import re
@@ -22,12 +23,7 @@ from hypothesis import strategies as st
 from afford.errors import InputError
 from afford.viz import FSM_FORMATS, GRAPH_FORMATS, export_fsm, export_graph
 from afford.viz.escape import dot_quote, mermaid_text
-from afford.viz.fsm_layout import fsm_diagram
-from afford.viz.geometry import measure
-from afford.viz.labels import constraint_text, number
-from afford.viz.layout import graph_diagram
-from afford.viz.route import conflicts
-from afford.viz.style import PAD
+from afford.viz.labels import constraint_text, node_label, number, transition_label
 
 ROOT = Path(__file__).resolve().parents[1]
 HOSTILE = ['say "hi"', "back\\slash\\", "{brace}", "two\nlines", "a -> b; c [d]", "$x^$ <b>&amp;", "#1; %%", "\\"]
@@ -173,8 +169,6 @@ def test_graph_dot_declares_every_node_and_edge(name):
 
 @pytest.mark.parametrize("name", SPECS)
 def test_fsm_dot_declares_every_state_and_transition(name):
-    from afford.viz.labels import transition_label
-
     spec = SPECS[name]()
     nodes, edges = read_dot(fsm_bytes(name, "dot").decode())
     assert nodes == {s["name"] for s in spec["states"]}
@@ -295,62 +289,101 @@ def test_svg_has_no_date():
     assert b"<dc:date>" not in fsm_bytes("kitchen", "svg")
 
 
-# --------------------------------------------------------------------------- layout quality
+# --------------------------------------------------------------------------- what a picture shows
+
+SVG = "{http://www.w3.org/2000/svg}"
 
 
-def _check_layout(d):
-    assert conflicts({b.id: b for b in d.boxes}, list(d.routes)) == 0
-    for i, a in enumerate(d.boxes):
-        x0, y0, x1, y1 = a.rect
-        assert x0 >= 0 and x1 <= d.width and y0 >= 0 and y1 <= d.height
-        for line in a.lines:  # text never wider than its box
-            assert measure(line.text, line.size, line.bold)[0] <= a.w - 2 * PAD + 1e-9
-        for b in d.boxes[i + 1:]:
-            bx0, by0, bx1, by1 = b.rect
-            assert x1 <= bx0 or bx1 <= x0 or y1 <= by0 or by1 <= y0, (a.id, b.id)
-    for r in d.routes:
-        x0, y0, x1, y1 = r.label_rect
-        assert x0 >= 0 and x1 <= d.width and y0 >= 0 and y1 <= d.height
+def svg_shapes(data: bytes) -> tuple[Counter, Counter, Counter]:
+    """The multisets of node titles, edge titles and the texts drawn in a Graphviz SVG (as a
+    reader sees them: XML entities and DOT escapes undone)."""
+    root = ET.fromstring(data)
+    titles: dict[str, Counter] = {"node": Counter(), "edge": Counter()}
+    for g in root.iter(f"{SVG}g"):
+        if g.get("class") in titles:
+            titles[g.get("class")][g.find(f"{SVG}title").text] += 1
+    texts = Counter(t.text for t in root.iter(f"{SVG}text") if t.text)
+    return titles["node"], titles["edge"], texts
+
+
+def _lines(label: str) -> list[str]:
+    """A label's lines as drawn; Graphviz reads an XML entity in a name (`&amp;`) as its character."""
+    return html.unescape(label).replace("\r\n", "\n").split("\n")
+
+
+def _title(name: str) -> str:
+    """A node's <title>: Graphviz keeps its name as the DOT file spells it, but for `\\"`."""
+    spelt = dot_quote(name)[1:-1]
+    return html.unescape(re.sub(r'\\(["\\])', lambda m: m.group(0) if m.group(1) == "\\" else '"', spelt))
 
 
 @pytest.mark.parametrize("name", GRAPHS)
-def test_graph_figure_has_no_overlaps(name):
-    _check_layout(graph_diagram(GRAPHS[name]()))
+def test_graph_svg_draws_every_node_and_edge_with_its_words(name):
+    g = GRAPHS[name]()
+    nodes, edges, texts = svg_shapes(graph_bytes(name, "svg"))
+    assert nodes == Counter(_title(str(n)) for n in g.nodes)
+    assert sum(edges.values()) == g.number_of_edges()
+    want = Counter(line for n, a in g.nodes(data=True) for line in _lines(node_label(n, a)))
+    want += Counter(line for _, _, a in g.edges(data=True) for line in _lines(str(a["label"])))
+    assert not want - texts  # every name and label, once per box or arrow, as written
 
 
 @pytest.mark.parametrize("name", SPECS)
-def test_fsm_figure_has_no_overlaps(name):
-    _check_layout(fsm_diagram(SPECS[name]()))
+def test_fsm_svg_draws_every_state_and_transition_with_its_words(name):
+    spec = SPECS[name]()
+    nodes, edges, texts = svg_shapes(fsm_bytes(name, "svg"))
+    assert set(nodes) >= {_title(s["name"]) for s in spec["states"]}
+    assert sum(edges.values()) == len(spec["transitions"]) + (spec.get("initial") is not None)
+    want = Counter(line for s in spec["states"] for line in _lines(s["name"]))
+    want += Counter(constraint_text(s["constraint"]) for s in spec["states"] if s.get("constraint"))
+    want += Counter(line for t in spec["transitions"] for line in _lines(transition_label(t)))
+    assert not want - texts
+    kinds = {s["kind"] for s in spec["states"]}  # the legend names each kind drawn
+    from afford.viz.style import KIND_LEGEND
+
+    assert all(texts[KIND_LEGEND[k]] == 1 for k in kinds)
 
 
-def test_graph_figure_puts_the_robot_left_and_frames_states():
-    d = graph_diagram(samples.lock_scene())
-    x = {b.id: b.x for b in d.boxes}
+def _box(g) -> tuple[float, float, float, float]:
+    dot = g.find(f"{SVG}ellipse")  # the start mark
+    if dot is not None:
+        (cx, cy, rx, ry) = (float(dot.get(k)) for k in ("cx", "cy", "rx", "ry"))
+        return cx - rx, cy - ry, cx + rx, cy + ry
+    shape = g.find(f"{SVG}path")
+    coords = shape.get("d") if shape is not None else g.find(f"{SVG}polygon").get("points")
+    pts = [tuple(map(float, p.split(","))) for p in re.findall(r"-?[\d.]+,-?[\d.]+", coords)]
+    return min(p[0] for p in pts), min(p[1] for p in pts), max(p[0] for p in pts), max(p[1] for p in pts)
+
+
+@pytest.mark.parametrize("kind,name", [("graph", n) for n in GRAPHS] + [("fsm", n) for n in SPECS])
+def test_no_two_boxes_overlap(kind, name):
+    root = ET.fromstring((graph_bytes if kind == "graph" else fsm_bytes)(name, "svg"))
+    boxes = [_box(g) for g in root.iter(f"{SVG}g") if g.get("class") == "node"]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert a[2] <= b[0] or b[2] <= a[0] or a[3] <= b[1] or b[3] <= a[1]
+
+
+def test_graph_picture_puts_the_robot_left_and_frames_states():
+    root = ET.fromstring(graph_bytes("lock", "svg"))
+    x = {g.find(f"{SVG}title").text: _box(g)[0] for g in root.iter(f"{SVG}g") if g.get("class") == "node"}
     assert x["baxter"] == min(x.values())
-    assert x["baxter"] < x["lid"] < x["pot"]
-    assert x["key"] < x["lock.closed"] == x["lock.open"]
-    labels = {b.id: b.lines[0].text for b in d.boxes}
-    assert labels["lock.closed"] == "lock (closed)"
-    for obj in ("lock", "drawer"):
-        members = [b for b in d.boxes if b.id.startswith(obj + ".")]
-        assert any(all(f.x0 <= b.rect[0] and b.rect[2] <= f.x1 and f.y0 <= b.rect[1] and b.rect[3] <= f.y1
-                       for b in members) for f in d.frames)
+    assert x["baxter"] < x["lid"] < x["pot"] and x["key"] < x["lock.closed"]
+    frames = {g.find(f"{SVG}title").text: _box(g) for g in root.iter(f"{SVG}g") if g.get("class") == "cluster"}
+    labels = {" ".join(t.text for t in g.iter(f"{SVG}text")) for g in root.iter(f"{SVG}g") if g.get("class") == "cluster"}
+    assert len(frames) == 2 and labels == {"lock", "drawer"}
 
 
-def test_fsm_figure_columns_legend_and_pairs():
-    d = fsm_diagram(samples.kitchen_spec())
-    x = {b.id: b.x for b in d.boxes}
+def test_the_initial_state_is_marked_and_states_run_left_to_right():
+    root = ET.fromstring(fsm_bytes("kitchen", "svg"))
+    groups = {g.find(f"{SVG}title").text: g for g in root.iter(f"{SVG}g") if g.get("class") == "node"}
+    x = {name: _box(g)[0] for name, g in groups.items()}
     assert x["FREE_MOTION"] < x["ACTION(lid)"] < x["FREE_MOTION(lid)"] < x["INTERACTION(lid, pot)"]
-    assert x["ACTION(lid)"] == x["ACTION(scoop)"]
-    assert [t for _, t in d.legend] == ["free motion", "action (approach X)", "holding X", "interaction X with Y"]
-    assert d.initial == "FREE_MOTION"
-    texts = {b.id: [line.text for line in b.lines] for b in d.boxes}
-    assert texts["ACTION(lid)"] == ["ACTION(lid)", "funnel r=0.10 d=0.40"]
-    assert texts["INTERACTION(scoop, pot)"] == ["INTERACTION(scoop, pot)", "region 0.12×0.12×0.08"]
-    there = next(r for r in d.routes if (r.source, r.target) == ("FREE_MOTION", "ACTION(lid)"))
-    back = next(r for r in d.routes if (r.source, r.target) == ("ACTION(lid)", "FREE_MOTION"))
-    assert there.label == "intend lid" and back.label == "leave"
-    assert abs(there.label_xy[1] - back.label_xy[1]) > there.label_wh[1]  # two curves, apart
+    widths = {name: g.find(f"{SVG}path").get("stroke-width") for name, g in groups.items() if g.find(f"{SVG}path") is not None}
+    assert widths["FREE_MOTION"] == "2" and widths["ACTION(lid)"] is None
+    start = [g for g in root.iter(f"{SVG}g") if g.get("class") == "edge" and "FREE_MOTION" in g.find(f"{SVG}title").text
+             and g.find(f"{SVG}title").text.startswith("__start__")]
+    assert len(start) == 1  # an arrow from the start mark
 
 
 # --------------------------------------------------------------------------- escaping, labels, errors
@@ -447,35 +480,3 @@ def test_cli_invalid_scene_exits_2_with_its_place(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "bad.yaml:5:" in proc.stderr
     assert not (tmp_path / "g.dot").exists()
-
-
-_labels = st.sampled_from(["grasp", "cover", "fill", "pour", "stir", "cut"])
-_object = st.fixed_dictionaries({
-    "name": st.from_regex(r"[a-z][a-z0-9_]{0,14}", fullmatch=True),
-    "actions": st.lists(_labels, max_size=2, unique=True),
-    "slots": st.lists(_labels, max_size=3, unique=True),
-    "states": st.one_of(st.none(), st.fixed_dictionaries({"s1": st.tuples(st.just(()), st.lists(_labels, max_size=1)),
-                                                         "s2": st.tuples(st.just(()), st.lists(_labels, max_size=1))})),
-})
-
-
-def _on_border(p, box, margin=0.05):
-    x0, y0, x1, y1 = box.rect
-    inside = x0 - margin <= p[0] <= x1 + margin and y0 - margin <= p[1] <= y1 + margin
-    near = min(abs(p[0] - x0), abs(p[0] - x1), abs(p[1] - y0), abs(p[1] - y1)) <= margin
-    return inside and near
-
-
-@settings(max_examples=8, deadline=None)
-@given(st.lists(_object, max_size=6, unique_by=lambda o: o["name"]))
-def test_random_graph_figures_are_well_formed(objects):
-    g = samples.make_graph("baxter", ["grasp", "cover"], objects)
-    d = graph_diagram(g)
-    boxes = {b.id: b for b in d.boxes}
-    assert set(boxes) == set(g.nodes)
-    assert len(d.routes) == g.number_of_edges()
-    for r in d.routes:  # each curve runs from its source's border to its target's
-        assert _on_border(r.p0, boxes[r.source]) and _on_border(r.p2, boxes[r.target])
-    for i, a in enumerate(d.boxes):
-        for b in d.boxes[i + 1:]:
-            assert a.rect[2] <= b.rect[0] or b.rect[2] <= a.rect[0] or a.rect[3] <= b.rect[1] or b.rect[3] <= a.rect[1]

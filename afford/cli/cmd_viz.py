@@ -12,7 +12,7 @@ import click
 from afford.cli.common import SuggestingGroup, max_edges_option
 from afford.errors import InputError
 from afford.untrusted.shown_name import shown
-from afford.viz import FSM_FORMATS, GRAPH_FORMATS, MAX_DRAWN, TEXT_FORMATS
+from afford.viz import FSM_FORMATS, GRAPH_FORMATS, LAYOUTS, MAX_DRAWN, TEXT_FORMATS
 
 SUFFIXES = {
     ".dot": "dot", ".gv": "dot", ".graphml": "graphml", ".json": "json",
@@ -74,10 +74,9 @@ def _options(valid: tuple[str, ...]):
                          help="Output file, or - for stdout.")(f)
         f = click.option("--format", "-f", "fmt", metavar="FMT", default=None,
                          help=f"One of: {', '.join(valid)}. Default: from the suffix of -o.")(f)
-        f = click.option("--layout", type=click.Choice(["auto", "dot", "builtin"]), default="auto",
-                         show_default=True,
-                         help="Pictures: Graphviz's dot (auto: when installed) or the built-in "
-                              "matplotlib drawing.")(f)
+        f = click.option("--layout", type=click.Choice(LAYOUTS), default="auto", show_default=True,
+                         help="Kept for old scripts: every picture is laid out by Graphviz's dot "
+                              "(bundled with afford's pygraphviz), whichever is given.")(f)
         f = click.argument("scene", type=click.Path(exists=True, dir_okay=False))(f)
         f = click.option("--max-drawn", type=click.IntRange(min=0), default=MAX_DRAWN, show_default=True, metavar="N",
                          help="Refuse to draw an svg or png of more than N boxes and arrows.")(f)
@@ -112,9 +111,9 @@ def fsm_group() -> None:
 def graph_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: int, max_drawn: int) -> None:
     """Write the affordance graph of SCENE: dot, graphml, json (node-link), mermaid, svg or png.
 
-    Pictures are laid out by Graphviz's dot when it is installed (readable at ten objects and
-    more; SVG with a <title> per node and edge), else drawn with matplotlib: the robot on the
-    left, objects in layers by their distance from it, a stateful object's states framed together.
+    Pictures are laid out by Graphviz's dot (readable at ten objects and more; SVG with a
+    <title> per node and edge): the robot on the left, objects in ranks by their distance from
+    it, a stateful object's states framed together.
     """
     import afford
     from afford.viz import export_graph
@@ -132,8 +131,9 @@ def graph_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: 
 def fsm_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: int, max_drawn: int) -> None:
     """Write the supervisor of SCENE: dot, graphml, json (supervisor.json), mermaid, svg or png.
 
-    Pictures show one column per state kind (FREE_MOTION, ACTION(X), FREE_MOTION(X),
-    INTERACTION(X, Y)), each state's constraint under its name, the initial state marked.
+    Pictures are laid out by Graphviz's dot, left to right as a run goes (FREE_MOTION,
+    ACTION(X), FREE_MOTION(X), INTERACTION(X, Y)), each state coloured by its kind (a legend
+    says which) with its constraint under its name, the initial state marked.
     """
     import afford
     from afford.viz import export_fsm

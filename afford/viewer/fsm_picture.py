@@ -1,11 +1,9 @@
 """The supervisor's state machine as a picture for the viewer's panel, the current state lit.
 
 The machine is laid out once (Graphviz's `dot`, top to bottom so that it fits a narrow
-panel; without `dot`, afford's own matplotlib drawing) and each state's picture is made from
-that one layout the first time the state is shown, then kept: a state change swaps a cached
-SVG text, nothing is laid out again. With dot the pictures differ only in one `<style>` rule
-and one attribute; the fallback recolours one box and renders again (a few tenths of a
-second, once per state).
+panel) and each state's picture is made from that one layout the first time the state is
+shown, then kept: a state change swaps a cached SVG text, nothing is laid out again. The
+pictures differ only in one `<style>` rule and one attribute.
 
 Past MAX_DRAWN_STATES states a drawing squeezed to the panel's width is unreadable: the
 panel lists the states instead (afford.viewer.panel), and `afford viz fsm export` draws the
@@ -15,7 +13,6 @@ full machine.
 from __future__ import annotations
 
 import re
-from dataclasses import replace
 from typing import Any
 
 CURRENT = "#ff8c00"  # the current state's fill, as in the panel's list and the plots
@@ -34,28 +31,19 @@ class FsmPicture:
     >>> html = pic.svg("ACTION(lid)")           # cached after the first call
     """
 
-    def __init__(self, spec: Any, layout: str = "auto"):
+    def __init__(self, spec: Any):
         if hasattr(spec, "to_dict"):
             spec = spec.to_dict()
         self.names = [str(s["name"]) for s in spec.get("states", [])]
         self.drawn = len(self.names) <= MAX_DRAWN_STATES
         self._cache: dict[str, str] = {}
-        self._base: str | None = None
-        self._diagram: Any = None
-        self.engine = "none"
-        if not self.drawn:
-            return
-        if layout != "builtin":
+        self._base = ""
+        if self.drawn:
             from afford.viz.formats import fsm_dot
             from afford.viz.graphviz_render import dot_render
 
             data = dot_render(fsm_dot(spec, rankdir="TB", details=False, ids=True), "svg")
-            if data is not None:
-                self._base, self.engine = _inline(data.decode("utf-8")), "dot"
-        if self._base is None:
-            from afford.viz.fsm_layout import fsm_diagram
-
-            self._diagram, self.engine = fsm_diagram(spec), "builtin"
+            self._base = _inline(data.decode("utf-8"))
 
     def svg(self, state: str) -> str:
         """The picture with `state` lit, as inline SVG (empty for a machine past the bound)."""
@@ -66,21 +54,14 @@ class FsmPicture:
         return self._cache[state]
 
     def _make(self, state: str) -> str:
-        k = self.names.index(state) if state in self.names else -1
-        if self._base is not None:
-            if k < 0:
-                return self._base
-            gid = f"fsm_state_{k}"
-            lit = (f"<style>#{gid} path,#{gid} polygon{{fill:{CURRENT};stroke:#000;stroke-width:3}}"
-                   f"#{gid} text{{fill:#fff;font-weight:bold}}</style>")
-            out = self._base.replace(f'<g id="{gid}" class="node">',
-                                     f'<g id="{gid}" class="node" data-current="1">', 1)
-            return out.replace(">", ">" + lit, 1)  # first thing inside <svg>
-        from afford.viz.draw import render
-
-        d = self._diagram
-        boxes = tuple(replace(b, face=CURRENT, border=2.4) if b.id == state else b for b in d.boxes)
-        return _inline(render(replace(d, boxes=boxes), "svg").decode("utf-8"))
+        if state not in self.names:
+            return self._base
+        gid = f"fsm_state_{self.names.index(state)}"
+        lit = (f"<style>#{gid} path,#{gid} polygon{{fill:{CURRENT};stroke:#000;stroke-width:3}}"
+               f"#{gid} text{{fill:#fff;font-weight:bold}}</style>")
+        out = self._base.replace(f'<g id="{gid}" class="node">',
+                                 f'<g id="{gid}" class="node" data-current="1">', 1)
+        return out.replace(">", ">" + lit, 1)  # first thing inside <svg>
 
 
 def _inline(svg: str) -> str:

@@ -4,9 +4,8 @@
 >>> png = export_fsm(spec, "png")            # doctest: +SKIP
 
 Text formats: `dot` (Graphviz), `graphml`, `json`, `mermaid`; pictures: `svg`, `png`
-laid out by Graphviz's `dot` when it is installed (layout "auto", the default, or "dot"),
-else drawn with matplotlib (layout "builtin"; Graphviz is not needed). Every export is
-deterministic: the same input gives the same bytes on the same machine.
+laid out and drawn by Graphviz (bundled with pygraphviz, a dependency). Every export is
+deterministic: the same input gives the same bytes (for pictures: with the same pygraphviz).
 """
 
 from __future__ import annotations
@@ -22,15 +21,15 @@ GRAPH_FORMATS = ("dot", "graphml", "json", "mermaid", "svg", "png")
 FSM_FORMATS = ("dot", "graphml", "json", "mermaid", "svg", "png")
 TEXT_FORMATS = ("dot", "graphml", "json", "mermaid", "svg")
 
-__all__ = ["FSM_FORMATS", "GRAPH_FORMATS", "MAX_DRAWN", "TEXT_FORMATS", "export_fsm", "export_graph"]
+__all__ = ["FSM_FORMATS", "GRAPH_FORMATS", "LAYOUTS", "MAX_DRAWN", "TEXT_FORMATS", "export_fsm", "export_graph"]
 
 
 class FormatError(InputError):
     """An export format afford does not write."""
 
 
-# A figure draws every box and arrow with its text: matplotlib takes ~10 ms each, and
-# beyond a few hundred nobody can read the figure. Text formats have no such bound.
+# Beyond a few hundred boxes and arrows nobody can read a figure, and dot's layout time grows
+# faster than the graph. Text formats have no such bound.
 MAX_DRAWN = 600  # boxes + arrows of one svg/png figure; raise with --max-drawn N
 
 
@@ -49,23 +48,18 @@ def _check_format(fmt: str, valid: tuple[str, ...]) -> str:
     return fmt
 
 
+# Every layout is Graphviz's dot now that pygraphviz brings it: "auto" and "builtin" (once
+# afford's own drawing, used without Graphviz) are kept so that scripts naming them still run.
 LAYOUTS = ("auto", "dot", "builtin")
 
 
-def _picture(dot: Any, builtin: Any, fmt: str, layout: str) -> bytes:
-    """A picture by Graphviz (layout auto/dot) or by the matplotlib drawing (builtin, or no dot)."""
+def _picture(dot: bytes, fmt: str, layout: str) -> bytes:
+    """The picture of a DOT text, laid out by Graphviz's dot."""
     if layout not in LAYOUTS:
         raise InputError(f"unknown layout {layout!r}; one of {', '.join(LAYOUTS)}")
-    if layout != "builtin":
-        from afford.viz.graphviz_render import dot_render
+    from afford.viz.graphviz_render import dot_render
 
-        data = dot_render(dot(), fmt)
-        if data is not None:
-            return data
-        if layout == "dot":
-            raise InputError("Graphviz's dot is not installed (Debian: apt-get install graphviz); "
-                             "use the layout 'builtin' or 'auto'")
-    return builtin()
+    return dot_render(dot, fmt)
 
 
 def export_graph(graph: nx.MultiDiGraph, fmt: str, layout: str = "auto", max_drawn: int = MAX_DRAWN) -> bytes:
@@ -76,11 +70,7 @@ def export_graph(graph: nx.MultiDiGraph, fmt: str, layout: str = "auto", max_dra
     fmt = _check_format(fmt, GRAPH_FORMATS)
     if fmt in ("svg", "png"):
         _check_drawable(graph.number_of_nodes(), graph.number_of_edges(), max_drawn)
-        from afford.viz.draw import render
-        from afford.viz.layout import graph_diagram
-
-        return _picture(lambda: formats.graph_dot(graph),
-                        lambda: render(graph_diagram(graph), fmt), fmt, layout)
+        return _picture(formats.graph_dot(graph), fmt, layout)
     return {"dot": formats.graph_dot, "graphml": formats.graph_graphml, "json": formats.graph_json,
             "mermaid": formats.graph_mermaid}[fmt](graph)
 
@@ -116,10 +106,6 @@ def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_
     spec = check_spec(spec)
     if fmt in ("svg", "png"):
         _check_drawable(len(spec.get("states", [])), len(spec.get("transitions", [])), max_drawn)
-        from afford.viz.draw import render
-        from afford.viz.fsm_layout import fsm_diagram
-
-        return _picture(lambda: formats.fsm_dot(spec), lambda: render(fsm_diagram(spec), fmt),
-                        fmt, layout)
+        return _picture(formats.fsm_dot(spec, legend=True), fmt, layout)
     return {"dot": formats.fsm_dot, "graphml": formats.fsm_graphml, "json": formats.fsm_json,
             "mermaid": formats.fsm_mermaid}[fmt](spec)

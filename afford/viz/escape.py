@@ -1,4 +1,4 @@
-"""Quoting names for the text formats and for pictures: names are data, never syntax.
+"""Quoting names for the text formats (and so for pictures): names are data, never syntax.
 
 Every id and label that reaches a DOT or Mermaid file goes through one of these functions,
 so that a name holding quotes, backslashes, braces or newlines cannot end a string early
@@ -43,12 +43,6 @@ def dot_quote(text: str) -> str:
 def mermaid_text(text: str) -> str:
     """Mermaid label text: every character outside a small safe set as `#NNN;` (decimal)."""
     return "".join(ch if ch in _MERMAID_SAFE else f"#{ord(ch)};" for ch in text)
-
-
-def display_text(text: str) -> str:
-    """Text for a picture: one line, control characters shown as visible escapes."""
-    text = text.replace("\r\n", "\n")
-    return "".join("\\n" if ch == "\n" else ("\\" + _hex(ch) if _is_control(ch) else ch) for ch in text)
 
 
 def _hex(ch: str) -> str:

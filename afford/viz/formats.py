@@ -14,7 +14,7 @@ import networkx as nx
 
 from afford.viz.escape import dot_quote, mermaid_text
 from afford.viz.labels import KIND_ORDER, constraint_text, node_label, transition_label
-from afford.viz.style import EDGE_COLOUR, KIND_COLOURS, OBJECT_COLOUR, ROBOT_COLOUR
+from afford.viz.style import EDGE_COLOUR, KIND_COLOURS, KIND_LEGEND, OBJECT_COLOUR, ROBOT_COLOUR
 
 
 def _jsonable(value: Any) -> Any:
@@ -144,19 +144,20 @@ def _state_ids(spec: dict) -> dict[str, str]:
     return {str(s["name"]): f"s{i}" for i, s in enumerate(spec.get("states", []))}
 
 
-def _start_name(names: set[str]) -> str:
-    name = "__start__"
+def _start_name(names: set[str], name: str = "__start__") -> str:
     while name in names:  # state names are data: never let the marker take one's place
         name += "_"
     return name
 
 
-def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = False) -> bytes:
+def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = False,
+            legend: bool = False) -> bytes:
     """The supervisor for Graphviz: states coloured by kind, the initial one marked.
 
     rankdir: "LR" (the export) or "TB" (tall and narrow, for the viewer's panel); details:
     each state's fixture under its name; ids: give each state the DOT `id` `fsm_state_K`
-    (K its index in the spec), which Graphviz writes on the state's SVG group.
+    (K its index in the spec), which Graphviz writes on the state's SVG group; legend: a
+    key to the colours of the kinds drawn (for pictures).
     """
     if rankdir not in ("LR", "TB"):
         raise ValueError(f"fsm_dot: rankdir is LR or TB, not {rankdir!r}")
@@ -186,8 +187,22 @@ def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = F
     for t in spec.get("transitions", []):
         lines.append(f"  {dot_quote(str(t['source']))} -> {dot_quote(str(t['dest']))} "
                      f"[{_attrs({'label': transition_label(t), 'trigger': t.get('trigger')})}];")
+    if legend:
+        lines.extend(_legend(spec, _start_name({str(s["name"]) for s in states} | {start}, "__legend__")))
     lines.append("}")
     return ("\n".join(lines) + "\n").encode("utf-8")
+
+
+def _legend(spec: dict, name: str) -> list[str]:
+    """A key (an HTML-like table of fixed words, no names) in the last rank, below the states."""
+    kinds = {s.get("kind") for s in spec.get("states", [])}
+    rows = "".join(f'<tr><td bgcolor="{KIND_COLOURS[k]}" width="18" height="10"></td>'
+                   f'<td align="left">{KIND_LEGEND[k]}</td></tr>' for k in KIND_ORDER if k in kinds)
+    if not rows:
+        return []
+    return [f'  {dot_quote(name)} [shape=box, style="rounded", color="#bbbbbb", fontsize=9, margin="0.05", label=<<table border="0" cellspacing="2" '
+            f'cellpadding="1">{rows}</table>>];',
+            f"  {{ rank=sink; {dot_quote(name)}; }}"]
 
 
 def fsm_graph(spec: dict) -> nx.MultiDiGraph:

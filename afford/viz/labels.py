@@ -4,14 +4,8 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-# Supervisor state kinds in the order of their columns, left to right.
+# Supervisor state kinds in the order a legend lists them (the order of a run, left to right).
 KIND_ORDER = ("free_motion", "action", "holding", "interaction")
-KIND_TITLES = {
-    "free_motion": "FREE_MOTION",
-    "action": "ACTION(X)",
-    "holding": "FREE_MOTION(X)",
-    "interaction": "INTERACTION(X, Y)",
-}
 
 
 def node_label(node_id: str, attrs: Mapping[str, Any]) -> str:
