@@ -1,6 +1,7 @@
 """The classifiers: probabilities over any object count, files, training and evaluation."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -127,6 +128,24 @@ def test_wilson_interval():
     assert 0.49 < lo < 0.5 and 0.94 < hi < 0.95  # the textbook values 0.490, 0.943
     assert wilson(0, 10)[0] == 0.0 and wilson(10, 10)[1] == pytest.approx(1.0)
     assert wilson(5, 10)[0] < wilson(50, 100)[0] < 0.5  # more trials, narrower
+
+
+def _wilson_as_written_before(successes: float, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """The score formula afford computed by hand before it called scipy, to hold the figures."""
+    p = successes / n
+    den = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 10, 60, 300, 1800])
+def test_wilson_gives_the_figures_of_before(n):
+    """Whole counts (scipy) and fractional ones (a mean of per-trial fractions) alike: the same
+    interval as before to far below the digits a report prints."""
+    for k in [*range(n + 1), *(x + 0.37 for x in range(n))]:
+        assert wilson(k, n) == pytest.approx(_wilson_as_written_before(k, n), abs=1e-8), k
+    assert wilson(0, 0) == (0.0, 1.0)
 
 
 def test_shipped_model_loads_and_works_for_any_count():

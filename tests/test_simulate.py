@@ -1,6 +1,7 @@
 """`afford simulate`: recordings in, the replay on the Baxter IK, the log, the CLI."""
 
 import csv
+import io
 import math
 from pathlib import Path
 
@@ -114,6 +115,22 @@ def test_without_fixtures_the_reference_passes_through(tmp_path):
     result = simulate(KITCHEN, read_operator(OPERATOR), fixtures=False, keep_trace=True)
     assert np.array_equal(result.trace["ref"], result.trace["cref"])
     assert result.limit_violations == 0
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+@pytest.mark.parametrize("terminal", [False, True])
+def test_the_progress_bar_is_drawn_on_a_terminal_only(monkeypatch, terminal):
+    err = _Terminal() if terminal else io.StringIO()
+    monkeypatch.setattr("sys.stderr", err)
+    simulate(KITCHEN, read_operator(OPERATOR), progress=True)
+    if terminal:  # click's bar, ending full
+        assert "simulating" in err.getvalue() and "100%" in err.getvalue() and "\r" in err.getvalue()
+    else:  # a log or a pipe gets nothing at all
+        assert err.getvalue() == ""
 
 
 def test_a_gap_holds_the_robot(tmp_path):

@@ -49,10 +49,17 @@ ROUNDING = ("the prediction at a horizon is the one at the last sample at or bef
 STATUSES = ("detected", "first_sample", "estimated", "unknown", "none")
 
 
-def wilson(successes: float, n: int, z: float = 1.959964) -> tuple[float, float]:
-    """95 % Wilson score interval of a proportion (successes may be fractional)."""
+def wilson(successes: float, n: int) -> tuple[float, float]:
+    """95 % Wilson score interval of a proportion: scipy's for a whole count of successes; a
+    fractional count (`accuracy`, above) by the same score formula, as scipy takes whole counts only."""
+    from scipy.stats import binomtest, norm
+
     if n <= 0:
         return (0.0, 1.0)
+    if float(successes).is_integer():
+        ci = binomtest(int(successes), n).proportion_ci(0.95, method="wilson")
+        return (float(ci.low), float(ci.high))
+    z = float(norm.ppf(0.975))
     p = successes / n
     den = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / den

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +18,7 @@ import numpy as np
 
 from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
+from afford.sim.progress import progress_bar
 from afford.sim.replay_log import LogWriter
 from afford.untrusted.shown_name import shown
 
@@ -160,7 +160,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     last_gap: str | None = None
     settled = False  # the arm has reached the first sample: tracking is judged from then on
     settle, first = 0.0, 0
-    show = progress and sys.stderr.isatty()
+    bar = progress_bar(n, "simulating", progress)
     done = False
     try:
         q_prev = sup.q.copy()
@@ -215,16 +215,14 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             if trace is not None:
                 trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]
-            if show and k % max(1, n // 20) == 0:
-                print(f"\rsimulating {100 * k // n:3d} %", end="", file=sys.stderr, flush=True)
+            bar.update(1)
         done = True
     finally:
         if writer is not None:
             writer.commit() if done else writer.discard()
         if jsonl is not None:
             jsonl.close()
-        if show:
-            print("\r" + " " * 20 + "\r", end="", file=sys.stderr, flush=True)
+        bar.render_finish()
     errs = errs[first:]  # never settled: every tick counts
     e = np.array(errs) if errs else np.zeros(1)
     return SimResult(

@@ -13,6 +13,7 @@ import numpy as np
 from scipy import stats
 
 from afford.intent.evaluate import wilson
+from afford.intent.paired import mcnemar
 
 BOOT = 10_000  # bootstrap resamples
 
@@ -63,12 +64,7 @@ def paired(without, with_, seed: int = 0) -> dict:
 def rates(successes_a, successes_b) -> dict:
     """Success rates with Wilson intervals, and the exact McNemar test on discordant pairs."""
     a, b = np.asarray(successes_a, bool), np.asarray(successes_b, bool)
-    only_a, only_b = int(np.sum(a & ~b)), int(np.sum(~a & b))
-    out = {"a": float(a.mean()), "a_ci": list(wilson(int(a.sum()), len(a))),
-           "b": float(b.mean()), "b_ci": list(wilson(int(b.sum()), len(b))),
-           "discordant": [only_a, only_b]}
-    if only_a + only_b:
-        out["mcnemar_p"] = float(stats.binomtest(only_a, only_a + only_b, 0.5).pvalue)
-    else:
-        out["mcnemar_p"] = 1.0
-    return out
+    test = mcnemar(a, b)
+    return {"a": float(a.mean()), "a_ci": list(wilson(int(a.sum()), len(a))),
+            "b": float(b.mean()), "b_ci": list(wilson(int(b.sum()), len(b))),
+            "discordant": [test["a_only"], test["b_only"]], "mcnemar_p": test["p"]}

@@ -11,6 +11,7 @@ Same seed, same numbers: every draw comes from the seed; nothing depends on the 
 
 from __future__ import annotations
 
+import functools
 import json
 from dataclasses import asdict
 from pathlib import Path
@@ -22,7 +23,7 @@ from afford.data import bundled_scene
 from afford.errors import InputError
 from afford.sim.experiment import figures, intent_study, protocol, stats
 from afford.sim.experiment.params import ExperimentParams
-from afford.sim.experiment.progress import Progress
+from afford.sim.progress import progress_bar
 from afford.spec.supervisor_spec import SupervisorSpec
 from afford.untrusted.shown_name import shown
 
@@ -130,26 +131,29 @@ def run_experiment(out_dir, trials: int | None = None, seed: int = 0, quick: boo
     folds = 2 if quick else intent_study.FOLDS
     conds = protocol.MAIN + protocol.extra_conditions(others[0] if others else None)
     sweep = not quick
-    bar = Progress(2 * folds + 1 + n * len(conds) + (6 * n if sweep else 0), progress)
-    try:
-        bar.stage("intention study")
+    bar = progress_bar(2 * folds + 1 + n * len(conds) + (6 * n if sweep else 0), "intention study", progress)
+    tick = functools.partial(bar.update, 1)
+    with bar:
         study_set = intent_study.study_trials(names, positions, _rest(spec), seed)
-        study = intent_study.run_study(study_set, seed, bar.tick, folds=folds)
+        study = intent_study.run_study(study_set, seed, tick, folds=folds)
         models = intent_study.train_all(study_set, seed)
-        bar.tick()
-        bar.stage("picking the lid")
-        results = protocol.run_conditions(spec, conds, n, seed, params, bar.tick, models)
-        rows = protocol.noise_sweep(spec, n, seed, params, bar.tick) if sweep else None
-        bar.stage("figures")
+        tick()
+        _stage(bar, "picking the lid")
+        results = protocol.run_conditions(spec, conds, n, seed, params, tick, models)
+        rows = protocol.noise_sweep(spec, n, seed, params, tick) if sweep else None
+        _stage(bar, "figures")
         figs = _figures(out, scene, spec, study, results, rows, params)
-    finally:
-        bar.close()
     summary = _summary(seed, n, quick, scene, study, results, rows, params, figs, spec)
     summary["geometry"] = _round(_geometry(spec, others[0] if others else None))
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     from afford.sim.experiment.experiment_report import write_report
 
     return write_report(out / "report.md", summary)
+
+
+def _stage(bar, label: str) -> None:
+    bar.label = label
+    bar.render_progress()
 
 
 def _rest(spec) -> np.ndarray:
