@@ -152,6 +152,34 @@ def test_the_panel_marks_the_current_state_and_escapes(world):
 
 # -- live --------------------------------------------------------------------------------------
 
+def test_baxter_is_drawn_from_its_urdf_and_follows_the_arm():
+    """Every <visual> of Baxter's URDF is loaded (its package:// meshes found), the gripper is
+    where the IK's kinematics put it, and a new arm configuration moves the drawing."""
+    import xml.etree.ElementTree as ET
+
+    import viser
+
+    from afford.ik import ArmIK
+    from afford.ik.robot import find_urdf
+    from afford.viewer.robot_mesh import BaxterVisual
+
+    visuals = [v for v in ET.parse(find_urdf()).getroot().iter("visual") if v.find("geometry") is not None]
+    server = viser.ViserServer(host="127.0.0.1", port=8189, verbose=False)
+    try:
+        for arm in ("left", "right"):
+            baxter = BaxterVisual(server, arm, root=f"/baxter_{arm}")
+            assert len(baxter.urdf.scene.geometry) == len(visuals)
+            q = np.array([0.3, -0.5, 0.2, 1.0, -0.3, 0.6, 0.1])
+            assert baxter.gripper(q) == pytest.approx(ArmIK(arm=arm).fk(q)[0], abs=1e-9)
+            before = [f.wxyz.copy() for f in baxter.view._joint_frames]
+            baxter.show(q)
+            after = [f.wxyz.copy() for f in baxter.view._joint_frames]
+            moved = sum(not np.allclose(a, b) for a, b in zip(before, after))
+            assert 1 <= moved <= 7  # the teleoperated arm's joints, nothing else
+    finally:
+        server.stop()
+
+
 def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
     import afford
     from afford.viewer import LiveView

@@ -52,15 +52,10 @@ class SceneView:
         sc.add_grid("/ground", width=2.0, height=2.0, cell_size=0.1, position=(0.6, 0.0, -0.1))
         sc.add_frame("/base", axes_length=0.15, axes_radius=0.004)
         self.robot = None
-        self._parts: list[Any] = []
         if robot:
             from afford.viewer.robot_mesh import BaxterVisual
 
-            self.robot = BaxterVisual(arm)
-            for part in self.robot.parts:
-                self._parts.append(sc.add_mesh_trimesh(
-                    f"/baxter/{_safe(part.name)}", part.mesh, cast_shadow=False,
-                    receive_shadow=False))
+            self.robot = BaxterVisual(server, arm)
         self._mark = sc.add_icosphere("/teleop/marker", radius=0.03, color=ACTIVE, opacity=0.35)
         self._mark_label = sc.add_label("/teleop/marker/label", f"teleoperated: {arm} arm")
         self._objects: dict[str, Any] = {}
@@ -113,8 +108,7 @@ class SceneView:
         """Pose everything for one frame."""
         with self.server.atomic():
             if self.robot is not None:
-                for handle, (p, wxyz) in zip(self._parts, self.robot.poses(frame.q)):
-                    handle.position, handle.wxyz = p, wxyz
+                self.robot.show(frame.q)
             self._mark.position = frame.ee
             for obj, handle in self._objects.items():
                 node = next((n for n, o in self.world.object_of.items() if o == obj), None)
