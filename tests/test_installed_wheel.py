@@ -81,6 +81,11 @@ def test_the_installed_commands_run_from_another_folder(installed: Path, tmp_pat
 
     _run(installed, work, "compile", "kitchen.yaml", "-o", "out")
     assert json.loads((work / "out" / "supervisor.json").read_text())["initial"] == "FREE_MOTION"
+    # pictures by the Graphviz inside pygraphviz's wheel: the golden bytes, in any install
+    _run(installed, work, "viz", "graph", "export", "kitchen.yaml", "-o", "graph.svg")
+    assert (work / "graph.svg").read_bytes() == (ROOT / "tests/data/pictures/kitchen-graph.svg").read_bytes()
+    _run(installed, work, "viz", "fsm", "export", "kitchen.yaml", "-o", "fsm.png")
+    assert (work / "fsm.png").read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
     _run(installed, work, "simulate", "kitchen.yaml", "--operator", "op.csv", "-o", "log.csv")
     assert (work / "log.csv").read_text().count("\n") > 100
     _run(installed, work, "intent", "dataset", "--layouts", "3", "--trials", "3", "-o", "data")
