@@ -137,6 +137,22 @@ def test_the_font_set_up_is_only_inside_a_render(monkeypatch):
     assert os.environ["FONTCONFIG_FILE"] == "/somewhere/fonts.conf"
 
 
+@pytest.mark.parametrize("writable", [True, False])
+def test_the_font_set_up_is_made_in_the_cache_or_else_a_private_folder(tmp_path, monkeypatch, writable):
+    from afford.viz import fonts
+
+    cache = tmp_path / "cache"
+    if not writable:
+        cache.write_text("a file where the cache folder should be")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
+    conf = fonts._make_config()
+    assert conf.is_relative_to(cache) == writable and conf.is_file()
+    text = conf.read_text()
+    assert "DejaVu Sans" in text and f"<cachedir>{conf.parent / 'cache'}</cachedir>" in text
+    assert all((conf.parent / "fonts" / face).is_file() for face in fonts.FACES)
+    assert fonts._make_config() == conf or not writable  # made once, then found
+
+
 if __name__ == "__main__":  # write the golden pictures again
     sys.path.insert(0, str(Path(__file__).parent))
     GOLDEN.mkdir(parents=True, exist_ok=True)

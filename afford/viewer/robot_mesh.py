@@ -21,6 +21,7 @@ import numpy as np
 from afford.errors import IKError
 from afford.ik.arm import MIRROR, Q_NEUTRAL_LEFT
 from afford.ik.robot import ARMS, JOINTS, find_urdf
+from afford.user_cache import user_cache
 
 PACKAGE = "package://"
 CACHE_VERSION = "glb1"  # part of every cache key: a new way of converting never reads an old file
@@ -121,5 +122,4 @@ def _cache_file(path: Path) -> Path | None:
     except OSError:
         return None
     key = hashlib.sha256(f"{CACHE_VERSION}|{path}|{st.st_size}|{st.st_mtime_ns}".encode()).hexdigest()
-    root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return root / "afford" / "meshes" / f"{key[:32]}.glb"
+    return user_cache("meshes", f"{key[:32]}.glb")
