@@ -10,7 +10,7 @@ STAMP_BENCH := $(VENV)/.installed-bench
 export MPLBACKEND := Agg
 SHELL := /bin/bash
 
-.PHONY: demo test test-slow lint quick graphviz debian-packages ros-apt generated check-generated bench clean
+.PHONY: demo test test-slow lint quick debian-packages ros-apt generated check-generated bench clean
 
 $(BIN)/python:
 	@echo "== creating $(VENV) (a Python virtual environment for afford)"
@@ -20,7 +20,8 @@ $(BIN)/python:
 # pip's own progress is hidden (-q); these lines say what is happening and for how long
 $(STAMP): $(BIN)/python pyproject.toml
 	@echo "== installing afford and its dependencies into $(VENV): numpy, networkx, transitions, lark,"
-	@echo "   CasADi, pinocchio with Baxter's model, scikit-learn, matplotlib (about 2 minutes the first time)"
+	@echo "   CasADi, pinocchio with Baxter's model, scikit-learn, scipy, matplotlib, pygraphviz (with Graphviz)"
+	@echo "   (about 2 minutes the first time)"
 	@SECONDS=0; $(BIN)/pip install -q -e . && echo "   installed in $${SECONDS} s"
 	@touch $@
 
@@ -38,9 +39,8 @@ $(STAMP_BENCH): $(BIN)/python pyproject.toml
 demo: $(STAMP)
 	$(BIN)/afford demo
 
-# Debian's graphviz (graph layout, in the default suite) and chromium (the viewer's browser
-# tests, slow), where apt-get is available and we are root (CI); elsewhere the tests that
-# need them skip and say why.
+# Debian's chromium (the viewer's browser tests, slow), where apt-get is available and we are
+# root (CI); elsewhere the tests that need it skip and say why. Graphviz comes with pygraphviz.
 define apt_install
 if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
   if ! { $(1); }; then \
@@ -51,14 +51,11 @@ if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
 fi
 endef
 
-graphviz:
-	@$(call apt_install,command -v dot >/dev/null 2>&1,graphviz fonts-dejavu-core)
-
 debian-packages:
-	@$(call apt_install,command -v chromium >/dev/null 2>&1 && command -v dot >/dev/null 2>&1,chromium graphviz fonts-dejavu-core)
+	@$(call apt_install,command -v chromium >/dev/null 2>&1,chromium fonts-dejavu-core)
 
 # the default suite: everything not marked slow (pyproject.toml's markers)
-test: $(STAMP_TEST) graphviz lint
+test: $(STAMP_TEST) lint
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m "not slow"
 
 # the slow tests: the browser, ROS, the wheel, the long stress runs and the studies
