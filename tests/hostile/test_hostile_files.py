@@ -320,18 +320,17 @@ def dense_long_names(n: int) -> str:
                      + [f"  - {{name: {'o' * 57}{i:03d}, actions: [{a}], slots: [grasp, {a}]}}" for i in range(n)]) + "\n"
 
 
-def test_a_figure_of_many_edges_skips_the_quadratic_label_search(tmp_path: Path, capsys, monkeypatch) -> None:
-    from afford.viz import route
-    from afford.viz.layout import MAX_SEARCH
+def test_a_dense_scene_of_long_names_is_drawn_whole(tmp_path: Path, capsys) -> None:
+    """The 2 KB scene whose figure took the hand-written layout 22 s: Graphviz draws every state."""
+    import afford
 
     scene = tmp_path / "long.yaml"
     scene.write_text(dense_long_names(9))  # 91 states, 180 transitions
     assert scene.stat().st_size < 2200
-
-    def search(*args, **kwargs):
-        raise AssertionError(f"the label search ran on more than {MAX_SEARCH} edges")
-    monkeypatch.setattr(route, "_best_label", search)
     out = tmp_path / "fsm.svg"
-    code, err = run(["viz", "fsm", "export", str(scene), "--layout", "builtin", "-o", str(out)], capsys)
+    code, err = run(["viz", "fsm", "export", str(scene), "-o", str(out)], capsys)
     assert code == 0, err
-    assert out.read_bytes().startswith(b"<?xml")
+    svg = out.read_text()
+    assert svg.startswith("<?xml")
+    states = afford.compile_supervisor(afford.build_graph(afford.load_scene(scene)), afford.load_scene(scene)).states
+    assert len(states) == 91 and all(f">{s.name}<" in svg for s in states)
