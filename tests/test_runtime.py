@@ -105,6 +105,62 @@ def test_kitchen_sequence_with_the_geometric_intent(kitchen):
     assert [e.reason for e in dones] == ["complete"]
 
 
+def released_lid(sup, samples):
+    """Run `samples`; the tick that let go of the lid and the grasp offset held until then."""
+    offset, release = None, None
+    for i, (x, g) in enumerate(samples):
+        r = sup.step(i * 0.01, x, g)
+        if sup.state == "FREE_MOTION(lid)":
+            offset = sup.held_offset.copy()
+        if any(e.trigger == "release" and e.applied for e in r.events):
+            release = r
+    return release, offset
+
+
+def test_the_supervisor_puts_a_released_object_down_where_it_was_let_go(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    nominal = sup.objects["lid"].copy()
+    grasp_point = sup.candidates()["lid"].goal
+    release, offset = released_lid(sup, kitchen_task())
+    assert release is not None and not np.allclose(offset, 0.0)
+    # where the gripper was after the command of the tick that opened it, minus the grasp offset
+    assert np.allclose(sup.objects["lid"], release.ee - offset, atol=1e-12)
+    assert np.linalg.norm(sup.objects["lid"] - nominal) > 0.1  # on the pot now, not where it started
+    # the lid's own fixtures moved with it: its grasp point is offered there from now on
+    assert np.allclose(sup.candidates()["lid"].goal - grasp_point, sup.objects["lid"] - nominal, atol=1e-9)
+
+
+def test_put_down_off_leaves_the_poses_to_the_caller(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK(), put_down=False)
+    nominal = sup.objects["lid"].copy()
+    release, _ = released_lid(sup, kitchen_task())
+    assert release is not None and np.array_equal(sup.objects["lid"], nominal)
+
+
+def test_a_release_fired_by_hand_puts_the_object_down_at_once(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    sup.machine.set_state("FREE_MOTION(lid)", sup.model)
+    sup.held_offset = np.array([0.0, 0.0, 0.04])
+    assert sup.fire(Event("release"), 0.5).applied
+    assert np.allclose(sup.objects["lid"], sup.ee - [0.0, 0.0, 0.04])
+    sup.reset()
+    assert not np.allclose(sup.objects["lid"], sup.ee - [0.0, 0.0, 0.04])  # reset: the nominal pose again
+
+
+def test_the_snapshot_is_the_last_good_tick_and_cannot_change_the_supervisor(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    r = sup.step(0.0, [0.6, 0.1, 0.2], 1, intent="lid")
+    snap = sup.snapshot()
+    assert (snap.state, snap.closed, snap.intent, snap.constraint) == (r.state, True, "lid", sup.constraint)
+    assert np.array_equal(snap.reference, r.reference) and np.array_equal(snap.ee, r.ee)
+    with pytest.raises(ValueError):
+        snap.ee[0] = 9.0
+    sup.step(0.01, [math.nan, 0.0, 0.0], 0)  # a bad sample changes nothing
+    after = sup.snapshot()
+    assert after.closed and after.intent == "lid" and np.array_equal(after.reference, r.reference)
+    assert np.array_equal(sup.ee, r.ee)
+
+
 def test_constraint_acts_in_action_states_only(kitchen):
     sup = Supervisor(kitchen, ik=PointIK())
     shaped = {"free_motion": 0, "holding": 0, "action": 0, "interaction": 0}

@@ -107,7 +107,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
              seconds: float | None = None, stale_after: float = STALE_AFTER,
              state_timeout: float = STATE_TIMEOUT, log: str | Path | None = None,
              report: Callable[[str], None] | None = None, status: Callable[[str], None] | None = None,
-             status_every: float = 1.0, move_objects: bool = True,
+             status_every: float = 1.0,
              on_tick: Callable[[Any, float, float], None] | None = None,
              clock: DeadlineClock | None = None) -> LiveResult:
     """Run the loop until the input finishes, `seconds` pass, a signal comes or the robot is lost.
@@ -166,8 +166,6 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                 s = source.poll(wake)
                 age = wake - s.received if s is not None else math.inf
                 stale = age > stale_after
-                held = sup.spec.by_name[sup.state].object
-                offset = sup.held_offset
                 step_ns = time.perf_counter_ns()
                 if stale:
                     r = sup.step(t, GAP, gripper)
@@ -183,8 +181,6 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                         say(f"{t:7.2f} s  input back after {wake - stale_since:.2f} s")
                         stale_since = None
                 step_ns = time.perf_counter_ns() - step_ns
-                if move_objects and held and sup.spec.by_name[sup.state].object is None:
-                    sup.update_poses({held: r.ee - offset})  # put down where it was let go
                 if not dry_run:
                     robot.send(r.q, gripper)
                 sent_at = time.monotonic()

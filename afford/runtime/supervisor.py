@@ -37,6 +37,7 @@ from afford.runtime.sample_check import (
     checked_q0,
     checked_time,
 )
+from afford.runtime.snapshot import Snapshot
 from afford.runtime.target_offer import TargetOffer
 from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
@@ -77,12 +78,15 @@ class Supervisor:
         use_rows: also give the state's fixture to the QP as linear rows.
         q0: initial joint positions (7,) [rad]; default the IK's neutral pose.
         profile: record each stage's duration [ns] of the last tick in `timing`.
+        put_down: a released object is put down where the gripper let it go (its pose
+            moves there, with every fixture on it); False leaves poses to the caller.
     """
 
     def __init__(self, spec: Any, arm: str | None = None, ik: IKBackend | None = None,
                  intent: IntentSource | None = None, fixtures: bool = True, dt: float = 0.01,
                  law: str = "paper", tolerances: Tolerances = Tolerances(),
-                 use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
+                 use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False,
+                 put_down: bool = True):
         raw = load_spec(spec)
         where = str(spec) if isinstance(spec, (str, PathLike)) else None
         self.spec: SupervisorSpec = parse_spec(raw, where)  # checked before the machine is built from the same data
@@ -98,6 +102,7 @@ class Supervisor:
         self.dt: float = checked_period(dt)
         self.use_rows: bool = use_rows
         self.profile: bool = profile
+        self.put_down: bool = put_down
         self.timing: dict[str, int] = dict.fromkeys(STAGES, 0)
         self._fixtures_placed: PlacedFixtures = PlacedFixtures(self.spec, law)
         self._wish: UnofferedWish = UnofferedWish()
@@ -129,6 +134,7 @@ class Supervisor:
         self._positions = self._fixtures_placed.positions
         self.objects = MappingProxyType(self._positions)
         self.held_offset = np.zeros(3)
+        self._let_go: tuple[str, np.ndarray] | None = None  # (object, offset) released this tick
         self.q = self._q0.copy()
         self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
         self._ref, self._cref = self.ee.copy(), self.ee.copy()
@@ -170,6 +176,11 @@ class Supervisor:
         lock was seen open during the unlocking), it ends as if left: `leave` or `done`
         (reason "... now"), without an effect. Returns that event, if any.
         """
+        events = self._observe_states(states, t)
+        self._put_down()
+        return events
+
+    def _observe_states(self, states: Mapping[str, Any], t: float) -> tuple[Event, ...]:
         if not self.world.observe(states, t):
             return ()
         self._offer.changed()
@@ -178,7 +189,11 @@ class Supervisor:
         if why is None or info.kind not in ("action", "interaction"):
             return ()
         trigger = "leave" if info.kind == "action" else "done"
-        return (self.fire(Event(trigger, info.target, f"{why} now"), t),)
+        return (self._fire(Event(trigger, info.target, f"{why} now"), t),)
+
+    def snapshot(self) -> Snapshot:
+        """What the last tick left (state, reference, end effector, gripper, intent, fixture)."""
+        return Snapshot(self.state, self._ref, self.ee, self._was_closed, self._intent, self._current)
 
     def explain(self) -> list[Wait]:
         """Each transition that could leave the current state and what it waits for
@@ -244,7 +259,7 @@ class Supervisor:
             self.update_poses(poses)
         now, x, g = checked_time(t), checked_hand(hand), checked_gripper(gripper)
         # observed states are a separate sensor, like poses: they apply in a hand-tracking gap
-        seen = self.observe_states(states, now) if states and now is not None else ()
+        seen = self._observe_states(states, now) if states and now is not None else ()
         if now is None or x is None or g is None or not checked_intent(intent):
             return self._hold(Event("gap", reason=bad_sample_reason(x, gripper)))
         t = now
@@ -275,6 +290,7 @@ class Supervisor:
         else:
             self.q = np.array(q, dtype=float)
         self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
+        self._put_down()
         t4 = perf_counter_ns()
         if self.profile:
             self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
@@ -302,7 +318,7 @@ class Supervisor:
                 return (refused,)
         if ev is None:
             return ()
-        return (self.fire(ev, t, x),)
+        return (self._fire(ev, t, x),)
 
     def _unoffered_wish(self, allowed: frozenset[str]) -> tuple[Event, ...]:
         """A classifier sure of a target this state does not offer (afford.runtime.diagnosed_events)."""
@@ -331,7 +347,17 @@ class Supervisor:
         return (ev,)
 
     def fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
-        """Offer an event to the machine; apply it if the state allows it, else count it."""
+        """Offer an event to the machine; apply it if the state allows it, else count it.
+
+        An object let go of (the state left held it, the new one holds nothing) is put down
+        where the gripper is (`put_down`); inside `step`, where the gripper is after the
+        tick's command.
+        """
+        out = self._fire(ev, t, ref)
+        self._put_down()
+        return out
+
+    def _fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
         before = self.state
         try:
             ok = self.model.trigger(ev.trigger, target=ev.target)
@@ -351,6 +377,8 @@ class Supervisor:
             if self.world.set(obj, state, t, f"{left.label} done"):
                 self._offer.changed()
         info = self.spec.by_name[self.state]
+        if left.object is not None and info.object is None:
+            self._let_go = (left.object, self.held_offset)
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]
         elif ev.trigger == "release":
@@ -359,12 +387,22 @@ class Supervisor:
         self._enter(self._ref if ref is None else ref)
         return ev
 
+    def _put_down(self) -> None:
+        """The object let go of since the last call lies where the gripper now is (minus its offset)."""
+        if self._let_go is None:
+            return
+        obj, offset = self._let_go
+        self._let_go = None
+        if self.put_down:
+            self.update_poses({obj: self.ee - offset})
+
     def _safe(self, q: Any) -> bool:
         """Finite, within position and speed limits (afford.runtime.command_limits)."""
         return self._limits.accepts(q, self.q)
 
     def _hold(self, ev: Event) -> StepResult:
         self.holds += 1
+        self._put_down()
         return StepResult(self.state, self._ref.copy(), self._cref.copy(), self.q.copy(),
                           self.ee.copy(), None, (ev,), hold=True)
 

@@ -42,16 +42,15 @@ def _cm(d: float) -> str:
 
 def explain(sup: Supervisor) -> list[Wait]:
     """The Waits of `sup`'s current state, from its last tick."""
-    state = sup.state
+    now = sup.snapshot()
+    state, c, closed = now.state, now.constraint, now.closed
     info = sup.spec.by_name[state]
     tol = sup.detector.tol
-    c = sup.constraint
-    closed = sup._was_closed
     out: list[Wait] = []
     for tr in sup.spec.transitions:
         if tr.source != state or tr.trigger == "intend":
             continue
-        d = float(np.linalg.norm(sup.ee - c.goal)) if c is not None else None
+        d = float(np.linalg.norm(now.ee - c.goal)) if c is not None else None
         nums = {} if d is None else {"distance": d}
         if tr.trigger == "grasp":
             where = ("the end effector is at the grasp point" if d is None or d <= tol.grasp_tol
@@ -61,7 +60,7 @@ def explain(sup: Supervisor) -> list[Wait]:
             out.append(Wait("grasp", tr.dest, info.target, f"the gripper closing within {_cm(tol.grasp_tol)} "
                             f"of the grasp point; {where}; {grip}", numbers={**nums, "capture": tol.grasp_tol}))
         elif tr.trigger == "leave":
-            inside = c is not None and c.inside(sup._ref)
+            inside = c is not None and c.inside(now.reference)
             out.append(Wait("leave", tr.dest, None, "the reference leaving the fixture; it is "
                             + ("inside" if inside else "outside, not yet away")))
         elif tr.trigger == "release":
@@ -86,7 +85,7 @@ def explain(sup: Supervisor) -> list[Wait]:
         said = getattr(sup.intent_source, "explain", None)
         text = said(target, sup.candidates().get(target)) if callable(said) else None
         out.append(Wait("intend", dest, target, text or "the intention source naming it"))
-    last = sup._intent
+    last = now.intent
     if last is not None and last not in allowed and last != info.target:
         out.append(Wait("intend", None, last, f"{last} is intended but not a target from {state}", blocked=True))
     if info.kind == "free_motion" and allowed:

@@ -1,8 +1,8 @@
 """The replay: operator stream -> supervisor (intention, events, fixtures) -> IK -> log.
 
 The robot is a kinematic Baxter arm: the joint command is the next joint state, as in
-Baxter's joint position mode at 100 Hz. The simulated world moves a held object with the
-gripper and puts it down where the gripper let it go, so later fixtures on it follow it.
+Baxter's joint position mode at 100 Hz. A held object moves with the gripper, and the
+supervisor puts it down where the gripper let it go, so later fixtures on it follow it.
 """
 
 from __future__ import annotations
@@ -113,7 +113,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              arm: str | None = None, log: str | Path | None = None, ik: Any = None,
              intent: Any = None, dt: float = 0.01, max_gap: float = 0.1,
              max_duration: float = MAX_DURATION, law: str = "paper",
-             move_objects: bool = True, keep_trace: bool = False, progress: bool = False,
+             keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None, observed: Any = (),
              events_log: str | Path | None = None) -> SimResult:
     """Replay an operator recording on a kinematic Baxter.
@@ -129,7 +129,6 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         dt: control period [s]; max_gap: longest hole between samples that is interpolated [s];
             max_duration: longest recording replayed [s] (DataError beyond; see check_span).
         law: the funnel law ("paper" or "rim").
-        move_objects: move a held object with the gripper and put it down where released.
         keep_trace: keep per-tick arrays in `SimResult.trace`.
         progress: report progress on stderr (only when it is a terminal).
         supervisor: an existing Supervisor to use instead of building one (it is reset).
@@ -166,8 +165,6 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         q_prev = sup.q.copy()
         for k in range(n):
             t, g = float(stream.t[k]), float(stream.gripper[k])
-            held = sup.spec.by_name[sup.state].object
-            offset = sup.held_offset.copy()
             seen: dict[str, str] = {}
             while pending and pending[0][0] <= t + 1e-9:
                 _, obj, st = pending.pop(0)
@@ -178,8 +175,6 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             else:
                 gaps += 1
                 r = sup.step(t, GAP, g, states=seen or None)
-            if move_objects and held and sup.spec.by_name[sup.state].object is None:
-                sup.update_poses({held: r.ee - offset})  # put down where it was let go
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())

@@ -156,12 +156,8 @@ class _Run:
         self.k += 1
         t = self.t
         sup = self.sup
-        held = sup.spec.by_name[sup.state].object
-        offset = sup.held_offset.copy()
         ref = self.tracker.reference(t, self.hand)
-        r = sup.step(t, ref, self.g)
-        if held and sup.spec.by_name[sup.state].object is None:
-            sup.update_poses({held: r.ee - offset})  # put down where it was let go (as the replay does)
+        r = sup.step(t, ref, self.g)  # the supervisor puts a released object down where it was let go
         self.ee_log.append(r.ee.copy())
         row = (t, float(ref[0]), float(ref[1]), float(ref[2]), self.g)
         last = self.rows[-1] if self.rows else None
