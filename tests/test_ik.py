@@ -425,3 +425,17 @@ def test_sx_rotation_log_matches_pinocchio_up_to_pi():
             else:  # at π the sign of the axis is a free choice
                 assert min(np.linalg.norm(v - ref), np.linalg.norm(v + ref)) < 1e-4
                 np.testing.assert_allclose(pin.exp3(v), R, atol=1e-6)
+
+
+def test_the_qps_box_is_the_command_limits_step_box(ik):
+    from afford.command_limits import step_box
+
+    rng = np.random.default_rng(7)
+    prep = ik._qp(0).prep
+    for _ in range(20):
+        q = rng.uniform(ik.lower - 0.2, ik.upper + 0.2)  # some joints beyond their limits
+        dt = float(rng.uniform(0.001, 0.05))
+        d = prep(q=q, dt=dt)
+        lo, hi = step_box(ik.lower, ik.upper, ik.vmax, q, dt)
+        assert np.allclose(np.asarray(d["lo"]).ravel(), lo, rtol=0, atol=1e-15)
+        assert np.allclose(np.asarray(d["hi"]).ravel(), hi, rtol=0, atol=1e-15)

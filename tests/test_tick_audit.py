@@ -9,6 +9,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from afford.command_limits import CommandLimits
 from afford.live.session_log import SessionLog
 from afford.live.tick_audit import TickAudit
 from afford.runtime.result import StepResult
@@ -22,10 +23,11 @@ def result(q: np.ndarray) -> StepResult:
 
 
 def per_tick_violations(q0: np.ndarray, qs: list[np.ndarray]) -> int:
+    """What the supervisor's check after every tick refuses."""
+    limits = CommandLimits(LOWER, UPPER, VMAX, DT)
     n, prev = 0, q0
     for q in qs:
-        frac = float((np.abs(q - prev) / (VMAX * DT)).max())
-        n += bool(np.any(q < LOWER) or np.any(q > UPPER) or frac > 1.0 + 1e-6)
+        n += not limits.accepts(q, prev)
         prev = q
     return n
 

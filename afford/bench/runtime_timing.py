@@ -15,8 +15,9 @@ from time import perf_counter_ns
 
 import numpy as np
 
+from afford.command_limits import CommandLimits
 from afford.data import bundled_recording, bundled_scene
-from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, STAGES, Supervisor
+from afford.runtime.supervisor import STAGES, Supervisor
 from afford.runtime.tracking import hand_in_base
 from afford.sim.operator_csv import SKELETON_COLUMNS, read_skeleton, resample
 
@@ -35,7 +36,7 @@ def _pct(values_ns: list[int]) -> dict[str, float]:
 
 
 def _replay(sup: Supervisor, stream, raw, row_of, out: dict) -> None:
-    ik = sup.ik
+    limits = CommandLimits(sup.ik.lower, sup.ik.upper, sup.ik.vmax, sup.dt)
     sup.reset()
     q_prev = sup.q.copy()
     for k in range(len(stream.t)):
@@ -50,9 +51,7 @@ def _replay(sup: Supervisor, stream, raw, row_of, out: dict) -> None:
         for s in STAGES:
             out[s].append(sup.timing[s])
         out["err"].append(float(np.linalg.norm(r.ee - r.constrained)))
-        dq = np.abs(r.q - q_prev)
-        if (np.any(r.q < ik.lower - LIMIT_TOL) or np.any(r.q > ik.upper + LIMIT_TOL)
-                or np.any(dq > ik.vmax * sup.dt * (1 + SPEED_RTOL))):
+        if not limits.accepts(r.q, q_prev):
             out["violations"].append(k)
         q_prev = r.q
 

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from afford.command_limits import LIMIT_TOL, step_box
 from afford.errors import IKError
 from afford.ik.backend import Rows
 from afford.ik.inputs import clean_rows, nearest_rotation, unit_axis
@@ -34,7 +35,7 @@ if TYPE_CHECKING:
 Q_NEUTRAL_LEFT = np.array([-0.3474, -1.0846, -0.7614, 1.6503, 0.3608, 1.1512, -0.4148])
 MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # left <-> right joint signs
 DOWN = np.array([0.0, 0.0, -1.0])
-BOUND_TOL = 1e-9  # [rad] a solver's result may exceed a bound by this much (then clipped)
+BOUND_TOL = LIMIT_TOL  # [rad] a solver's result may exceed its box by the command check's slack (then clipped)
 KKT_TOL = 1e-8  # [1] accepted KKT residual: dq's error <= KKT_TOL / w_c in the weakest direction
 MAX_TASK_ERROR = 0.5  # [m] the position error one tick asks for is clamped to this length
 PREBUILT_ROWS = (0, 4, 6, 8)  # QP sizes built with the ArmIK (a funnel gives 4 rows, a region 6)
@@ -145,13 +146,12 @@ class ArmIK:
         return qp
 
     def step_bounds(self, q: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """The hard box on dq [rad]: position limits and |dq| <= vmax dt.
+        """The hard box on dq [rad]: position limits and |dq| <= vmax dt (`afford.command_limits.step_box`).
 
         A q outside its range (by more than a tick) gets a box moving it back at full speed;
         the supervisor's output check accepts that motion (never one further out).
         """
-        vdt = self.vmax * dt
-        return np.clip(self.lower - q, -vdt, vdt), np.clip(self.upper - q, -vdt, vdt)
+        return step_box(self.lower, self.upper, self.vmax, q, dt)
 
     def step(self, q: ArrayLike, p_target: ArrayLike, R_target: ArrayLike | None = None,
              dt: float = 0.01, rows: Rows | None = None, axis: ArrayLike | None = None) -> np.ndarray:

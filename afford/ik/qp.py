@@ -123,7 +123,7 @@ def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.nda
     M = ca.vertcat(ca.sqrt(wp) * Jp, sqrt_w @ Jo)
     Hq = gram(M) + wc * ca.DM.eye(NV)
     gq = -(wp * (Jp.T @ e) + Jo.T @ (wo * e_oc + wa * e_a) + wc * z)
-    vdt = ca.DM(vmax) * dt
+    vdt = ca.DM(vmax) * dt  # the step box, afford.command_limits.step_box in SX
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
     hi = ca.fmin(ca.fmax(hi_ - q, -vdt), vdt)
     if m:

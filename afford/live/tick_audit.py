@@ -8,8 +8,8 @@ ticks are checked together, vectorised, and handed to the log, so a crash loses 
 the last 0.1 s. The batch is small on purpose: a second's worth (100 rows) took 5-7 ms to
 format here, a burst that a loaded machine could push past the next deadline; ten rows
 take under 1 ms, after the command has left. The commands themselves were already checked by the
-supervisor's own limit check before they were sent: this is the independent count the
-session reports.
+supervisor's own limit check before they were sent: this is the count the session reports,
+by the same rule (afford.command_limits).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from afford.command_limits import CommandLimits
 from afford.live.session_log import SessionLog
 
 LoopValues = tuple[float, float, float, float, float, bool, bool, bool]
@@ -30,7 +31,7 @@ class TickAudit:
     def __init__(self, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
                  dt: float, writer: SessionLog | None = None, every: int = BATCH):
         self._q_prev = np.array(q0, dtype=float)
-        self._lower, self._upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        self._limits = CommandLimits(lower, upper, vmax, dt)
         self._step_max = np.asarray(vmax, dtype=float) * dt
         self.dt = float(dt)
         self.writer = writer
@@ -52,8 +53,7 @@ class TickAudit:
         prev = np.vstack((self._q_prev, q[:-1]))
         dq = np.abs(q - prev)
         qd_frac = (dq / self._step_max).max(axis=1)
-        outside = ((q < self._lower - 1e-9) | (q > self._upper + 1e-9)).any(axis=1)
-        self.violations += int(np.count_nonzero(outside | (qd_frac > 1.0 + 1e-6)))
+        self.violations += int(np.count_nonzero(self._limits.broken(q, self._q_prev)))
         if self.writer is not None:
             ee = np.array([k[1].ee for k in self._kept], dtype=float)
             cref = np.array([k[1].constrained for k in self._kept], dtype=float)

@@ -19,9 +19,9 @@ from typing import TYPE_CHECKING, Any, Mapping
 import numpy as np
 from transitions import Machine, MachineError
 
+from afford.command_limits import CommandLimits
 from afford.constraints import Constraint
 from afford.errors import InputError
-from afford.runtime.command_limits import LIMIT_TOL, SPEED_RTOL, CommandLimits
 from afford.runtime.diagnosed_events import UnofferedWish, grasp_nothing
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
@@ -47,7 +47,7 @@ if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is
     from afford.ik.backend import IKBackend
     from afford.runtime.why_not import Wait
 
-__all__ = ["EXPLANATIONS_KEPT", "LIMIT_TOL", "SPEED_RTOL", "STAGES", "Supervisor"]
+__all__ = ["EXPLANATIONS_KEPT", "STAGES", "Supervisor"]
 
 STAGES = ("intent", "fsm", "constraint", "ik")
 EXPLANATIONS_KEPT = 1000
@@ -397,7 +397,7 @@ class Supervisor:
             self.update_poses({obj: self.ee - offset})
 
     def _safe(self, q: Any) -> bool:
-        """Finite, within position and speed limits (afford.runtime.command_limits)."""
+        """Finite, within position and speed limits (afford.command_limits)."""
         return self._limits.accepts(q, self.q)
 
     def _hold(self, ev: Event) -> StepResult:

@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
+from afford.command_limits import CommandLimits
+from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
 from afford.sim.replay_log import LogWriter
 from afford.untrusted.shown_name import shown
@@ -141,7 +142,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
                                    fixtures=fixtures, dt=dt, law=law)
     sup.reset()
-    lower, upper, vmax = sup.ik.lower, sup.ik.upper, sup.ik.vmax
+    vmax = sup.ik.vmax
+    limits = CommandLimits(sup.ik.lower, sup.ik.upper, vmax, dt)
     n = len(stream.t)
     errs: list[float] = []
     events: list[tuple[float, str]] = []
@@ -178,9 +180,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())
-            if (np.any(r.q < lower - LIMIT_TOL) or np.any(r.q > upper + LIMIT_TOL)
-                    or qd_frac > 1.0 + SPEED_RTOL):
-                violations += 1
+            violations += not limits.accepts(r.q, q_prev)
             q_prev = r.q
             err = float(np.linalg.norm(r.ee - r.constrained))
             if not settled and err < SETTLED:
