@@ -302,6 +302,18 @@ def test_a_hand_outside_the_workspace_is_held_not_followed(tmp_path: Path) -> No
     assert read_operator(csv).bad[0] == (3, r.events[0].reason)
 
 
+@pytest.mark.parametrize("hand, gripper", [([20.0, 0.0, 0.2], 0.0), ([0.6, 0.0, -1e6], 1.0),
+                                           ([0.6, 0.0, 0.2], -0.5), ([2.0, 0.0, 0.2], 3.0)])
+def test_the_tick_and_the_readers_refuse_a_sample_in_the_same_words(tmp_path: Path, hand, gripper) -> None:
+    """One range check: a hand far beyond the workspace is out of the same box, in the same words."""
+    sup = Supervisor(spec_of("scenes/kitchen.yaml"), ik=PointIK())
+    r = sup.step(0.0, hand, gripper)
+    assert r.hold and r.events[0].reason != "bad sample"
+    csv = tmp_path / "op.csv"
+    csv.write_text("t,x,y,z,gripper\n0,0.6,0,0.2,0\n0.1," + ",".join(map(str, [*hand, gripper])) + "\n")
+    assert read_operator(csv).bad == ((3, r.events[0].reason),)
+
+
 # -- observed states for the replay ---------------------------------------------------------
 
 def test_observed_states_file_is_checked(tmp_path: Path) -> None:

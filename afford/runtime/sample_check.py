@@ -1,11 +1,13 @@
 """What one control tick accepts from outside: time, hand, gripper, object poses, q0.
 
 Everything a caller hands to `Supervisor.step` is untrusted (a tracker, a network message, a
-recording). A sample this module cannot turn into finite numbers of plausible magnitude is a
-bad sample: the supervisor holds its last command and nothing else changes, so one wild
-value (t = inf, a hand at 1e200 m) cannot poison the velocity filters for the rest of the
-run. Object poses are different: the caller states them, so a bad one is an InputError and
-nothing of it is applied (`checked_poses` checks all of them before any is used).
+recording). A sample this module cannot turn into finite numbers in their range (a hand in
+the workspace, a gripper in [0, 1]) is a bad sample: the supervisor holds its last command and
+nothing else changes, so one wild value (t = inf, a hand at 1e200 m) cannot poison the
+velocity filters for the rest of the run. The recording readers skip such rows with the same
+test and the same words (`checked_sample`). Object poses are different: the caller states
+them, so a bad one is an InputError and nothing of it is applied (`checked_poses` checks all
+of them before any is used).
 """
 
 from __future__ import annotations
@@ -22,7 +24,10 @@ from afford.errors import InputError
 from afford.untrusted.describe import describe
 
 MAX_TIME = 1e12  # [s] 31 700 years: time.time() (1.7e9) fits, inf and 1e300 do not
-MAX_HAND = 10.0  # [m] per axis: a reference further from the base than this is not a hand
+# A box around Baxter's reach, base frame [m]: a hand mapped outside it is a tracking or
+# mapping fault (a wrong offset, a lost skeleton), never a place the operator means.
+WORKSPACE = ((-0.5, 1.5), (-1.5, 1.5), (-1.0, 1.5))
+BAD_SAMPLE = "bad sample"  # the reason of a sample that is not numbers at all
 MAX_POSITION = 1e3  # [m] per axis: an object further than a kilometre is not in the scene
 
 # whatever converting a caller's value raises (TypeError, ValueError, OverflowError, or the
@@ -41,8 +46,8 @@ def checked_time(t: Any) -> float | None:
     return v if -MAX_TIME <= v <= MAX_TIME else None  # NaN fails both comparisons
 
 
-def checked_hand(hand: Any) -> np.ndarray | None:
-    """The hand as a finite float (3,) array within ±MAX_HAND [m], or None.
+def _hand(hand: Any) -> np.ndarray | None:
+    """The hand as a finite float (3,) array [m], or None.
 
     Accepted: a numeric array of shape (3,), or a list or tuple of 3 real numbers; text that
     looks like numbers is not a hand.
@@ -59,21 +64,51 @@ def checked_hand(hand: Any) -> np.ndarray | None:
         return None
     if x.shape != (3,):
         return None
-    a, b, c = float(x[0]), float(x[1]), float(x[2])
-    if not (abs(a) <= MAX_HAND and abs(b) <= MAX_HAND and abs(c) <= MAX_HAND):  # NaN fails
+    if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[2])):
         return None
     return x
 
 
-def checked_gripper(g: Any) -> float | None:
-    """The gripper command (0 open .. 1 closed) as a float, or None outside [0, 1]."""
+def _gripper(g: Any) -> float | None:
+    """The gripper command as a float, or None when it is not a number."""
     if g is None or isinstance(g, (str, bytes)):
         return None
     try:
-        v = float(g)
+        return float(g)
     except _NUMBER_ERRORS:
         return None
-    return v if 0.0 <= v <= 1.0 else None
+
+
+def _gripper_problem(g: float) -> str | None:
+    if not 0.0 <= g <= 1.0:  # NaN fails
+        return f"gripper = {g} is outside [0, 1]"
+    return None
+
+
+def _hand_problem(x: np.ndarray) -> str | None:
+    for v, (lo, hi), axis in zip((float(x[0]), float(x[1]), float(x[2])), WORKSPACE, "xyz"):
+        if not lo <= v <= hi:
+            return (f"hand {axis} = {v:g} m is outside the workspace "
+                    f"({', '.join(f'{a} {lo:g}..{hi:g}' for a, (lo, hi) in zip('xyz', WORKSPACE))} m)")
+    return None
+
+
+def checked_sample(hand: Any, gripper: Any) -> tuple[np.ndarray, float] | str:
+    """The hand (3,) [m, base] and the gripper (0 open .. 1 closed) as floats, or what is wrong.
+
+    What is wrong is said in words for numbers out of range (a gripper of 2.0, a hand outside
+    WORKSPACE), else BAD_SAMPLE (text, a wrong shape, a non-finite hand: a tracking gap).
+    """
+    x = _hand(hand)
+    if x is None:
+        return BAD_SAMPLE
+    g = _gripper(gripper)
+    problem = (_gripper_problem(g) if g is not None else None) or _hand_problem(x)
+    if problem is not None:
+        return problem
+    if g is None:
+        return BAD_SAMPLE
+    return x, g
 
 
 def checked_intent(intent: Any) -> bool:

@@ -25,16 +25,15 @@ from afford.errors import InputError
 from afford.runtime.diagnosed_events import UnofferedWish, grasp_nothing
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
-from afford.runtime.input_range import bad_sample_reason, sample_problem
 from afford.runtime.load import load_spec
 from afford.runtime.placed_fixtures import PlacedFixtures, approach_axis
 from afford.runtime.result import StepResult
 from afford.runtime.sample_check import (
-    checked_gripper,
-    checked_hand,
+    BAD_SAMPLE,
     checked_intent,
     checked_period,
     checked_q0,
+    checked_sample,
     checked_time,
 )
 from afford.runtime.snapshot import Snapshot
@@ -257,15 +256,14 @@ class Supervisor:
         t0 = perf_counter_ns()
         if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
             self.update_poses(poses)
-        now, x, g = checked_time(t), checked_hand(hand), checked_gripper(gripper)
+        now = checked_time(t)
         # observed states are a separate sensor, like poses: they apply in a hand-tracking gap
         seen = self._observe_states(states, now) if states and now is not None else ()
-        if now is None or x is None or g is None or not checked_intent(intent):
-            return self._hold(Event("gap", reason=bad_sample_reason(x, gripper)))
+        sample = checked_sample(hand, gripper)  # the same test and words as the recording readers
+        if isinstance(sample, str) or now is None or not checked_intent(intent):
+            return self._hold(Event("gap", reason=sample if isinstance(sample, str) else BAD_SAMPLE))
         t = now
-        problem = sample_problem(x, g)
-        if problem is not None:  # the same test and words as the recording readers
-            return self._hold(Event("gap", reason=problem))
+        x, g = sample
         closed = g >= CLOSED
         self._offer.forget_spent(self.state, x)
         allowed = self.allowed()

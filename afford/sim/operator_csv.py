@@ -16,8 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from afford.errors import DataError
-from afford.runtime.input_range import sample_problem
-from afford.runtime.sample_check import MAX_HAND, MAX_TIME
+from afford.runtime.sample_check import MAX_TIME, checked_sample
 from afford.runtime.tracking import BaseMapping, hand_in_base
 from afford.untrusted.file_failure import cannot_read
 
@@ -122,17 +121,15 @@ def _collect(path, required, convert, optional=()) -> Recording:
             bad.append((line, got))
             continue
         t, x, g = got
-        far = next((i for i in range(3) if not abs(x[i]) <= MAX_HAND), None)
+        sample = checked_sample(x, g)
         if t < 0:
             bad.append((line, f"t = {t} is negative"))
         elif t > MAX_TIME:
             bad.append((line, f"t = {t:g} is beyond {MAX_TIME:g} s"))
-        elif far is not None:
-            bad.append((line, f"the hand's {'xyz'[far]} = {x[far]:g} m is beyond ±{MAX_HAND:g} m of the base"))
         elif ts and t <= ts[-1]:
             bad.append((line, f"t = {t} is not after the previous row's {ts[-1]}"))
-        elif sample_problem(x, g) is not None:
-            bad.append((line, str(sample_problem(x, g))))
+        elif isinstance(sample, str):
+            bad.append((line, sample))
         else:
             ts.append(t)
             xs.append(x)

@@ -19,7 +19,7 @@ from afford.cli import cli
 from afford.cli.common import run_guarded
 from afford.errors import DataError, InputError
 from afford.runtime import GeometricIntent, Supervisor
-from afford.runtime.sample_check import MAX_HAND
+from afford.runtime.sample_check import WORKSPACE
 
 HERE = Path(__file__).parent
 KITCHEN_JSON = "generated/kitchen/supervisor.json"
@@ -70,7 +70,7 @@ class Weird:
 
 
 BAD_HANDS = ["abc", b"xyz", ["a", 0, 0], [1j, 0, 0], [10 ** 400, 0, 0], [[1, 2], 3, 4], object(), None,
-             {"x": 1}, [Weird(), 0, 0], [1e155, 0.2, 0.2], [0.6, -1e200, 0.2], [MAX_HAND * 1.01, 0, 0],
+             {"x": 1}, [Weird(), 0, 0], [1e155, 0.2, 0.2], [0.6, -1e200, 0.2], [WORKSPACE[0][1] + 0.01, 0, 0],
              np.array(["1", "2", "3"]), [math.nan, 0, 0], [0.6, 0.1], np.zeros((3, 1))]
 BAD_GRIPPERS = ["x", "0.5", object(), [1], 10 ** 400, -0.5, 1.5, math.nan, math.inf, None, Weird(), 1j]
 BAD_TIMES = [math.inf, -math.inf, math.nan, "now", None, 1e300, -1e300, object(), [0.0], 10 ** 400]
