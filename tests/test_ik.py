@@ -439,3 +439,24 @@ def test_the_qps_box_is_the_command_limits_step_box(ik):
         lo, hi = step_box(ik.lower, ik.upper, ik.vmax, q, dt)
         assert np.allclose(np.asarray(d["lo"]).ravel(), lo, rtol=0, atol=1e-15)
         assert np.allclose(np.asarray(d["hi"]).ravel(), hi, rtol=0, atol=1e-15)
+
+
+def test_the_supervisor_tick_runs_the_kinematics_once(ik, monkeypatch):
+    """The pose of a tick's command is the next tick's linearisation point: computed once, reused
+    bit for bit (a fresh computation gives the same step)."""
+    import afford.ik.kinematics as kinematics
+    from afford.runtime import Supervisor
+
+    calls = []
+    for name in ("computeFrameJacobian", "forwardKinematics"):  # each runs the whole chain
+        real = getattr(kinematics.pin, name)
+        monkeypatch.setattr(kinematics.pin, name, lambda *a, real=real: calls.append(1) or real(*a))
+    sup = Supervisor("scenes/kitchen.yaml", ik=ik)
+    calls.clear()
+    for k in range(20):
+        r = sup.step(k * 0.01, sup.ee + [0.002 * k, 0.0, 0.0], 0.0)
+    assert len(calls) == 20
+    p = np.array(r.ee)
+    reused = ik.step(r.q, p + [0.01, 0.0, 0.0])
+    ik.kin._at = None  # forget the kept answer: computed afresh
+    assert np.array_equal(ik.step(r.q, p + [0.01, 0.0, 0.0]), reused) and len(calls) == 21

@@ -161,6 +161,17 @@ def test_the_snapshot_is_the_last_good_tick_and_cannot_change_the_supervisor(kit
     assert np.array_equal(sup.ee, r.ee)
 
 
+def test_a_ticks_arrays_are_read_only_and_a_reused_hand_buffer_changes_nothing(kitchen):
+    sup = Supervisor(kitchen, ik=PointIK())
+    hand = np.array([0.6, 0.1, 0.2])
+    r = sup.step(0.0, hand, 0)
+    hand[:] = 0.9  # a tracker writing its next sample into the same buffer
+    assert np.array_equal(r.reference, [0.6, 0.1, 0.2]) and np.array_equal(sup.snapshot().reference, [0.6, 0.1, 0.2])
+    for a in (r.q, r.ee, r.reference, sup.q, sup.ee):
+        with pytest.raises(ValueError):
+            a[0] = 1.0
+
+
 def test_constraint_acts_in_action_states_only(kitchen):
     sup = Supervisor(kitchen, ik=PointIK())
     shaped = {"free_motion": 0, "holding": 0, "action": 0, "interaction": 0}

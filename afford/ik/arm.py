@@ -119,8 +119,12 @@ class ArmIK:
             self._build(m)
 
     def fk(self, q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Gripper position [m] (3,) and rotation (3, 3) in the base frame."""
-        return self.kin.fk(np.asarray(q, dtype=float))
+        """Gripper position [m] (3,) and rotation (3, 3) in the base frame (copies).
+
+        With the Jacobian: a `step` from this q (the supervisor's next tick) reuses both.
+        """
+        p, R, _ = self.kin.fk_jacobian(np.asarray(q, dtype=float))
+        return p.copy(), R.copy()
 
     def jacobian(self, q: ArrayLike) -> np.ndarray:
         """The (6, 7) gripper Jacobian in base axes (linear rows first) [m/rad; rad/rad]."""

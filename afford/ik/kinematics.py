@@ -25,6 +25,8 @@ class Kinematics:
         self.model = arm.model
         self.data = arm.model.createData()
         self.fid = arm.frame_id
+        self._at: bytes | None = None  # the q (its bytes) of the kept fk_jacobian answer
+        self._kept: tuple[np.ndarray, np.ndarray, np.ndarray] = (np.zeros(3), np.eye(3), np.zeros((6, 7)))
 
     def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The gripper pose in the base frame: position [m] (3,) and rotation (3, 3), copies."""
@@ -37,10 +39,18 @@ class Kinematics:
 
         J maps dq to the gripper's linear velocity (rows 0-2) and angular velocity (rows 3-5),
         both in base-frame axes (LOCAL_WORLD_ALIGNED), so p(q + dq) ≈ p + J[:3] dq.
+
+        The last answer is kept and given again for the same q, bit for bit: a control tick's
+        pose of its command is the next tick's linearisation point, computed once. The
+        arrays are shared with that cache: read them, never write to them.
         """
-        J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, pin.LOCAL_WORLD_ALIGNED)
-        m = pin.updateFramePlacement(self.model, self.data, self.fid)
-        return m.translation, m.rotation, J
+        q = np.asarray(q, dtype=float)
+        at = q.tobytes()
+        if at != self._at:
+            J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, pin.LOCAL_WORLD_ALIGNED)
+            m = pin.updateFramePlacement(self.model, self.data, self.fid)
+            self._kept, self._at = (m.translation, m.rotation, J), at
+        return self._kept
 
 
 def rotation_error(R_target: np.ndarray, R: np.ndarray) -> np.ndarray:

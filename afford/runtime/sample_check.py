@@ -47,7 +47,7 @@ def checked_time(t: Any) -> float | None:
 
 
 def _hand(hand: Any) -> np.ndarray | None:
-    """The hand as a finite float (3,) array [m], or None.
+    """The hand as a finite float (3,) array [m] of its own, read-only, or None.
 
     Accepted: a numeric array of shape (3,), or a list or tuple of 3 real numbers; text that
     looks like numbers is not a hand.
@@ -59,13 +59,14 @@ def _hand(hand: Any) -> np.ndarray | None:
               and all(isinstance(v, numbers.Real) for v in hand)):
         return None
     try:
-        x = np.asarray(hand, dtype=float)
+        x = np.array(hand, dtype=float)  # a copy: the caller may reuse its buffer next tick
     except _NUMBER_ERRORS:
         return None
     if x.shape != (3,):
         return None
     if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[2])):
         return None
+    x.setflags(write=False)
     return x
 
 

@@ -134,9 +134,9 @@ class Supervisor:
         self.objects = MappingProxyType(self._positions)
         self.held_offset = np.zeros(3)
         self._let_go: tuple[str, np.ndarray] | None = None  # (object, offset) released this tick
-        self.q = self._q0.copy()
-        self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
-        self._ref, self._cref = self.ee.copy(), self.ee.copy()
+        self.q = _read_only(self._q0.copy())
+        self.ee = _read_only(np.array(self.ik.fk(self.q)[0], dtype=float))
+        self._ref, self._cref = self.ee, self.ee.copy()
         self._was_closed = False
         self._intent: str | None = None
         self._wish.reset()
@@ -276,7 +276,7 @@ class Supervisor:
         self._was_closed = closed
         t2 = perf_counter_ns()
         c = self._current
-        cref = c.apply(x) if (self.fixtures and c is not None) else x.copy()
+        cref = c.apply(x) if (self.fixtures and c is not None) else x
         t3 = perf_counter_ns()
         rows = c.rows(cref) if (self.use_rows and self.fixtures and c is not None) else None
         axis = self._axis if self.fixtures else None
@@ -286,14 +286,15 @@ class Supervisor:
             events = events + (Event("hold", reason="unsafe IK output"),)
             q = self.q
         else:
-            self.q = np.array(q, dtype=float)
-        self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
+            self.q = _read_only(np.array(q, dtype=float))
+        self.ee = _read_only(np.array(self.ik.fk(self.q)[0], dtype=float))
         self._put_down()
         t4 = perf_counter_ns()
         if self.profile:
             self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
         self._ref, self._cref, self._intent = x, cref, want
-        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, seen + events)
+        # q, ee and x are read-only and replaced, never changed, from tick to tick: shared, not copied
+        return StepResult(self.state, x, cref, self.q, self.ee, want, seen + events)
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
@@ -401,6 +402,10 @@ class Supervisor:
     def _hold(self, ev: Event) -> StepResult:
         self.holds += 1
         self._put_down()
-        return StepResult(self.state, self._ref.copy(), self._cref.copy(), self.q.copy(),
-                          self.ee.copy(), None, (ev,), hold=True)
+        return StepResult(self.state, self._ref, self._cref.copy(), self.q, self.ee, None, (ev,), hold=True)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
 
