@@ -4,8 +4,9 @@ Per tick: the intention source sees the operator's reference; the event rules
 (afford.runtime.events) and the intention give at most one event, which the transitions
 Machine applies only when the current state allows it (refused events are counted); the
 state's fixture constrains the reference; the IK turns it into the next joint command,
-which is checked (finite, within position and speed limits) before it leaves. A bad sample
-(non-finite, wrong shape) holds the last safe command and changes nothing else.
+which is checked (finite, within position and speed limits) before it leaves; an object
+let go of is put down where the gripper is after that command. A bad sample (non-finite,
+wrong shape, out of range) holds the last safe command and changes nothing else.
 """
 
 from __future__ import annotations
@@ -136,7 +137,7 @@ class Supervisor:
         self._let_go: tuple[str, np.ndarray] | None = None  # (object, offset) released this tick
         self.q = _read_only(self._q0.copy())
         self.ee = _read_only(np.array(self.ik.fk(self.q)[0], dtype=float))
-        self._ref, self._cref = self.ee, self.ee.copy()
+        self._ref = self._cref = self.ee
         self._was_closed = False
         self._intent: str | None = None
         self._wish.reset()
@@ -376,8 +377,8 @@ class Supervisor:
             if self.world.set(obj, state, t, f"{left.label} done"):
                 self._offer.changed()
         info = self.spec.by_name[self.state]
-        if left.object is not None and info.object is None:
-            self._let_go = (left.object, self.held_offset)
+        if left.object is not None and left.object in self._positions and info.object is None:
+            self._let_go = (left.object, self.held_offset)  # put down at the end of the tick
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]
         elif ev.trigger == "release":
