@@ -47,7 +47,7 @@ def checked_time(t: Any) -> float | None:
 
 
 def _hand(hand: Any) -> np.ndarray | None:
-    """The hand as a finite float (3,) array [m] of its own, read-only, or None.
+    """The hand as a float (3,) array [m] of its own, or None.
 
     Accepted: a numeric array of shape (3,), or a list or tuple of 3 real numbers; text that
     looks like numbers is not a hand.
@@ -62,12 +62,7 @@ def _hand(hand: Any) -> np.ndarray | None:
         x = np.array(hand, dtype=float)  # a copy: the caller may reuse its buffer next tick
     except _NUMBER_ERRORS:
         return None
-    if x.shape != (3,):
-        return None
-    if not (math.isfinite(x[0]) and math.isfinite(x[1]) and math.isfinite(x[2])):
-        return None
-    x.setflags(write=False)
-    return x
+    return x if x.shape == (3,) else None
 
 
 def _gripper(g: Any) -> float | None:
@@ -86,10 +81,15 @@ def _gripper_problem(g: float) -> str | None:
     return None
 
 
-def _hand_problem(x: np.ndarray) -> str | None:
-    for v, (lo, hi), axis in zip((float(x[0]), float(x[1]), float(x[2])), WORKSPACE, "xyz"):
-        if not lo <= v <= hi:
-            return (f"hand {axis} = {v:g} m is outside the workspace "
+(_X0, _X1), (_Y0, _Y1), (_Z0, _Z1) = WORKSPACE
+
+
+def _hand_problem(v: list[float]) -> str | None:
+    if _X0 <= v[0] <= _X1 and _Y0 <= v[1] <= _Y1 and _Z0 <= v[2] <= _Z1:
+        return None
+    for value, (lo, hi), axis in zip(v, WORKSPACE, "xyz"):
+        if not lo <= value <= hi:
+            return (f"hand {axis} = {value:g} m is outside the workspace "
                     f"({', '.join(f'{a} {lo:g}..{hi:g}' for a, (lo, hi) in zip('xyz', WORKSPACE))} m)")
     return None
 
@@ -97,18 +97,23 @@ def _hand_problem(x: np.ndarray) -> str | None:
 def checked_sample(hand: Any, gripper: Any) -> tuple[np.ndarray, float] | str:
     """The hand (3,) [m, base] and the gripper (0 open .. 1 closed) as floats, or what is wrong.
 
-    What is wrong is said in words for numbers out of range (a gripper of 2.0, a hand outside
-    WORKSPACE), else BAD_SAMPLE (text, a wrong shape, a non-finite hand: a tracking gap).
+    The hand is an array of its own, read-only. What is wrong is said in words for numbers
+    out of range (a gripper of 2.0, a hand outside WORKSPACE), else BAD_SAMPLE (text, a
+    wrong shape, a non-finite hand: a tracking gap).
     """
     x = _hand(hand)
     if x is None:
         return BAD_SAMPLE
+    v = x.tolist()
+    if not (math.isfinite(v[0]) and math.isfinite(v[1]) and math.isfinite(v[2])):
+        return BAD_SAMPLE
     g = _gripper(gripper)
-    problem = (_gripper_problem(g) if g is not None else None) or _hand_problem(x)
+    problem = (_gripper_problem(g) if g is not None else None) or _hand_problem(v)
     if problem is not None:
         return problem
     if g is None:
         return BAD_SAMPLE
+    x.setflags(write=False)
     return x, g
 
 
