@@ -25,11 +25,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afford.runtime.sample_check import MAX_HAND, MAX_TIME
+from afford.runtime.sample_check import MAX_TIME
 from afford.runtime.tracking import BaseMapping, hand_in_base
 from afford.untrusted import MAX_INT_DIGITS, shown
 
 MAX_BYTES = 4096  # a skeleton message is ~600 bytes
+# [m] per coordinate: a tracker's camera or base frame spans metres; the supervisor then
+# holds on a hand outside its workspace (runtime.sample_check)
+MAX_HAND = 10.0
 MAX_FIELDS = 32  # a skeleton message has 20; the count bounds what parsing a datagram costs
 MAX_NUMBER = 40  # characters of a number: a measurement needs 17 digits, converting hundreds is slow
 HAND_KEYS = frozenset(("t", "x", "y", "z", "gripper"))

@@ -394,7 +394,10 @@ class Supervisor:
         obj, offset = self._let_go
         self._let_go = None
         if self.put_down:
-            self.update_poses({obj: self.ee - offset})
+            try:
+                self.update_poses({obj: self.ee - offset})
+            except InputError:  # a place the pose check refuses (beyond its bound): it stays where it was
+                pass
 
     def _safe(self, q: Any) -> bool:
         """Finite, within position and speed limits (afford.command_limits)."""
