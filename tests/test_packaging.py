@@ -21,6 +21,7 @@ def test_wheel_ships_the_grammar_and_runs_from_elsewhere(tmp_path: Path) -> None
     wheel = next(wheels.glob("afford-*.whl"))
     names = zipfile.ZipFile(wheel).namelist()
     assert "afford/grammar/afford.lark" in names
+    assert {f"afford/robots/{r}.yaml" for r in ("baxter", "panda", "ur5", "kinova")} <= set(names)
     assert not any(n.startswith(("tests/", "scenes/", "generated/", "studies/")) for n in names)
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(wheel)],
                    check=True, capture_output=True)

@@ -1,8 +1,9 @@
-"""`ArmIK`: one differential-IK step per control tick on a Baxter arm (PAPER.md §6).
+"""`ArmIK`: one differential-IK step per control tick on one arm (PAPER.md §6): Baxter's or any other.
 
 Each tick solves one QP (afford/ik/qp.py) over the joint step dq [rad]: the position task
-(weight w_p), the orientation as a soft task below it (w_o: the fingers' axis only, yaw free,
-for the nominal "fingers down" and for an approach axis; the full rotation for an R_target),
+(weight w_p), the orientation as a soft task below it (w_o: the tool's approach axis only, yaw
+free, for the nominal "approach axis down" and for an approach axis; the full rotation for an
+R_target, except on an arm of fewer than six joints, which keeps only its approach axis),
 joint centring z = -k dt ∇H(q) (eq. 13) as a small regulariser w_c |dq - z|², joint position and
 speed limits as hard bounds, and the state's rows A p <= b softly. With w_o = 0 and
 w_c << w_p the step is eq. 14's J⁺e + (I - J⁺J) z up to a gap docs/ik.md derives. Every
@@ -22,17 +23,19 @@ from afford.errors import IKError
 from afford.ik.backend import Rows
 from afford.ik.inputs import clean_rows, nearest_rotation, unit_axis
 from afford.ik.kinematics import R_DOWN, Kinematics
-from afford.ik.qp import NV, TickQP
-from afford.ik.robot import load_arm
+from afford.ik.qp import TickQP
+from afford.ik.robot import ArmModel, load_arm
 from afford.ik.tolerances import ACTIVE_BOUND_TOL, FALLBACK_DAMPING
+from afford.robots import robot_data
 
 if TYPE_CHECKING:
     from afford.ik.solve import IKResult
 
-# Mid-range postures with the fingers down (R_DOWN) at (0.65, ±0.2, 0.15) m: the minimum of H
-# (eq. 13) under that pose constraint, solved offline with SLSQP (docs/ik.md).
-Q_NEUTRAL_LEFT = np.array([-0.3474, -1.0846, -0.7614, 1.6503, 0.3608, 1.1512, -0.4148])
-MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # left <-> right joint signs
+# Baxter's home postures (afford/robots/baxter.yaml: their source): the left arm's, and the joint
+# signs that mirror it onto the right.
+Q_NEUTRAL_LEFT = np.array(robot_data("baxter", "left").home)
+MIRROR = np.array(robot_data("baxter", "right").home) / Q_NEUTRAL_LEFT
+FULL_POSE_JOINTS = 6  # an arm with fewer joints keeps only the approach axis of an R_target
 DOWN = np.array([0.0, 0.0, -1.0])
 BOUND_TOL = 1e-9  # [rad] a solver's result may exceed a bound by this much (then clipped)
 KKT_TOL = 1e-8  # [1] accepted KKT residual: dq's error <= KKT_TOL / w_c in the weakest direction
@@ -82,10 +85,11 @@ _OK = {"status": "ok"}  # last_step_info of a successful tick without keep_info 
 
 
 class ArmIK:
-    """Differential inverse kinematics for one Baxter arm, a CasADi conic QP per tick.
+    """Differential inverse kinematics for one arm, a CasADi conic QP per tick.
 
     Args:
-        arm: "left" or "right".
+        arm: "left" or "right" on a two-armed robot (Baxter); ignored on a one-armed one.
+        robot: a known robot's name (afford/robots/), or an ArmModel (e.g. `load_urdf_arm`'s).
         solver: the casadi conic plugin (default daqp: fastest and exact here, docs/ik.md).
         weights: the QP's weights.
         solver_options: plugin options merged over afford.ik.qp.SOLVER_OPTIONS.
@@ -96,15 +100,17 @@ class ArmIK:
     """
 
     def __init__(self, arm: str = "left", solver: str = "daqp", weights: IKWeights | None = None,
-                 solver_options: dict[str, Any] | None = None, keep_info: bool = False):
-        self.model = load_arm(arm)
-        self.arm = arm
+                 solver_options: dict[str, Any] | None = None, keep_info: bool = False,
+                 robot: str | ArmModel = "baxter"):
+        self.model = robot if isinstance(robot, ArmModel) else load_arm(arm, robot)
+        self.arm = self.model.arm or arm
+        self.n = self.model.n
         self.kin = Kinematics(self.model)
         self.weights = w = weights or IKWeights()
         self.solver, self.solver_options, self.keep_info = solver, solver_options, keep_info
         self.joint_names = self.model.joint_names
         self.lower, self.upper, self.vmax = self.model.lower, self.model.upper, self.model.vmax
-        self.q_neutral = Q_NEUTRAL_LEFT * (1.0 if arm == "left" else MIRROR)
+        self.q_neutral = self.model.home.copy()
         self.R_nominal = R_DOWN.copy()
         self.stats = IKStats()
         self.last_step_info: dict[str, Any] = {}
@@ -118,11 +124,11 @@ class ArmIK:
             self._build(m)
 
     def fk(self, q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Gripper position [m] (3,) and rotation (3, 3) in the base frame."""
+        """Tool position [m] (3,) and rotation (3, 3) in the base frame."""
         return self.kin.fk(np.asarray(q, dtype=float))
 
     def jacobian(self, q: ArrayLike) -> np.ndarray:
-        """The (6, 7) gripper Jacobian in base axes (linear rows first) [m/rad; rad/rad]."""
+        """The (6, n) tool Jacobian in base axes (linear rows first) [m/rad; rad/rad]."""
         J: np.ndarray = self.kin.fk_jacobian(np.asarray(q, dtype=float))[2].copy()
         return J
 
@@ -141,7 +147,7 @@ class ArmIK:
         qp = self._qps[m] = TickQP(m, self.solver, self.lower, self.upper, self.vmax,
                                    e_max=MAX_TASK_ERROR, slack_weight=w.slack,
                                    slack_linear=w.slack_linear, rotation_rate=w.rotation_rate,
-                                   options=self.solver_options)
+                                   approach=self.model.approach, options=self.solver_options)
         return qp
 
     def step_bounds(self, q: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -155,24 +161,25 @@ class ArmIK:
 
     def step(self, q: ArrayLike, p_target: ArrayLike, R_target: ArrayLike | None = None,
              dt: float = 0.01, rows: Rows | None = None, axis: ArrayLike | None = None) -> np.ndarray:
-        """One tick: the next joint command [rad] (7,), finite and inside the step's box.
+        """One tick: the next joint command [rad] (n,), finite and inside the step's box.
 
         Args:
-            q: the current joints [rad] (7,).
+            q: the current joints [rad] (n,).
             p_target: the gripper position wanted [m] (3,), base frame.
-            R_target: the gripper rotation wanted (3, 3), a soft task. None: the fingers (the
-                gripper's z) point along -axis, yaw free; with axis None too, straight down.
+            R_target: the tool rotation wanted (3, 3), a soft task (on an arm of fewer than six
+                joints, only its approach axis). None: the tool's approach axis points along
+                -axis, yaw free; with axis None too, straight down.
             dt: the tick [s]; the speed limit allows |dq| <= vmax dt.
             rows: optional (A (m, 3), b (m,)): keep A p <= b (soft, large weight) through the
                 linearisation A (p + J_p dq) <= b.
-            axis: an approach axis (3,), out of the object: the fingers point along -axis.
+            axis: an approach axis (3,), out of the object: the tool's approach axis points along -axis.
 
         Raises:
-            IKError: only when q itself is not 7 finite numbers (no safe command exists).
+            IKError: only when q itself is not n finite numbers (no safe command exists).
         """
         qa = np.asarray(q, dtype=float)
-        if qa.shape != (NV,):
-            raise IKError(f"joint state must be 7 finite numbers, got {qa!r}")
+        if qa.shape != (self.n,):
+            raise IKError(f"joint state must be {self.n} finite numbers, got {qa!r}")
         self.stats.steps += 1
         try:
             return self._step(qa, p_target, R_target, dt, rows, axis)
@@ -218,6 +225,8 @@ class ArmIK:
             R_target = np.asarray(R_target, dtype=float)
             if R_target.shape != (3, 3) or not np.isfinite(R_target).all():
                 return self._hold(q, dt, "bad R_target")
+            if self.n < FULL_POSE_JOINTS:  # too few joints for a full rotation: keep its approach axis
+                axis, R_target = -(nearest_rotation(R_target) @ self.model.approach), None
         elif axis is not None:
             axis = unit_axis(axis)
             if axis is None:
@@ -253,7 +262,7 @@ class ArmIK:
                 dq = q_next - q
                 lo, hi = self.step_bounds(q, dt)
                 self.last_step_info = {"status": "ok", "solver": self.solver, "cost": qp.cost, "kkt": kkt,
-                                       "violation": viol, "slack": qp.x[NV:NV + len(b)].copy(),
+                                       "violation": viol, "slack": qp.x[self.n:self.n + len(b)].copy(),
                                        "active_lower": np.flatnonzero(dq <= lo + ACTIVE_BOUND_TOL),
                                        "active_upper": np.flatnonzero(dq >= hi - ACTIVE_BOUND_TOL)}
             else:
@@ -265,7 +274,7 @@ class ArmIK:
                        kkt: float) -> np.ndarray:
         """The damped-least-squares position step clipped into the box (or hold, if not finite)."""
         if not np.isfinite(q).all():
-            raise IKError(f"joint state must be 7 finite numbers, got {q!r}")
+            raise IKError(f"joint state must be {self.n} finite numbers, got {q!r}")
         if not np.isfinite(qp.p_target).all():
             return self._hold(q, dt, "bad p_target")
         self.stats.solver_failures += 1

@@ -1,14 +1,14 @@
-"""The arm's kinematic chain as CasADi SX, from the pinocchio model's joint placements.
+"""A serial arm's kinematic chain as CasADi SX, from the pinocchio model's joint placements.
 
 The PyPI pinocchio has no `pinocchio.casadi`, so the full solve builds FK and the Jacobian
-symbolically from the same numbers (joint placements, the gripper frame's placement) and
+symbolically from the same numbers (joint placements and axes, the tool frame's placement) and
 can run several Gauss-Newton iterations inside one CasADi call. Tests compare it with
 pinocchio.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -16,42 +16,93 @@ import numpy as np
 from afford.errors import IKError
 from afford.ik.tolerances import LOG_SMALL_SIN, NORM_FLOOR
 
-_AXES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2}
+_UNIT = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+ONE_AXIS_TOL = 1e-12  # a motion subspace with both a linear and an angular part beyond this is refused
 
 
-def _rot(axis: int, q: ca.SX) -> ca.SX:
+class JointMotion(NamedTuple):
+    """How one joint moves its child: about (revolute) or along (prismatic) a unit axis."""
+
+    prismatic: bool
+    unbounded: bool  # a continuous joint: an angle without limits (pinocchio stores cos, sin)
+    axis: tuple[float, float, float]  # in the joint's frame
+
+
+def joint_motions(model: Any) -> list[JointMotion]:
+    """Each joint's motion on a serial chain (joint i's parent is joint i - 1), from its motion subspace.
+
+    A joint with one velocity is revolute (a continuous one has two configuration values, cos
+    and sin) or prismatic along its subspace's axis, whatever pinocchio's class for it (RX, RZ,
+    RevoluteUnaligned, RUBZ, PY, PrismaticUnaligned, ...).
+
+    Raises:
+        IKError: a branching model, or a joint that is not one rotation or one translation.
+    """
+    import pinocchio as pin
+
+    q0, out = pin.neutral(model), []
+    for i in range(1, model.njoints):
+        if model.parents[i] != i - 1:
+            raise IKError(f"the chain must be serial: joint {model.names[i]} does not follow {model.names[i - 1]}")
+        joint = model.joints[i]
+        kind = joint.shortname()
+        if joint.nv != 1 or joint.nq not in (1, 2):
+            raise IKError(f"joint {model.names[i]}: the chain handles revolute, continuous and prismatic joints, not {kind}")
+        data = joint.createData()
+        joint.calc(data, q0)
+        S = np.asarray(data.S, dtype=float).ravel()
+        lin, ang = S[:3], S[3:]
+        if min(np.linalg.norm(lin), np.linalg.norm(ang)) > ONE_AXIS_TOL:
+            raise IKError(f"joint {model.names[i]}: the chain handles a rotation or a translation, not both ({kind})")
+        prismatic = bool(np.linalg.norm(ang) <= ONE_AXIS_TOL)
+        v = lin if prismatic else ang
+        x, y, z = (float(a) for a in v / np.linalg.norm(v))
+        out.append(JointMotion(prismatic, joint.nq == 2, (x, y, z)))
+    return out
+
+
+def _rot(axis: tuple[float, float, float], q: ca.SX) -> ca.SX:
     c, s = ca.cos(q), ca.sin(q)
-    if axis == 0:
+    if axis == _UNIT["X"]:
         return ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, c, -s), ca.horzcat(0, s, c))
-    if axis == 1:
+    if axis == _UNIT["Y"]:
         return ca.vertcat(ca.horzcat(c, 0, s), ca.horzcat(0, 1, 0), ca.horzcat(-s, 0, c))
-    return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+    if axis == _UNIT["Z"]:
+        return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+    # Rodrigues: R = I + sin q K + (1 - cos q) K², K the axis' cross-product matrix
+    x, y, z = axis
+    K = ca.DM([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    return ca.DM.eye(3) + s * K + (1 - c) * (K @ K)
 
 
 def forward(model: Any, frame_id: int, q: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """Gripper position (3,), rotation (3, 3) and Jacobian (6, nq) in base axes, as SX.
+    """Tool position (3,), rotation (3, 3) and Jacobian (6, n) in base axes, as SX.
+
+    q holds one value per joint: an angle [rad] (a continuous joint's too) or a length [m].
 
     Raises:
-        IKError: a joint that is not a revolute about x, y or z (Baxter has only those).
+        IKError: a joint that `joint_motions` does not handle.
     """
     R, p = ca.SX.eye(3), ca.SX.zeros(3)
-    origins, axes = [], []
-    for i in range(1, model.njoints):
-        kind = model.joints[i].shortname()
-        if kind not in _AXES or model.parents[i] != i - 1:
-            raise IKError(f"the SX chain handles serial revolute joints only, not {kind}")
+    origins, axes, prismatic = [], [], []
+    for i, motion in enumerate(joint_motions(model), start=1):
         M = model.jointPlacements[i]
         p = p + R @ ca.DM(M.translation)
         R = R @ ca.DM(M.rotation)
-        axis = _AXES[kind]
+        axis = R @ ca.DM(motion.axis)
         origins.append(p)
-        axes.append(R[:, axis])
-        R = R @ _rot(axis, q[i - 1])
+        axes.append(axis)
+        prismatic.append(motion.prismatic)
+        if motion.prismatic:
+            p = p + axis * q[i - 1]
+        else:
+            R = R @ _rot(motion.axis, q[i - 1])
     F = model.frames[frame_id].placement
     p_ee = p + R @ ca.DM(F.translation)
     R_ee = R @ ca.DM(F.rotation)
-    Jp = ca.horzcat(*[ca.cross(z, p_ee - o) for z, o in zip(axes, origins)])
-    Jo = ca.horzcat(*axes)
+    zero = ca.SX.zeros(3)
+    Jp = ca.horzcat(*[z if pr else ca.cross(z, p_ee - o) for z, o, pr in zip(axes, origins, prismatic)])
+    Jo = ca.horzcat(*[zero if pr else z for z, pr in zip(axes, prismatic)])
     return p_ee, R_ee, ca.vertcat(Jp, Jo)
 
 
@@ -76,7 +127,7 @@ def rotation_log(R_e: ca.SX) -> tuple[ca.SX, ca.SX]:
 
 
 def as_numpy_check(model: Any, frame_id: int, q: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Evaluate `forward` numerically (for tests): (p, R, J) as numpy arrays."""
-    qs = ca.SX.sym("q", model.nq)
+    """Evaluate `forward` numerically (for tests): (p, R, J) as numpy arrays; q one value per joint."""
+    qs = ca.SX.sym("q", model.nv)
     f = ca.Function("fk", [qs], list(forward(model, frame_id, qs)))
     return tuple(np.array(x.full()).squeeze() if x.shape[1] == 1 else np.array(x.full()) for x in f(q))

@@ -15,7 +15,7 @@ R_DOWN = np.diag([-1.0, 1.0, -1.0])
 
 
 class Kinematics:
-    """Numerical FK and Jacobian of the gripper frame on one arm's reduced model.
+    """Numerical FK and Jacobian of the tool frame on one arm's reduced model.
 
     Not thread-safe: it owns one pinocchio Data.
     """
@@ -25,20 +25,21 @@ class Kinematics:
         self.model = arm.model
         self.data = arm.model.createData()
         self.fid = arm.frame_id
+        self.configuration = arm.configuration  # joint values -> pinocchio's (cos, sin for continuous)
 
     def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The gripper pose in the base frame: position [m] (3,) and rotation (3, 3), copies."""
-        pin.forwardKinematics(self.model, self.data, q)
+        """The tool pose in the base frame: position [m] (3,) and rotation (3, 3), copies."""
+        pin.forwardKinematics(self.model, self.data, self.configuration(q))
         m = pin.updateFramePlacement(self.model, self.data, self.fid)
         return m.translation.copy(), m.rotation.copy()
 
     def fk_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Pose and Jacobian: p [m] (3,), R (3, 3), J (6, 7) [m/rad; rad/rad].
+        """Pose and Jacobian: p [m] (3,), R (3, 3), J (6, n) [m/rad; rad/rad].
 
-        J maps dq to the gripper's linear velocity (rows 0-2) and angular velocity (rows 3-5),
+        J maps dq to the tool's linear velocity (rows 0-2) and angular velocity (rows 3-5),
         both in base-frame axes (LOCAL_WORLD_ALIGNED), so p(q + dq) ≈ p + J[:3] dq.
         """
-        J = pin.computeFrameJacobian(self.model, self.data, q, self.fid, pin.LOCAL_WORLD_ALIGNED)
+        J = pin.computeFrameJacobian(self.model, self.data, self.configuration(q), self.fid, pin.LOCAL_WORLD_ALIGNED)
         m = pin.updateFramePlacement(self.model, self.data, self.fid)
         return m.translation, m.rotation, J
 

@@ -1,8 +1,8 @@
 """The differential-IK quadratic programme of one tick, built once as a CasADi Function.
 
-Decision variables x = [dq (7); s (m)]: the joint step [rad] and one slack per constraint
+Decision variables x = [dq (n); s (m)]: the joint step [rad or m] and one slack per constraint
 row [m]. One `casadi.Function` holds the whole tick: the QP's matrices from the Jacobian (SX),
-the `casadi.conic` solve (fixed sparsity: dense 7x7 joint block, diagonal slack block), an
+the `casadi.conic` solve (fixed sparsity: dense n x n joint block, diagonal slack block), an
 optimality certificate (KKT residual, bound violation) and the clipped command. It is called
 through `Function.buffer()` on numpy arrays it reads and writes in place, so a tick pays no
 numpy -> DM conversion.
@@ -11,6 +11,8 @@ numpy -> DM conversion.
     s.t. lo <= dq <= hi,  Â (p + J_p dq) - s <= b̂,  s >= 0
     lo = clip(lower - q, -vmax dt, vmax dt), hi = clip(upper - q, -vmax dt, vmax dt)
     z = -k dt ∇H(q) (eq. 13), e_p = p_t - p clamped to |e_p| <= e_max, Â, b̂ rows of unit length
+
+A continuous joint (lower -inf, upper +inf) has no position bound and no centring term.
 """
 
 from __future__ import annotations
@@ -23,7 +25,6 @@ import numpy as np
 from afford.ik.chain import rotation_log
 from afford.ik.tolerances import NORM_FLOOR, PARALLEL_SIN
 
-NV = 7  # arm joints
 PREP_OUTPUTS = ("h", "g", "a", "uba", "lbx", "ubx", "lo", "hi")  # build_tick's prep, in this order
 BIG = 1e6  # caps an infinite distance to a bound inside the complementarity measure
 
@@ -87,17 +88,35 @@ class TickExpressions(NamedTuple):
     hi: ca.SX
 
 
+def tool_axis(R: ca.SX, approach: Any) -> ca.SX:
+    """R @ approach: the tool's approach axis in base axes (a column of R when it is a unit axis)."""
+    a = np.asarray(approach, dtype=float)
+    k = int(np.argmax(np.abs(a)))
+    if abs(a[k]) == 1.0 and np.count_nonzero(a) == 1:
+        return R[:, k] if a[k] > 0 else -R[:, k]
+    return R @ ca.DM(a)
+
+
+def centring_terms(lower: np.ndarray, upper: np.ndarray) -> tuple[ca.DM, ca.DM]:
+    """(mid, span²) of eq. 13's H per joint; a joint without limits gets mid 0 and span² inf (no term)."""
+    bounded = np.isfinite(lower) & np.isfinite(upper)
+    lo, hi = np.where(bounded, lower, 0.0), np.where(bounded, upper, 0.0)
+    span = hi - lo
+    return ca.DM(0.5 * (hi + lo)), ca.DM(np.where(bounded, span * span, np.inf))
+
+
 def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, e_max: float,
-                      w_s: float, w_l: float, w_max: float) -> TickExpressions:
+                      w_s: float, w_l: float, w_max: float, approach: Any) -> TickExpressions:
     """Symbols and the QP's data as SX."""
-    q, dt = ca.SX.sym("q", NV), ca.SX.sym("dt")
-    J, p, pt = ca.SX.sym("J", 6, NV), ca.SX.sym("p", 3), ca.SX.sym("p_target", 3)
+    n = len(lower)
+    q, dt = ca.SX.sym("q", n), ca.SX.sym("dt")
+    J, p, pt = ca.SX.sym("J", 6, n), ca.SX.sym("p", 3), ca.SX.sym("p_target", 3)
     R, R_t, z_t = ca.SX.sym("R", 3, 3), ca.SX.sym("R_target", 3, 3), ca.SX.sym("axis", 3)
     A, b, w = ca.SX.sym("A", m, 3), ca.SX.sym("b", m), ca.SX.sym("w", 5)
     wp, wo, wa, wc, k = w[0], w[1], w[2], w[3], w[4]
     Jp, Jo = J[:3, :], J[3:, :]
-    # Axis task: turn the fingers' axis z_g onto z_t by the shortest rotation, yaw left free.
-    z_g = R[:, 2]
+    # Axis task: turn the tool's approach axis z_g onto z_t by the shortest rotation, yaw left free.
+    z_g = tool_axis(R, approach)
     c = ca.cross(z_g, z_t)
     s_, cos_ = ca.norm_2(c), ca.dot(z_g, z_t)
     # Antiparallel axes: cross() vanishes, so turn about any axis perpendicular to z_g.
@@ -108,8 +127,8 @@ def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.nda
     e = pt - p
     e = e * ca.fmin(1.0, e_max / ca.fmax(ca.norm_2(e), NORM_FLOOR))
     lo_, hi_ = ca.DM(lower), ca.DM(upper)
-    span = hi_ - lo_
-    z = -k * dt * (q - 0.5 * (hi_ + lo_)) / (span * span)
+    mid, span2 = centring_terms(lower, upper)
+    z = -k * dt * (q - mid) / span2
     # The orientation tasks ask for at most w_max·dt per tick, so they never crowd out the position.
     rot_cap = w_max * dt
     e_a = e_a * ca.fmin(1.0, rot_cap / ca.fmax(ca.norm_2(e_a), NORM_FLOOR))
@@ -121,7 +140,7 @@ def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.nda
     zz = z_g @ z_g.T
     sqrt_w = ca.sqrt(wo + wa) * (ca.DM.eye(3) - zz) + ca.sqrt(wo) * zz
     M = ca.vertcat(ca.sqrt(wp) * Jp, sqrt_w @ Jo)
-    Hq = gram(M) + wc * ca.DM.eye(NV)
+    Hq = gram(M) + wc * ca.DM.eye(n)
     gq = -(wp * (Jp.T @ e) + Jo.T @ (wo * e_oc + wa * e_a) + wc * z)
     vdt = ca.DM(vmax) * dt
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
@@ -135,22 +154,22 @@ def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.nda
         g = ca.vertcat(gq, w_l * ca.DM.ones(m))
         lbx, ubx = ca.vertcat(lo, ca.DM.zeros(m)), ca.vertcat(hi, ca.inf * ca.DM.ones(m))
     else:
-        a, uba, H, g, lbx, ubx = ca.SX(0, NV), ca.SX(0, 1), Hq, gq, lo, hi
+        a, uba, H, g, lbx, ubx = ca.SX(0, n), ca.SX(0, 1), Hq, gq, lo, hi
     inputs = TickInputs(q=q, dt=dt, J=J, p=p, p_target=pt, R=R, R_target=R_t, axis=z_t, A=A, b=b, w=w)
     return TickExpressions(inputs, dict(h=H, g=g, a=a, uba=uba, lbx=lbx, ubx=ubx), lo, hi)
 
 
-def _certificate(m: int, sp: dict[str, ca.Sparsity]) -> ca.Function:
+def _certificate(m: int, nv: int, sp: dict[str, ca.Sparsity]) -> ca.Function:
     """SX: the QP's answer -> (q_next, check); one call node instead of many MX ones.
 
     A convex QP's point is optimal iff primal feasibility, stationarity and complementarity
     hold; this measures them from the plugin's x and multipliers, trusting nothing else.
     """
-    n = NV + m
+    n = nv + m
     h, a = ca.SX.sym("h", sp["h"]), ca.SX.sym("a", sp["a"])
     g, uba, lbx, ubx = ca.SX.sym("g", n), ca.SX.sym("uba", m), ca.SX.sym("lbx", n), ca.SX.sym("ubx", n)
     x, lam_x, lam_a = ca.SX.sym("x", n), ca.SX.sym("lam_x", n), ca.SX.sym("lam_a", m)
-    q, lo, hi = ca.SX.sym("q", NV), ca.SX.sym("lo", NV), ca.SX.sym("hi", NV)
+    q, lo, hi = ca.SX.sym("q", nv), ca.SX.sym("lo", nv), ca.SX.sym("hi", nv)
 
     def cap(d: ca.SX) -> ca.SX:  # distances to infinite bounds
         return ca.fmin(d, BIG)
@@ -161,14 +180,14 @@ def _certificate(m: int, sp: dict[str, ca.Sparsity]) -> ca.Function:
     comp = ca.sum1(ca.fmax(lam_x, 0) * cap(ubx - x) + ca.fmax(-lam_x, 0) * cap(x - lbx))
     if m:
         comp += ca.sum1(ca.fmax(lam_a, 0) * cap(uba - ax) + ca.fmax(-lam_a, 0))
-    q_next = q + ca.fmin(ca.fmax(x[:NV], lo), hi)
+    q_next = q + ca.fmin(ca.fmax(x[:nv], lo), hi)
     check = ca.vertcat(viol, ca.sum1(x), stat + comp)
     return ca.Function("ik_certificate", [h, g, a, uba, lbx, ubx, x, lam_x, lam_a, q, lo, hi], [q_next, check])
 
 
 def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
                e_max: float = 0.5, slack_weight: float = 1e4, slack_linear: float = 1e2,
-               rotation_rate: float = 1.0,
+               rotation_rate: float = 1.0, approach: tuple[float, ...] | np.ndarray = (0.0, 0.0, 1.0),
                options: dict[str, Any] | None = None) -> tuple[ca.Function, ca.Function]:
     """The tick as one Function: (q, dt, J, p, p_target, R, R_target, axis, A, b, w) -> (q_next, x, check, cost).
 
@@ -176,33 +195,35 @@ def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: 
     ubx, lo, hi), for checking a plugin's answer against another solver.
 
     Orientation: w_o |J_o dq - e_o|² (e_o = log(R_target Rᵀ), the full rotation error) and
-    w_a |J_o dq - e_a|²_W (the fingers' axis R[:, 2] onto `axis`, W = I - z zᵀ leaves yaw
+    w_a |J_o dq - e_a|²_W (the tool's approach axis R a onto `axis`, W = I - z zᵀ leaves yaw
     free); w = (w_p, w_o, w_a, w_c, k).
 
     Args:
         m: soft constraint rows (0: none). Unused rows: A = 0, b = +inf.
         solver: a casadi conic plugin.
-        lower, upper, vmax: the joints' limits [rad], [rad/s].
+        lower, upper, vmax: the joints' limits [rad], [rad/s] (n each; +-inf: a continuous joint).
         e_max: the longest position error one tick asks for [m].
         rotation_rate: the orientation tasks ask for at most this rotation per second [rad/s].
         slack_weight, slack_linear: a row slack's quadratic [1/m²] and linear [1/m] weights.
+        approach: the tool axis (tool frame, unit) the axis task turns.
         options: plugin options merged over SOLVER_OPTIONS.
 
     Outputs: q_next = q + clip(dq, lo, hi);
     x = [dq; s] as solved; check = (bound and row violation [rad|m], Σx (NaN/inf shows),
     KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
     """
-    ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate)
+    n = len(lower)
+    ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate, approach)
     ins, names = list(ex.inputs), list(TickInputs._fields)
     data = dict(ex.qp, lo=ex.lo, hi=ex.hi)
     prep = ca.Function("ik_prep", ins, [data[k] for k in PREP_OUTPUTS], names, list(PREP_OUTPUTS))
     opts = dict(SOLVER_OPTIONS.get(solver, {}))
     opts.update(options or {})
-    sp = {"h": ca.Sparsity.dense(NV, NV) if not m else ca.diagcat(ca.Sparsity.dense(NV, NV), ca.Sparsity.diag(m)),
-          "a": ca.Sparsity(0, NV) if not m else ca.horzcat(ca.Sparsity.dense(m, NV), ca.Sparsity.diag(m))}
+    sp = {"h": ca.Sparsity.dense(n, n) if not m else ca.diagcat(ca.Sparsity.dense(n, n), ca.Sparsity.diag(m)),
+          "a": ca.Sparsity(0, n) if not m else ca.horzcat(ca.Sparsity.dense(m, n), ca.Sparsity.diag(m))}
     conic = ca.conic("ik_qp", solver, sp, opts)
 
-    post = _certificate(m, sp)
+    post = _certificate(m, n, sp)
     mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(names, ins)]
     d = prep.call(dict(zip(names, mx)))
     h, a = d["h"], d["a"]
@@ -222,20 +243,20 @@ def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: 
 class TickQP:
     """`build_tick`'s Function bound to numpy arrays: write the inputs, call, read the outputs.
 
-    Attributes (numpy views the caller writes): q, dt, J (6, 7), p, p_target, R (3, 3), R_target (3, 3),
+    Attributes (numpy views the caller writes): q, dt, J (6, n), p, p_target, R (3, 3), R_target (3, 3),
     axis, A (m, 3), b (m,), w (w_p, w_o, w_a, w_c, k). Read: q_next, x, check, cost.
     """
 
     def __init__(self, m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
                  **kwargs: Any):
-        self.m, self.solver = m, solver
+        self.m, self.solver, self.n = m, solver, len(lower)
         self.function, self.prep = build_tick(m, solver, lower, upper, vmax, **kwargs)
         bound = self._bound = BufferedFunction(self.function)
         self._eval, self.inputs = bound._eval, bound.inputs
         ins = TickInputs(**bound.inputs)
         self.q, self.dt, self.p, self.p_target, self.axis, self.b, self.w = (
             ins.q, ins.dt, ins.p, ins.p_target, ins.axis, ins.b, ins.w)
-        self.J = ins.J.reshape(NV, 6).T  # column-major storage: a transposed C view
+        self.J = ins.J.reshape(self.n, 6).T  # column-major storage: a transposed C view
         self.R = ins.R.reshape(3, 3).T
         self.R_target = ins.R_target.reshape(3, 3).T
         self.A = ins.A.reshape(3, m).T

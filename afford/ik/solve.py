@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 
 from afford.ik.chain import forward, rotation_log
 from afford.ik.inputs import nearest_rotation
-from afford.ik.qp import NV, SOLVER_OPTIONS, BufferedFunction, gram
+from afford.ik.qp import SOLVER_OPTIONS, BufferedFunction, gram
 from afford.ik.tolerances import LM_DAMPING_FLOOR
 
 if TYPE_CHECKING:
@@ -42,7 +42,7 @@ class IKResult:
     """The outcome of `solve_ik`.
 
     Attributes:
-        q: the best joints found [rad] (7,), inside the limits.
+        q: the best joints found [rad] (n,), inside the limits.
         success: whether the errors fell below the tolerances.
         iterations: QP iterations over all attempts.
         error: the final position error [m].
@@ -63,19 +63,20 @@ def build_newton(ik: ArmIK, solver: str) -> ca.Function:
 
     w = (w_rot, λ0): w_rot = 0 solves for the position only.
     """
-    q, pt, Rt, w = ca.SX.sym("q", NV), ca.SX.sym("p_t", 3), ca.SX.sym("R_t", 3, 3), ca.SX.sym("w", 2)
+    n = ik.n
+    q, pt, Rt, w = ca.SX.sym("q", n), ca.SX.sym("p_t", 3), ca.SX.sym("R_t", 3, 3), ca.SX.sym("w", 2)
     p, R, J = forward(ik.model.model, ik.model.frame_id, q)
     e, (e_o, theta) = pt - p, rotation_log(Rt @ R.T)
     e2, r2 = ca.dot(e, e), theta * theta
     lam = w[1] * ca.fmin(1.0, e2 + w[0] * r2) + LM_DAMPING_FLOOR
     Jp, Jo = J[:3, :], J[3:, :]
-    H = gram(ca.vertcat(Jp, ca.sqrt(w[0]) * Jo)) + lam * ca.DM.eye(NV)
+    H = gram(ca.vertcat(Jp, ca.sqrt(w[0]) * Jo)) + lam * ca.DM.eye(n)
     g = -(Jp.T @ e + w[0] * (Jo.T @ e_o))
     cap = ca.DM(ik.vmax * TRUST)
     lo = ca.fmin(ca.fmax(ca.DM(ik.lower) - q, -cap), cap)
     hi = ca.fmin(ca.fmax(ca.DM(ik.upper) - q, -cap), cap)
     prep = ca.Function("newton_prep", [q, pt, Rt, w], [ca.densify(H), g, lo, hi, ca.vertcat(e2, r2)])
-    conic = ca.conic("newton_qp", solver, {"h": ca.Sparsity.dense(NV, NV), "a": ca.Sparsity(0, NV)},
+    conic = ca.conic("newton_qp", solver, {"h": ca.Sparsity.dense(n, n), "a": ca.Sparsity(0, n)},
                      dict(SOLVER_OPTIONS.get(solver, {})))
     mx = [ca.MX.sym(n, s.sparsity()) for n, s in zip(("q", "p_t", "R_t", "w"), (q, pt, Rt, w))]
     H_, g_, lo_, hi_, err = prep(*mx)
@@ -88,7 +89,8 @@ class _Seeds:
     """Random postures inside the limits and their poses, for restarts near a target."""
 
     def __init__(self, ik: ArmIK, n: int):
-        self.q = np.random.default_rng(12345).uniform(ik.lower, ik.upper, size=(n, NV))
+        lo, hi = ik.model.sample_range()
+        self.q = np.random.default_rng(12345).uniform(lo, hi, size=(n, ik.n))
         poses = [ik.fk(q) for q in self.q]
         self.p = np.array([p for p, _ in poses])
         self.R = np.array([R for _, R in poses])
@@ -118,7 +120,7 @@ def solve_ik(ik: ArmIK, p_target: ArrayLike, R_target: ArrayLike | None = None, 
         ik: an ArmIK (its model, limits and solver plugin are used).
         p_target: position [m] (3,), base frame.
         R_target: rotation (3, 3), or None for a position-only solve.
-        q0: start [rad] (7,); default ik.q_neutral. Clipped into the limits.
+        q0: start [rad] (n,); default ik.q_neutral. Clipped into the limits.
         max_iters: iterations per attempt.
         tol: position tolerance [m]; rot_tol: rotation tolerance [rad].
         max_restarts: restarts after the first attempt.
@@ -131,6 +133,7 @@ def solve_ik(ik: ArmIK, p_target: ArrayLike, R_target: ArrayLike | None = None, 
     rng = rng or np.random.default_rng(0)
     q = np.clip(ik.q_neutral if q0 is None else np.asarray(q0, dtype=float), ik.lower, ik.upper)
     f, seeds = _solver_parts(ik)
+    sample = ik.model.sample_range()
     fq, fp, fR, fw = (f.inputs[n] for n in ("q", "p_t", "R_t", "w"))
     q_next, err = f.outputs["q_next"], f.outputs["err"]
     fp[:] = p_t
@@ -166,6 +169,6 @@ def solve_ik(ik: ArmIK, p_target: ArrayLike, R_target: ArrayLike | None = None, 
             break
         if near is None:
             near = seeds.nearest(p_t, R_t, NEAREST_SEEDS)
-        q = seeds.q[near.pop(0)].copy() if near else rng.uniform(ik.lower, ik.upper)
+        q = seeds.q[near.pop(0)].copy() if near else rng.uniform(*sample)
     _, e2, r2, q = best
     return IKResult(q.copy(), False, iters, math.sqrt(e2), math.sqrt(r2) if pose else 0.0, attempt)

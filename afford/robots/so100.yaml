@@ -1,0 +1,15 @@
+# The Standard Open SO-100 arm (example-robot-data's so_arm_description): five joints and a jaw.
+description: SO-100 arm
+urdf: so_arm_description/urdf/so100.urdf
+joints: [shoulder_pan, shoulder_lift, elbow_flex, wrist_flex, wrist_roll]
+tool: gripper
+tool_offset: [-0.01, -0.08, 0.0]
+approach: [0, -1, 0]
+home: [0.0, 1.75, -1.57, -0.65, 0.0]
+gripper: [gripper]
+sources:
+  tool: "no TCP in the URDF: the gripper link, moved between the jaws"
+  tool_offset: "Fixed_Jaw.stl reaches y = -0.106 m in the gripper link; the point is 2.6 cm inside the tip, beside the moving jaw's pivot"
+  approach: the jaws reach along the gripper link's -y
+  home: mid range of the shoulder and elbow, wrist level
+  limits: "the URDF's (1 rad/s on every joint)"

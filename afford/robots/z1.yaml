@@ -1,0 +1,15 @@
+# Unitree Z1 (example-robot-data's z1_description): six joints and a one-jaw gripper.
+description: Unitree Z1
+urdf: z1_description/urdf/z1.urdf
+joints: [joint1, joint2, joint3, joint4, joint5, joint6]
+tool: gripperStator
+tool_offset: [0.12, 0.0, 0.0]
+approach: [1, 0, 0]
+home: [0.0, 1.5, -1.0, -0.5, 0.0, 0.0]
+gripper: [jointGripper]
+sources:
+  tool: "no tool frame in the URDF: the gripperStator body, at the wrist, moved along x between the jaws"
+  tool_offset: "z1_GripperStator.STL reaches x = 0.149 m; the point is 3 cm inside the jaws' tips"
+  approach: the jaws reach along gripperStator's x (joint6 turns about it)
+  home: the jaws pointing forward and down in front of the base
+  limits: the URDF's

@@ -1,0 +1,163 @@
+"""Any arm: the known robots' data files, the SX chain against pinocchio, and the IK tick on each arm."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from afford.errors import IKError, InputError
+from afford.ik import ArmIK
+from afford.ik.chain import as_numpy_check
+from afford.ik.kinematics import Kinematics
+from afford.ik.robot import example_robot_data_file, load_arm, load_urdf_arm
+from afford.robots import arms_of, known_robots, robot_data
+
+ROBOTS = ("baxter", "kinova", "panda", "so100", "so101", "ur10", "ur3", "ur5", "xarm7", "z1")
+unit = st.floats(0.0, 1.0, allow_nan=False)
+
+
+def _model(name: str):
+    return load_arm("left" if arms_of(name) else None, name)
+
+
+def _q(model, fractions: list[float]) -> np.ndarray:
+    lo, hi = model.sample_range()
+    return lo + (hi - lo) * np.resize(np.array(fractions), model.n)
+
+
+def _assert_chain_matches_pinocchio(model, q: np.ndarray) -> None:
+    p, R, J = Kinematics(model).fk_jacobian(q)
+    p_sx, R_sx, J_sx = as_numpy_check(model.model, model.frame_id, q)
+    np.testing.assert_allclose(p_sx, p, atol=1e-12)
+    np.testing.assert_allclose(R_sx, R, atol=1e-12)
+    np.testing.assert_allclose(J_sx, J, atol=1e-12)
+
+
+def test_the_shipped_data_files_are_the_known_robots():
+    assert known_robots() == ROBOTS
+    for name in ROBOTS:
+        data = robot_data(name)
+        assert len(data.home) == len(data.joints) and data.tool
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+@settings(max_examples=15, deadline=None)
+@given(fractions=st.lists(unit, min_size=7, max_size=7))
+def test_the_chain_matches_pinocchio_on_every_known_robot(name, fractions):
+    model = _model(name)
+    _assert_chain_matches_pinocchio(model, _q(model, fractions))
+
+
+def test_kinova_has_continuous_joints_without_limits():
+    model = _model("kinova")
+    assert model.continuous.tolist() == [True, False, False, True, False, True]
+    assert np.isinf(model.lower[model.continuous]).all() and np.isinf(model.upper[model.continuous]).all()
+    q = np.full(6, 2.0)
+    q[0] = 2.0 + 2 * math.pi  # a continuous joint's angle may leave [-pi, pi]: the same pose
+    np.testing.assert_allclose(Kinematics(model).fk(q)[0], Kinematics(model).fk(np.full(6, 2.0))[0], atol=1e-12)
+    _assert_chain_matches_pinocchio(model, q)
+
+
+@settings(max_examples=15, deadline=None)
+@given(fractions=st.lists(unit, min_size=8, max_size=8))
+def test_a_prismatic_unaligned_joint_matches_pinocchio(fractions):
+    # Panda's finger 2 moves along (0, -1, 0): pinocchio's PrismaticUnaligned
+    model = load_urdf_arm(example_robot_data_file("panda_description/urdf/panda.urdf"), "panda_rightfinger")
+    assert model.joint_names[-1] == "panda_finger_joint2" and model.n == 8
+    _assert_chain_matches_pinocchio(model, _q(model, fractions))
+
+
+URDF = """<robot name="odd">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.3" rpy="0.1 0 0"/><axis xyz="0 0.6 0.8"/><limit effort="1" velocity="2"/></joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0.2 0 0" rpy="0 0.3 0"/><axis xyz="1 1 0"/><limit lower="-1" upper="1.5" effort="1" velocity="{v}"/></joint>
+  <joint name="j3" type="prismatic"><parent link="b"/><child link="c"/>
+    <origin xyz="0 0.1 0"/><axis xyz="0 0 -1"/><limit lower="0" upper="0.2" effort="1" velocity="0.5"/></joint>
+</robot>
+"""
+
+
+@settings(max_examples=25, deadline=None)
+@given(fractions=st.lists(unit, min_size=3, max_size=3), offset=st.tuples(*[st.floats(-0.2, 0.2)] * 3))
+def test_a_urdf_arm_with_unaligned_continuous_and_prismatic_joints(tmp_path_factory, fractions, offset):
+    path = tmp_path_factory.mktemp("u") / "odd.urdf"
+    path.write_text(URDF.format(v=1.0))
+    model = load_urdf_arm(path, "c", tool_offset=offset)
+    assert model.joint_names == ("j1", "j2", "j3") and model.continuous.tolist() == [True, False, False]
+    _assert_chain_matches_pinocchio(model, _q(model, fractions))
+    if any(offset):  # the tool point is the frame c moved by the offset in c's axes
+        q = _q(model, fractions)
+        p, _ = Kinematics(model).fk(q)
+        full = pin.buildModelFromUrdf(str(path))
+        data = full.createData()
+        pin.framesForwardKinematics(full, data, np.array([math.cos(q[0]), math.sin(q[0]), q[1], q[2]]))
+        c = data.oMf[full.getFrameId("c", pin.FrameType.BODY)]
+        np.testing.assert_allclose(p, c.translation + c.rotation @ np.array(offset), atol=1e-12)
+
+
+def test_a_urdf_arm_without_speed_limits_is_refused(tmp_path: Path):
+    path = tmp_path / "odd.urdf"
+    path.write_text(URDF.format(v=0.0))
+    with pytest.raises(IKError, match="j2 needs a positive speed limit"):
+        load_urdf_arm(path, "c")
+    with pytest.raises(InputError, match="no frame 'tool'"):
+        load_urdf_arm(path, "tool")
+    with pytest.raises(InputError, match="no joint 'j9'"):
+        load_urdf_arm(path, "c", joints=["j1", "j9"])
+
+
+def test_a_joint_the_chain_cannot_drive_is_refused(tmp_path: Path):
+    path = tmp_path / "planar.urdf"
+    path.write_text(URDF.format(v=1.0).replace('type="prismatic"', 'type="planar"'))
+    with pytest.raises(IKError, match="not JointModelPlanar"):
+        load_urdf_arm(path, "c")
+
+
+def test_an_unknown_robot_lists_the_known_ones():
+    with pytest.raises(InputError, match="known robots: baxter, kinova, panda"):
+        load_arm(None, "r2d2")
+    with pytest.raises(InputError, match="'left' or 'right'"):
+        load_arm("middle", "baxter")
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_the_tick_keeps_the_limits_and_reaches_a_target_on_every_arm(name):
+    ik = ArmIK("left", robot=name)
+    rng = np.random.default_rng(5)
+    lo, hi = ik.model.sample_range()
+    goal = np.clip(ik.q_neutral + rng.uniform(-0.3, 0.3, ik.n), lo, hi)
+    p_goal, R_goal = ik.fk(goal)
+    q, dt = ik.q_neutral.copy(), 0.01
+    for _ in range(400):
+        q_next = ik.step(q, p_goal, R_goal, dt=dt)
+        assert np.all(q_next >= ik.lower - 1e-9) and np.all(q_next <= ik.upper + 1e-9)
+        assert np.all(np.abs(q_next - q) <= ik.vmax * dt + 1e-9)
+        q = q_next
+    p, R = ik.fk(q)
+    assert ik.stats.fallbacks == 0
+    assert np.linalg.norm(p - p_goal) < 1e-4
+    # a 5-joint arm keeps the approach axis of the rotation; the others the whole rotation
+    axis_error = math.acos(min(1.0, float((R @ ik.model.approach) @ (R_goal @ ik.model.approach))))
+    assert axis_error < 1e-2
+    if ik.n >= 6:
+        assert np.linalg.norm(pin.log3(R_goal @ R.T)) < 1e-2
+
+
+@pytest.mark.parametrize("name", ["panda", "kinova", "so101"])
+def test_the_full_solve_reaches_random_reachable_poses(name):
+    ik = ArmIK("left", robot=name)
+    lo, hi = ik.model.sample_range()
+    ok = 0
+    for q in np.random.default_rng(2).uniform(lo, hi, size=(20, ik.n)):
+        res = ik.solve(*ik.fk(q), q0=ik.model.mid_range(), timeout=0.05)
+        ok += res.success
+        assert np.all(res.q >= ik.lower) and np.all(res.q <= ik.upper)
+    assert ok >= 18
