@@ -18,6 +18,7 @@ import math
 
 from hypothesis import strategies as st
 
+from afford.robots import known_robots
 from afford.scene.model import (
     DEFAULT_AXIS,
     DEFAULT_DEPTH,
@@ -159,16 +160,33 @@ def _with_effects(draw, slots: tuple[Slot, ...], state_names: list[str]) -> tupl
     return tuple(dataclasses.replace(s, becomes=draw(effect)) for s in slots)
 
 
+urdf_names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_-]{0,20}", fullmatch=True)
+
+
+@st.composite
+def robot_models(draw) -> dict:
+    """A robot's name and model fields: Baxter's arm, another known robot, or a URDF robot."""
+    kind = draw(st.sampled_from(["baxter", "known", "urdf"]))
+    if kind == "baxter":
+        return {"name": "baxter", "arm": draw(st.sampled_from(["left", "right"]))}
+    if kind == "known":
+        return {"name": draw(st.sampled_from([r for r in known_robots() if r != "baxter"])), "arm": ""}
+    joints = draw(st.none() | st.lists(urdf_names, min_size=1, max_size=7, unique=True).map(tuple))
+    offset = draw(st.tuples(*[st.floats(-1, 1, allow_nan=False)] * 3))
+    return {"name": draw(identifiers.filter(lambda n: n not in known_robots())), "arm": "",
+            "urdf": draw(st.sampled_from(["arm.urdf", "arms/my arm.urdf"])), "tool": draw(urdf_names),
+            "joints": joints, "tool_offset": offset}
+
+
 @st.composite
 def scenes(draw, max_objects: int = 4) -> Scene:
     """A random valid scene model, as `afford.scene.validate.build_scene` would return it."""
     pool = draw(st.lists(identifiers, min_size=1, max_size=6, unique=True))
     actions = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3, unique=True))
     robot = Robot(
-        name=draw(identifiers),
         actions=tuple(actions),
-        arm=draw(st.sampled_from(["left", "right"])),
         contact=tuple(draw(_subset(actions, 2))),  # robot actions that touch without carrying
+        **draw(robot_models()),
     )
     names = draw(st.lists(identifiers.filter(lambda n: n != robot.name), max_size=max_objects, unique=True))
     objects = tuple(draw(scene_objects(n, pool)) for n in names)

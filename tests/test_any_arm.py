@@ -161,3 +161,44 @@ def test_the_full_solve_reaches_random_reachable_poses(name):
         ok += res.success
         assert np.all(res.q >= ik.lower) and np.all(res.q <= ik.upper)
     assert ok >= 18
+
+
+# -- the robot in the scene -------------------------------------------------------------
+
+def _robot(text: str, filename: str):
+    from afford.scene.reader import loads_scene
+
+    return loads_scene(text, filename)[0].robot
+
+
+@pytest.mark.parametrize("name", [r for r in ROBOTS if r != "baxter"])
+def test_both_front_ends_accept_every_known_robot(name):
+    yaml_robot = _robot(f"afford: 1\nscene: s\nrobot: {{name: {name}, actions: [grasp]}}\nobjects: []\n", "s.yaml")
+    dsl_robot = _robot(f"afford 1\nscene s\nrobot {name} {{ actions [grasp] }}\n", "s.afford")
+    assert yaml_robot == dsl_robot and yaml_robot.name == name and yaml_robot.arm == ""
+
+
+def test_both_front_ends_refuse_an_unknown_robot_at_its_position_listing_the_known_ones():
+    from afford.errors import SceneError
+
+    known = ", ".join(ROBOTS)
+    for text, filename, where in [
+        ("afford: 1\nscene: s\nrobot: {name: pandas, actions: [grasp]}\nobjects: []\n", "s.yaml", "s.yaml:3:15"),
+        ("afford 1\nscene s\n\nrobot pandas { actions [grasp] }\n", "s.afford", "s.afford:4:7"),
+    ]:
+        with pytest.raises(SceneError) as err:
+            _robot(text, filename)
+        message = str(err.value)
+        assert f"{where}: unknown robot 'pandas': known robots are {known}" in message
+        assert "did you mean 'panda'?" in message
+
+
+def test_a_urdf_robot_reads_the_same_from_both_front_ends():
+    yaml_text = ("afford: 1\nscene: s\nunits: {length: cm}\nrobot:\n  name: my_arm\n  urdf: arms/my_arm.urdf\n"
+                 "  tool: tool-0\n  joints: [j1, j2]\n  tool_offset: [0, 0, 10]\n  actions: [grasp]\nobjects: []\n")
+    dsl_text = ('afford 1\nscene s\nunits length cm\nrobot my_arm { urdf "arms/my_arm.urdf" tool tool-0 '
+                "joints [j1, j2] tool_offset (0, 0, 10) actions [grasp] }\n")
+    robot = _robot(yaml_text, "s.yaml")
+    assert robot == _robot(dsl_text, "s.afford")
+    assert (robot.urdf, robot.tool, robot.joints, robot.tool_offset) == ("arms/my_arm.urdf", "tool-0", ("j1", "j2"),
+                                                                         (0.0, 0.0, 0.1))

@@ -205,11 +205,11 @@ def test_actions_forms_and_empty_parts():
 def test_no_objects_gives_an_empty_list():
     tree = parse_tree("afford 1\nscene s\nrobot r { actions a }\n", "e.afford")
     assert plain(field(tree, "objects")) == []
-    assert loads_scene("afford 1 scene s robot r { actions a }", "e.afford")[0].objects == ()
+    assert loads_scene("afford 1 scene s robot baxter { actions a }", "e.afford")[0].objects == ()
 
 
 def test_repeats_stay_repeated_for_the_validator():
-    text = "afford 1\nscene s\nrobot r { actions a }\nobject lid {}\nobject pot {}\nobject lid { actions a actions b }\n"
+    text = "afford 1\nscene s\nrobot baxter { actions a }\nobject lid {}\nobject pot {}\nobject lid { actions a actions b }\n"
     tree = parse_tree(text, "d.afford")
     assert [plain(field(o, "name")) for o in field(tree, "objects").value] == ["lid", "pot", "lid"]
     assert [k.value for k, _ in field(tree, "objects", 2).value] == ["name", "actions", "actions"]
@@ -224,7 +224,7 @@ def test_repeats_stay_repeated_for_the_validator():
 
 
 def test_validator_messages_carry_dsl_positions():
-    text = "afford 1\nscene s\nrobot r { actions grasp }\nobject o {\n  slot grasp approach radius -3 cm\n}\n"
+    text = "afford 1\nscene s\nrobot baxter { actions grasp }\nobject o {\n  slot grasp approach radius -3 cm\n}\n"
     with pytest.raises(SceneError) as err:
         loads_scene(text, "v.afford")
     (error,) = [d for d in err.value.diagnostics if d.severity == "error"]

@@ -72,7 +72,7 @@ def test_generated_module_runs_without_the_scene(tmp_path: Path) -> None:
 def test_names_and_paths_stay_data_in_the_generated_module() -> None:
     text = """afford: 1
 scene: exec
-robot: {name: print, actions: [import_]}
+robot: {name: print, urdf: os.urdf, tool: exec, actions: [import_]}
 objects:
   - name: SPEC
     slots: [import_]

@@ -95,9 +95,11 @@ def test_yaml_follows_the_format_key_order():
 
 
 def test_yaml_quotes_names_that_yaml_would_read_as_something_else():
-    scene = Scene(name="yes", robot=Robot("null", ("on",)), objects=(SceneObject("true", slots=(Slot("off"),)),))
+    robot = Robot("null", ("on",), arm="", urdf="yes.urdf", tool="true")
+    scene = Scene(name="yes", robot=robot, objects=(SceneObject("true", slots=(Slot("off"),)),))
     doc = yaml.safe_load(to_yaml(scene))
     assert doc["scene"] == "yes" and doc["robot"]["name"] == "null" and doc["robot"]["actions"] == ["on"]
+    assert doc["robot"]["tool"] == "true"
     assert reread(scene, "yaml") == scene
 
 

@@ -60,7 +60,9 @@ class _Builder:
         """A `keyword value` clause: key spanned at the keyword, value by its kind."""
         (child,) = tree.children
         span = self.at_tree(tree)
-        if isinstance(child, Token):
+        if isinstance(child, Token) and child.type == "STRING":  # the quoted text, without its quotes
+            value = scalar(str(child)[1:-1], self.at_token(child))
+        elif isinstance(child, Token):
             value = self.name(child)
         elif child.data == "vector":
             value = self.vector(child)
@@ -153,11 +155,7 @@ class _Builder:
         """`shape KIND field*` -> {kind, size | radius | height | offset | file | scale}."""
         kind_tok, *fields = tree.children
         pairs = [(self.key("kind", self.at_token(kind_tok)), self.name(kind_tok))]
-        for f in fields:
-            k, v = self.keyed(f)
-            if f.data == "file":  # the quoted string, without its quotes
-                v = scalar(str(v.value)[1:-1], v.span)
-            pairs.append((k, v))
+        pairs += [self.keyed(f) for f in fields]
         return mapping(pairs, self.at_tree(tree))
 
     def state(self, tree: LarkTree) -> tuple[Node, Node]:

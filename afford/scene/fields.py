@@ -16,6 +16,7 @@ from afford.scene.limits import MAX_NAME_LENGTH
 from afford.scene.spanned_tree import Node, Quantity
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+URDF_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*\Z")  # a URDF's link, frame or joint name the DSL can write
 # Divisors, not factors: 70 / 100 is 0.7 exactly where 70 * 0.01 is 0.7000000000000001.
 LENGTH_UNITS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
 ANGLE_UNITS = {"rad": 1.0, "deg": 180.0 / math.pi}

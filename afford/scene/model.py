@@ -204,6 +204,9 @@ class SceneObject:
         return Facet(node_id(self.name, state.name), self.name, state.name, tuple(pairs), self.slots + state.slots, spans)
 
 
+URDF_ROBOT_NAME = "robot"  # the name of a robot given by its URDF when the scene gives none
+
+
 @dataclass(frozen=True, slots=True)
 class Robot:
     name: str
@@ -215,6 +218,13 @@ class Robot:
     # ends by itself when done and gives no FREE_MOTION(X). The others hold (grasp).
     contact: tuple[str, ...] = ()
     contact_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
+    # Any other serial arm: its URDF (relative to the scene file), the tool's link or frame, the
+    # arm's joints base to tool (None: every joint before the tool) and a tool offset [m] in
+    # the tool frame. A known robot (afford/robots/) has all of these in its data file.
+    urdf: str | None = None
+    tool: str | None = None
+    joints: tuple[str, ...] | None = None
+    tool_offset: Vec3 = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True, slots=True)

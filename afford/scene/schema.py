@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from afford.robots import known_robots
+
 IDENT = {"type": "string", "pattern": "^[A-Za-z][A-Za-z0-9_]*$", "maxLength": 64}
 NUMBER = {"oneOf": [{"type": "number"}, {"type": "string", "pattern": r"^\s*-?[0-9.eE+-]+\s*(m|cm|mm|rad|deg)\s*$"}]}
 
@@ -13,6 +15,7 @@ def _vec(n: int, description: str) -> dict[str, Any]:
 
 
 LABELS = {"type": "array", "items": IDENT, "description": "affordance labels"}
+URDF_NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_-]*$", "maxLength": 64}
 APPROACH = {
     "type": ["object", "null"],
     "description": "an approach funnel (virtual fixture) in the object frame",
@@ -116,9 +119,19 @@ def scene_schema() -> dict[str, Any]:
             "robot": {
                 "type": "object",
                 "additionalProperties": False,
-                "required": ["name", "actions"],
+                "required": ["actions"],
+                "anyOf": [{"required": ["name"]}, {"required": ["urdf", "tool"]}],
                 "properties": {
-                    "name": IDENT, "arm": {"enum": ["left", "right"]}, "actions": {**LABELS, "minItems": 1},
+                    "name": {**IDENT, "description": "a known robot (" + ", ".join(known_robots()) + "), or any name "
+                                                     "for a robot given by its URDF"},
+                    "arm": {"enum": ["left", "right"], "description": "the arm of a two-armed robot (baxter)"},
+                    "urdf": {"type": "string", "maxLength": 255,
+                             "description": "any other serial arm: its URDF, relative to the scene file"},
+                    "tool": {**URDF_NAME, "description": "with urdf: the tool's link or frame"},
+                    "joints": {"type": "array", "items": URDF_NAME, "minItems": 1, "maxItems": 32,
+                               "description": "with urdf: the arm's joints, base to tool (default: all before the tool)"},
+                    "tool_offset": _vec(3, "with urdf: the tool point in the tool frame; default [0, 0, 0]"),
+                    "actions": {**LABELS, "minItems": 1},
                     "contact": {**LABELS, "description": "robot actions that touch the object without carrying it "
                                                          "(press, push, pull); each is also in actions. ACTION(X) ends "
                                                          "when the gripper dwells at the slot point; no FREE_MOTION(X)"},

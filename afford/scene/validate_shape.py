@@ -61,16 +61,17 @@ def read_shape(r: Reader, node: Node, where: str) -> Shape | None:
                  height=values.get("height"), file=file, scale=float(scale), offset=cast(Vec3, offset))
 
 
-def read_shape_file(r: Reader, node: Node, where: str) -> str | None:
-    """A mesh file relative to the scene: no absolute path, no '..', no control characters."""
+def read_shape_file(r: Reader, node: Node, where: str, field: str = "shape.file",
+                    example: str = "meshes/pot.stl") -> str | None:
+    """A file relative to the scene (a mesh, a URDF): no absolute path, no '..', no control characters."""
     v = node.value if node.kind == "scalar" else None
     if not isinstance(v, str) or not v or len(v) > MAX_SHAPE_FILE:
-        r.error(node.span, f"{where}: shape.file must be a file name of 1 to "
+        r.error(node.span, f"{where}: {field} must be a file name of 1 to "
                            f"{MAX_SHAPE_FILE} characters; found {describe(node)}")
         return None
     parts = v.replace("\\", "/").split("/")
     if v.startswith("/") or ":" in v or ".." in parts or any(ord(c) < 32 or c in '"\\' for c in v):
-        r.error(node.span, f"{where}: shape.file {v!r} must be a path inside the scene's "
-                           "folder, e.g. meshes/pot.stl")
+        r.error(node.span, f"{where}: {field} {v!r} must be a path inside the scene's "
+                           f"folder, e.g. {example}")
         return None
     return v

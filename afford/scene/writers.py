@@ -16,12 +16,15 @@ from typing import Any, cast
 
 import yaml
 
+from afford.scene.fields import URDF_NAME
+from afford.scene.limits import MAX_NAME_LENGTH
 from afford.scene.model import (
     DEFAULT_AXIS,
     DEFAULT_DEPTH,
     DEFAULT_POINT,
     DEFAULT_RADIUS,
     Pose,
+    Robot,
     Scene,
     SceneObject,
     Shape,
@@ -154,16 +157,43 @@ def _shape_dsl(shape: Shape) -> str:
     return " ".join(parts)
 
 
+def _robot_model(robot: Robot) -> list[tuple[str, Any]]:
+    """The robot's fields besides name, actions and contact that differ from the defaults, in order."""
+    out: list[tuple[str, Any]] = []
+    if robot.arm not in ("left", ""):
+        out.append(("arm", _name(robot.arm)))
+    if robot.urdf is not None:
+        if not isinstance(robot.urdf, str) or any(ord(c) < 32 or c in '"\\' for c in robot.urdf):
+            raise ValueError(f"not a file name that can be written: {robot.urdf!r}")
+        out.append(("urdf", robot.urdf))
+        out.append(("tool", _urdf_name(robot.tool)))
+        if robot.joints is not None:
+            out.append(("joints", [_urdf_name(j) for j in robot.joints]))
+        if any(robot.tool_offset):
+            out.append(("tool_offset", robot.tool_offset))
+    return out
+
+
+def _urdf_name(value: object) -> str:
+    if not isinstance(value, str) or not URDF_NAME.match(value) or len(value) > MAX_NAME_LENGTH:
+        raise ValueError(f"not a URDF name that can be written: {value!r}")
+    return value
+
+
 def to_afford(scene: Scene) -> str:
     """The scene in the textual DSL (`*.afford`), lengths in metres and angles in radians."""
     robot = scene.robot
-    arm = f"arm {_name(robot.arm)}  " if robot.arm != "left" else ""
+    model = ""
+    for key, v in _robot_model(robot):
+        text = f'"{v}"' if key == "urdf" else _vec(v) if key == "tool_offset" else \
+            "[" + ", ".join(v) + "]" if key == "joints" else v
+        model += f"{key} {text}  "
     contact = f"  contact {_labels(robot.contact)}" if robot.contact else ""
     lines = [
         f"afford {int(scene.version)}",
         f"scene {_name(scene.name)}",
         "",
-        f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)}{contact} }}",
+        f"robot {_name(robot.name)} {{ {model}actions {_labels(robot.actions)}{contact} }}",
     ]
     for obj in scene.objects:
         lines.append("")
@@ -251,8 +281,8 @@ def _object_yaml(obj: SceneObject) -> dict[str, Any]:
 def to_yaml(scene: Scene) -> str:
     """The scene as plain block YAML, in the key order of SCENE-FORMAT.md's example."""
     robot: dict[str, Any] = {"name": _name(scene.robot.name)}
-    if scene.robot.arm != "left":
-        robot["arm"] = _name(scene.robot.arm)
+    for key, v in _robot_model(scene.robot):
+        robot[key] = _fvec(v) if key == "tool_offset" else _FlowList(v) if key == "joints" else v
     robot["actions"] = _FlowList(_name(a) for a in scene.robot.actions)
     if scene.robot.contact:
         robot["contact"] = _FlowList(_name(a) for a in scene.robot.contact)
