@@ -202,3 +202,31 @@ def test_a_urdf_robot_reads_the_same_from_both_front_ends():
     assert robot == _robot(dsl_text, "s.afford")
     assert (robot.urdf, robot.tool, robot.joints, robot.tool_offset) == ("arms/my_arm.urdf", "tool-0", ("j1", "j2"),
                                                                          (0.0, 0.0, 0.1))
+
+
+# -- afford bench --only ik --robot ------------------------------------------------------
+
+def test_bench_runs_trac_iks_protocol_on_a_named_arm(capsys):
+    import json
+
+    from afford.cli import cli
+    from afford.cli.common import run_guarded
+
+    code = run_guarded(cli, ["bench", "--only", "ik", "--robot", "so101", "--targets", "5", "--quick", "--json"])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    pose = json.loads(out.out)["ik_robots"]["so101"]["pose"]
+    assert pose["targets"] == 5 and pose["joints"] == 5 and 0.0 <= pose["success"] <= 1.0
+    assert pose["tolerance"] == 1e-5 and pose["budget_ms"] == 5.0
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--robot", "r2d2"], "unknown robot 'r2d2'; known robots: baxter, kinova"),
+    (["--targets", "10"], "give --robot NAME too"),
+])
+def test_bench_refuses_an_unknown_robot_and_targets_alone(capsys, args, message):
+    from afford.cli import cli
+    from afford.cli.common import run_guarded
+
+    code = run_guarded(cli, ["bench", "--only", "ik", *args])
+    assert code == 2 and message in capsys.readouterr().err

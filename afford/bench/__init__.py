@@ -25,10 +25,12 @@ REQUIRED = ("tick_us", "stages_us", "ik_step_us", "pink_step_us", "compile_s", "
 
 
 def run_all(quick: bool = False, only: tuple[str, ...] = (), report: Callable[[str], None] | None = None,
-            live_seconds: float | None = None) -> dict:
+            live_seconds: float | None = None, ik_robots: tuple[str, ...] = (),
+            ik_targets: int | None = None) -> dict:
     """Run every section (or `only` those), merging their figures into one dict.
 
-    `live_seconds`: the live loop's run length (the live section's default otherwise)."""
+    `live_seconds`: the live loop's run length (the live section's default otherwise).
+    `ik_robots`, `ik_targets`: the ik section runs TRAC-IK's protocol on these arms instead."""
     result: dict = {key: None for key in REQUIRED}
     seconds: dict[str, float] = {}
     for name, module in SECTIONS.items():
@@ -40,6 +42,8 @@ def run_all(quick: bool = False, only: tuple[str, ...] = (), report: Callable[[s
         section = importlib.import_module(module)
         if name == "live" and live_seconds is not None:
             result.update(section.run(quick, seconds=live_seconds))
+        elif name == "ik" and ik_robots:
+            result.update(section.run(quick, report, robots=ik_robots, poses=ik_targets))
         else:
             result.update(section.run(quick))
         seconds[name] = round(time.perf_counter() - t0, 2)

@@ -4,7 +4,8 @@ Keys: ik_step_us {p50, p99} (and ik_step_cpu_us, thread CPU time); pink_step_us 
 or null (null when qpsolvers has no solver; pink_build_us then times pink's work up to the
 solver call, a lower bound on its step);
 pink_ratio; ik_solve {position, pose, pose_50ms} over random reachable targets; ik_tracking on a
-pick-and-place at 100 Hz; trac_ik_reference, TRAC-IK's published Baxter figures.
+pick-and-place at 100 Hz; trac_ik_reference, TRAC-IK's published Baxter figures. With
+`--robot NAME`: ik_robots {NAME: {pose, ik_step_us, trac_ik_reference}} (afford.bench.ik_protocol).
 """
 
 from __future__ import annotations
@@ -64,10 +65,10 @@ def time_pink(ik: ArmIK, n: int) -> tuple[dict | None, dict | None, str]:
     model = ik.model.model
     solver = next((s for s in PINK_SOLVERS if s in qpsolvers.available_solvers), None)
     config = pink.Configuration(model, model.createData(), ik.q_neutral.copy())
-    frame = FrameTask(f"{ik.arm}_gripper", position_cost=1.0, orientation_cost=1e-3)
+    frame = FrameTask(ik.model.tool_frame, position_cost=1.0, orientation_cost=1e-3)
     posture = PostureTask(cost=1e-4)
     posture.set_target(0.5 * (ik.lower + ik.upper))
-    frame.set_target(config.get_transform_frame_to_world(f"{ik.arm}_gripper"))
+    frame.set_target(config.get_transform_frame_to_world(ik.model.tool_frame))
     tasks = [frame, posture]
     refs = _circle(ik, n)
     target = frame.transform_target_to_world.copy()
@@ -96,7 +97,8 @@ def time_pink(ik: ArmIK, n: int) -> tuple[dict | None, dict | None, str]:
 def random_targets(ik: ArmIK, n: int, seed: int = 7) -> list[tuple[np.ndarray, np.ndarray]]:
     """Poses of random joint vectors drawn uniformly inside the limits (so all reachable)."""
     rng = np.random.default_rng(seed)
-    return [ik.fk(q) for q in rng.uniform(ik.lower, ik.upper, size=(n, 7))]
+    lo, hi = ik.model.sample_range()
+    return [ik.fk(q) for q in rng.uniform(lo, hi, size=(n, ik.n))]
 
 
 def time_solves(ik: ArmIK, targets, pose: bool, progress=None, timeout: float = 0.005) -> dict:
@@ -147,8 +149,15 @@ def tracking(ik: ArmIK, dt: float = 0.01) -> dict:
             "max_speed_fraction": round(speed, 4)}
 
 
-def run(quick: bool = False, progress=None) -> dict:
-    """The section's figures; quick: fewer ticks and 100 instead of 1000 solve targets."""
+def run(quick: bool = False, progress=None, robots: tuple[str, ...] = (), poses: int | None = None) -> dict:
+    """The section's figures; quick: fewer ticks and 100 instead of 1000 solve targets.
+
+    robots: run TRAC-IK's protocol on these known arms instead (afford.bench.ik_protocol), poses per arm.
+    """
+    if robots:
+        from afford.bench.ik_protocol import run_robots
+
+        return run_robots(robots, quick, poses, progress)
     ik = ArmIK("left")
     n_ticks, n_targets = (2000, 100) if quick else (20000, 1000)
     step, step_cpu = time_steps(ik, n_ticks)
@@ -177,6 +186,10 @@ def run(quick: bool = False, progress=None) -> dict:
 
 def table(result: dict) -> list[tuple[str, str]]:
     """Rows for the human-readable table."""
+    if "ik_robots" in result:
+        from afford.bench import ik_protocol
+
+        return ik_protocol.table(result)
     s, pink = result["ik_step_us"], result.get("pink_step_us")
     rows = [("IK step (QP tick) p50 / p99", f"{s['p50']:.1f} / {s['p99']:.1f} µs")]
     if pink:

@@ -15,7 +15,13 @@ import click
 @click.option("--live-seconds", type=click.FloatRange(1.0, 3600.0), default=None, metavar="S",
               help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as "
                    "long): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
-def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_seconds: float | None) -> None:
+@click.option("--robot", "robots", multiple=True, metavar="NAME",
+              help="The ik section runs TRAC-IK's protocol (random reachable poses, full pose to 1e-5 m and rad, "
+                   "5 ms, seeded from mid range) on this known arm instead (repeatable).")
+@click.option("--targets", type=click.IntRange(1, 1_000_000), default=None, metavar="N",
+              help="Poses per arm for --robot (default 10000; 200 with --quick).")
+def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_seconds: float | None,
+                  robots: tuple[str, ...], targets: int | None) -> None:
     """Measure compile time, the control tick and its stages, the IK step and solve, intention.
 
     Times are wall-clock on this machine: run it on a quiet machine. Targets (issue figures):
@@ -27,8 +33,16 @@ def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_second
     unknown = [name for name in only if name not in SECTIONS]
     if unknown:
         raise click.BadParameter(f"unknown section {unknown[0]!r}; sections: {', '.join(SECTIONS)}", param_hint="--only")
+    from afford.robots import known_robots
+
+    bad = [name for name in robots if name not in known_robots()]
+    if bad:
+        raise click.BadParameter(f"unknown robot {bad[0]!r}; known robots: {', '.join(known_robots())}", param_hint="--robot")
+    if targets is not None and not robots:
+        raise click.BadParameter("--targets sets the poses of --robot's protocol: give --robot NAME too", param_hint="--targets")
     report = (lambda msg: click.echo(msg, err=True)) if sys.stderr.isatty() else None
-    result = run_all(quick=quick, only=only, report=report, live_seconds=live_seconds)
+    result = run_all(quick=quick, only=only, report=report, live_seconds=live_seconds, ik_robots=robots,
+                     ik_targets=targets)
     if as_json:
         click.echo(json.dumps(result, indent=2, sort_keys=True, default=float))
         return
