@@ -245,6 +245,9 @@ def _build(spec: Mapping[str, Any]) -> SupervisorSpec:
         if info.effect is not None and (info.effect[0], info.effect[1]) not in _node_states(tuple(objects)):
             raise ValueError(f"state {info.name!r}: effect names {info.effect[0]}.{info.effect[1]}, which is no object node")
     arm = spec.get("arm", "left")
+    if arm == "":  # a one-armed robot's scene (robot.name panda, ur5, ..., or robot.urdf)
+        raise ValueError(f"robot {describe(spec.get('robot'))} has one arm: the run time drives Baxter's arms "
+                         "only so far (compile, check, fmt and viz take any robot)")
     if arm not in ("left", "right"):
         raise ValueError(f"arm must be 'left' or 'right'; found {describe(arm)}")
     return SupervisorSpec(
