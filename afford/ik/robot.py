@@ -20,7 +20,7 @@ import pinocchio as pin
 
 from afford.errors import IKError, InputError
 from afford.ik.chain import joint_motions
-from afford.robots import RobotData, arms_of, robot_data
+from afford.robots import MAX_ARM_JOINTS, RobotData, arms_of, robot_data
 
 ARMS = ("left", "right")  # Baxter's
 JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")  # Baxter's, after the arm's prefix
@@ -152,12 +152,10 @@ def load_urdf_arm(path: str | Path, tool: str, joints: Sequence[str] | None = No
         InputError: the file cannot be read or parsed, or names no such tool frame or joints.
         IKError: a joint the chain does not handle, or limits that are missing.
     """
-    from afford.untrusted import cannot_read, read_bounded
+    from afford.untrusted import read_bounded
 
     try:
-        text = read_bounded(path, MAX_URDF_BYTES).decode("utf-8")
-    except OSError as exc:
-        raise InputError(cannot_read(exc, "the URDF")) from exc
+        text = read_bounded(path, MAX_URDF_BYTES).decode("utf-8")  # DataError (an InputError) when unreadable
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: the URDF is not UTF-8 text") from exc
     try:
@@ -220,6 +218,8 @@ def _unclashed(full: pin.Model, lock: list[int]) -> pin.Model:
 def reduce_model(full: pin.Model, data: RobotData) -> ArmModel:
     """Reduce `full` to `data`'s joints, add the tool offset, and settle the limits."""
     where = f"robot {data.name}"
+    if not 0 < len(data.joints) <= MAX_ARM_JOINTS:
+        raise InputError(f"{where}: an arm has 1 to {MAX_ARM_JOINTS} joints before its tool, not {len(data.joints)}")
     missing = [j for j in data.joints if not full.existJointName(j)]
     if missing:
         raise InputError(f"{where}: the URDF has no joint {missing[0]!r}; its joints: {', '.join(full.names[1:])}")

@@ -22,6 +22,7 @@ FIELDS = ("description", "urdf", "arms", "joints", "tool", "tool_offset", "appro
           "gripper", "limits", "sources")
 REQUIRED = ("description", "urdf", "joints", "tool", "approach", "home", "sources")
 LIMIT_KINDS = ("lower", "upper", "velocity")
+MAX_ARM_JOINTS = 32  # an arm's joints, base to tool (a scene's `joints`, a URDF's chain)
 
 
 @dataclass(frozen=True)

@@ -4,10 +4,10 @@ urdf: kinova_description/robots/kinova.urdf
 joints: [j2s6s200_joint_1, j2s6s200_joint_2, j2s6s200_joint_3, j2s6s200_joint_4, j2s6s200_joint_5, j2s6s200_joint_6]
 tool: j2s6s200_end_effector
 approach: [0, 0, 1]
-home: [0.0, 2.9, 1.3, -2.07, 1.4, 0.0]
+home: [0.5051, 4.0978, 1.7777, -1.2188, 5.0671, -0.7577]
 gripper: []
 sources:
   tool: the URDF's j2s6s200_end_effector, between the (fixed) fingers
   approach: the end effector's z points out of the hand
-  home: "Kinova's home posture (joints 2-5 at 2.9, 1.3, -2.07, 1.4 rad; 4 taken to the same angle mod 2pi)"
+  home: "the hand pointing down at (0, -0.5, 0.3) m: afford's tick iterated from mid range with the joint-centring term (13 % of each range from the nearest limit)"
   limits: "the URDF's: joints 1, 4 and 6 are continuous (unbounded)"

@@ -11,5 +11,5 @@ sources:
   tool: "no TCP in the URDF: the gripper link, moved between the jaws"
   tool_offset: "Fixed_Jaw.stl reaches y = -0.106 m in the gripper link; the point is 2.6 cm inside the tip, beside the moving jaw's pivot"
   approach: the jaws reach along the gripper link's -y
-  home: mid range of the shoulder and elbow, wrist level
+  home: "mid range of the shoulder and elbow: the jaws reach forward, level, along the base's -y (this URDF's forward)"
   limits: "the URDF's (1 rad/s on every joint)"

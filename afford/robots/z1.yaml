@@ -11,5 +11,5 @@ sources:
   tool: "no tool frame in the URDF: the gripperStator body, at the wrist, moved along x between the jaws"
   tool_offset: "z1_GripperStator.STL reaches x = 0.149 m; the point is 3 cm inside the jaws' tips"
   approach: the jaws reach along gripperStator's x (joint6 turns about it)
-  home: the jaws pointing forward and down in front of the base
+  home: "the jaws pointing forward, level, at (0.48, 0, 0.40) m (pointing down in front of the base puts joint4 on its limit)"
   limits: the URDF's

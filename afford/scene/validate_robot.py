@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import cast
 
 from afford.errors import Span
-from afford.robots import arms_of, known_robots
+from afford.robots import MAX_ARM_JOINTS, arms_of, known_robots
 from afford.scene.fields import URDF_NAME, Reader, describe, suggest
 from afford.scene.limits import MAX_NAME_LENGTH
 from afford.scene.model import URDF_ROBOT_NAME, Robot, Vec3
@@ -16,7 +16,6 @@ from afford.scene.validate_shape import read_shape_file
 ROBOT_FIELDS = ("name", "arm", "actions", "contact", "urdf", "tool", "joints", "tool_offset")
 URDF_FIELDS = ("tool", "joints", "tool_offset")  # only with `urdf`
 KNOWN_ROBOTS = known_robots()
-MAX_JOINTS = 32
 
 
 def read_robot(r: Reader, node: Node) -> Robot | None:
@@ -102,8 +101,8 @@ def _read_urdf_fields(r: Reader, f: dict[str, Node]) -> tuple[str, tuple[str, ..
 
 
 def _read_joints(r: Reader, node: Node) -> tuple[str, ...] | None:
-    if node.kind != "seq" or not 0 < len(node.value) <= MAX_JOINTS:
-        r.error(node.span, f"robot.joints must be a list of 1 to {MAX_JOINTS} joint names, base to tool; "
+    if node.kind != "seq" or not 0 < len(node.value) <= MAX_ARM_JOINTS:
+        r.error(node.span, f"robot.joints must be a list of 1 to {MAX_ARM_JOINTS} joint names, base to tool; "
                            f"found {describe(node)}")
         return None
     names = [_urdf_name(r, item, "a name in robot.joints") for item in node.value]
