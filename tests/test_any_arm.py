@@ -244,3 +244,19 @@ def test_a_one_armed_robots_scene_compiles_and_the_run_time_refuses_it_clearly(t
     code = run_guarded(cli, ["simulate", str(tmp_path / "out" / "supervisor.json"), "--skeleton",
                              str(tmp_path / "s.csv"), "-o", str(tmp_path / "sim")])
     assert code == 2 and "robot 'panda' has one arm: the run time drives Baxter's arms only so far" in capsys.readouterr().err
+
+
+def test_the_schema_takes_a_known_robot_or_a_urdf_and_refuses_a_robot_with_neither():
+    import jsonschema
+
+    from afford.scene.schema import scene_schema
+
+    validator = jsonschema.Draft202012Validator(scene_schema())
+
+    def valid(robot: dict) -> bool:
+        return validator.is_valid({"afford": 1, "scene": "s", "robot": {**robot, "actions": ["grasp"]}, "objects": []})
+
+    assert valid({"name": "panda"}) and valid({"urdf": "a.urdf", "tool": "tool0", "joints": ["j1"],
+                                               "tool_offset": [0, 0, 0.1]})
+    assert not valid({}) and not valid({"urdf": "a.urdf"}) and not valid({"name": "panda", "arm": "middle"})
+    assert "panda" in scene_schema()["properties"]["robot"]["properties"]["name"]["description"]

@@ -21,29 +21,29 @@ class IKBackend(Protocol):
 
     @property
     def lower(self) -> np.ndarray:
-        """Joint position lower limits [rad] (7,)."""
+        """Joint position lower limits [rad] (n,)."""
         ...
 
     @property
     def upper(self) -> np.ndarray:
-        """Joint position upper limits [rad] (7,)."""
+        """Joint position upper limits [rad] (n,)."""
         ...
 
     @property
     def vmax(self) -> np.ndarray:
-        """Joint speed limits [rad/s] (7,)."""
+        """Joint speed limits [rad/s] (n,)."""
         ...
 
     @property
     def q_neutral(self) -> np.ndarray:
-        """The start posture [rad] (7,) when the caller gives none."""
+        """The start posture [rad] (n,) when the caller gives none."""
         ...
 
     def fk(self, q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Gripper position [m] (3,) and rotation (3, 3) in the base frame."""
+        """Tool position [m] (3,) and rotation (3, 3) in the base frame."""
         ...
 
     def step(self, q: ArrayLike, p_target: ArrayLike, R_target: ArrayLike | None = None,
              dt: float = 0.01, rows: Rows | None = None, axis: ArrayLike | None = None) -> np.ndarray:
-        """The next joint command [rad] (7,) towards p_target (see `ArmIK.step`)."""
+        """The next joint command [rad] (n,) towards p_target (see `ArmIK.step`)."""
         ...
