@@ -164,9 +164,9 @@ urdf_names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_-]{0,20}", fullmatch=True)
 
 
 @st.composite
-def robot_models(draw) -> dict:
+def robot_models(draw, kinds: tuple[str, ...] = ("baxter", "known", "urdf")) -> dict:
     """A robot's name and model fields: Baxter's arm, another known robot, or a URDF robot."""
-    kind = draw(st.sampled_from(["baxter", "known", "urdf"]))
+    kind = draw(st.sampled_from(kinds))
     if kind == "baxter":
         return {"name": "baxter", "arm": draw(st.sampled_from(["left", "right"]))}
     if kind == "known":
@@ -179,14 +179,17 @@ def robot_models(draw) -> dict:
 
 
 @st.composite
-def scenes(draw, max_objects: int = 4) -> Scene:
-    """A random valid scene model, as `afford.scene.validate.build_scene` would return it."""
+def scenes(draw, max_objects: int = 4, robots: st.SearchStrategy[dict] | None = None) -> Scene:
+    """A random valid scene model, as `afford.scene.validate.build_scene` would return it.
+
+    robots: the robot's name and model fields (default `robot_models()`: any kind).
+    """
     pool = draw(st.lists(identifiers, min_size=1, max_size=6, unique=True))
     actions = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=3, unique=True))
     robot = Robot(
         actions=tuple(actions),
         contact=tuple(draw(_subset(actions, 2))),  # robot actions that touch without carrying
-        **draw(robot_models()),
+        **draw(robots or robot_models()),
     )
     names = draw(st.lists(identifiers.filter(lambda n: n != robot.name), max_size=max_objects, unique=True))
     objects = tuple(draw(scene_objects(n, pool)) for n in names)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from strategies import scenes
+from strategies import robot_models, scenes
 from test_runtime import PointIK, path, run
 
 import afford
@@ -320,7 +320,7 @@ def test_observed_states_file_is_checked(tmp_path: Path) -> None:
 
 @st.composite
 def stateful_runs(draw):
-    scene = draw(scenes(max_objects=3))
+    scene = draw(scenes(max_objects=3, robots=robot_models(("baxter",))))  # the run time drives Baxter only
     spec = afford.compile_supervisor(afford.build_graph(scene), scene)
     stateful = {o.name: [s.name for s in o.states] for o in scene.objects if o.states}
     steps = []
