@@ -189,7 +189,7 @@ def scenes(draw, max_objects: int = 4, robots: st.SearchStrategy[dict] | None = 
     robot = Robot(
         actions=tuple(actions),
         contact=tuple(draw(_subset(actions, 2))),  # robot actions that touch without carrying
-        **draw(robots or robot_models()),
+        **draw(robot_models() if robots is None else robots),
     )
     names = draw(st.lists(identifiers.filter(lambda n: n != robot.name), max_size=max_objects, unique=True))
     objects = tuple(draw(scene_objects(n, pool)) for n in names)
