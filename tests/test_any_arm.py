@@ -260,3 +260,16 @@ def test_the_schema_takes_a_known_robot_or_a_urdf_and_refuses_a_robot_with_neith
                                                "tool_offset": [0, 0, 0.1]})
     assert not valid({}) and not valid({"urdf": "a.urdf"}) and not valid({"name": "panda", "arm": "middle"})
     assert "panda" in scene_schema()["properties"]["robot"]["properties"]["name"]["description"]
+
+
+@pytest.mark.parametrize("name", ["so100", "so101"])
+def test_a_five_joint_arm_holds_the_position_when_the_axis_is_out_of_reach(name):
+    ik = ArmIK(robot=name)
+    p0, _ = ik.fk(ik.q_neutral)
+    for target in p0 + np.random.default_rng(1).uniform(-0.05, 0.05, size=(3, 3)):
+        q = ik.q_neutral.copy()
+        for _ in range(600):  # the default task: the approach axis straight down, which these arms cannot give here
+            q = ik.step(q, target)
+        p, R = ik.fk(q)
+        assert np.linalg.norm(p - target) < 1e-5  # the orientation is worked in the position's null space
+        assert (R @ ik.model.approach)[2] > -0.99  # the axis task was indeed out of reach

@@ -3,7 +3,8 @@
 Each tick solves one QP (afford/ik/qp.py) over the joint step dq [rad]: the position task
 (weight w_p), the orientation as a soft task below it (w_o: the tool's approach axis only, yaw
 free, for the nominal "approach axis down" and for an approach axis; the full rotation for an
-R_target, except on an arm of fewer than six joints, which keeps only its approach axis),
+R_target, except on an arm of fewer than six joints, which keeps only its approach axis and
+works it in the position task's null space),
 joint centring z = -k dt ∇H(q) (eq. 13) as a small regulariser w_c |dq - z|², joint position and
 speed limits as hard bounds, and the state's rows A p <= b softly. With w_o = 0 and
 w_c << w_p the step is eq. 14's J⁺e + (I - J⁺J) z up to a gap docs/ik.md derives. Every
@@ -147,7 +148,8 @@ class ArmIK:
         qp = self._qps[m] = TickQP(m, self.solver, self.lower, self.upper, self.vmax,
                                    e_max=MAX_TASK_ERROR, slack_weight=w.slack,
                                    slack_linear=w.slack_linear, rotation_rate=w.rotation_rate,
-                                   approach=self.model.approach, options=self.solver_options)
+                                   approach=self.model.approach,
+                                   project_orientation=self.n < FULL_POSE_JOINTS, options=self.solver_options)
         return qp
 
     def step_bounds(self, q: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:

@@ -27,6 +27,7 @@ from afford.ik.tolerances import NORM_FLOOR, PARALLEL_SIN
 
 PREP_OUTPUTS = ("h", "g", "a", "uba", "lbx", "ubx", "lo", "hi")  # build_tick's prep, in this order
 BIG = 1e6  # caps an infinite distance to a bound inside the complementarity measure
+NULL_SPACE_DAMPING = 1e-6  # [m²] J_p⁺ = J_pᵀ (J_p J_pᵀ + this I)⁻¹ in the null-space projector
 
 # Per-plugin options: quiet, never raising (the certificate judges); tolerances at their defaults
 # except daqp's primal one (at 1e-6 it let a bound slip by 5e-6 rad, docs/ik.md).
@@ -106,7 +107,8 @@ def centring_terms(lower: np.ndarray, upper: np.ndarray) -> tuple[ca.DM, ca.DM]:
 
 
 def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray, e_max: float,
-                      w_s: float, w_l: float, w_max: float, approach: Any) -> TickExpressions:
+                      w_s: float, w_l: float, w_max: float, approach: Any,
+                      project_orientation: bool = False) -> TickExpressions:
     """Symbols and the QP's data as SX."""
     n = len(lower)
     q, dt = ca.SX.sym("q", n), ca.SX.sym("dt")
@@ -115,6 +117,9 @@ def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.nda
     A, b, w = ca.SX.sym("A", m, 3), ca.SX.sym("b", m), ca.SX.sym("w", 5)
     wp, wo, wa, wc, k = w[0], w[1], w[2], w[3], w[4]
     Jp, Jo = J[:3, :], J[3:, :]
+    Jo_task = Jo
+    if project_orientation:  # too few joints for both: the orientation moves only what keeps the position
+        Jo_task = Jo @ (ca.DM.eye(n) - Jp.T @ ca.solve(Jp @ Jp.T + NULL_SPACE_DAMPING * ca.DM.eye(3), Jp))
     # Axis task: turn the tool's approach axis z_g onto z_t by the shortest rotation, yaw left free.
     z_g = tool_axis(R, approach)
     c = ca.cross(z_g, z_t)
@@ -139,9 +144,9 @@ def _tick_expressions(m: int, lower: np.ndarray, upper: np.ndarray, vmax: np.nda
     # eigenvalues (w_o along z_g, w_o + w_a across), built as a Gram matrix: half the products.
     zz = z_g @ z_g.T
     sqrt_w = ca.sqrt(wo + wa) * (ca.DM.eye(3) - zz) + ca.sqrt(wo) * zz
-    M = ca.vertcat(ca.sqrt(wp) * Jp, sqrt_w @ Jo)
+    M = ca.vertcat(ca.sqrt(wp) * Jp, sqrt_w @ Jo_task)
     Hq = gram(M) + wc * ca.DM.eye(n)
-    gq = -(wp * (Jp.T @ e) + Jo.T @ (wo * e_oc + wa * e_a) + wc * z)
+    gq = -(wp * (Jp.T @ e) + Jo_task.T @ (wo * e_oc + wa * e_a) + wc * z)
     vdt = ca.DM(vmax) * dt
     lo = ca.fmin(ca.fmax(lo_ - q, -vdt), vdt)
     hi = ca.fmin(ca.fmax(hi_ - q, -vdt), vdt)
@@ -188,7 +193,7 @@ def _certificate(m: int, nv: int, sp: dict[str, ca.Sparsity]) -> ca.Function:
 def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
                e_max: float = 0.5, slack_weight: float = 1e4, slack_linear: float = 1e2,
                rotation_rate: float = 1.0, approach: tuple[float, ...] | np.ndarray = (0.0, 0.0, 1.0),
-               options: dict[str, Any] | None = None) -> tuple[ca.Function, ca.Function]:
+               project_orientation: bool = False, options: dict[str, Any] | None = None) -> tuple[ca.Function, ca.Function]:
     """The tick as one Function: (q, dt, J, p, p_target, R, R_target, axis, A, b, w) -> (q_next, x, check, cost).
 
     Returns (tick, prep): prep maps the same inputs to the QP's data (h, g, a, uba, lbx,
@@ -206,6 +211,8 @@ def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: 
         rotation_rate: the orientation tasks ask for at most this rotation per second [rad/s].
         slack_weight, slack_linear: a row slack's quadratic [1/m²] and linear [1/m] weights.
         approach: the tool axis (tool frame, unit) the axis task turns.
+        project_orientation: the orientation tasks act in the position task's null space,
+            J_o (I - J_p⁺ J_p), so they cannot pull the position (an arm of fewer than six joints).
         options: plugin options merged over SOLVER_OPTIONS.
 
     Outputs: q_next = q + clip(dq, lo, hi);
@@ -213,7 +220,8 @@ def build_tick(m: int, solver: str, lower: np.ndarray, upper: np.ndarray, vmax: 
     KKT residual: stationarity plus complementarity, summed so a NaN shows); cost.
     """
     n = len(lower)
-    ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate, approach)
+    ex = _tick_expressions(m, lower, upper, vmax, e_max, slack_weight, slack_linear, rotation_rate, approach,
+                           project_orientation)
     ins, names = list(ex.inputs), list(TickInputs._fields)
     data = dict(ex.qp, lo=ex.lo, hi=ex.hi)
     prep = ca.Function("ik_prep", ins, [data[k] for k in PREP_OUTPUTS], names, list(PREP_OUTPUTS))
