@@ -37,8 +37,8 @@ def kitchen_log(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def world() -> World:
-    return World(load_spec(KITCHEN))
+def world(kitchen_spec) -> World:
+    return World(kitchen_spec)
 
 
 # -- the log ---------------------------------------------------------------------------------
@@ -152,41 +152,85 @@ def test_the_panel_marks_the_current_state_and_escapes(world):
 
 # -- live --------------------------------------------------------------------------------------
 
-def test_live_view_publish_is_cheap_and_the_viewer_follows(tmp_path):
+def test_baxter_is_drawn_from_its_urdf_and_follows_the_arm():
+    """Every <visual> of Baxter's URDF is loaded (its package:// meshes found), the gripper is
+    where the IK's kinematics put it, and a new arm configuration moves the drawing."""
+    import xml.etree.ElementTree as ET
+
+    import viser
+
+    from afford.ik import ArmIK
+    from afford.ik.robot import find_urdf
+    from afford.viewer.robot_mesh import BaxterVisual
+
+    visuals = [v for v in ET.parse(find_urdf()).getroot().iter("visual") if v.find("geometry") is not None]
+    server = viser.ViserServer(host="127.0.0.1", port=8189, verbose=False)
+    try:
+        for arm in ("left", "right"):
+            baxter = BaxterVisual(server, arm, root=f"/baxter_{arm}")
+            assert len(baxter.urdf.scene.geometry) == len(visuals)
+            q = np.array([0.3, -0.5, 0.2, 1.0, -0.3, 0.6, 0.1])
+            assert baxter.gripper(q) == pytest.approx(ArmIK(arm=arm).fk(q)[0], abs=1e-9)
+            before = [f.wxyz.copy() for f in baxter.view._joint_frames]
+            baxter.show(q)
+            after = [f.wxyz.copy() for f in baxter.view._joint_frames]
+            moved = sum(not np.allclose(a, b) for a, b in zip(before, after))
+            assert 1 <= moved <= 7  # the teleoperated arm's joints, nothing else
+    finally:
+        server.stop()
+
+
+def test_live_view_publish_never_waits_for_the_viewer_and_the_viewer_follows(tmp_path):
+    import os
+    import signal
+    import threading
+
     import afford
     from afford.viewer import LiveView
 
     sup = afford.Supervisor(KITCHEN)
     live = LiveView(sup, scene=KITCHEN, rate=50, port=8190, robot=False)  # its own process
-    try:
-        rec = read_operator(OPERATOR)
-        costs = []
+    rec = read_operator(OPERATOR)
+    published = []
+
+    def loop():
         for k in range(len(rec.t)):
             r = sup.step(float(rec.t[k]), rec.x[k], float(rec.gripper[k]))
-            t0 = time.perf_counter()
             live.publish(r, float(rec.t[k]), float(rec.gripper[k]))
-            costs.append(time.perf_counter() - t0)
-            if sup.state == "ACTION(lid)" and len(costs) > 50:
+            published.append(k)
+            if sup.state == "ACTION(lid)" and len(published) > 50:
                 break
+
+    try:
         assert live.url.startswith("http://127.0.0.1:")  # waits for the viewer process
+        viewer = live._proc.pid
+        os.kill(viewer, signal.SIGSTOP)  # the viewer frozen (a copy into shared memory needs no reader)
+        try:
+            ticks = threading.Thread(target=loop, daemon=True)
+            ticks.start()
+            ticks.join(timeout=120)
+            assert not ticks.is_alive(), f"publish waited for a stopped viewer after {len(published)} ticks"
+        finally:
+            os.kill(viewer, signal.SIGCONT)
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and live.shown_state != sup.state:
             time.sleep(0.05)
         assert live.shown_state == sup.state == "ACTION(lid)"
         assert live.drawn >= 1
-        assert float(np.median(costs)) < 1e-4  # a copy into shared memory, no drawing
     finally:
         live.close()
 
 
+@pytest.mark.slow  # the viewer's own process and a recording made for it: about 10 s
 def test_live_view_shows_the_supervisors_object_states(tmp_path):
     import afford
+    from afford.cli import cli
+    from afford.cli.common import run_guarded
     from afford.viewer import LiveView
 
     rec_file = tmp_path / "op.csv"
-    subprocess.run([sys.executable, "-m", "afford", "operator", "scenes/workshop.afford", "--task",
-                    "grasp key; unlock lock; release", "-o", str(rec_file)], check=True,
-                   capture_output=True, timeout=120)
+    assert run_guarded(cli, ["operator", "scenes/workshop.afford", "--task", "grasp key; unlock lock; release",
+                             "-o", str(rec_file)]) == 0
     sup = afford.Supervisor("scenes/workshop.afford")
     live = LiveView(sup, scene="scenes/workshop.afford", rate=50, port=8197, robot=False)
     try:
@@ -218,7 +262,7 @@ def _chromium_or_skip():
     from chromium_cdp import find_chromium
 
     if find_chromium() is None:
-        pytest.skip("Debian's chromium is not installed (`make test` installs it as root with "
+        pytest.skip("Debian's chromium is not installed (`make test-slow` installs it as root with "
                     "apt-get); the viewer's browser test needs a real browser")
 
 

@@ -13,8 +13,8 @@ import click
 @click.option("--quick", is_flag=True, help="Fewer repetitions and targets: a rough figure in seconds.")
 @click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent, live, viewer.")
 @click.option("--live-seconds", type=click.FloatRange(1.0, 3600.0), default=None, metavar="S",
-              help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as "
-                   "long): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
+              help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as long, "
+                   "each UDP flood a third): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
 @click.option("--robot", "robots", multiple=True, metavar="NAME",
               help="The ik section runs TRAC-IK's protocol (random reachable poses, full pose to 1e-5 m and rad, "
                    "5 ms, seeded from mid range) on this known arm instead (repeatable).")
