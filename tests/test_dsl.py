@@ -253,6 +253,37 @@ def test_grammar_ships_with_the_package_and_parser_is_cached():
     assert parser() is parser()
 
 
+def test_the_parser_comes_from_the_users_cache_and_survives_a_broken_one(tmp_path, monkeypatch):
+    import lark
+
+    from afford.scene import dsl_parser
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(lark.lexer, "has_interegular", False)  # builds without the collision proof: fast
+    text = "afford 1 scene s robot r { actions grasp }"
+    want = dsl_parser.build_parser().parse(text)
+    cached = tmp_path / "afford" / "lark" / f"afford-dsl-lark-{lark.__version__}.pickle"
+    try:
+        for broken in (False, True):
+            if broken:
+                cached.write_bytes(cached.read_bytes()[:100])  # cut short
+            dsl_parser.parser.cache_clear()
+            assert dsl_parser.parser().parse(text) == want
+            assert cached.stat().st_size > 1000  # written (again)
+    finally:
+        dsl_parser.parser.cache_clear()
+
+
+@pytest.mark.slow  # interegular's proof takes seconds, which is why the product skips it
+def test_no_two_terminals_of_the_grammar_can_match_the_same_text():
+    from afford.scene.dsl_parser import build_parser
+
+    strict = build_parser(strict=True)  # raises on a regex collision or an LALR conflict
+    assert [t.name for t in strict.terminals] == [t.name for t in parser().terminals]
+    assert strict.parse("afford 1 scene s robot r { actions grasp }") == parser().parse(
+        "afford 1 scene s robot r { actions grasp }")
+
+
 @pytest.mark.parametrize("path", INVALID, ids=[p.stem for p in INVALID])
 def test_invalid_files_give_the_expected_message(path):
     text = path.read_text(encoding="utf-8")

@@ -23,6 +23,7 @@ from afford.scene.dsl_errors import syntax_error
 from afford.scene.dsl_tree import to_node
 from afford.scene.limits import MAX_FILE_BYTES
 from afford.scene.spanned_tree import Node
+from afford.user_cache import user_cache
 
 GRAMMAR_FILE = "afford.lark"
 
@@ -53,18 +54,40 @@ class _WholeWords(lark.lark.PostLex):
         return stream
 
 
-@functools.lru_cache(maxsize=1)
-def parser() -> lark.Lark:
-    """The LALR parser, built once per process (about 50 ms)."""
+def build_parser(strict: bool = False, cache: str | bool = False) -> lark.Lark:
+    """The LALR parser of the grammar.
+
+    `strict` also proves that no two terminals' patterns can match the same text (lark's
+    regex collision check, through interegular): seconds of work that give the same parser,
+    so the tests do it once and the product does not (`parser`). `cache` is lark's: a file
+    holding the analysed grammar, rebuilt when the grammar or lark changes.
+    """
     return lark.Lark(
         grammar_text(),
         parser="lalr",
         lexer="contextual",
-        strict=True,
+        strict=strict,
+        cache=cache,
         propagate_positions=True,
         maybe_placeholders=True,
         postlex=_WholeWords(),
     )
+
+
+@functools.lru_cache(maxsize=1)
+def parser() -> lark.Lark:
+    """The LALR parser, built once per process, from the user's cache when it holds it.
+
+    The cache is the user's own folder (afford.user_cache), never a shared temporary one:
+    lark keeps its analysis as a pickle, which must come from nobody else. Without a
+    writable cache the parser is built each time.
+    """
+    folder = user_cache("lark")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return build_parser()
+    return build_parser(cache=str(folder / f"afford-dsl-lark-{lark.__version__}.pickle"))
 
 
 def _too_large(text: str) -> bool:
