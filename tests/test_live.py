@@ -17,13 +17,14 @@ from cli_in_process import afford
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from afford.live import deadline_clock, live_loop, robot_link
+from afford.cli.live_endpoints import open_input
+from afford.live import deadline_clock, live_loop, sim_robot
 from afford.live.deadline_clock import DeadlineClock
 from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
 from afford.live.live_loop import run_live
-from afford.live.operator_source import Sample, open_input
-from afford.live.robot_link import SimRobot
+from afford.live.live_types import Sample
 from afford.live.session_log import LOOP_COLUMNS
+from afford.live.sim_robot import SimRobot
 from afford.runtime.supervisor import Supervisor
 from afford.sim.replay_log import COLUMNS
 
@@ -127,7 +128,7 @@ class FakeTime:
 def fake_time(monkeypatch):
     """The schedule, the loop and the sim robot on one FakeTime."""
     fake = FakeTime()
-    for module in (deadline_clock, live_loop, robot_link):
+    for module in (deadline_clock, live_loop, sim_robot):
         monkeypatch.setattr(module, "time", fake)
     return fake
 

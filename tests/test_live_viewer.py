@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from afford.live.live_loop import run_live
-from afford.live.robot_link import SimRobot
+from afford.live.sim_robot import SimRobot
 from afford.runtime.supervisor import Supervisor
 
 pytestmark = pytest.mark.slow

@@ -38,7 +38,7 @@ from afford.live.deadline_clock import DeadlineClock
 from afford.live.live_loop import LiveResult, run_live
 from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
-from afford.live.robot_link import SimRobot
+from afford.live.sim_robot import SimRobot
 from afford.live.udp_input import UdpInput
 from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import read_operator, resample

@@ -85,12 +85,11 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
       afford run scenes/kitchen.yaml --input udp://0.0.0.0:5005 --allow-remote --key afford.key
       afford run scenes/kitchen.yaml --input replay:scenes/recordings/kitchen_operator.csv --dry-run
     """
+    from afford.cli.live_endpoints import check_input, open_input, open_robot
     from afford.errors import InputError
     from afford.ik import ArmIK
     from afford.live.live_loop import run_live
-    from afford.live.operator_source import check_input, open_input
     from afford.live.realtime import make_realtime
-    from afford.live.robot_link import open_robot
     from afford.runtime.load import load_spec
     from afford.runtime.supervisor import Supervisor
     from afford.runtime.tracking import BaseMapping

@@ -1,9 +1,10 @@
 """The live loop: operator input -> Supervisor -> robot, at 100 Hz on absolute deadlines.
 
 One concept per module: `hand_message` (the UDP message), `udp_key` (its signature),
-`operator_source` (the input interface and its factory), `udp_input`, `replay_input`,
-`viewer_input`, `robot_link` (the Robot interface, the kinematic `sim` robot and the
-factory), `rosbridge_robot`, `deadline_clock`, `loop_stats`, `session_log`, `live_loop`
+`live_types` (the input and robot interfaces, their samples and states), `udp_input`,
+`replay_input`, `viewer_input`, `spacemouse_input`, `sim_robot` (the kinematic `sim`
+robot), `rosbridge_robot`, `deadline_clock`, `loop_stats`, `session_log`, `live_loop`
 (the loop itself) and `udp_sender` (an example tracker, `afford send`). The command is
-`afford run` (afford/cli/cmd_run.py).
+`afford run` (afford/cli/cmd_run.py), whose options pick an input and a robot
+(afford/cli/live_endpoints.py).
 """

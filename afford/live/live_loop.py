@@ -28,10 +28,9 @@ from typing_extensions import Self
 
 from afford.live.deadline_clock import DeadlineClock
 from afford.live.joint_watch import TRACK_LATENCY, JointWatch
+from afford.live.live_types import OperatorInput, Robot
 from afford.live.loop_stats import Figures, LoopStats
-from afford.live.operator_source import OperatorInput
 from afford.live.refusal_notice import RefusalNotice
-from afford.live.robot_link import Robot
 from afford.live.session_log import SessionLog
 from afford.live.tick_audit import TickAudit
 from afford.runtime.supervisor import Supervisor
@@ -122,7 +121,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
 
     Args:
         sup: the supervisor, its q at the robot's measured joints (Supervisor(q0=...)).
-        source, robot: the input and the robot (operator_source, robot_link).
+        source, robot: the input and the robot (afford.live.live_types; afford.cli.live_endpoints opens them).
         dry_run: step everything but never call robot.send.
         stale_after: input age [s] from which the arm holds; state_timeout: robot state age
             [s] from which sending stops and the session ends.

@@ -12,7 +12,7 @@ import bisect
 from pathlib import Path
 
 from afford.errors import DataError
-from afford.live.operator_source import Sample
+from afford.live.live_types import Sample
 from afford.runtime.tracking import BaseMapping
 from afford.sim.operator_csv import MAX_DURATION, check_span, read_recording
 

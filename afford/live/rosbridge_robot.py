@@ -21,7 +21,7 @@ import numpy as np
 from afford.errors import InputError
 from afford.live.endpoint import parse_endpoint
 from afford.live.link_block import CLOSE_FRAME, COMMAND, FAILED, FRAME, READY, new_block
-from afford.live.robot_link import RobotState
+from afford.live.live_types import RobotState
 
 STATE_WAIT = 5.0  # [s] for the first joint state
 START_WAIT = 30.0  # [s] for the link process to import roslibpy (slow on a busy machine)

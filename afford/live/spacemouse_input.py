@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from afford.errors import InputError
-from afford.live.operator_source import Sample
+from afford.live.live_types import Sample
 
 SPEED = 0.15  # [m/s] at full deflection
 REACH = 0.4  # [m] from the start position, per axis

@@ -17,7 +17,7 @@ import time
 from afford.errors import InputError
 from afford.live.endpoint import parse_endpoint
 from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
-from afford.live.operator_source import Sample
+from afford.live.live_types import Sample
 from afford.live.udp_key import TAG_BYTES, looks_signed, signed_message
 from afford.runtime.tracking import BaseMapping
 

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from afford.errors import InputError
-from afford.live.operator_source import Sample
+from afford.live.live_types import Sample
 
 RATE = 30.0  # [Hz] the viewer's redraws and hand readings (a tracker's rate)
 

@@ -26,12 +26,13 @@ from hostile_rosbridge import HostileBridge
 
 from afford.cli import cli
 from afford.cli.common import run_guarded
+from afford.cli.live_endpoints import open_input
 from afford.ik import ArmIK
 from afford.live.joint_watch import TRACK_TICKS, JointWatch
 from afford.live.live_loop import run_live
-from afford.live.operator_source import Sample, open_input
-from afford.live.robot_link import SimRobot
+from afford.live.live_types import Sample
 from afford.live.rosbridge_link import arm_positions
+from afford.live.sim_robot import SimRobot
 from afford.runtime.supervisor import Supervisor
 from afford.sim.replay_log import COLUMNS
 

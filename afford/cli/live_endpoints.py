@@ -1,57 +1,23 @@
-"""The operator input of the live loop: one interface, one adapter per source.
+"""`--input` and `--robot` of `afford run`: the text of each option -> the live loop's input or robot.
 
-`open_input(spec)` reads the `--input` text: ``udp://HOST:PORT``, ``replay:FILE.csv``,
-``viewer`` or ``spacemouse``; an input may carry a `warning` for the user (a UDP input open
-to the network). Every adapter answers `poll(now)` with its newest sample and
-the monotonic time it arrived; the loop decides from that age whether the input is stale.
+The factories import each adapter only when it is named, so that `afford run --robot sim`
+loads neither roslibpy nor viser.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, NamedTuple, Protocol
+from typing import Any
 
 import numpy as np
 
 from afford.errors import InputError
+from afford.live.live_types import OperatorInput, Robot
 from afford.runtime.tracking import BaseMapping
 
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
-
-
-class Sample(NamedTuple):
-    """The newest operator sample: hand (3,) [m, base], gripper 0..1, arrival [s, monotonic].
-
-    A named tuple, not a dataclass: one is made every tick, and a frozen dataclass's
-    construction costs the 100 Hz loop several times as much.
-    """
-
-    x: np.ndarray
-    gripper: float
-    received: float
-    t: float = 0.0  # the source's own time stamp [s]
-
-
-class OperatorInput(Protocol):
-    """What the loop needs from an input."""
-
-    description: str
-    bad: int  # messages or rows refused so far
-    last_problem: str  # why the last one was refused ("" when none was)
-
-    def poll(self, now: float) -> Sample | None:
-        """The newest good sample arrived by `now` (monotonic [s]), or None before the first."""
-        ...
-
-    @property
-    def finished(self) -> bool:
-        """True once no sample will ever come again (a replay's end)."""
-        ...
-
-    def close(self) -> None: ...
-
-
 INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
+ROBOTS_HELP = "sim or rosbridge://HOST:PORT"
 
 
 def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
@@ -121,3 +87,23 @@ def _port(spec: str, name: str, default: int) -> int:
     if not 0 < port < 65536:
         raise InputError(f"--input {spec!r}: the port must be a number 1..65535, e.g. {name}:{default}")
     return port
+
+
+def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
+               speed_ratio: float = 0.3, command_timeout: float = 0.2,
+               connect_timeout: float = 5.0) -> Robot:
+    """The robot that `spec` names, connected and (unless `send` is False) enabled.
+
+    `q_start` is the sim robot's start pose; a real robot starts where it is.
+    """
+    if spec == "sim":
+        from afford.live.sim_robot import SimRobot
+
+        return SimRobot(q_start)
+    if spec.startswith("rosbridge://"):
+        from afford.live.rosbridge_robot import RosbridgeRobot, parse_rosbridge
+
+        host, port = parse_rosbridge(spec)
+        return RosbridgeRobot(host, port, arm, send=send, speed_ratio=speed_ratio,
+                              command_timeout=command_timeout, connect_timeout=connect_timeout)
+    raise InputError(f"--robot {spec!r}: unknown robot; give {ROBOTS_HELP}")
