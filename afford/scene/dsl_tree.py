@@ -87,6 +87,8 @@ class _Builder:
             elif kind == "units_decl":
                 units = [(self.name(k), self.name(v)) for k, v in (s.children for s in part.children)]
                 pairs.append((self.key("units", span), mapping(units, span)))
+            elif kind == "physics_decl":
+                pairs.append((self.key("physics", span), mapping([self.keyed(c) for c in part.children], span)))
             elif kind == "robot_decl":
                 pairs.append((self.key("robot", span), self.robot(part)))
             elif kind == "object_decl":
@@ -122,7 +124,9 @@ class _Builder:
                 gathered[key].append(self.slot(item) if kind == "slot" else self.state(item))
             elif kind == "shape":
                 entries.append([kind, self.at_tree(item), self.shape(item)])
-            else:  # actions, initial
+            elif kind == "fixed":  # a bare keyword: true
+                entries.append([kind, self.at_tree(item), scalar(True, self.at_tree(item))])
+            else:  # actions, initial, mass
                 k, v = self.keyed(item)
                 entries.append([kind, k.span, v])
         pairs = []

@@ -179,6 +179,10 @@ class SceneObject:
     span: Span | None = _nospan()
     action_spans: tuple[Span, ...] = field(default=(), compare=False, repr=False)
     shape: Shape | None = None
+    # physics only (afford.physics): kilograms, None for the default density; a fixed
+    # object (a tray, a table) does not move
+    mass: float | None = None
+    fixed: bool = False
 
     @property
     def stateful(self) -> bool:
@@ -218,6 +222,13 @@ class Robot:
 
 
 @dataclass(frozen=True, slots=True)
+class PhysicsSettings:
+    """The scene's `physics`: the ground plane's height in the robot base frame [m]."""
+
+    ground: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
 class Scene:
     """A whole validated scene. `source` and `sha256` name the file it came from."""
 
@@ -227,6 +238,7 @@ class Scene:
     version: int = 1
     source: str | None = field(default=None, compare=False)
     sha256: str | None = field(default=None, compare=False)
+    physics: PhysicsSettings | None = None
 
     def object(self, name: str) -> SceneObject:
         for obj in self.objects:

@@ -91,8 +91,11 @@ OBJECT = {
         "states": {"type": "object", "minProperties": 1, "propertyNames": IDENT, "additionalProperties": STATE},
         "initial": IDENT,
         "shape": SHAPE,
+        "mass": {"type": "number", "exclusiveMinimum": 0, "maximum": 1000,
+                 "description": "physics: the object's mass [kg]; default from a density of 500 kg/m³"},
+        "fixed": {"type": "boolean", "description": "physics: the object does not move (a tray, a table)"},
     },
-    "dependentRequired": {"states": ["initial"], "initial": ["states"]},
+    "dependentRequired": {"states": ["initial"], "initial": ["states"], "mass": ["shape"], "fixed": ["shape"]},
 }
 
 
@@ -112,6 +115,13 @@ def scene_schema() -> dict[str, Any]:
                 "type": "object",
                 "additionalProperties": False,
                 "properties": {"length": {"enum": ["m", "cm", "mm"]}, "angle": {"enum": ["rad", "deg"]}},
+            },
+            "physics": {
+                "type": "object",
+                "additionalProperties": False,
+                "description": "the world of afford simulate --physics",
+                "properties": {"ground": {**NUMBER, "description": "the ground plane's height in the robot "
+                                                                  "base frame; default 0"}},
             },
             "robot": {
                 "type": "object",

@@ -10,7 +10,7 @@ from __future__ import annotations
 from afford.errors import Diagnostic, SceneError
 from afford.scene.fields import ANGLE_UNITS, LENGTH_UNITS, Reader, describe
 from afford.scene.limits import MAX_EDGES
-from afford.scene.model import Scene
+from afford.scene.model import PhysicsSettings, Scene
 from afford.scene.spanned_tree import Node
 
 # The readers' field lists and bounds, importable from here as before the split.
@@ -25,7 +25,7 @@ __all__ = ["APPROACH_FIELDS", "FORMAT_VERSION", "KNOWN_ROBOTS", "MAX_SHAPE_FILE"
            "SLOT_FIELDS", "STATE_FIELDS", "build_scene", "unit_vector"]
 
 FORMAT_VERSION = 1
-ROOT_FIELDS = ("afford", "scene", "units", "robot", "objects")
+ROOT_FIELDS = ("afford", "scene", "units", "physics", "robot", "objects")
 
 
 def build_scene(tree: Node, source: str, sha256: str | None = None,
@@ -63,10 +63,21 @@ def _read_scene(r: Reader, root: Node, source: str, sha256: str | None) -> Scene
     name = r.identifier(f["scene"], "the scene name") if "scene" in f else None
     robot = read_robot(r, f["robot"]) if "robot" in f else None
     objects = read_objects(r, f["objects"], robot) if "objects" in f else None
+    physics = _read_physics(r, f["physics"]) if "physics" in f else None
     if any(d.severity == "error" for d in r.diagnostics):
         return None
     assert name is not None and robot is not None and objects is not None and version is not None
-    return Scene(name=name, robot=robot, objects=tuple(objects), version=version, source=source, sha256=sha256)
+    return Scene(name=name, robot=robot, objects=tuple(objects), version=version, source=source, sha256=sha256,
+                 physics=physics)
+
+
+def _read_physics(r: Reader, node: Node) -> PhysicsSettings | None:
+    """`physics: {ground: Z}`: the ground plane's height in the robot base frame (a length)."""
+    f = r.fields(node, "physics", ("ground",))
+    if f is None:
+        return None
+    ground = r.number(f["ground"], "physics.ground", "length") if "ground" in f else 0.0
+    return None if ground is None else PhysicsSettings(ground=ground)
 
 
 def _read_units(r: Reader, node: Node) -> None:

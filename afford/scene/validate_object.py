@@ -15,7 +15,8 @@ from afford.scene.validate_pose import read_pose
 from afford.scene.validate_shape import read_shape
 from afford.scene.validate_slot import read_slot_list
 
-OBJECT_FIELDS = ("name", "pose", "actions", "slots", "states", "initial", "shape")
+MAX_MASS = 1000.0  # [kg]: heavier is not a thing a gripper meets
+OBJECT_FIELDS = ("name", "pose", "actions", "slots", "states", "initial", "shape", "mass", "fixed")
 STATE_FIELDS = ("actions", "slots")
 
 
@@ -78,8 +79,10 @@ def read_object(r: Reader, node: Node) -> SceneObject | None:
             r.error(f["initial"].span, f"{where}: initial state '{initial}' is not one of its states ({names}){suggest(initial, [s.name for s in states])}")
             initial = None
     shape = read_shape(r, f["shape"], where) if "shape" in f else None
+    mass, fixed = read_physics_fields(r, f, where)
     if (name is None or pose is None or actions is None or slots is None or states is None
-            or ("initial" in f and initial is None) or ("shape" in f and shape is None)):
+            or ("initial" in f and initial is None) or ("shape" in f and shape is None)
+            or ("mass" in f and mass is None) or fixed is None):
         return None
     check_slot_duplicates(r, where, slots, [s.slots for s in states] or [[]])
     if not check_effects(r, where, slots, states):
@@ -88,7 +91,28 @@ def read_object(r: Reader, node: Node) -> SceneObject | None:
     return SceneObject(
         name=name, pose=pose, actions=tuple(labels), slots=tuple(slots), states=tuple(states),
         initial=initial, span=span, action_spans=spans_of(actions, labels), shape=shape,
+        mass=mass, fixed=fixed,
     )
+
+
+def read_physics_fields(r: Reader, f: dict[str, Node], where: str) -> tuple[float | None, bool | None]:
+    """`mass` (kg, > 0, at most MAX_MASS) and `fixed` (true or false); both need a `shape`."""
+    mass = r.number(f["mass"], f"{where}: mass") if "mass" in f else None
+    if mass is not None and not 0 < mass <= MAX_MASS:
+        r.error(f["mass"].span, f"{where}: mass must be more than 0 and at most {MAX_MASS:g} kg; found {mass:g}")
+        mass = None
+    fixed: bool | None = False
+    if "fixed" in f:
+        fixed = f["fixed"].value if f["fixed"].kind == "scalar" else None
+        if not isinstance(fixed, bool):
+            r.error(f["fixed"].span, f"{where}: fixed must be true or false; found {describe(f['fixed'])}")
+            fixed = None
+    for key in ("mass", "fixed"):
+        if key in f and "shape" not in f:
+            r.error(f[key].span, f"{where}: '{key}' is for the physics, which needs the object's shape; add a shape")
+    if mass is not None and fixed:
+        r.error(f["mass"].span, f"{where}: a fixed object does not move, so it takes no mass; remove one of them")
+    return mass, fixed
 
 
 def read_states(r: Reader, node: Node, where: str) -> list[ObjectState] | None:

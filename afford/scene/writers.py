@@ -118,7 +118,8 @@ def _object_dsl(obj: SceneObject) -> list[str]:
             else:
                 lines += [f"{head} {{"] + [_INDENT + line for line in inner] + ["}"]
     if obj.shape is not None:
-        lines.insert(0, _shape_dsl(obj.shape))
+        lines[0:0] = [_shape_dsl(obj.shape)] + ([f"mass {_num(obj.mass)}"] if obj.mass is not None else []) \
+            + (["fixed"] if obj.fixed else [])
     head = f"object {_name(obj.name)}{_pose_text(obj.pose)}"
     if not lines:
         return [f"{head} {{}}"]
@@ -165,6 +166,8 @@ def to_afford(scene: Scene) -> str:
         "",
         f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)}{contact} }}",
     ]
+    if scene.physics is not None:
+        lines[3:3] = [f"physics ground {_num(scene.physics.ground)}", ""]
     for obj in scene.objects:
         lines.append("")
         lines += _object_dsl(obj)
@@ -241,6 +244,10 @@ def _object_yaml(obj: SceneObject) -> dict[str, Any]:
         for key, v in _shape_fields(obj.shape):
             shape[key] = _fvec(v) if isinstance(v, tuple) else (_number(cast(float, v)) if key != "file" else v)
         out["shape"] = shape
+    if obj.mass is not None:
+        out["mass"] = _number(obj.mass)
+    if obj.fixed:
+        out["fixed"] = True
     out.update(_facet_yaml(obj.actions, obj.slots))
     if obj.states:
         out["initial"] = _name(obj.initial)
@@ -256,10 +263,8 @@ def to_yaml(scene: Scene) -> str:
     robot["actions"] = _FlowList(_name(a) for a in scene.robot.actions)
     if scene.robot.contact:
         robot["contact"] = _FlowList(_name(a) for a in scene.robot.contact)
-    doc = {
-        "afford": int(scene.version),
-        "scene": _name(scene.name),
-        "robot": robot,
-        "objects": [_object_yaml(o) for o in scene.objects],
-    }
+    doc: dict[str, Any] = {"afford": int(scene.version), "scene": _name(scene.name)}
+    if scene.physics is not None:
+        doc["physics"] = _FlowMap(ground=_number(scene.physics.ground))
+    doc.update(robot=robot, objects=[_object_yaml(o) for o in scene.objects])
     return yaml.dump(doc, Dumper=_Dumper, sort_keys=False, default_flow_style=False, allow_unicode=False, width=100)

@@ -1,0 +1,52 @@
+"""Collision meshes MuJoCo cannot read (COLLADA .dae), converted once to STL in a cache folder.
+
+The cache lives under the user's cache directory ($XDG_CACHE_HOME/afford/meshes, else
+~/.cache/afford/meshes); a file's name carries a hash of its source path, size and time, so
+a changed source is converted again. Writes go through a temporary file and a rename, so two
+processes converting the same mesh never leave a half-written one.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+from afford.errors import DataError
+
+READABLE = (".stl", ".obj", ".msh")  # what MuJoCo's mesh decoders take
+
+
+def cache_dir() -> Path:
+    """The folder converted meshes are kept in (created on first use)."""
+    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(root) / "afford" / "meshes"
+
+
+def readable_mesh(source: Path, cache: Path | None = None) -> Path:
+    """`source` itself when MuJoCo reads it, else its STL conversion in the cache."""
+    if source.suffix.lower() in READABLE:
+        return source
+    try:
+        st = source.stat()
+    except OSError as e:
+        raise DataError(f"cannot read the collision mesh: {e.strerror}", file=str(source)) from None
+    key = hashlib.sha256(f"{source.resolve()}|{st.st_size}|{st.st_mtime_ns}".encode()).hexdigest()[:16]
+    folder = cache or cache_dir()
+    out = folder / f"{source.stem}-{key}.stl"
+    if out.is_file():
+        return out
+    import trimesh
+
+    try:
+        mesh = trimesh.load(str(source), force="mesh")
+    except Exception as e:
+        raise DataError(f"trimesh cannot convert this mesh ({type(e).__name__}: {e})", file=str(source)) from None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = out.with_name(f".{out.name}.{os.getpid()}.partial")
+        mesh.export(str(tmp), file_type="stl")
+        os.replace(tmp, out)
+    except OSError as e:
+        raise DataError(f"cannot write the converted mesh: {e.strerror}", file=str(out)) from None
+    return out

@@ -1,0 +1,78 @@
+"""The physics world built from a scene: robot from its URDF, objects from their shapes, ground."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import afford
+from afford.errors import DataError
+from afford.physics.mesh_cache import readable_mesh
+from afford.physics.robot_description import baxter
+from afford.physics.world import build_world
+
+SCENE = """afford 1
+scene w
+units length cm
+physics ground -5
+robot baxter { actions [grasp] }
+object lid at (70, 0, -5) { shape cylinder radius 2 height 8 offset (0, 0, 4) mass 0.25 slot grasp }
+object pot at (80, 25, -5) { shape box size (16, 16, 12) offset (0, 0, 6) fixed }
+object ball at (60, 30, -3) { shape sphere radius 2 }
+object mark at (50, 0, 0) { slot grasp }
+"""
+
+
+@pytest.fixture(scope="module")
+def world(tmp_path_factory):
+    scene = afford.loads_scene(SCENE, "w.afford")[0]
+    return build_world(scene, baxter(), mesh_cache=tmp_path_factory.mktemp("meshes"))
+
+
+def test_each_shaped_object_is_a_body_free_or_fixed_and_the_rest_take_no_part(world):
+    import mujoco
+
+    m = world.model
+    assert world.objects == ("lid", "ball") and world.fixed == ("pot",)
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:mark") == -1
+    free = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)
+            if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    assert free == ["obj:lid", "obj:ball"]
+    lid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:lid")
+    ball = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:ball")
+    assert m.body_mass[lid] == pytest.approx(0.25)
+    # no mass: the default density times the sphere's volume
+    assert m.body_mass[ball] == pytest.approx(500.0 * 4 / 3 * np.pi * 0.02 ** 3, rel=1e-6)
+    ground = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "ground")
+    assert m.geom_pos[ground][2] == pytest.approx(-0.05)
+
+
+def test_only_the_arm_and_its_fingers_move_each_driven_and_gravity_compensated(world):
+    import mujoco
+
+    m = world.model
+    robot = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)
+             if m.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE]
+    fingers = [f for f, _, _ in world.robot.fingers]
+    assert robot == [*world.robot.arm_joints, *fingers]
+    acts = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(m.nu)]
+    assert acts == robot
+    assert m.neq == 0  # the fingers' mimic coupling is replaced by a servo on each
+    arm_bodies = [m.jnt_bodyid[j] for j in range(m.njnt) if m.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE]
+    assert all(m.body_gravcomp[b] == 1.0 for b in arm_bodies)
+
+
+def test_a_collada_mesh_is_converted_once_and_an_stl_is_used_as_it_is(tmp_path):
+    import trimesh
+
+    dae = tmp_path / "box.dae"
+    trimesh.creation.box((0.1, 0.2, 0.3)).export(str(dae))
+    cache = tmp_path / "cache"
+    out = readable_mesh(dae, cache)
+    assert out.suffix == ".stl" and out.parent == cache
+    assert trimesh.load(str(out)).extents == pytest.approx([0.1, 0.2, 0.3])
+    stamp = out.stat().st_mtime_ns
+    assert readable_mesh(dae, cache) == out and out.stat().st_mtime_ns == stamp  # not converted again
+    assert readable_mesh(out, cache) == out
+    with pytest.raises(DataError, match="cannot read the collision mesh"):
+        readable_mesh(tmp_path / "missing.dae", cache)
