@@ -43,12 +43,16 @@ BAD_ROWS_PRINTED = 20
               show_default=True, metavar="SECONDS",
               help="Longest recording replayed [s]; a longer one is refused (each second is 100 "
                    "ticks and ~20 kB of log).")
+@click.option("--physics", is_flag=True,
+              help="Replay in MuJoCo: the commands drive the arm, grasps hold by contact only, and "
+                   "the measured object poses feed the supervisor and the log (docs/physics.md). "
+                   "SCENE must be a scene file with the objects' shapes.")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
 @max_edges_option
 def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
                      intent: str, states: Path | None, events: Path | None, out: Path,
-                     max_duration: float, quiet: bool, max_edges: int) -> None:
+                     max_duration: float, physics: bool, quiet: bool, max_edges: int) -> None:
     """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
@@ -69,6 +73,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
       afford simulate scenes/kitchen.yaml --skeleton scenes/recordings/kitchen_skeleton.csv -o log.csv
       afford simulate generated/kitchen/supervisor.json --operator rec.csv --no-fixture -o log.csv
       afford simulate scenes/workshop.afford --operator op.csv --events events.jsonl -o log.csv
+      afford simulate scenes/kitchen_physics.yaml --operator rec.csv --physics -o log.csv
     """
     from afford.errors import InputError
     from afford.runtime.load import load_spec
@@ -110,8 +115,13 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         from afford.sim.observed_states import read_observed_states
 
         observed = read_observed_states(states)
+    world = None
+    if physics:
+        from afford.physics.from_scene import physics_for
+
+        world = physics_for(scene, arm)
     result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
                       intent=source, progress=True, max_duration=max_duration, observed=observed,
-                      events_log=events)
+                      events_log=events, physics=world)
     if not quiet:
         click.echo(result.summary())

@@ -12,6 +12,9 @@ from afford.physics.mesh_cache import readable_mesh
 from afford.physics.robot_description import RobotDescription
 
 PACKAGE = "package://"
+# the fingers' end stops, stiffer than MuJoCo's default (0.02 s): a wide object the fingers
+# come down on must not push them open past their stroke
+FINGER_LIMIT_SOLREF = (0.004, 1.0)
 
 
 def resolve_mesh_path(file: str, urdf: Path, package_root: Path) -> Path:
@@ -54,6 +57,7 @@ def robot_spec(robot: RobotDescription, mesh_cache: Path | None = None) -> Any:
         joint.armature = ARMATURE
         _position_servo(spec, name, kp, 0.1 * kp, joint.actfrcrange if joint.actfrclimited else None)
     for name, _, _ in robot.fingers:
+        spec.joint(name).solref_limit = FINGER_LIMIT_SOLREF
         _position_servo(spec, name, robot.finger_kp, 0.05 * robot.finger_kp, (-robot.finger_force, robot.finger_force))
     tool = spec.body(robot.tool_frame)
     if tool is None:

@@ -37,7 +37,8 @@ class PhysicsArm:
 
     Args:
         world: the compiled world.
-        q0: the arm's starting joints [rad]; its command until the first step.
+        q0: the arm's starting joints [rad], its command until the first step; None: all 0
+            until `reset` gives them.
         dt: the control period [s]: each `step` advances the physics by this much.
     """
 
@@ -62,16 +63,28 @@ class PhysicsArm:
                                      for f, _, _ in world.robot.fingers])
         self._tool = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tool")
         self._bodies = {name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"obj:{name}") for name in world.objects}
-        self._q0 = np.asarray(q0, dtype=float).copy()
+        self._free = {name: m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"obj:{name}")]
+                      for name in world.objects}
+        self._q0 = np.zeros(len(jid)) if q0 is None else np.asarray(q0, dtype=float).copy()
         self.reset()
 
-    def reset(self) -> None:
-        """Back to the model's initial state, the arm at q0 with its fingers open."""
+    def reset(self, q0: Any = None) -> None:
+        """Back to the model's initial state, the arm at q0 (given, else the first one) with its fingers open."""
+        if q0 is not None:
+            self._q0 = np.asarray(q0, dtype=float).copy()
         self._mj.mj_resetData(self.model, self.data)
         self.data.qpos[self._arm_qpos] = self._q0
         self.data.qpos[self._finger_qpos] = self._open
         self.data.ctrl[self._arm_act] = self._q0
         self.data.ctrl[self._finger_act] = self._open
+        self._mj.mj_forward(self.model, self.data)
+
+    def place(self, name: str, position: Any, yaw: float = 0.0) -> None:
+        """Put a free object at `position` [m], turned by `yaw` [rad] about z, at rest."""
+        a = self._free[name]
+        half = 0.5 * float(yaw)
+        self.data.qpos[a:a + 7] = [*np.asarray(position, dtype=float), np.cos(half), 0.0, 0.0, np.sin(half)]
+        self.data.qvel[:] = 0.0
         self._mj.mj_forward(self.model, self.data)
 
     @property

@@ -115,7 +115,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              max_duration: float = MAX_DURATION, law: str = "paper",
              move_objects: bool = True, keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None, observed: Any = (),
-             events_log: str | Path | None = None) -> SimResult:
+             events_log: str | Path | None = None, physics: Any = None) -> SimResult:
     """Replay an operator recording on a kinematic Baxter.
 
     Args:
@@ -137,6 +137,9 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             (afford.sim.observed_states): given to the supervisor from that tick on.
         events_log: a JSON-lines file to write every event to (one object per line: t, state,
             trigger, target, reason, applied; and "state" lines for object state changes).
+        physics: an afford.physics.feedback.MeasuredWorld: each command drives it, the measured
+            object poses replace the supervisor's (and `move_objects` is off); the log gains
+            their columns.
     """
     stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap, max_duration)
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
@@ -152,7 +155,10 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     if trace is not None:
         trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
-    writer = LogWriter(log) if log is not None else None
+    if physics is not None:
+        physics.start(sup)
+        move_objects = False  # objects are where the physics measures them
+    writer = LogWriter(log, physics.columns if physics is not None else ()) if log is not None else None
     jsonl = _open_events(events_log)
     counts: Counter[str] = Counter()
     pending = list(observed)
@@ -178,6 +184,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             else:
                 gaps += 1
                 r = sup.step(t, GAP, g, states=seen or None)
+            measured = physics.tick(sup, r.q, g) if physics is not None else ()
             if move_objects and held and sup.spec.by_name[sup.state].object is None:
                 sup.update_poses({held: r.ee - offset})  # put down where it was let go
             dq = np.abs(r.q - q_prev)
@@ -211,7 +218,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             n_changes = len(changes)
             if writer is not None:
                 writer.write(t, r, g, err, qd_max, qd_frac, getattr(sup.intent_source, "probs", None),
-                             sup.object_states)
+                             sup.object_states, measured)
             if trace is not None:
                 trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]

@@ -9,7 +9,9 @@ qd_frac (largest joint speed over its limit), why (the events' reasons, in the o
 source without them, such as the geometric default). Then, in this log only (the live session
 log has the loop's columns there), world: each stateful object's state after the tick,
 `lock=open;drawer=closed` (empty in a scene without stateful objects); observations and
-declared effects both change it. A non-finite number is never written.
+declared effects both change it. With the physics (`simulate --physics`), then
+obj.NAME.x, .y, .z [m] and .qx, .qy, .qz, .qw (orientation) of every free object, measured.
+A non-finite number is never written.
 
 The rows go to a hidden file beside the log, which replaces the log only when the replay
 has finished (`commit`): a replay that fails or is interrupted leaves the earlier log at
@@ -21,7 +23,7 @@ from __future__ import annotations
 import csv
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from afford.errors import AffordError, DataError
@@ -45,7 +47,7 @@ class LogWriter:
     """Writes log rows to a temporary file that `commit` moves to `path`; use as a context
     manager (a clean exit commits, an exception discards)."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, extra_columns: Sequence[str] = ()):
         self.path = Path(path)
         # through a symlink to its target; a device or FIFO (/dev/null) is written as it is:
         # replacing it with a regular file would take it away from everyone else
@@ -60,14 +62,15 @@ class LogWriter:
         except OSError as e:
             raise DataError(cannot_write(e, "the log"), file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
-        self._w.writerow(SIM_COLUMNS)
+        self._w.writerow([*SIM_COLUMNS, *extra_columns])
         self.rows = 0
 
     def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float,
               probs: Mapping[str, float] | None = None,
-              world: Mapping[str, str] | None = None) -> None:
+              world: Mapping[str, str] | None = None, extra: Sequence[float] = ()) -> None:
         """One tick: r is the tick's StepResult; probs the intention probabilities, if any;
-        world the stateful objects' states (Supervisor.object_states)."""
+        world the stateful objects' states (Supervisor.object_states); extra the values of
+        the extra columns."""
         row = [_num(t, 4), r.state]
         row += [_num(v, 6) for v in (*r.reference, *r.constrained, *r.ee, *r.q)]
         row += [r.intent or "", _num(gripper, 3), ";".join(str(e) for e in r.events),
@@ -76,6 +79,7 @@ class LogWriter:
                 ";".join(f"{k}={min(1.0, max(0.0, v)):.3f}" for k, v in sorted((probs or {}).items())
                          if math.isfinite(v)),
                 ";".join(f"{k}={v}" for k, v in sorted((world or {}).items()))]
+        row += [_num(v, 6) for v in extra]
         self._w.writerow(row)
         self.rows += 1
 
