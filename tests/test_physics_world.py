@@ -76,3 +76,15 @@ def test_a_collada_mesh_is_converted_once_and_an_stl_is_used_as_it_is(tmp_path):
     assert readable_mesh(out, cache) == out
     with pytest.raises(DataError, match="cannot read the collision mesh"):
         readable_mesh(tmp_path / "missing.dae", cache)
+
+
+@pytest.mark.slow
+def test_the_bench_section_measures_the_kitchen_world_and_reports_it():
+    from afford.bench import physics_timing
+
+    result = physics_timing.run(quick=True)
+    p = result["physics"]
+    assert p["build_s"]["cold"] > 0 and p["rtf_physics"] > 0 and p["rtf_replay"] > 0
+    assert p["replay_s"] > 10  # the whole kitchen recording was replayed
+    labels = [label for label, _ in physics_timing.table(result)]
+    assert labels == ["physics world build (kitchen)", "physics real-time factor"]

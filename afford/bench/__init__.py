@@ -18,6 +18,7 @@ SECTIONS = {
     "intent": "afford.bench.intent_timing",
     "live": "afford.bench.live_timing",
     "viewer": "afford.bench.viewer_timing",
+    "physics": "afford.bench.physics_timing",
 }
 
 # keys INTERFACES.md promises, present (null when a section could not run) in every result

@@ -11,16 +11,17 @@ import click
 @click.command("bench")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object (INTERFACES.md 'Benchmark') on stdout.")
 @click.option("--quick", is_flag=True, help="Fewer repetitions and targets: a rough figure in seconds.")
-@click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent, live, viewer.")
+@click.option("--only", multiple=True, help="Run only these sections (repeatable): compile, runtime, ik, intent, live, viewer, physics.")
 @click.option("--live-seconds", type=click.FloatRange(1.0, 3600.0), default=None, metavar="S",
               help="Seconds of live loop with sim and with rosbridge (default 30; the viewer runs half as long, "
                    "each UDP flood a third): 100 gives the 10 000 ticks the deadline-miss target is counted over.")
 def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_seconds: float | None) -> None:
-    """Measure compile time, the control tick and its stages, the IK step and solve, intention.
+    """Measure compile time, the control tick and its stages, the IK step and solve, intention, physics.
 
     Times are wall-clock on this machine: run it on a quiet machine. Targets (issue figures):
     tick p50 <= 100 µs and p99 <= 1 ms; IK step <= 0.2x a pink step; 1000 objects compile
-    in < 2 s; full-pose random-target IK success >= 99.8 % at <= 0.5 ms mean.
+    in < 2 s; full-pose random-target IK success >= 99.8 % at <= 0.5 ms mean; the kitchen's physics
+    world built in < 1 s and run >= 10x faster than real time at 500 Hz.
     """
     from afford.bench import SECTIONS, rows, run_all
 
