@@ -48,4 +48,4 @@ def test_physics_needs_the_scene_file_and_says_so(tmp_path, capsys):
     code = run_guarded(cli, ["simulate", "generated/kitchen_physics/supervisor.json", "--operator", OPERATOR,
                              "--physics", "-o", str(tmp_path / "l.csv")])
     err = capsys.readouterr().err
-    assert code == 2 and "--physics needs the scene file" in err and "Traceback" not in err
+    assert code == 2 and "the physics needs the scene file" in err and "Traceback" not in err

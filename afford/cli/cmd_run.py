@@ -28,8 +28,9 @@ EXIT_ROBOT_LOST = 1
               help="UDP input: listen on an address beyond this machine's loopback (e.g. 0.0.0.0): "
                    "whoever reaches the port drives the arm, so give --key too.")
 @click.option("--robot", "robot", default="sim", show_default=True, metavar="DST",
-              help="sim (the kinematic Baxter of `simulate`) or rosbridge://HOST:PORT (a Baxter "
-                   "through rosbridge).")
+              help="sim (the kinematic Baxter of `simulate`), mujoco (Baxter and the scene's objects "
+                   "in MuJoCo, grasps by contact: docs/physics.md; SCENE must be a scene file) or "
+                   "rosbridge://HOST:PORT (a Baxter through rosbridge).")
 @click.option("--view", is_flag=True, help="Show the arm, the hand and the fixture in the browser (viser).")
 @click.option("--dry-run", "dry_run", is_flag=True,
               help="Run everything (state, input, supervisor, log) but send nothing to the robot.")
@@ -117,7 +118,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
     ik = ArmIK(arm=arm)
     sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
-                      command_timeout=command_timeout)
+                      command_timeout=command_timeout, scene=scene)
     closers = [link.close]
     try:
         state = link.read_state()
@@ -130,6 +131,8 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
                              "move it inside them before starting")
         sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
                          q0=state.q)
+        if hasattr(link, "attach"):  # the mujoco robot: measured object poses to the supervisor
+            link.attach(sup)
         inp = open_input(source, arm=arm, mapping=mapping, start=sup.ee, supervisor=sup, scene=scene,
                          key=key, allow_remote=allow_remote, stale_after=stale_after)
         closers.append(inp.close)

@@ -7,13 +7,13 @@ per tick (`send`) and, on `close`, leaves the arm holding where it was last comm
 from __future__ import annotations
 
 import time
-from typing import NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
 from afford.errors import InputError
 
-ROBOTS_HELP = "sim or rosbridge://HOST:PORT"
+ROBOTS_HELP = "sim, mujoco or rosbridge://HOST:PORT"
 
 
 class RobotState(NamedTuple):
@@ -72,13 +72,18 @@ class SimRobot:
 
 def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
                speed_ratio: float = 0.3, command_timeout: float = 0.2,
-               connect_timeout: float = 5.0) -> Robot:
+               connect_timeout: float = 5.0, scene: Any = None) -> Robot:
     """The robot that `spec` names, connected and (unless `send` is False) enabled.
 
-    `q_start` is the sim robot's start pose; a real robot starts where it is.
+    `q_start` is the sim and mujoco robots' start pose; a real robot starts where it is.
+    `scene`: the scene file, which the mujoco robot builds its world from.
     """
     if spec == "sim":
         return SimRobot(q_start)
+    if spec == "mujoco":
+        from afford.physics.live_robot import MujocoRobot
+
+        return MujocoRobot(scene, arm, q_start)
     if spec.startswith("rosbridge://"):
         from afford.live.rosbridge_robot import RosbridgeRobot, parse_rosbridge
 

@@ -20,10 +20,10 @@ def physics_for(scene_file: Path, arm: str, dt: float = 0.01) -> MeasuredWorld:
     from afford.scene.reader import DSL_SUFFIXES, YAML_SUFFIXES, load_scene
 
     if scene_file.suffix.lower() not in YAML_SUFFIXES + DSL_SUFFIXES:
-        raise InputError(f"--physics needs the scene file (.yaml, .afford), which has the objects' shapes; "
+        raise InputError(f"the physics needs the scene file (.yaml, .afford), which has the objects' shapes; "
                          f"{scene_file.name} is not one")
     scene = load_scene(scene_file)
     if scene.robot.name != "baxter":
-        raise InputError(f"--physics knows the robot baxter only; the scene's robot is {scene.robot.name}")
+        raise InputError(f"the physics knows the robot baxter only; the scene's robot is {scene.robot.name}")
     world = build_world(scene, baxter(arm), base_dir=scene_file.parent)
     return MeasuredWorld(PhysicsArm(world, q0=None, dt=dt))
