@@ -88,3 +88,21 @@ def test_the_bench_section_measures_the_kitchen_world_and_reports_it():
     assert p["replay_s"] > 10  # the whole kitchen recording was replayed
     labels = [label for label, _ in physics_timing.table(result)]
     assert labels == ["physics world build (kitchen)", "physics real-time factor"]
+
+
+def test_a_mesh_shape_is_a_body_of_its_file_and_a_broken_file_is_a_data_error(tmp_path):
+    import mujoco
+    import trimesh
+
+    trimesh.creation.box((0.04, 0.04, 0.1)).export(str(tmp_path / "handle.stl"))
+    (tmp_path / "broken.stl").write_bytes(b"solid nothing\nendsolid\n")
+    text = SCENE.split("object lid")[0] + 'object cup at (70, 0, 0) { shape mesh file "%s" scale 1 mass 0.1 }\n'
+    scene = afford.loads_scene(text % "handle.stl", "m.afford")[0]
+    world = build_world(scene, baxter("right"), base_dir=tmp_path, mesh_cache=tmp_path / "cache")
+    m = world.model
+    cup = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:cup")
+    assert world.objects == ("cup",) and m.body_mass[cup] == pytest.approx(0.1)
+    assert world.robot.arm_joints[0] == "right_s0"
+    with pytest.raises(DataError):
+        build_world(afford.loads_scene(text % "broken.stl", "m.afford")[0], baxter("right"),
+                    base_dir=tmp_path, mesh_cache=tmp_path / "cache")

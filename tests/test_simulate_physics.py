@@ -13,15 +13,18 @@ SCENE = "scenes/kitchen_physics.yaml"
 POT = (0.80, 0.25, -0.05 + 0.12)  # the pot's top, where the lid is put
 
 
-def _replay(tmp_path, recording=OPERATOR):
+def _replay(tmp_path, recording=OPERATOR, quiet=True):
     log = tmp_path / "log.csv"
-    code = run_guarded(cli, ["simulate", SCENE, "--operator", str(recording), "--physics", "-q", "-o", str(log)])
+    code = run_guarded(cli, ["simulate", SCENE, "--operator", str(recording), "--physics", *(["-q"] if quiet else []),
+                             "-o", str(log)])
     assert code == 0
     return list(csv.DictReader(log.open()))
 
 
-def test_the_lid_is_carried_by_the_fingers_onto_the_pot_and_the_log_has_its_measured_pose(tmp_path):
-    rows = _replay(tmp_path)
+def test_the_lid_is_carried_by_the_fingers_onto_the_pot_and_the_log_has_its_measured_pose(tmp_path, capsys):
+    rows = _replay(tmp_path, quiet=False)
+    out = capsys.readouterr().out
+    assert "measured at the end (physics): lid at (" in out
     assert {f"obj.lid.{f}" for f in ("x", "y", "z", "qx", "qy", "qz", "qw")} <= set(rows[0])
     assert "INTERACTION(lid, pot)" in {r["state"] for r in rows}
     end = {k: float(v) for k, v in rows[-1].items() if k.startswith("obj.lid.")}

@@ -49,6 +49,7 @@ class SimResult:
         event_counts: (event kind, count): "grasp", "!grasp" (refused), ... in first-seen order.
         events_log: the JSON-lines file of events written, or None.
         waiting: what each way out of the last state waited for at the end (Supervisor.explain).
+        measured: with the physics, (object, its measured position [m]) at the end.
     """
 
     scene: str
@@ -75,6 +76,7 @@ class SimResult:
     event_counts: tuple[tuple[str, int], ...] = ()
     events_log: str | None = None
     waiting: tuple[str, ...] = ()
+    measured: tuple[tuple[str, tuple[float, float, float]], ...] = ()
 
     def summary(self) -> str:
         """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
@@ -102,6 +104,9 @@ class SimResult:
         if self.event_counts:
             out.append("events: " + ", ".join(f"{k} {n}" for k, n in self.event_counts)
                        + " ('!': refused or diagnosed, with a reason)")
+        if self.measured:
+            out.append("measured at the end (physics): " + ", ".join(
+                f"{name} at ({x:.3f}, {y:.3f}, {z:.3f}) m" for name, (x, y, z) in self.measured))
         if self.log:
             out.append(f"log: {shown(self.log)}")
         if self.events_log:
@@ -245,6 +250,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         object_states=tuple(sup.world.changes), final_states=tuple(sup.object_states.items()),
         event_counts=tuple(counts.items()), events_log=None if events_log is None else str(events_log),
         waiting=tuple(str(w) for w in sup.explain()),
+        measured=() if physics is None or physics.last is None else tuple(
+            (name, (float(T[0, 3]), float(T[1, 3]), float(T[2, 3]))) for name, T in physics.last.poses.items()),
     )
 
 
