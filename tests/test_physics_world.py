@@ -106,3 +106,14 @@ def test_a_mesh_shape_is_a_body_of_its_file_and_a_broken_file_is_a_data_error(tm
     with pytest.raises(DataError):
         build_world(afford.loads_scene(text % "broken.stl", "m.afford")[0], baxter("right"),
                     base_dir=tmp_path, mesh_cache=tmp_path / "cache")
+
+
+def test_an_unwritable_cache_is_a_data_error_that_says_what_to_do(tmp_path):
+    import trimesh
+
+    dae = tmp_path / "box.dae"
+    trimesh.creation.box((0.1, 0.1, 0.1)).export(str(dae))
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    with pytest.raises(DataError, match="set XDG_CACHE_HOME to another folder"):
+        readable_mesh(dae, blocker / "cache")

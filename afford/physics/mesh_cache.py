@@ -48,5 +48,6 @@ def readable_mesh(source: Path, cache: Path | None = None) -> Path:
         mesh.export(str(tmp), file_type="stl")
         os.replace(tmp, out)
     except OSError as e:
-        raise DataError(f"cannot write the converted mesh: {e.strerror}", file=str(out)) from None
+        raise DataError(f"cannot write the converted mesh: {e.strerror}; the cache folder must be writable "
+                        "(set XDG_CACHE_HOME to another folder)", file=str(out)) from None
     return out
