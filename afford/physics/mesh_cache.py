@@ -13,14 +13,14 @@ import os
 from pathlib import Path
 
 from afford.errors import DataError
+from afford.user_cache import user_cache
 
 READABLE = (".stl", ".obj", ".msh")  # what MuJoCo's mesh decoders take
 
 
 def cache_dir() -> Path:
-    """The folder converted meshes are kept in (created on first use)."""
-    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(root) / "afford" / "meshes"
+    """The folder converted meshes are kept in (created on first use); the viewer's beside them."""
+    return user_cache("meshes")
 
 
 def readable_mesh(source: Path, cache: Path | None = None) -> Path:

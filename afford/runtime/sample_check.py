@@ -1,11 +1,13 @@
 """What one control tick accepts from outside: time, hand, gripper, object poses, q0.
 
 Everything a caller hands to `Supervisor.step` is untrusted (a tracker, a network message, a
-recording). A sample this module cannot turn into finite numbers of plausible magnitude is a
-bad sample: the supervisor holds its last command and nothing else changes, so one wild
-value (t = inf, a hand at 1e200 m) cannot poison the velocity filters for the rest of the
-run. Object poses are different: the caller states them, so a bad one is an InputError and
-nothing of it is applied (`checked_poses` checks all of them before any is used).
+recording). A sample this module cannot turn into finite numbers in their range (a hand in
+the workspace, a gripper in [0, 1]) is a bad sample: the supervisor holds its last command and
+nothing else changes, so one wild value (t = inf, a hand at 1e200 m) cannot poison the
+velocity filters for the rest of the run. The recording readers skip such rows with the same
+test and the same words (`checked_sample`). Object poses are different: the caller states
+them, so a bad one is an InputError and nothing of it is applied (`checked_poses` checks all
+of them before any is used).
 """
 
 from __future__ import annotations
@@ -22,7 +24,10 @@ from afford.errors import InputError
 from afford.untrusted.describe import describe
 
 MAX_TIME = 1e12  # [s] 31 700 years: time.time() (1.7e9) fits, inf and 1e300 do not
-MAX_HAND = 10.0  # [m] per axis: a reference further from the base than this is not a hand
+# A box around Baxter's reach, base frame [m]: a hand mapped outside it is a tracking or
+# mapping fault (a wrong offset, a lost skeleton), never a place the operator means.
+WORKSPACE = ((-0.5, 1.5), (-1.5, 1.5), (-1.0, 1.5))
+BAD_SAMPLE = "bad sample"  # the reason of a sample that is not numbers at all
 MAX_POSITION = 1e3  # [m] per axis: an object further than a kilometre is not in the scene
 
 # whatever converting a caller's value raises (TypeError, ValueError, OverflowError, or the
@@ -41,8 +46,8 @@ def checked_time(t: Any) -> float | None:
     return v if -MAX_TIME <= v <= MAX_TIME else None  # NaN fails both comparisons
 
 
-def checked_hand(hand: Any) -> np.ndarray | None:
-    """The hand as a finite float (3,) array within ±MAX_HAND [m], or None.
+def _hand(hand: Any) -> np.ndarray | None:
+    """The hand as a float (3,) array [m] of its own, or None.
 
     Accepted: a numeric array of shape (3,), or a list or tuple of 3 real numbers; text that
     looks like numbers is not a hand.
@@ -54,26 +59,62 @@ def checked_hand(hand: Any) -> np.ndarray | None:
               and all(isinstance(v, numbers.Real) for v in hand)):
         return None
     try:
-        x = np.asarray(hand, dtype=float)
+        x = np.array(hand, dtype=float)  # a copy: the caller may reuse its buffer next tick
     except _NUMBER_ERRORS:
         return None
-    if x.shape != (3,):
-        return None
-    a, b, c = float(x[0]), float(x[1]), float(x[2])
-    if not (abs(a) <= MAX_HAND and abs(b) <= MAX_HAND and abs(c) <= MAX_HAND):  # NaN fails
-        return None
-    return x
+    return x if x.shape == (3,) else None
 
 
-def checked_gripper(g: Any) -> float | None:
-    """The gripper command (0 open .. 1 closed) as a float, or None outside [0, 1]."""
+def _gripper(g: Any) -> float | None:
+    """The gripper command as a float, or None when it is not a number."""
     if g is None or isinstance(g, (str, bytes)):
         return None
     try:
-        v = float(g)
+        return float(g)
     except _NUMBER_ERRORS:
         return None
-    return v if 0.0 <= v <= 1.0 else None
+
+
+def _gripper_problem(g: float) -> str | None:
+    if not 0.0 <= g <= 1.0:  # NaN fails
+        return f"gripper = {g} is outside [0, 1]"
+    return None
+
+
+(_X0, _X1), (_Y0, _Y1), (_Z0, _Z1) = WORKSPACE
+
+
+def _hand_problem(v: list[float]) -> str | None:
+    if _X0 <= v[0] <= _X1 and _Y0 <= v[1] <= _Y1 and _Z0 <= v[2] <= _Z1:
+        return None
+    for value, (lo, hi), axis in zip(v, WORKSPACE, "xyz"):
+        if not lo <= value <= hi:
+            return (f"hand {axis} = {value:g} m is outside the workspace "
+                    f"({', '.join(f'{a} {lo:g}..{hi:g}' for a, (lo, hi) in zip('xyz', WORKSPACE))} m)")
+    return None
+
+
+def checked_sample(hand: Any, gripper: Any) -> tuple[np.ndarray, float] | str:
+    """The hand (3,) [m, base] and the gripper (0 open .. 1 closed) as floats, or what is wrong.
+
+    The hand is an array of its own, read-only. What is wrong is said in words for numbers
+    out of range (a gripper of 2.0, a hand outside WORKSPACE), else BAD_SAMPLE (text, a
+    wrong shape, a non-finite hand: a tracking gap).
+    """
+    x = _hand(hand)
+    if x is None:
+        return BAD_SAMPLE
+    v = x.tolist()
+    if not (math.isfinite(v[0]) and math.isfinite(v[1]) and math.isfinite(v[2])):
+        return BAD_SAMPLE
+    g = _gripper(gripper)
+    problem = (_gripper_problem(g) if g is not None else None) or _hand_problem(v)
+    if problem is not None:
+        return problem
+    if g is None:
+        return BAD_SAMPLE
+    x.setflags(write=False)
+    return x, g
 
 
 def checked_intent(intent: Any) -> bool:

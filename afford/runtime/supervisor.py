@@ -4,8 +4,9 @@ Per tick: the intention source sees the operator's reference; the event rules
 (afford.runtime.events) and the intention give at most one event, which the transitions
 Machine applies only when the current state allows it (refused events are counted); the
 state's fixture constrains the reference; the IK turns it into the next joint command,
-which is checked (finite, within position and speed limits) before it leaves. A bad sample
-(non-finite, wrong shape) holds the last safe command and changes nothing else.
+which is checked (finite, within position and speed limits) before it leaves; an object
+let go of is put down where the gripper is after that command. A bad sample (non-finite,
+wrong shape, out of range) holds the last safe command and changes nothing else.
 """
 
 from __future__ import annotations
@@ -19,24 +20,24 @@ from typing import TYPE_CHECKING, Any, Mapping
 import numpy as np
 from transitions import Machine, MachineError
 
+from afford.command_limits import CommandLimits
 from afford.constraints import Constraint
 from afford.errors import InputError
-from afford.runtime.command_limits import LIMIT_TOL, SPEED_RTOL, CommandLimits
 from afford.runtime.diagnosed_events import UnofferedWish, grasp_nothing
 from afford.runtime.events import CLOSED, Event, EventDetector, Tolerances
 from afford.runtime.geometric_intent import GeometricIntent, IntentSource
-from afford.runtime.input_range import bad_sample_reason, sample_problem
 from afford.runtime.load import load_spec
 from afford.runtime.placed_fixtures import PlacedFixtures, approach_axis
 from afford.runtime.result import StepResult
 from afford.runtime.sample_check import (
-    checked_gripper,
-    checked_hand,
+    BAD_SAMPLE,
     checked_intent,
     checked_period,
     checked_q0,
+    checked_sample,
     checked_time,
 )
+from afford.runtime.snapshot import Snapshot
 from afford.runtime.target_offer import TargetOffer
 from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
@@ -46,7 +47,7 @@ if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is
     from afford.ik.backend import IKBackend
     from afford.runtime.why_not import Wait
 
-__all__ = ["EXPLANATIONS_KEPT", "LIMIT_TOL", "SPEED_RTOL", "STAGES", "Supervisor"]
+__all__ = ["EXPLANATIONS_KEPT", "STAGES", "Supervisor"]
 
 STAGES = ("intent", "fsm", "constraint", "ik")
 EXPLANATIONS_KEPT = 1000
@@ -77,12 +78,15 @@ class Supervisor:
         use_rows: also give the state's fixture to the QP as linear rows.
         q0: initial joint positions (7,) [rad]; default the IK's neutral pose.
         profile: record each stage's duration [ns] of the last tick in `timing`.
+        put_down: a released object is put down where the gripper let it go (its pose
+            moves there, with every fixture on it); False leaves poses to the caller.
     """
 
     def __init__(self, spec: Any, arm: str | None = None, ik: IKBackend | None = None,
                  intent: IntentSource | None = None, fixtures: bool = True, dt: float = 0.01,
                  law: str = "paper", tolerances: Tolerances = Tolerances(),
-                 use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False):
+                 use_rows: bool = False, q0: np.ndarray | None = None, profile: bool = False,
+                 put_down: bool = True):
         raw = load_spec(spec)
         where = str(spec) if isinstance(spec, (str, PathLike)) else None
         self.spec: SupervisorSpec = parse_spec(raw, where)  # checked before the machine is built from the same data
@@ -98,6 +102,7 @@ class Supervisor:
         self.dt: float = checked_period(dt)
         self.use_rows: bool = use_rows
         self.profile: bool = profile
+        self.put_down: bool = put_down
         self.timing: dict[str, int] = dict.fromkeys(STAGES, 0)
         self._fixtures_placed: PlacedFixtures = PlacedFixtures(self.spec, law)
         self._wish: UnofferedWish = UnofferedWish()
@@ -129,9 +134,10 @@ class Supervisor:
         self._positions = self._fixtures_placed.positions
         self.objects = MappingProxyType(self._positions)
         self.held_offset = np.zeros(3)
-        self.q = self._q0.copy()
-        self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
-        self._ref, self._cref = self.ee.copy(), self.ee.copy()
+        self._let_go: tuple[str, np.ndarray] | None = None  # (object, offset) released this tick
+        self.q = _read_only(self._q0.copy())
+        self.ee = _read_only(np.array(self.ik.fk(self.q)[0], dtype=float))
+        self._ref = self._cref = self.ee
         self._was_closed = False
         self._intent: str | None = None
         self._wish.reset()
@@ -170,6 +176,11 @@ class Supervisor:
         lock was seen open during the unlocking), it ends as if left: `leave` or `done`
         (reason "... now"), without an effect. Returns that event, if any.
         """
+        events = self._observe_states(states, t)
+        self._put_down()
+        return events
+
+    def _observe_states(self, states: Mapping[str, Any], t: float) -> tuple[Event, ...]:
         if not self.world.observe(states, t):
             return ()
         self._offer.changed()
@@ -178,7 +189,11 @@ class Supervisor:
         if why is None or info.kind not in ("action", "interaction"):
             return ()
         trigger = "leave" if info.kind == "action" else "done"
-        return (self.fire(Event(trigger, info.target, f"{why} now"), t),)
+        return (self._fire(Event(trigger, info.target, f"{why} now"), t),)
+
+    def snapshot(self) -> Snapshot:
+        """What the last tick left (state, reference, end effector, gripper, intent, fixture)."""
+        return Snapshot(self.state, self._ref, self.ee, self._was_closed, self._intent, self._current)
 
     def explain(self) -> list[Wait]:
         """Each transition that could leave the current state and what it waits for
@@ -242,15 +257,14 @@ class Supervisor:
         t0 = perf_counter_ns()
         if poses:  # object poses are a separate sensor: they apply even in a hand-tracking gap
             self.update_poses(poses)
-        now, x, g = checked_time(t), checked_hand(hand), checked_gripper(gripper)
+        now = checked_time(t)
         # observed states are a separate sensor, like poses: they apply in a hand-tracking gap
-        seen = self.observe_states(states, now) if states and now is not None else ()
-        if now is None or x is None or g is None or not checked_intent(intent):
-            return self._hold(Event("gap", reason=bad_sample_reason(x, gripper)))
+        seen = self._observe_states(states, now) if states and now is not None else ()
+        sample = checked_sample(hand, gripper)  # the same test and words as the recording readers
+        if isinstance(sample, str) or now is None or not checked_intent(intent):
+            return self._hold(Event("gap", reason=sample if isinstance(sample, str) else BAD_SAMPLE))
         t = now
-        problem = sample_problem(x, g)
-        if problem is not None:  # the same test and words as the recording readers
-            return self._hold(Event("gap", reason=problem))
+        x, g = sample
         closed = g >= CLOSED
         self._offer.forget_spent(self.state, x)
         allowed = self.allowed()
@@ -263,7 +277,7 @@ class Supervisor:
         self._was_closed = closed
         t2 = perf_counter_ns()
         c = self._current
-        cref = c.apply(x) if (self.fixtures and c is not None) else x.copy()
+        cref = c.apply(x) if (self.fixtures and c is not None) else x
         t3 = perf_counter_ns()
         rows = c.rows(cref) if (self.use_rows and self.fixtures and c is not None) else None
         axis = self._axis if self.fixtures else None
@@ -273,13 +287,15 @@ class Supervisor:
             events = events + (Event("hold", reason="unsafe IK output"),)
             q = self.q
         else:
-            self.q = np.array(q, dtype=float)
-        self.ee = np.asarray(self.ik.fk(self.q)[0], dtype=float).copy()
+            self.q = _read_only(np.array(q, dtype=float))
+        self.ee = _read_only(np.array(self.ik.fk(self.q)[0], dtype=float))
+        self._put_down()
         t4 = perf_counter_ns()
         if self.profile:
             self.timing = {"intent": t1 - t0, "fsm": t2 - t1, "constraint": t3 - t2, "ik": t4 - t3}
         self._ref, self._cref, self._intent = x, cref, want
-        return StepResult(self.state, x, cref, self.q.copy(), self.ee.copy(), want, seen + events)
+        # q, ee and x are read-only and replaced, never changed, from tick to tick: shared, not copied
+        return StepResult(self.state, x, cref, self.q, self.ee, want, seen + events)
 
     def _events(self, t: float, x: np.ndarray, closed: bool, want: str | None,
                 allowed: frozenset[str]) -> tuple[Event, ...]:
@@ -302,7 +318,7 @@ class Supervisor:
                 return (refused,)
         if ev is None:
             return ()
-        return (self.fire(ev, t, x),)
+        return (self._fire(ev, t, x),)
 
     def _unoffered_wish(self, allowed: frozenset[str]) -> tuple[Event, ...]:
         """A classifier sure of a target this state does not offer (afford.runtime.diagnosed_events)."""
@@ -331,7 +347,17 @@ class Supervisor:
         return (ev,)
 
     def fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
-        """Offer an event to the machine; apply it if the state allows it, else count it."""
+        """Offer an event to the machine; apply it if the state allows it, else count it.
+
+        An object let go of (the state left held it, the new one holds nothing) is put down
+        where the gripper is (`put_down`); inside `step`, where the gripper is after the
+        tick's command.
+        """
+        out = self._fire(ev, t, ref)
+        self._put_down()
+        return out
+
+    def _fire(self, ev: Event, t: float, ref: np.ndarray | None = None) -> Event:
         before = self.state
         try:
             ok = self.model.trigger(ev.trigger, target=ev.target)
@@ -351,6 +377,8 @@ class Supervisor:
             if self.world.set(obj, state, t, f"{left.label} done"):
                 self._offer.changed()
         info = self.spec.by_name[self.state]
+        if left.object is not None and left.object in self._positions and info.object is None:
+            self._let_go = (left.object, self.held_offset)  # put down at the end of the tick
         if ev.trigger == "grasp" and info.object in self._positions:
             self.held_offset = self.ee - self._positions[info.object]
         elif ev.trigger == "release":
@@ -359,12 +387,29 @@ class Supervisor:
         self._enter(self._ref if ref is None else ref)
         return ev
 
+    def _put_down(self) -> None:
+        """The object let go of since the last call lies where the gripper now is (minus its offset)."""
+        if self._let_go is None:
+            return
+        obj, offset = self._let_go
+        self._let_go = None
+        if self.put_down:
+            try:
+                self.update_poses({obj: self.ee - offset})
+            except InputError:  # a place the pose check refuses (beyond its bound): it stays where it was
+                pass
+
     def _safe(self, q: Any) -> bool:
-        """Finite, within position and speed limits (afford.runtime.command_limits)."""
+        """Finite, within position and speed limits (afford.command_limits)."""
         return self._limits.accepts(q, self.q)
 
     def _hold(self, ev: Event) -> StepResult:
         self.holds += 1
-        return StepResult(self.state, self._ref.copy(), self._cref.copy(), self.q.copy(),
-                          self.ee.copy(), None, (ev,), hold=True)
+        self._put_down()
+        return StepResult(self.state, self._ref, self._cref.copy(), self.q, self.ee, None, (ev,), hold=True)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
 

@@ -16,6 +16,7 @@ from afford.scene.limits import MAX_NAME_LENGTH
 from afford.scene.spanned_tree import Node, Quantity
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+URDF_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*\Z")  # a URDF's link, frame or joint name the DSL can write
 # Divisors, not factors: 70 / 100 is 0.7 exactly where 70 * 0.01 is 0.7000000000000001.
 LENGTH_UNITS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
 ANGLE_UNITS = {"rad": 1.0, "deg": 180.0 / math.pi}
@@ -40,8 +41,15 @@ def describe(node: Node) -> str:
     return f"'{text[:40]}…'" if len(text) > 40 else f"'{text}'"
 
 
+MAX_SUGGEST = 500  # choices compared for "did you mean": more, and many errors would be quadratic
+
+
 def suggest(word: str, choices: Iterable[str]) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    """'; did you mean X?' for the closest of `choices` (none among more than MAX_SUGGEST)."""
+    options = choices if isinstance(choices, (list, tuple)) else list(choices)
+    if len(options) > MAX_SUGGEST:
+        return ""
+    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
     return f"; did you mean '{close[0]}'?" if close else ""
 
 

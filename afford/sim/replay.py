@@ -1,15 +1,14 @@
 """The replay: operator stream -> supervisor (intention, events, fixtures) -> IK -> log.
 
 The robot is a kinematic Baxter arm: the joint command is the next joint state, as in
-Baxter's joint position mode at 100 Hz. The simulated world moves a held object with the
-gripper and puts it down where the gripper let it go, so later fixtures on it follow it.
+Baxter's joint position mode at 100 Hz. A held object moves with the gripper, and the
+supervisor puts it down where the gripper let it go, so later fixtures on it follow it.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import sys
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,8 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from afford.runtime.supervisor import LIMIT_TOL, SPEED_RTOL, Supervisor
+from afford.command_limits import CommandLimits
+from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
+from afford.sim.progress import progress_bar
 from afford.sim.replay_log import LogWriter
 from afford.untrusted.shown_name import shown
 
@@ -118,7 +119,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              arm: str | None = None, log: str | Path | None = None, ik: Any = None,
              intent: Any = None, dt: float = 0.01, max_gap: float = 0.1,
              max_duration: float = MAX_DURATION, law: str = "paper",
-             move_objects: bool = True, keep_trace: bool = False, progress: bool = False,
+             keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None, observed: Any = (),
              events_log: str | Path | None = None, physics: Any = None) -> SimResult:
     """Replay an operator recording on a kinematic Baxter.
@@ -134,7 +135,6 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         dt: control period [s]; max_gap: longest hole between samples that is interpolated [s];
             max_duration: longest recording replayed [s] (DataError beyond; see check_span).
         law: the funnel law ("paper" or "rim").
-        move_objects: move a held object with the gripper and put it down where released.
         keep_trace: keep per-tick arrays in `SimResult.trace`.
         progress: report progress on stderr (only when it is a terminal).
         supervisor: an existing Supervisor to use instead of building one (it is reset).
@@ -143,14 +143,15 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         events_log: a JSON-lines file to write every event to (one object per line: t, state,
             trigger, target, reason, applied; and "state" lines for object state changes).
         physics: an afford.physics.feedback.MeasuredWorld: each command drives it, the measured
-            object poses replace the supervisor's (and `move_objects` is off); the log gains
+            object poses replace the supervisor's (its `put_down` is turned off); the log gains
             their columns.
     """
     stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap, max_duration)
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
                                    fixtures=fixtures, dt=dt, law=law)
     sup.reset()
-    lower, upper, vmax = sup.ik.lower, sup.ik.upper, sup.ik.vmax
+    vmax = sup.ik.vmax
+    limits = CommandLimits(sup.ik.lower, sup.ik.upper, vmax, dt)
     n = len(stream.t)
     errs: list[float] = []
     events: list[tuple[float, str]] = []
@@ -162,7 +163,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
     if physics is not None:
         physics.start(sup)
-        move_objects = False  # objects are where the physics measures them
+        sup.put_down = False  # objects are where the physics measures them
     writer = LogWriter(log, physics.columns if physics is not None else ()) if log is not None else None
     jsonl = _open_events(events_log)
     counts: Counter[str] = Counter()
@@ -171,14 +172,12 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     last_gap: str | None = None
     settled = False  # the arm has reached the first sample: tracking is judged from then on
     settle, first = 0.0, 0
-    show = progress and sys.stderr.isatty()
+    bar = progress_bar(n, "simulating", progress)
     done = False
     try:
         q_prev = sup.q.copy()
         for k in range(n):
             t, g = float(stream.t[k]), float(stream.gripper[k])
-            held = sup.spec.by_name[sup.state].object
-            offset = sup.held_offset.copy()
             seen: dict[str, str] = {}
             while pending and pending[0][0] <= t + 1e-9:
                 _, obj, st = pending.pop(0)
@@ -190,14 +189,10 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                 gaps += 1
                 r = sup.step(t, GAP, g, states=seen or None)
             measured = physics.tick(sup, r.q, g) if physics is not None else ()
-            if move_objects and held and sup.spec.by_name[sup.state].object is None:
-                sup.update_poses({held: r.ee - offset})  # put down where it was let go
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())
-            if (np.any(r.q < lower - LIMIT_TOL) or np.any(r.q > upper + LIMIT_TOL)
-                    or qd_frac > 1.0 + SPEED_RTOL):
-                violations += 1
+            violations += not limits.accepts(r.q, q_prev)
             q_prev = r.q
             err = float(np.linalg.norm(r.ee - r.constrained))
             if not settled and err < SETTLED:
@@ -227,16 +222,14 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             if trace is not None:
                 trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]
-            if show and k % max(1, n // 20) == 0:
-                print(f"\rsimulating {100 * k // n:3d} %", end="", file=sys.stderr, flush=True)
+            bar.update(1)
         done = True
     finally:
         if writer is not None:
             writer.commit() if done else writer.discard()
         if jsonl is not None:
             jsonl.close()
-        if show:
-            print("\r" + " " * 20 + "\r", end="", file=sys.stderr, flush=True)
+        bar.render_finish()
     errs = errs[first:]  # never settled: every tick counts
     e = np.array(errs) if errs else np.zeros(1)
     return SimResult(
