@@ -17,7 +17,7 @@ from afford.runtime.tracking import BaseMapping
 
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
-ROBOTS_HELP = "sim or rosbridge://HOST:PORT"
+ROBOTS_HELP = "sim, mujoco or rosbridge://HOST:PORT"
 
 
 def open_input(spec: str, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING,
@@ -91,15 +91,20 @@ def _port(spec: str, name: str, default: int) -> int:
 
 def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
                speed_ratio: float = 0.3, command_timeout: float = 0.2,
-               connect_timeout: float = 5.0) -> Robot:
+               connect_timeout: float = 5.0, scene: Any = None) -> Robot:
     """The robot that `spec` names, connected and (unless `send` is False) enabled.
 
-    `q_start` is the sim robot's start pose; a real robot starts where it is.
+    `q_start` is the sim and mujoco robots' start pose; a real robot starts where it is.
+    `scene`: the scene file, which the mujoco robot builds its world from.
     """
     if spec == "sim":
         from afford.live.sim_robot import SimRobot
 
         return SimRobot(q_start)
+    if spec == "mujoco":
+        from afford.physics.live_robot import MujocoRobot
+
+        return MujocoRobot(scene, arm, q_start)
     if spec.startswith("rosbridge://"):
         from afford.live.rosbridge_robot import RosbridgeRobot, parse_rosbridge
 

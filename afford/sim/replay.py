@@ -50,6 +50,7 @@ class SimResult:
         event_counts: (event kind, count): "grasp", "!grasp" (refused), ... in first-seen order.
         events_log: the JSON-lines file of events written, or None.
         waiting: what each way out of the last state waited for at the end (Supervisor.explain).
+        measured: with the physics, (object, its measured position [m]) at the end.
     """
 
     scene: str
@@ -76,6 +77,7 @@ class SimResult:
     event_counts: tuple[tuple[str, int], ...] = ()
     events_log: str | None = None
     waiting: tuple[str, ...] = ()
+    measured: tuple[tuple[str, tuple[float, float, float]], ...] = ()
 
     def summary(self) -> str:
         """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
@@ -103,6 +105,9 @@ class SimResult:
         if self.event_counts:
             out.append("events: " + ", ".join(f"{k} {n}" for k, n in self.event_counts)
                        + " ('!': refused or diagnosed, with a reason)")
+        if self.measured:
+            out.append("measured at the end (physics): " + ", ".join(
+                f"{name} at ({x:.3f}, {y:.3f}, {z:.3f}) m" for name, (x, y, z) in self.measured))
         if self.log:
             out.append(f"log: {shown(self.log)}")
         if self.events_log:
@@ -116,7 +121,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              max_duration: float = MAX_DURATION, law: str = "paper",
              keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None, observed: Any = (),
-             events_log: str | Path | None = None) -> SimResult:
+             events_log: str | Path | None = None, physics: Any = None) -> SimResult:
     """Replay an operator recording on a kinematic Baxter.
 
     Args:
@@ -137,6 +142,9 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             (afford.sim.observed_states): given to the supervisor from that tick on.
         events_log: a JSON-lines file to write every event to (one object per line: t, state,
             trigger, target, reason, applied; and "state" lines for object state changes).
+        physics: an afford.physics.feedback.MeasuredWorld: each command drives it, the measured
+            object poses replace the supervisor's (its `put_down` is turned off); the log gains
+            their columns.
     """
     stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap, max_duration)
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
@@ -153,7 +161,10 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     if trace is not None:
         trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
-    writer = LogWriter(log) if log is not None else None
+    if physics is not None:
+        physics.start(sup)
+        sup.put_down = False  # objects are where the physics measures them
+    writer = LogWriter(log, physics.columns if physics is not None else ()) if log is not None else None
     jsonl = _open_events(events_log)
     counts: Counter[str] = Counter()
     pending = list(observed)
@@ -177,6 +188,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             else:
                 gaps += 1
                 r = sup.step(t, GAP, g, states=seen or None)
+            measured = physics.tick(sup, r.q, g) if physics is not None else ()
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())
@@ -206,7 +218,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
             n_changes = len(changes)
             if writer is not None:
                 writer.write(t, r, g, err, qd_max, qd_frac, getattr(sup.intent_source, "probs", None),
-                             sup.object_states)
+                             sup.object_states, measured)
             if trace is not None:
                 trace["ref"][k], trace["cref"][k], trace["ee"][k] = r.reference, r.constrained, r.ee
                 trace["q"][k], trace["state"][k] = r.q, names[r.state]
@@ -231,6 +243,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         object_states=tuple(sup.world.changes), final_states=tuple(sup.object_states.items()),
         event_counts=tuple(counts.items()), events_log=None if events_log is None else str(events_log),
         waiting=tuple(str(w) for w in sup.explain()),
+        measured=() if physics is None or physics.last is None else tuple(
+            (name, (float(T[0, 3]), float(T[1, 3]), float(T[2, 3]))) for name, T in physics.last.poses.items()),
     )
 
 
