@@ -54,6 +54,20 @@ def test_the_chain_matches_pinocchio_on_every_known_robot(name, fractions):
     _assert_chain_matches_pinocchio(model, _q(model, fractions))
 
 
+@pytest.mark.parametrize("name", ROBOTS)
+def test_every_named_joint_and_frame_is_in_the_robots_urdf(name):
+    """The data file's arm joints, gripper joints and tool frame, read against the URDF itself."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(example_robot_data_file(robot_data(name, arms_of(name)[0] if arms_of(name) else None).urdf)).getroot()
+    joints = {j.get("name") for j in root.iter("joint")}
+    links = {link.get("name") for link in root.iter("link")}
+    for arm in arms_of(name) or (None,):
+        data = robot_data(name, arm)
+        assert set(data.joints) <= joints and set(data.gripper) <= joints, (set(data.joints) | set(data.gripper)) - joints
+        assert data.tool in links | joints
+
+
 def test_kinova_has_continuous_joints_without_limits():
     model = _model("kinova")
     assert model.continuous.tolist() == [True, False, False, True, False, True]

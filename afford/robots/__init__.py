@@ -3,7 +3,8 @@
 A file names an `example-robot-data` URDF, the arm's joints (base to tool), the tool frame (and an
 offset from it), the tool axis that points into the object, a home posture, the gripper's joints,
 limits that override the URDF's placeholders, and where each number comes from (`sources`).
-A two-armed robot lists `arms`; its names hold `{arm}` and `mirror` gives the other arm's home.
+A two-armed robot lists `arms`; its names hold `{arm}` (or `{a}`, the arm's first letter, as in
+Baxter's `l_gripper_l_finger_joint`) and `mirror` gives the other arm's home.
 """
 
 from __future__ import annotations
@@ -107,7 +108,7 @@ def robot_data(name: str, arm: str | None = None) -> RobotData:
         name=name, arm=side, description=str(doc["description"]), urdf=str(doc["urdf"]), joints=joints,
         tool=str(doc["tool"]).format(arm=side), tool_offset=_vec3(doc.get("tool_offset", (0, 0, 0))),
         approach=_vec3(doc["approach"]), home=tuple(home),
-        gripper=tuple(str(g).format(arm=side) for g in doc.get("gripper") or ()), limits=limits, arms=arms)
+        gripper=tuple(str(g).format(arm=side, a=side[:1]) for g in doc.get("gripper") or ()), limits=limits, arms=arms)
     _check(data, doc)
     return data
 

@@ -7,7 +7,7 @@ tool: "{arm}_gripper"
 approach: [0, 0, 1]
 home: [-0.3474, -1.0846, -0.7614, 1.6503, 0.3608, 1.1512, -0.4148]
 mirror: [-1, 1, -1, 1, -1, 1, -1]
-gripper: ["{arm}_gripper_l_finger_joint", "{arm}_gripper_r_finger_joint"]
+gripper: ["{a}_gripper_l_finger_joint", "{a}_gripper_r_finger_joint"]
 sources:
   joints: the URDF's seven joints of each arm, shoulder to wrist
   tool: the URDF's <arm>_gripper frame, between the fingers
