@@ -43,6 +43,8 @@ _EXPORTS = {
     "Diagnostic": "afford.errors",
     "Span": "afford.errors",
     "Scene": "afford.scene.model",
+    "bundled_scene": "afford.data",
+    "bundled_recording": "afford.data",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -131,3 +131,40 @@ def test_every_closing_error_line_has_one_form(tmp_path):
         assert out.returncode == 2
         assert out.stderr.splitlines()[-1] == "2 errors in 1 file; nothing written"
         assert all(line.startswith(str(bad) + ":1:1: ") for line in out.stderr.splitlines()[:-1])
+
+
+def test_scenes_lists_the_shipped_files_and_their_paths_load_from_any_folder(tmp_path, monkeypatch, capsys) -> None:
+    import afford
+
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(["scenes"], capsys)
+    rows = dict(line.split() for line in out.splitlines())
+    assert code == 0 and {"kitchen.yaml", "workshop.afford", "recordings/kitchen_operator.csv"} <= set(rows)
+    assert all(Path(path).is_absolute() and Path(path).is_file() for path in rows.values())
+    assert afford.load_scene(afford.bundled_scene("workshop.afford")).name
+    assert str(afford.bundled_recording("kitchen_operator.csv")) == rows["recordings/kitchen_operator.csv"]
+    with pytest.raises(afford.InputError, match="kitchen.yaml"):  # the message names the real ones
+        afford.bundled_scene("../kitchen.yaml")
+
+
+def test_scenes_copy_creates_the_folder_and_refuses_to_replace_an_edited_file(tmp_path, capsys) -> None:
+    out = tmp_path / "new" / "mine"
+    code, printed, _ = run(["scenes", "--copy", str(out)], capsys)
+    assert code == 0 and (out / "kitchen.yaml").read_bytes() == Path("scenes/kitchen.yaml").read_bytes()
+    assert (out / "recordings" / "kitchen_skeleton.csv").is_file() and printed.count("wrote ") >= 8
+    code, printed, _ = run(["scenes", "--copy", str(out)], capsys)
+    assert code == 0 and "nothing written" in printed  # the same bytes again: left alone
+    (out / "lab.yaml").write_text("my edit")
+    (out / "drawer.yaml").unlink()
+    code, _, err = run(["scenes", "--copy", str(out)], capsys)
+    assert code == 2 and "lab.yaml" in err and "--force" in err and "Traceback" not in err
+    assert (out / "lab.yaml").read_text() == "my edit" and not (out / "drawer.yaml").exists()  # nothing copied
+    code, printed, _ = run(["scenes", "--copy", str(out), "--force"], capsys)
+    assert code == 0 and (out / "lab.yaml").read_bytes() == Path("scenes/lab.yaml").read_bytes()
+    assert (out / "drawer.yaml").is_file() and printed.count("wrote ") == 2
+
+
+def test_scenes_copy_onto_a_file_exits_2(tmp_path, capsys) -> None:
+    (tmp_path / "f").write_text("x")
+    code, _, err = run(["scenes", "--copy", str(tmp_path / "f")], capsys)
+    assert code == 2 and "Traceback" not in err

@@ -90,6 +90,10 @@ def test_the_installed_commands_run_from_another_folder(installed: Path, tmp_pat
     assert (work / "exp" / "summary.json").is_file()
     _run(installed, work, "demo", "-o", "demo")  # the bundled kitchen and its recording
     assert (work / "demo" / "kitchen_log.png").is_file() and (work / "demo" / "experiment" / "report.md").is_file()
+    listed = dict(line.split() for line in _run(installed, work, "scenes").stdout.splitlines())
+    assert str(installed.parent) in listed["kitchen.yaml"] and Path(listed["recordings/kitchen_operator.csv"]).is_file()
+    _run(installed, work, "scenes", "--copy", "mine")
+    assert (work / "mine" / "workshop.afford").read_bytes() == (ROOT / "scenes" / "workshop.afford").read_bytes()
     bench = json.loads(_run(installed, work, "bench", "--quick", "--json", "--only", "compile", "--only",
                             "runtime").stdout)
     assert bench["tick_us"]["p50"] > 0
@@ -98,3 +102,8 @@ def test_the_installed_commands_run_from_another_folder(installed: Path, tmp_pat
     out = subprocess.run([str(installed / "python"), "-m", "afford", "intent", "eval", "default", "data"],
                          cwd=work, env=env, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
+    # the README's library example, as written, from this folder
+    library = (ROOT / "README.md").read_text().split("## The library in ten lines", 1)[1].split("```python\n")[1]
+    out = subprocess.run([str(installed / "python"), "-c", library.split("```")[0]], cwd=work, env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and "FREE_MOTION" in out.stdout, out.stderr

@@ -8,7 +8,8 @@ from pathlib import Path
 README = Path("README.md").read_text()
 
 
-def test_python_blocks_run() -> None:
+def test_python_blocks_run_from_any_folder(tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)  # a newcomer's folder, without the checkout's scenes/
     blocks = re.findall(r"```python\n(.*?)```", README, flags=re.S)
     assert blocks
     for code in blocks:

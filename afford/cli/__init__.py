@@ -16,6 +16,7 @@ from afford.cli.common import SuggestingGroup, run_guarded
 # command name -> "module:attribute" of a click command; one line per command module.
 COMMANDS = {
     "demo": "afford.cli.cmd_demo:demo_command",
+    "scenes": "afford.cli.cmd_scenes:scenes_command",
     "compile": "afford.cli.cmd_compile:compile_command",
     "check": "afford.cli.cmd_compile:check_command",
     "fmt": "afford.cli.cmd_fmt:fmt_command",
@@ -34,6 +35,7 @@ COMMANDS = {
 
 HELP = {
     "demo": "Compile, draw, replay and run the experiment on the paper's kitchen.",
+    "scenes": "List the scenes and recordings shipped with afford; --copy DIR copies them out.",
     "compile": "Compile a scene into generated/<scene>/ (graph, supervisor).",
     "check": "Validate scene files; write nothing.",
     "fmt": "Print a scene in YAML or the .afford syntax.",
@@ -74,7 +76,8 @@ def cli() -> None:
     """afford: from a scene file to the supervisor of an assisted teleoperation system.
 
     \b
-    Quick start: `afford demo` runs the main job on the paper's kitchen from any folder.
+    Quick start: `afford demo` runs the main job on the paper's kitchen from any folder;
+    `afford scenes` lists the scenes shipped with afford (`--copy DIR` copies them out).
     In a source checkout (scenes/ holds the kitchen):
       afford compile scenes/kitchen.yaml        # writes generated/kitchen/
       afford viz fsm export scenes/kitchen.yaml --format png -o fsm.png

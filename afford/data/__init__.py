@@ -33,9 +33,37 @@ def data_file(name: str) -> Path:
     return Path(str(files("afford.data").joinpath(name)))
 
 
+def bundled_scenes() -> list[Path]:
+    """The scenes shipped with afford (`afford scenes` lists them), sorted by name."""
+    from afford.scene.reader import DSL_SUFFIXES, YAML_SUFFIXES
+
+    return sorted(p for p in _scenes().iterdir() if p.name.endswith(YAML_SUFFIXES + DSL_SUFFIXES) and p.is_file())
+
+
+def bundled_recordings() -> list[Path]:
+    """The operator and skeleton recordings shipped with afford, sorted by name."""
+    folder = _scenes() / "recordings"
+    return sorted(p for p in folder.iterdir() if p.suffix == ".csv" and p.is_file()) if folder.is_dir() else []
+
+
 def bundled_scene(name: str = KITCHEN) -> Path:
-    """A scene of the repository's `scenes/` folder, as installed."""
-    return _scenes() / name
+    """The path of a scene shipped with afford, wherever it is installed, e.g.
+    `afford.load_scene(afford.bundled_scene("kitchen.yaml"))` from any folder.
+
+    `name` is a file name that `afford scenes` lists; any other raises InputError naming them.
+    """
+    return _one_of(name, bundled_scenes(), "scene")
+
+
+def _one_of(name: str, shipped: list[Path], what: str) -> Path:
+    for path in shipped:
+        if path.name == name:
+            return path
+    from afford.errors import InputError
+    from afford.untrusted.shown_name import shown
+
+    raise InputError(f"{shown(name)}: no such {what} ships with afford; the bundled ones are "
+                     f"{', '.join(p.name for p in shipped)} (`afford scenes` lists them)")
 
 
 def kitchen_scene() -> Path:
@@ -46,5 +74,6 @@ def kitchen_scene() -> Path:
 
 
 def bundled_recording(name: str) -> Path:
-    """An operator or skeleton recording of `scenes/recordings/`, as installed."""
-    return _scenes() / "recordings" / name
+    """The path of an operator or skeleton recording shipped with afford (`afford scenes`
+    lists them); any other name raises InputError naming them."""
+    return _one_of(name, bundled_recordings(), "recording")
