@@ -88,8 +88,13 @@ def test_an_observed_state_given_to_simulate_changes_what_is_offered(tmp_path: P
 def test_operator_errors_say_what_is_possible(tmp_path: Path, capsys) -> None:
     code, _, err = afford_cli(["operator", "scenes/drawer.yaml", "--task", "push drawer", "-o",
                                str(tmp_path / "x.csv")], capsys)
-    assert code == 2 and "not possible from FREE_MOTION (drawer is closed, not open)" in err
-    assert "possible here: grasp cup, pull drawer" in err and "Traceback" not in err
+    assert code == 2 and "step 1 'push drawer' is not possible from FREE_MOTION (the initial state; " \
+                         "drawer is closed, not open)" in err
+    assert "Steps possible here: grasp cup, pull drawer." in err and "Traceback" not in err
+    code, _, err = afford_cli(["operator", "scenes/drawer.yaml", "--task", "grasp cup; pull drawer", "-o",
+                               str(tmp_path / "x.csv")], capsys)
+    assert code == 2 and "step 2 'pull drawer' is not possible from FREE_MOTION(cup) (entered at " in err
+    assert "from ACTION(cup): cup was grasped" in err and "Steps possible here: release." in err
     code, _, err = afford_cli(["operator", "scenes/kitchen.yaml", "--task", "grasp pan", "-o",
                                str(tmp_path / "x.csv")], capsys)
     assert code == 2 and "no object 'pan' in scene kitchen; name one of lid, pot, scoop" in err
@@ -106,3 +111,20 @@ def test_kitchen_task_replays_like_the_paper(tmp_path: Path, capsys, skeleton: b
     assert code == 0, err
     assert states_entered(out) == ["FREE_MOTION", "ACTION(lid)", "FREE_MOTION(lid)", "INTERACTION(lid, pot)",
                                    "FREE_MOTION(lid)", "FREE_MOTION"]
+
+
+def test_a_step_refused_in_a_contact_action_names_its_cause_and_its_real_ways_out() -> None:
+    import afford
+    from afford.runtime import Event
+    from afford.sim.task_operator import _fixture, parse_task
+
+    sup = afford.Supervisor.from_scene("scenes/drawer.yaml")
+    sup.step(0.0, [0.6, 0.1, 0.2], 0.0)
+    assert sup.fire(Event("intend", "drawer.closed"), 0.5).applied  # the hand came to rest at the handle
+    with pytest.raises(afford.InputError) as err:
+        _fixture(sup, parse_task("pull drawer; grasp cup")[1])
+    text = str(err.value)
+    assert "step 2 'grasp cup' is not possible from ACTION(drawer.closed) (entered at 0.50 s from FREE_MOTION: " \
+           "the hand stayed in the approach of pull drawer" in text
+    assert "Steps possible here: pull drawer." in text and "release" not in text  # no gripper to open here
+    assert "done -> FREE_MOTION (the end effector staying within" in text and "leave -> FREE_MOTION" in text

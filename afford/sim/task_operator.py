@@ -39,6 +39,7 @@ from afford.sim.experiment.operator_loop import Draws, LoopOperator
 from afford.sim.experiment.params import ExperimentParams
 from afford.sim.experiment.success import DwellMonitor
 from afford.sim.experiment.tracker import Tracker
+from afford.sim.task_refusal import refusal
 from afford.untrusted.file_failure import cannot_write
 
 MAX_STEPS = 50
@@ -69,6 +70,7 @@ class Step:
     verb: str
     target: str | None  # object name; None for release
     text: str
+    number: int = 0  # 1 for the task's first step
 
 
 def parse_task(task: str) -> list[Step]:
@@ -81,9 +83,9 @@ def parse_task(task: str) -> list[Step]:
         if len(steps) >= MAX_STEPS:
             raise InputError(f"--task: more than {MAX_STEPS} steps; record a longer task in parts")
         if words == ["release"]:
-            steps.append(Step("release", None, part))
+            steps.append(Step("release", None, part, i + 1))
         elif len(words) == 2 and all(w.isidentifier() for w in words):
-            steps.append(Step(words[0], words[1], part))
+            steps.append(Step(words[0], words[1], part, i + 1))
         else:
             raise InputError(f"--task: step {i + 1} {part[:40]!r} must be 'VERB OBJECT' (grasp lid, "
                              f"cover pot, press button) or 'release'")
@@ -244,12 +246,7 @@ def _fixture(sup: Any, step: Step) -> tuple[str, str, Any]:
             if other.partition(".")[0] == step.target and sup.spec.by_name[d].label == step.verb:
                 node = other
                 break
-        possible = [f"{sup.spec.by_name[d].label} {t.partition('.')[0]}" for t, d in dests.items()
-                    if sup.world.current(t)]
-        why = sup.world.why_not(node)
-        raise InputError(f"--task: '{step.text}' is not possible from {sup.state}"
-                         + (f" ({why})" if why else "")
-                         + f"; possible here: {', '.join(possible) or 'release'}")
+        raise refusal(sup, step.number, step.text, node)
     c = sup.candidates().get(node)
     if c is None:
         raise InputError(f"--task: '{step.text}': {node} has no fixture to approach; give a step whose target "
