@@ -3,6 +3,7 @@ another process, signals and the session log."""
 
 import csv
 import json
+import re
 import shutil
 import signal
 import socket
@@ -182,6 +183,12 @@ def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path):
     assert np.abs(np.diff(moving, axis=0)).max() > 1e-4  # it did follow before the input stopped
     assert any("input stale" in m and "holding" in m for m in said)
     assert f.sent == robot.sent == f.ticks and res.limit_violations == 0
+    # the log's why says what the loop saw, never "bad sample": a tracker gone quiet ...
+    assert all(re.fullmatch(r"no sample for \d+ ms", r["why"]) for r in stale), {r["why"] for r in stale}
+    # ... and one that never spoke
+    run_live(sup, ScriptedInput(sup.ee, stop_after=-1.0), SimRobot(sup.q), seconds=0.1, stale_after=0.05,
+             log=tmp_path / "quiet.csv")
+    assert {r["why"] for r in read_log(tmp_path / "quiet.csv")} == {"no sample yet"}
 
 
 def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup):
@@ -225,6 +232,21 @@ def test_a_missed_tick_says_whether_the_loop_was_off_its_cpu_or_slow_on_it(sup):
     own = busy.misses - busy.misses_off_cpu - busy.misses_late_wake
     assert busy.misses >= 3 and own >= 1  # (the host may take the CPU inside one of them, not all)
     assert f"{own} slow on the CPU" in busy.miss_causes()
+
+
+def test_the_deadline_miss_summary_adds_up_to_its_total():
+    from afford.live.loop_stats import LoopStats
+
+    stats = LoopStats()
+    for miss in (True, True, True, True, False, False):
+        stats.add(12_000_000 if miss else 1_000, 0, 0, 0.0, 0.0, miss, False, True)
+    stats.why_missed(2_000_000, 0)  # off its CPU
+    stats.why_missed(0, 3_000_000)  # woken late
+    f = stats.figures(skipped=5)  # and 5 periods the late ticks ran over
+    total = int(re.search(r"deadline misses (\d+)", f.line()).group(1))
+    causes = f.miss_causes()
+    parts = [int(n) for n in re.findall(r"(?:: |, )(\d+) ", causes)]
+    assert total == 9 and causes.startswith(" (9 missed: ") and parts == [1, 1, 2, 5] and sum(parts) == total
 
 
 def test_dry_run_sends_nothing(sup):

@@ -32,7 +32,7 @@ from afford.live.loop_stats import Figures, LoopStats
 from afford.live.operator_source import OperatorInput
 from afford.live.refusal_notice import RefusalNotice
 from afford.live.robot_link import Robot
-from afford.live.session_log import SessionLog
+from afford.live.session_log import SessionLog, stale_reason
 from afford.live.tick_audit import TickAudit
 from afford.runtime.supervisor import Supervisor
 
@@ -75,7 +75,6 @@ class LiveResult:
                 + f": {self.duration:.2f} s, ended: {self.ended}")
         out = [head, f.line(),
                (f"deadline misses per 10 000 ticks: {f.misses_per_10k():.1f}{f.miss_causes()}; "
-                f"periods skipped: {f.skipped}; "
                 f"wake-up late p99 {f.late_p99_us:.0f} µs; the loop's own work before the command p50 "
                 f"{f.own_p50_us:.0f} µs p99 {f.own_p99_us:.0f} µs, in all p50 {f.work_p50_us:.0f} µs "
                 f"(the supervisor's step p50 {f.step_p50_us:.0f} µs)"),
@@ -190,8 +189,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
                     r = sup.step(t, GAP, gripper)
                     if stale_since is None:
                         stale_since = wake
-                        say(f"{t:7.2f} s  input stale: " + ("no sample yet" if s is None else
-                            f"no sample for {1e3 * age:.0f} ms") + ": holding the arm")
+                        say(f"{t:7.2f} s  input stale: {stale_reason(age)}: holding the arm")
                 else:
                     assert s is not None  # a fresh sample exists (its age is finite)
                     gripper = s.gripper

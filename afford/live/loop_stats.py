@@ -40,19 +40,25 @@ class Figures:
     misses_late_wake: int = 0  # the others, woken >= BLAME_NS after their start
 
     def misses_per_10k(self) -> float:
-        return 1e4 * (self.misses + self.skipped) / max(1, self.ticks + self.skipped)
+        return 1e4 * self.missed() / max(1, self.ticks + self.skipped)
+
+    def missed(self) -> int:
+        """Deadlines missed: ticks that ended late, and periods skipped whole (no tick at all)."""
+        return self.misses + self.skipped
 
     def miss_causes(self) -> str:
-        """Why the ticks missed, where the loop can tell ("" with no miss)."""
-        if not self.misses:
+        """Why the deadlines were missed, where the loop can tell, in parts that add up to
+        missed() ("" with no miss)."""
+        if not self.missed():
             return ""
         own = self.misses - self.misses_off_cpu - self.misses_late_wake
-        return (f" ({self.misses} missed: {self.misses_off_cpu} with the loop off its CPU for over "
+        return (f" ({self.missed()} missed: {self.misses_off_cpu} with the loop off its CPU for over "
                 f"{BLAME_NS / 1e6:g} ms inside the tick (the host or the kernel held it), {self.misses_late_wake} "
-                f"woken over {BLAME_NS / 1e6:g} ms late, {own} slow on the CPU)")
+                f"woken over {BLAME_NS / 1e6:g} ms late, {own} slow on the CPU, {self.skipped} periods skipped "
+                "whole after a late tick)")
 
     def line(self) -> str:
-        return f"ticks {self.ticks}, deadline misses {self.misses + self.skipped}, {self.times()}"
+        return f"ticks {self.ticks}, deadline misses {self.missed()}, {self.times()}"
 
     def times(self) -> str:
         return (f"tick p50 {self.tick_p50_us:.0f} µs p99 {self.tick_p99_us:.0f} µs max {self.tick_max_us:.0f} µs, "

@@ -29,6 +29,11 @@ FLUSH_EVERY = 100  # ticks: one second at 100 Hz
 ROW_MAX = 4096  # [bytes] longer than any row (about 300)
 
 
+def stale_reason(age: float) -> str:
+    """Why a tick had no fresh input, from the age [s] of the newest sample (NaN or inf: none)."""
+    return "no sample yet" if not math.isfinite(age) else f"no sample for {1e3 * age:.0f} ms"
+
+
 def _f(v: float, digits: int) -> str:
     return f"{v:.{digits}f}" if math.isfinite(v) else ""  # an empty field: no value (no input yet)
 
@@ -85,7 +90,8 @@ class SessionLog:
                *(f"{v:.6f}" for v in q),
                r.intent or "", f"{gripper:.3f}", ";".join(str(e) for e in r.events),
                "1" if r.hold else "0", f"{err:.6f}", f"{qd_max:.4f}", f"{qd_frac:.4f}",
-               ";".join(e.reason.replace(";", ",") for e in r.events), "",  # why; probs (not logged live)
+               # why (a stale tick's hold is the loop's doing, not a bad sample); probs (not logged live)
+               stale_reason(age) if stale else ";".join(e.reason.replace(";", ",") for e in r.events), "",
                f"{wall:.4f}", f"{late * 1e6:.0f}", f"{tick * 1e6:.0f}", _f(age * 1e3, 2),
                f"{cmd * 1e3:.3f}", "1" if stale else "0", "1" if sent else "0", "1" if miss else "0"]
         try:
