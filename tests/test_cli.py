@@ -168,3 +168,15 @@ def test_scenes_copy_onto_a_file_exits_2(tmp_path, capsys) -> None:
     (tmp_path / "f").write_text("x")
     code, _, err = run(["scenes", "--copy", str(tmp_path / "f")], capsys)
     assert code == 2 and "Traceback" not in err
+
+
+@pytest.mark.parametrize("args", [["viz", "fsm", "export", "scenes/drawer.yaml", "--format", "json", "-o"],
+                                  ["fmt", "scenes/drawer.yaml", "-o"],
+                                  ["compile", "scenes/drawer.yaml", "-o"]])
+def test_a_missing_output_folder_is_made_by_every_command(args, tmp_path, capsys) -> None:
+    out = tmp_path / "new" / "deeper" / ("out" if args[0] == "compile" else "out.txt")
+    code, _, err = run([*args, str(out)], capsys)
+    assert code == 0 and out.exists(), err
+    (tmp_path / "file").write_text("x")
+    code, _, err = run([*args, str(tmp_path / "file" / "out.txt")], capsys)
+    assert code == 2 and "Traceback" not in err and "file" in err

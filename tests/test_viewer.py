@@ -398,3 +398,17 @@ def test_view_refuses_a_log_of_another_scene_and_export_without_log(kitchen_log,
                           str(tmp_path / "x.html"), "--no-robot", "--port", "8196"],
                          capture_output=True, text=True, timeout=120, check=False)
     assert run.returncode == 2 and "--log" in run.stderr and "Traceback" not in run.stderr
+
+
+@pytest.mark.slow  # a whole replay recorded: about 10 s
+def test_the_export_prints_only_what_it_wrote(kitchen_log, tmp_path, capfd):
+    from afford.cli import cli
+    from afford.cli.common import run_guarded
+
+    out = tmp_path / "kitchen.viser"
+    code = run_guarded(cli, ["view", KITCHEN, "--log", str(kitchen_log), "--export", str(out), "--fps", "1",
+                             "--port", "8195"])
+    printed = capfd.readouterr().out
+    assert code == 0 and out.stat().st_size > 0
+    assert printed.splitlines() == [line for line in printed.splitlines() if line.startswith("wrote ")] != []
+    assert "http://" not in printed and "Server stopped" not in printed  # no banner

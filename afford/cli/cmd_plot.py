@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from afford.untrusted import cannot_write, shown
+from afford.untrusted import shown
 
 
 @click.command("plot")
@@ -32,6 +32,7 @@ def plot_command(log: Path, scene: Path | None, out: Path) -> None:
       afford plot log.csv --scene scenes/kitchen.yaml -o log.png
     """
     from afford.errors import DataError
+    from afford.outputs import write_output_file
     from afford.viewer.log_track import read_log
     from afford.viz.log_plot import plot_log
 
@@ -50,10 +51,6 @@ def plot_command(log: Path, scene: Path | None, out: Path) -> None:
             raise DataError(f"states {', '.join(unknown)} are not in {shown(scene)}; give the scene "
                             "the log was made with", file=str(log))
     data = plot_log(track, world, fmt)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_bytes(data)
-    except OSError as e:
-        raise DataError(cannot_write(e, "the picture"), file=str(out)) from None
+    write_output_file(out, data, [log] + ([scene] if scene is not None else []))
     click.echo(f"wrote {shown(out)}" + ("" if world is not None else
                " (without the distance to the active fixture: give --scene, the scene of the log)"))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 from pathlib import Path
 
 import click
@@ -62,8 +64,11 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
                                      "give the scene the log was made with", param_hint="--log")
     if export is not None and track is None:
         raise click.UsageError("--export records a replay: give --log LOG.csv too")
-    viewer = Viewer(world, f"{world.spec.scene}" + (f" · {log.name}" if log else ""), shapes,
-                    base, world.spec.arm, not no_robot, port=port)
+    # an export prints only what it wrote: viser's banner and "Server stopped" go nowhere
+    quiet = (lambda: contextlib.redirect_stdout(io.StringIO())) if export is not None else contextlib.nullcontext
+    with quiet():
+        viewer = Viewer(world, f"{world.spec.scene}" + (f" · {log.name}" if log else ""), shapes,
+                        base, world.spec.arm, not no_robot, port=port)
     try:
         if track is None:
             from afford.ik.arm import MIRROR, Q_NEUTRAL_LEFT
@@ -89,4 +94,5 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
         while True:
             time.sleep(3600)
     finally:
-        viewer.stop()
+        with quiet():
+            viewer.stop()

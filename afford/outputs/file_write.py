@@ -22,7 +22,8 @@ def write_output_file(out: str | os.PathLike, data: bytes, inputs: Iterable[str 
     failure or a kill leaves the previous file whole; a device or a pipe that exists
     (/dev/null, /dev/stdout, a FIFO) is written into directly. A new file gets the mode the
     umask gives (0644 under umask 022), an old one keeps its mode. A link to a missing file,
-    a folder, a missing parent folder, an input of the command, a full disk: InputError.
+    a folder, a parent that is not a folder, an input of the command, a full disk: InputError;
+    a missing parent folder is created.
     """
     refuse_empty(out)
     path = Path(out)
@@ -58,9 +59,9 @@ def _stream(path: Path, data: bytes) -> None:
 
 def _replace(path: Path, data: bytes, mode: int | None) -> None:
     parent = path.parent
-    if not parent.is_dir():
-        what = "does not exist" if not parent.exists() else "is not a folder"
-        raise InputError(f"{shown(path)}: the folder {shown(parent)} {what}; create it first or give another path")
+    if parent.exists() and not parent.is_dir():
+        raise InputError(f"{shown(path)}: {shown(parent)} is not a folder; give a path in a folder")
+    parent.mkdir(parents=True, exist_ok=True)  # a missing folder is made, as compile makes its own
     from afford.outputs.folder_swap import remove_stale_temps
 
     remove_stale_temps(parent, path.name, _TEMP_FILE)
