@@ -88,7 +88,7 @@ def test_floats_are_written_exactly():
 
 def test_yaml_follows_the_format_key_order():
     doc = yaml.safe_load(to_yaml(load_scene(SCENES / "workshop.afford")))
-    assert list(doc) == ["afford", "scene", "robot", "objects"]
+    assert list(doc) == ["afford", "scene", "units", "robot", "objects"]
     assert list(doc["robot"]) == ["name", "actions"]
     assert list(doc["objects"][0]) == ["name", "pose", "actions", "slots"]
     assert list(doc["objects"][1]) == ["name", "pose", "initial", "states"]
@@ -113,3 +113,27 @@ def test_output_is_deterministic():
     scene = load_scene(SCENES / "locks.yaml")
     assert to_afford(scene) == to_afford(load_scene(SCENES / "locks.yaml"))
     assert to_yaml(scene) == to_yaml(scene)
+
+
+@pytest.mark.parametrize("name", ["workshop.afford", "drawer.yaml", "kitchen.yaml"])
+@pytest.mark.parametrize("kind", WRITERS)
+def test_the_scene_is_written_in_its_authors_units(name, kind):
+    scene = load_scene(SCENES / name)
+    text = WRITERS[kind][0](scene)
+    again = loads_scene(text, WRITERS[kind][1])[0]
+    assert again == scene and (again.length_unit, again.angle_unit) == (scene.length_unit, scene.angle_unit)
+    if name == "workshop.afford":  # cm and deg: the numbers the author wrote
+        assert ("at (70, 20, -5) rpy (0, 0, 30)" if kind == "afford" else "position: [70, 20, -5], rpy: [0, 0, 30]") in text
+    if name == "kitchen.yaml":
+        assert "units" not in text
+
+
+def test_a_value_with_no_exact_decimal_in_the_scenes_units_falls_back_to_si():
+    import dataclasses
+
+    x = 1.2873705663031778  # no float v has v / 100 == x: it cannot be written in cm
+    assert not any(round(x * 100, d) / 100 == x for d in range(17))
+    scene = dataclasses.replace(_scene(SceneObject("cup", pose=Pose(position=(x, 0.0, 0.0)))), length_unit="cm")
+    for write, filename in WRITERS.values():
+        text = write(scene)
+        assert loads_scene(text, filename)[0] == scene and "units" not in text and repr(x) in text

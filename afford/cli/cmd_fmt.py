@@ -16,8 +16,9 @@ import click
 def fmt_command(scene: Path, target: str | None, out: str | None) -> None:
     """Print SCENE in YAML or the .afford syntax, without loss.
 
-    Lengths are written in metres and angles in radians; converting back gives an equal
-    scene. Comments are not carried over.
+    Lengths and angles are written in the scene's own units (its `units:`, e.g. cm and
+    deg; metres and radians without one); converting back gives an equal scene.
+    Comments are not carried over.
 
     \b
     Examples:

@@ -227,6 +227,10 @@ class Scene:
     version: int = 1
     source: str | None = field(default=None, compare=False)
     sha256: str | None = field(default=None, compare=False)
+    # the units the file was written in (`units:`); the values above are SI whatever they are,
+    # so two scenes in different units compare equal. `afford fmt` writes the text in them.
+    length_unit: str = field(default="m", compare=False)
+    angle_unit: str = field(default="rad", compare=False)
 
     def object(self, name: str) -> SceneObject:
         for obj in self.objects:

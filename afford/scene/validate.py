@@ -58,30 +58,35 @@ def _read_scene(r: Reader, root: Node, source: str, sha256: str | None) -> Scene
             r.error(f["afford"].span, f"'afford' is the format version and must be {FORMAT_VERSION}; found {describe(f['afford'])}")
         else:
             version = v
-    if "units" in f:
-        _read_units(r, f["units"])
+    units = _read_units(r, f["units"]) if "units" in f else {}
     name = r.identifier(f["scene"], "the scene name") if "scene" in f else None
     robot = read_robot(r, f["robot"]) if "robot" in f else None
     objects = read_objects(r, f["objects"], robot) if "objects" in f else None
     if any(d.severity == "error" for d in r.diagnostics):
         return None
     assert name is not None and robot is not None and objects is not None and version is not None
-    return Scene(name=name, robot=robot, objects=tuple(objects), version=version, source=source, sha256=sha256)
+    return Scene(name=name, robot=robot, objects=tuple(objects), version=version, source=source, sha256=sha256,
+                 **units)
 
 
-def _read_units(r: Reader, node: Node) -> None:
-    """`units: {length, angle}`: the scales plain numbers of the file are read in."""
+def _read_units(r: Reader, node: Node) -> dict[str, str]:
+    """`units: {length, angle}`: the scales plain numbers of the file are read in; returns the
+    units named (Scene's length_unit, angle_unit)."""
     f = r.fields(node, "units", ("length", "angle"))
+    named: dict[str, str] = {}
     if not f:
-        return
+        return named
     if "length" in f:
         unit = r.choice(f["length"], "units.length", tuple(LENGTH_UNITS))
         if unit:
             r.length_scale = LENGTH_UNITS[unit]
+            named["length_unit"] = unit
     if "angle" in f:
         unit = r.choice(f["angle"], "units.angle", tuple(ANGLE_UNITS))
         if unit:
             r.angle_scale = ANGLE_UNITS[unit]
+            named["angle_unit"] = unit
+    return named
 
 
 def _order(d: Diagnostic) -> tuple[int, int, int]:

@@ -1,8 +1,9 @@
 """The validated model -> scene text: `to_afford` (the DSL) and `to_yaml`, for `afford fmt`.
 
 Both writers are deterministic and lossless: the text re-reads to a model equal to the one
-written. They write SI units (metres, radians; the model has resolved any `units`), floats
-by `repr` so they round-trip exactly, and only what differs from the defaults, except
+written. They write the scene's own units (its `units:`, cm or deg as the author wrote them;
+the model holds SI values and the units named), falling back to metres and radians in the
+rare case a value has no exact decimal in those units; floats by `repr` so they round-trip exactly, and only what differs from the defaults, except
 that a slot with an all-default funnel stays `approach` (it differs from a bare slot).
 Names are data: each is checked to be an identifier before it is written, so no name can
 change the structure of the text.
@@ -11,11 +12,13 @@ change the structure of the text.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+from contextvars import ContextVar
 from typing import Any, cast
 
 import yaml
 
+from afford.scene.fields import ANGLE_UNITS, LENGTH_UNITS
 from afford.scene.model import (
     DEFAULT_AXIS,
     DEFAULT_DEPTH,
@@ -40,6 +43,24 @@ def _name(value: object) -> str:
     return value
 
 
+LENGTH, ANGLE = "length", "angle"
+# (length, angle) scales of the text being written: file units per SI unit (cm: 100)
+_SCALES: ContextVar[tuple[tuple[str, float], ...]] = ContextVar("_SCALES", default=((LENGTH, 1.0), (ANGLE, 1.0)))
+_FUNNEL_DIMENSION = {"point": LENGTH, "radius": LENGTH, "depth": LENGTH, "axis": None}
+
+
+def _in_units(x: float, dimension: str | None) -> float:
+    """An SI value in the units being written: the shortest decimal that reads back to it."""
+    scale = dict(_SCALES.get())[dimension] if dimension else 1.0
+    if scale == 1.0:
+        return x
+    for digits in range(16):
+        v = round(x * scale, digits)
+        if v / scale == x:
+            return v
+    return x * scale  # no exact decimal: the re-read check falls back to SI
+
+
 def _number(x: float) -> int | float:
     """An int for integral values (easier to read, re-reads equal), else the float itself."""
     x = float(x)
@@ -48,12 +69,12 @@ def _number(x: float) -> int | float:
     return x
 
 
-def _num(x: float) -> str:
-    return repr(_number(x))
+def _num(x: float, dimension: str | None = None) -> str:
+    return repr(_number(_in_units(x, dimension)))
 
 
-def _vec(v: Iterable[float]) -> str:
-    return "(" + ", ".join(_num(x) for x in v) + ")"
+def _vec(v: Iterable[float], dimension: str | None = None) -> str:
+    return "(" + ", ".join(_num(x, dimension) for x in v) + ")"
 
 
 def _labels(labels: Iterable[str]) -> str:
@@ -80,11 +101,12 @@ def _funnel_fields(f: FunnelSpec) -> list[tuple[str, float | tuple[float, ...]]]
 def _slot_line(slot: Slot) -> str:
     text = f"slot {_name(slot.label)}"
     if slot.region is not None:
-        text += f" region center {_vec(slot.region.center)} size {_vec(slot.region.size)}"
+        text += f" region center {_vec(slot.region.center, LENGTH)} size {_vec(slot.region.size, LENGTH)}"
     elif slot.approach is not None:
         text += " approach"
         for key, value in _funnel_fields(slot.approach):
-            text += f" {key} {_vec(value) if isinstance(value, tuple) else _num(value)}"
+            dim = _FUNNEL_DIMENSION[key]
+            text += f" {key} {_vec(value, dim) if isinstance(value, tuple) else _num(value, dim)}"
     if slot.becomes is not None:
         text += f" becomes {_name(slot.becomes)}"
     return text
@@ -98,9 +120,9 @@ def _body_lines(actions: Iterable[str], slots: Iterable[Slot]) -> list[str]:
 def _pose_text(pose: Pose) -> str:
     if pose == Pose():
         return ""
-    text = f" at {_vec(pose.position)}"
+    text = f" at {_vec(pose.position, LENGTH)}"
     if pose.rpy is not None:
-        text += f" rpy {_vec(pose.rpy)}"
+        text += f" rpy {_vec(pose.rpy, ANGLE)}"
     if pose.quaternion is not None:
         text += f" quaternion {_vec(pose.quaternion)}"
     return text
@@ -148,27 +170,45 @@ def _shape_dsl(shape: Shape) -> str:
         if key == "file":
             parts.append(f'file "{v}"')
         elif isinstance(v, tuple):
-            parts.append(f"{key} {_vec(v)}")
+            parts.append(f"{key} {_vec(v, LENGTH)}")  # size, offset
         else:
-            parts.append(f"{key} {_num(cast(float, v))}")  # radius, height, scale
+            parts.append(f"{key} {_num(cast(float, v), None if key == 'scale' else LENGTH)}")  # radius, height, scale
     return " ".join(parts)
 
 
 def to_afford(scene: Scene) -> str:
-    """The scene in the textual DSL (`*.afford`), lengths in metres and angles in radians."""
+    """The scene in the textual DSL (`*.afford`), in the scene's units."""
+    return _in_scene_units(scene, _afford_text, "x.afford")
+
+
+def _afford_text(scene: Scene, units: dict[str, str]) -> str:
     robot = scene.robot
     arm = f"arm {_name(robot.arm)}  " if robot.arm != "left" else ""
     contact = f"  contact {_labels(robot.contact)}" if robot.contact else ""
-    lines = [
-        f"afford {int(scene.version)}",
-        f"scene {_name(scene.name)}",
-        "",
-        f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)}{contact} }}",
-    ]
+    lines = [f"afford {int(scene.version)}", f"scene {_name(scene.name)}"]
+    if units:
+        lines.append("units " + ", ".join(f"{k} {v}" for k, v in units.items()))
+    lines += ["", f"robot {_name(robot.name)} {{ {arm}actions {_labels(robot.actions)}{contact} }}"]
     for obj in scene.objects:
         lines.append("")
         lines += _object_dsl(obj)
     return "\n".join(lines) + "\n"
+
+
+def _in_scene_units(scene: Scene, write: Callable[[Scene, dict[str, str]], str], name: str) -> str:
+    """`write(scene, units)` in the scene's own units when they re-read to an equal scene, else in SI."""
+    units = {k: v for k, v in ((LENGTH, scene.length_unit), (ANGLE, scene.angle_unit)) if v not in ("m", "rad")}
+    if units:
+        token = _SCALES.set(((LENGTH, LENGTH_UNITS[scene.length_unit]), (ANGLE, ANGLE_UNITS[scene.angle_unit])))
+        try:
+            text = write(scene, units)
+        finally:
+            _SCALES.reset(token)
+        from afford.scene.reader import loads_scene
+
+        if loads_scene(text, name)[0] == scene:
+            return text
+    return write(scene, {})
 
 
 # -- YAML --------------------------------------------------------------------------------
@@ -197,16 +237,18 @@ _Dumper.add_representer(
 )
 
 
-def _fvec(v: Iterable[float]) -> _FlowList:
-    return _FlowList(_number(x) for x in v)
+def _fvec(v: Iterable[float], dimension: str | None = None) -> _FlowList:
+    return _FlowList(_number(_in_units(x, dimension)) for x in v)
 
 
 def _slot_yaml(slot: Slot) -> dict[str, Any] | str:
     out: dict[str, Any] = {"name": _name(slot.label)}
     if slot.region is not None:
-        out["region"] = _FlowMap(center=_fvec(slot.region.center), size=_fvec(slot.region.size))
+        out["region"] = _FlowMap(center=_fvec(slot.region.center, LENGTH), size=_fvec(slot.region.size, LENGTH))
     elif slot.approach is not None:
-        out["approach"] = _FlowMap({k: (_fvec(v) if isinstance(v, tuple) else _number(v)) for k, v in _funnel_fields(slot.approach)})
+        out["approach"] = _FlowMap({k: (_fvec(v, _FUNNEL_DIMENSION[k]) if isinstance(v, tuple)
+                                        else _number(_in_units(v, _FUNNEL_DIMENSION[k])))
+                                    for k, v in _funnel_fields(slot.approach)})
     if slot.becomes is not None:
         out["becomes"] = _name(slot.becomes)
     return out if len(out) > 1 else _name(slot.label)
@@ -230,16 +272,18 @@ def _inline_if_simple(fields: dict[str, Any]) -> dict[str, Any]:
 def _object_yaml(obj: SceneObject) -> dict[str, Any]:
     out: dict[str, Any] = {"name": _name(obj.name)}
     if obj.pose != Pose():
-        pose = _FlowMap(position=_fvec(obj.pose.position))
+        pose = _FlowMap(position=_fvec(obj.pose.position, LENGTH))
         if obj.pose.rpy is not None:
-            pose["rpy"] = _fvec(obj.pose.rpy)
+            pose["rpy"] = _fvec(obj.pose.rpy, ANGLE)
         if obj.pose.quaternion is not None:
             pose["quaternion"] = _fvec(obj.pose.quaternion)
         out["pose"] = pose
     if obj.shape is not None:
         shape = _FlowMap(kind=obj.shape.kind)
         for key, v in _shape_fields(obj.shape):
-            shape[key] = _fvec(v) if isinstance(v, tuple) else (_number(cast(float, v)) if key != "file" else v)
+            dim = None if key == "scale" else LENGTH
+            shape[key] = _fvec(v, dim) if isinstance(v, tuple) else (_number(_in_units(cast(float, v), dim))
+                                                                     if key != "file" else v)
         out["shape"] = shape
     out.update(_facet_yaml(obj.actions, obj.slots))
     if obj.states:
@@ -249,7 +293,12 @@ def _object_yaml(obj: SceneObject) -> dict[str, Any]:
 
 
 def to_yaml(scene: Scene) -> str:
-    """The scene as plain block YAML, in the key order of SCENE-FORMAT.md's example."""
+    """The scene as plain block YAML, in the key order of SCENE-FORMAT.md's example, in the
+    scene's units."""
+    return _in_scene_units(scene, _yaml_text, "x.yaml")
+
+
+def _yaml_text(scene: Scene, units: dict[str, str]) -> str:
     robot: dict[str, Any] = {"name": _name(scene.robot.name)}
     if scene.robot.arm != "left":
         robot["arm"] = _name(scene.robot.arm)
@@ -259,6 +308,7 @@ def to_yaml(scene: Scene) -> str:
     doc = {
         "afford": int(scene.version),
         "scene": _name(scene.name),
+        **({"units": _FlowMap(units)} if units else {}),
         "robot": robot,
         "objects": [_object_yaml(o) for o in scene.objects],
     }
