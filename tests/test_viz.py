@@ -479,3 +479,14 @@ def test_random_graph_figures_are_well_formed(objects):
     for i, a in enumerate(d.boxes):
         for b in d.boxes[i + 1:]:
             assert a.rect[2] <= b.rect[0] or b.rect[2] <= a.rect[0] or a.rect[3] <= b.rect[1] or b.rect[3] <= a.rect[1]
+
+
+def test_the_fsm_exports_say_what_a_contact_action_makes_its_object_become() -> None:
+    from afford.runtime.load import load_spec
+    from afford.viz import export_fsm
+
+    spec = load_spec("scenes/drawer.yaml")
+    dot = export_fsm(spec, "dot").decode()
+    assert 'ACTION(drawer.closed)\\nfunnel r=0.05 d=0.30, drawer becomes open"' in dot
+    assert "drawer becomes closed" in export_fsm(spec, "mermaid").decode()
+    assert "becomes" not in export_fsm(load_spec("scenes/kitchen.yaml"), "dot").decode()

@@ -13,7 +13,7 @@ from typing import Any
 import networkx as nx
 
 from afford.viz.escape import dot_quote, mermaid_text
-from afford.viz.labels import KIND_ORDER, constraint_text, node_label, transition_label
+from afford.viz.labels import KIND_ORDER, node_label, state_text, transition_label
 from afford.viz.style import EDGE_COLOUR, KIND_COLOURS, OBJECT_COLOUR, ROBOT_COLOUR
 
 
@@ -174,7 +174,7 @@ def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = F
         lines.append(f'  {dot_quote(start)} [shape=point, width=0.12, label=""];')
     for k, s in enumerate(states):
         text = str(s["name"])
-        extra = constraint_text(s.get("constraint")) if details else None
+        extra = state_text(s) if details else None
         if extra:
             text += "\n" + extra
         attrs = {"label": text, "fillcolor": KIND_COLOURS.get(s.get("kind"), OBJECT_COLOUR),
@@ -225,7 +225,7 @@ def fsm_mermaid(spec: dict) -> bytes:
     for s in spec.get("states", []):
         sid = ids[str(s["name"])]
         lines.append(f'  state "{mermaid_text(str(s["name"]))}" as {sid}')
-        extra = constraint_text(s.get("constraint"))
+        extra = state_text(s)
         if extra:
             lines.append(f"  {sid} : {mermaid_text(extra)}")
     initial = spec.get("initial")

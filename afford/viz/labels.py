@@ -55,3 +55,14 @@ def constraint_text(constraint: Mapping[str, Any] | None) -> str | None:
         size = constraint.get("size") or ()
         return "region " + "×".join(number(s) for s in size)
     return str(kind)
+
+
+def state_text(state: Mapping[str, Any]) -> str | None:
+    """What a state's box shows under its name: its fixture, and for an action that changes
+    its object's state what the object becomes (`funnel r=0.05 d=0.30, drawer becomes open`)."""
+    parts = [constraint_text(state.get("constraint"))]
+    effect = state.get("effect")
+    if isinstance(effect, Mapping) and effect.get("object") is not None:
+        parts.append(f"{effect['object']} becomes {effect.get('state')}")
+    text = ", ".join(p for p in parts if p)
+    return text or None
