@@ -11,6 +11,7 @@ import xml.etree.ElementTree as ET
 from collections import Counter
 from functools import cache
 from pathlib import Path
+from types import SimpleNamespace
 
 import networkx as nx
 import pytest
@@ -490,3 +491,41 @@ def test_the_fsm_exports_say_what_a_contact_action_makes_its_object_become() -> 
     assert 'ACTION(drawer.closed)\\nfunnel r=0.05 d=0.30, drawer becomes open"' in dot
     assert "drawer becomes closed" in export_fsm(spec, "mermaid").decode()
     assert "becomes" not in export_fsm(load_spec("scenes/kitchen.yaml"), "dot").decode()
+
+
+def test_the_log_plot_gives_each_state_its_own_colour_in_its_kinds_family() -> None:
+    from matplotlib.colors import to_rgb
+
+    from afford.runtime.load import load_spec
+    from afford.viewer.world import World
+    from afford.viz.log_plot import state_colours
+
+    world = World(load_spec("scenes/lab.yaml"))
+    track = SimpleNamespace(states=lambda: list(world.states))
+    colours = state_colours(track, world)
+    assert len(world.states) >= 10 and len(set(colours.values())) == len(colours)  # one per state
+    for name, colour in colours.items():
+        r, g, b = to_rgb(colour)
+        kind = world.spec.by_name[name].kind
+        if kind == "action":
+            assert b > r and b > g, (name, colour)  # blues
+        elif kind == "holding":
+            assert g > r and g > b, (name, colour)  # greens
+
+
+def test_the_log_plots_state_names_never_overlap_nor_spill_past_their_neighbours() -> None:
+    from afford.viz.log_plot import label_rows
+
+    runs = [(0.0, 1.0, "FREE_MOTION"), (1.0, 1.2, "ACTION(bottle)"), (1.2, 1.4, "FREE_MOTION(bottle)"),
+            (1.4, 4.0, "INTERACTION(bottle, beaker)"), (4.0, 4.1, "ACTION(sponge)"), (4.1, 4.2, "FREE_MOTION(sponge)"),
+            (4.2, 9.0, "FREE_MOTION")]
+    char = 0.05
+    rows = label_rows(runs, char)
+    placed = [(r, (a + b) / 2 - 0.5 * char * (len(s) + 1), (a + b) / 2 + 0.5 * char * (len(s) + 1))
+              for (a, b, s), r in zip(runs, rows) if r is not None]
+    assert rows[3] is not None and rows[-1] is not None and rows[4] is None  # a 0.1 s run is left to the legend
+    for i, (row, lo, hi) in enumerate(placed):
+        assert all(row != r2 or hi <= lo2 or hi2 <= lo for r2, lo2, hi2 in placed[i + 1:])
+    for k, ((a, b, _), row) in enumerate(zip(runs, rows)):
+        if row is not None and k + 1 < len(runs):
+            assert (a + b) / 2 + 0.5 * char * (len(runs[k][2]) + 1) <= sum(runs[k + 1][:2]) / 2
