@@ -529,3 +529,17 @@ def test_the_log_plots_state_names_never_overlap_nor_spill_past_their_neighbours
     for k, ((a, b, _), row) in enumerate(zip(runs, rows)):
         if row is not None and k + 1 < len(runs):
             assert (a + b) / 2 + 0.5 * char * (len(runs[k][2]) + 1) <= sum(runs[k + 1][:2]) / 2
+
+
+def test_the_fsm_labels_are_in_the_scenes_units(tmp_path) -> None:
+    from afford.cli import cli
+    from afford.cli.common import run_guarded
+
+    out = tmp_path / "fsm.dot"
+    assert run_guarded(cli, ["viz", "fsm", "export", "scenes/drawer.yaml", "--format", "dot", "-o", str(out)]) == 0
+    assert "funnel r=5 cm d=30 cm, drawer becomes open" in out.read_text()  # the author's 5 cm, not 0.05
+    assert run_guarded(cli, ["viz", "fsm", "export", "scenes/workshop.afford", "--format", "mermaid", "-o",
+                             str(out)]) == 0
+    assert "region 3×4×3 cm, lock becomes open" in out.read_text()
+    assert run_guarded(cli, ["viz", "fsm", "export", "scenes/kitchen.yaml", "--format", "dot", "-o", str(out)]) == 0
+    assert "funnel r=0.10 d=0.40" in out.read_text()  # a scene in metres

@@ -133,7 +133,9 @@ def fsm_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: in
     """Write the supervisor of SCENE: dot, graphml, json (supervisor.json), mermaid, svg or png.
 
     Pictures show one column per state kind (FREE_MOTION, ACTION(X), FREE_MOTION(X),
-    INTERACTION(X, Y)), each state's constraint under its name, the initial state marked.
+    INTERACTION(X, Y)), each state's constraint under its name (lengths in the scene's
+    units; with Graphviz's layout, and in dot and mermaid, also what a state-changing action
+    makes its object become), the initial state marked.
     """
     import afford
     from afford.viz import export_fsm
@@ -143,5 +145,6 @@ def fsm_export(scene: str, fmt: str | None, out: str, layout: str, max_edges: in
     scene_model = afford.load_scene(scene, max_edges)
     spec = afford.compile_supervisor(afford.build_graph(scene_model, max_edges), scene_model)
     with _about(scene):
-        data = export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt, layout=layout, max_drawn=max_drawn)
+        data = export_fsm(spec.to_dict() if hasattr(spec, "to_dict") else spec, fmt, layout=layout, max_drawn=max_drawn,
+                          length_unit=scene_model.length_unit)
     _write(data, out, fmt, TEXT_FORMATS, scene)

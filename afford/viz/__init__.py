@@ -107,8 +107,11 @@ def check_spec(spec: Any) -> dict:
     return spec
 
 
-def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_DRAWN) -> bytes:
+def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_DRAWN,
+               length_unit: str = "m") -> bytes:
     """The supervisor (the dict of supervisor.json, or an object with `to_dict()`) in format `fmt`.
+
+    Lengths in the states' labels are in `length_unit` (the scene's: m, cm or mm).
 
     A figure (svg, png) of more than `max_drawn` states and transitions is an InputError.
     """
@@ -119,7 +122,10 @@ def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_
         from afford.viz.draw import render
         from afford.viz.fsm_layout import fsm_diagram
 
-        return _picture(lambda: formats.fsm_dot(spec), lambda: render(fsm_diagram(spec), fmt),
+        return _picture(lambda: formats.fsm_dot(spec, length_unit=length_unit), lambda: render(fsm_diagram(spec), fmt),
                         fmt, layout)
-    return {"dot": formats.fsm_dot, "graphml": formats.fsm_graphml, "json": formats.fsm_json,
-            "mermaid": formats.fsm_mermaid}[fmt](spec)
+    if fmt == "dot":
+        return formats.fsm_dot(spec, length_unit=length_unit)
+    if fmt == "mermaid":
+        return formats.fsm_mermaid(spec, length_unit=length_unit)
+    return {"graphml": formats.fsm_graphml, "json": formats.fsm_json}[fmt](spec)

@@ -151,7 +151,8 @@ def _start_name(names: set[str]) -> str:
     return name
 
 
-def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = False) -> bytes:
+def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = False,
+            length_unit: str = "m") -> bytes:
     """The supervisor for Graphviz: states coloured by kind, the initial one marked.
 
     rankdir: "LR" (the export) or "TB" (tall and narrow, for the viewer's panel); details:
@@ -174,7 +175,7 @@ def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = F
         lines.append(f'  {dot_quote(start)} [shape=point, width=0.12, label=""];')
     for k, s in enumerate(states):
         text = str(s["name"])
-        extra = state_text(s) if details else None
+        extra = state_text(s, length_unit) if details else None
         if extra:
             text += "\n" + extra
         attrs = {"label": text, "fillcolor": KIND_COLOURS.get(s.get("kind"), OBJECT_COLOUR),
@@ -218,14 +219,14 @@ def fsm_json(spec: dict) -> bytes:
     return dump_json(spec)
 
 
-def fsm_mermaid(spec: dict) -> bytes:
+def fsm_mermaid(spec: dict, length_unit: str = "m") -> bytes:
     """A Mermaid state diagram; states as `s0, s1, ...` named by `state "..." as sN`."""
     ids = _state_ids(spec)
     lines = ["stateDiagram-v2", "  direction LR"]
     for s in spec.get("states", []):
         sid = ids[str(s["name"])]
         lines.append(f'  state "{mermaid_text(str(s["name"]))}" as {sid}')
-        extra = state_text(s)
+        extra = state_text(s, length_unit)
         if extra:
             lines.append(f"  {sid} : {mermaid_text(extra)}")
     initial = spec.get("initial")

@@ -31,12 +31,17 @@ def transition_label(transition: Mapping[str, Any]) -> str:
     return trigger
 
 
-def number(value: Any) -> str:
-    """A length [m] with two decimals, or more when two would round it away."""
+def number(value: Any, unit: str = "m") -> str:
+    """A length [m] with two decimals, or more when two would round it away; in `unit` (cm,
+    mm: the scene's units, named after the number) when it is not metres."""
     try:
         v = float(value)
     except (TypeError, ValueError):
         return str(value)
+    if unit != "m":
+        from afford.scene.fields import LENGTH_UNITS
+
+        return f"{v * LENGTH_UNITS[unit]:.3g} {unit}"
     for digits in (2, 3):
         s = f"{v:.{digits}f}"
         if abs(float(s) - v) < 1e-9:
@@ -44,23 +49,27 @@ def number(value: Any) -> str:
     return f"{v:.4g}"
 
 
-def constraint_text(constraint: Mapping[str, Any] | None) -> str | None:
-    """`funnel r=0.10 d=0.40`, `region 0.12×0.12×0.08`, or None when there is none."""
+def constraint_text(constraint: Mapping[str, Any] | None, unit: str = "m") -> str | None:
+    """`funnel r=0.10 d=0.40`, `region 0.12×0.12×0.08` (in cm: `funnel r=5 cm d=30 cm`,
+    `region 3×4×3 cm`), or None when there is none."""
     if not constraint:
         return None
     kind = constraint.get("type")
     if kind == "funnel":
-        return f"funnel r={number(constraint.get('radius'))} d={number(constraint.get('depth'))}"
+        return f"funnel r={number(constraint.get('radius'), unit)} d={number(constraint.get('depth'), unit)}"
     if kind == "region":
         size = constraint.get("size") or ()
-        return "region " + "×".join(number(s) for s in size)
+        if unit == "m":
+            return "region " + "×".join(number(s) for s in size)
+        return "region " + "×".join(number(s, unit).split()[0] for s in size) + f" {unit}"
     return str(kind)
 
 
-def state_text(state: Mapping[str, Any]) -> str | None:
-    """What a state's box shows under its name: its fixture, and for an action that changes
-    its object's state what the object becomes (`funnel r=0.05 d=0.30, drawer becomes open`)."""
-    parts = [constraint_text(state.get("constraint"))]
+def state_text(state: Mapping[str, Any], unit: str = "m") -> str | None:
+    """What a state's box shows under its name: its fixture (lengths in `unit`, the scene's),
+    and for an action that changes its object's state what the object becomes
+    (`funnel r=5 cm d=30 cm, drawer becomes open`)."""
+    parts = [constraint_text(state.get("constraint"), unit)]
     effect = state.get("effect")
     if isinstance(effect, Mapping) and effect.get("object") is not None:
         parts.append(f"{effect['object']} becomes {effect.get('state')}")
