@@ -247,6 +247,11 @@ def test_the_deadline_miss_summary_adds_up_to_its_total():
     causes = f.miss_causes()
     parts = [int(n) for n in re.findall(r"(?:: |, )(\d+) ", causes)]
     assert total == 9 and causes.startswith(" (9 missed: ") and parts == [1, 1, 2, 5] and sum(parts) == total
+    from afford.bench.live_timing import _causes  # the bench's line says the same parts
+
+    bench = _causes({"misses": total, "misses_off_cpu": f.misses_off_cpu, "misses_late_wake": f.misses_late_wake,
+                     "periods_skipped": f.skipped})
+    assert [int(n) for n in re.findall(r"(?:^|, )(\d+) ", bench)] == parts
 
 
 def test_dry_run_sends_nothing(sup):

@@ -128,9 +128,17 @@ def _looped(run: Callable[[], LiveResult]) -> dict:
     return fig
 
 
+def _causes(f: dict) -> str:
+    """Why the deadlines were missed, in parts that add up to `misses` (LoopStats.miss_causes)."""
+    skipped = f.get("periods_skipped", 0)
+    slow = f["misses"] - f["misses_off_cpu"] - f["misses_late_wake"] - skipped
+    return (f"{f['misses_off_cpu']} with the loop off its CPU > 1 ms in the tick, {f['misses_late_wake']} woken "
+            f"> 1 ms late, {slow} slow on the CPU, {skipped} periods skipped")
+
+
 def _figures(res: Any) -> dict:
     f = res.figures
-    return {"ticks": f.ticks + f.skipped, "misses": f.misses + f.skipped,
+    return {"ticks": f.ticks + f.skipped, "misses": f.misses + f.skipped, "periods_skipped": f.skipped,
             "misses_per_10k": round(f.misses_per_10k(), 2), "tick_p50_us": round(f.tick_p50_us, 1),
             "tick_p99_us": round(f.tick_p99_us, 1), "tick_max_us": round(f.tick_max_us, 1),
             "own_p50_us": round(f.own_p50_us, 1), "own_p99_us": round(f.own_p99_us, 1),
@@ -296,8 +304,7 @@ def table(result: dict) -> list[tuple[str, str]]:
             continue
         rows.append((f"live loop, {name}",
                      f"{f['misses_per_10k']:.1f} deadline misses / 10 000 ticks ({f['misses']} in {f['ticks']}"
-                     + (f": {f['misses_off_cpu']} with the loop off its CPU > 1 ms in the tick, "
-                        f"{f['misses_late_wake']} woken > 1 ms late" if f["misses"] else "") + "), "
+                     + (f": {_causes(f)}" if f["misses"] else "") + "), "
                      f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max {f['tick_max_us']:.0f} µs; "
                      f"own work p50 {f['own_p50_us']:.0f} µs p99 {f['own_p99_us']:.0f} µs before the command, "
                      f"{f['work_p50_us']:.0f} µs in all; step p50 {f['step_p50_us']:.0f} µs"
@@ -311,8 +318,7 @@ def table(result: dict) -> list[tuple[str, str]]:
             continue
         rows.append((label, f"tick p50 {f['tick_p50_us']:.0f} µs p99 {f['tick_p99_us']:.0f} µs max "
                             f"{f['tick_max_us']:.0f} µs; {f['misses']} deadline misses in {f['ticks']} ticks"
-                            + (f" ({f['misses_off_cpu']} with the loop off its CPU > 1 ms in the tick, "
-                               f"{f['misses_late_wake']} woken > 1 ms late)" if f["misses"] else "") + "; "
+                            + (f" ({_causes(f)})" if f["misses"] else "") + "; "
                             f"{f.get('flood_per_s', '?')} hostile 4 KB datagrams a second sent, {f['refused']} "
                             f"refused; {f['taken']} tracker samples taken, {f['stale_ticks']} ticks stale"))
     if live["own_share_pct"] is not None:
