@@ -3,6 +3,7 @@ another process, signals and the session log."""
 
 import csv
 import json
+import re
 import shutil
 import signal
 import socket
@@ -214,6 +215,12 @@ def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path, fake_time):
     assert np.abs(np.diff(moving, axis=0)).max() > 1e-4  # it did follow before the input stopped
     assert any("input stale" in m and "holding" in m for m in said)
     assert f.sent == robot.sent == f.ticks and res.limit_violations == 0
+    # the log's why says what the loop saw, never "bad sample": a tracker gone quiet ...
+    assert all(re.fullmatch(r"no sample for \d+ ms", r["why"]) for r in stale), {r["why"] for r in stale}
+    # ... and one that never spoke
+    run_live(sup, ScriptedInput(sup.ee, stop_after=-1.0), SimRobot(sup.q), seconds=0.1, stale_after=0.05,
+             log=tmp_path / "quiet.csv")
+    assert {r["why"] for r in read_log(tmp_path / "quiet.csv")} == {"no sample yet"}
 
 
 def test_a_lost_robot_stops_the_sending_and_ends_the_session(sup, fake_time):
@@ -254,6 +261,26 @@ def test_a_missed_tick_says_whether_the_loop_was_off_its_cpu_or_slow_on_it(sup, 
     assert (busy.misses, busy.misses_off_cpu, busy.misses_late_wake, busy.skipped) == (3, 0, 0, 0)
     assert "0 with the loop off its CPU" in busy.miss_causes() and "3 slow on the CPU" in busy.miss_causes()
     assert busy.ticks == 70  # back on the grid after each miss
+
+
+def test_the_deadline_miss_summary_adds_up_to_its_total():
+    from afford.live.loop_stats import LoopStats
+
+    stats = LoopStats()
+    for miss in (True, True, True, True, False, False):
+        stats.add(12_000_000 if miss else 1_000, 0, 0, 0.0, 0.0, miss, False, True)
+    stats.why_missed(2_000_000, 0)  # off its CPU
+    stats.why_missed(0, 3_000_000)  # woken late
+    f = stats.figures(skipped=5)  # and 5 periods the late ticks ran over
+    total = int(re.search(r"deadline misses (\d+)", f.line()).group(1))
+    causes = f.miss_causes()
+    parts = [int(n) for n in re.findall(r"(?:: |, )(\d+) ", causes)]
+    assert total == 9 and causes.startswith(" (9 missed: ") and parts == [1, 1, 2, 5] and sum(parts) == total
+    from afford.bench.live_timing import _causes  # the bench's line says the same parts
+
+    bench = _causes({"misses": total, "misses_off_cpu": f.misses_off_cpu, "misses_late_wake": f.misses_late_wake,
+                     "periods_skipped": f.skipped})
+    assert [int(n) for n in re.findall(r"(?:^|, )(\d+) ", bench)] == parts
 
 
 def test_dry_run_sends_nothing(sup, fake_time):

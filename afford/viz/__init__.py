@@ -97,8 +97,11 @@ def check_spec(spec: Any) -> dict:
     return spec
 
 
-def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_DRAWN) -> bytes:
+def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_DRAWN,
+               length_unit: str = "m") -> bytes:
     """The supervisor (the dict of supervisor.json, or an object with `to_dict()`) in format `fmt`.
+
+    Lengths in the states' labels are in `length_unit` (the scene's: m, cm or mm).
 
     A figure (svg, png) of more than `max_drawn` states and transitions is an InputError.
     """
@@ -106,6 +109,9 @@ def export_fsm(spec: dict, fmt: str, layout: str = "auto", max_drawn: int = MAX_
     spec = check_spec(spec)
     if fmt in ("svg", "png"):
         _check_drawable(len(spec.get("states", [])), len(spec.get("transitions", [])), max_drawn)
-        return _picture(formats.fsm_dot(spec, legend=True), fmt, layout)
-    return {"dot": formats.fsm_dot, "graphml": formats.fsm_graphml, "json": formats.fsm_json,
-            "mermaid": formats.fsm_mermaid}[fmt](spec)
+        return _picture(formats.fsm_dot(spec, legend=True, length_unit=length_unit), fmt, layout)
+    if fmt == "dot":
+        return formats.fsm_dot(spec, length_unit=length_unit)
+    if fmt == "mermaid":
+        return formats.fsm_mermaid(spec, length_unit=length_unit)
+    return {"graphml": formats.fsm_graphml, "json": formats.fsm_json}[fmt](spec)

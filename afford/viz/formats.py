@@ -13,7 +13,7 @@ from typing import Any
 import networkx as nx
 
 from afford.viz.escape import dot_quote, mermaid_text
-from afford.viz.labels import KIND_ORDER, constraint_text, node_label, transition_label
+from afford.viz.labels import KIND_ORDER, node_label, state_text, transition_label
 from afford.viz.style import EDGE_COLOUR, KIND_COLOURS, KIND_LEGEND, OBJECT_COLOUR, ROBOT_COLOUR
 
 
@@ -151,7 +151,7 @@ def _start_name(names: set[str], name: str = "__start__") -> str:
 
 
 def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = False,
-            legend: bool = False) -> bytes:
+            legend: bool = False, length_unit: str = "m") -> bytes:
     """The supervisor for Graphviz: states coloured by kind, the initial one marked.
 
     rankdir: "LR" (the export) or "TB" (tall and narrow, for the viewer's panel); details:
@@ -175,7 +175,7 @@ def fsm_dot(spec: dict, rankdir: str = "LR", details: bool = True, ids: bool = F
         lines.append(f'  {dot_quote(start)} [shape=point, width=0.12, label=""];')
     for k, s in enumerate(states):
         text = str(s["name"])
-        extra = constraint_text(s.get("constraint")) if details else None
+        extra = state_text(s, length_unit) if details else None
         if extra:
             text += "\n" + extra
         attrs = {"label": text, "fillcolor": KIND_COLOURS.get(s.get("kind"), OBJECT_COLOUR),
@@ -233,14 +233,14 @@ def fsm_json(spec: dict) -> bytes:
     return dump_json(spec)
 
 
-def fsm_mermaid(spec: dict) -> bytes:
+def fsm_mermaid(spec: dict, length_unit: str = "m") -> bytes:
     """A Mermaid state diagram; states as `s0, s1, ...` named by `state "..." as sN`."""
     ids = _state_ids(spec)
     lines = ["stateDiagram-v2", "  direction LR"]
     for s in spec.get("states", []):
         sid = ids[str(s["name"])]
         lines.append(f'  state "{mermaid_text(str(s["name"]))}" as {sid}')
-        extra = constraint_text(s.get("constraint"))
+        extra = state_text(s, length_unit)
         if extra:
             lines.append(f"  {sid} : {mermaid_text(extra)}")
     initial = spec.get("initial")
