@@ -206,30 +206,38 @@ def _print_result(r, dataset) -> None:
                f"from the speed profile), {on['unknown']} cut while moving (onset unknown: first "
                f"sample used), {on['none']} without motion; end of motion not found in "
                f"{r['end_not_found']}")
-    at, ci, short, early = (r["accuracy_at"], r["accuracy_at_ci"], r["short_trials"],
-                            r["before_first_sample"])
+    at, ci, short, early, none = (r["accuracy_at"], r["accuracy_at_ci"], r["short_trials"],
+                                  r["before_first_sample"], r["no_prediction"])
     for s in at:
         note = []
         if short[s]:
             note.append(f"{short[s]} trials end before it (scored at their last sample)")
         if early["seconds"][s]:
             note.append(f"{early['seconds'][s]} before their first sample")
+        if none["seconds"][s]:
+            note.append(_no_prediction(none["seconds"][s]))
         click.echo(f"  accuracy {s:>4} s after onset: {at[s]:.3f}  [{ci[s][0]:.3f}, {ci[s][1]:.3f}]"
                    + (f"  ({'; '.join(note)})" if note else ""))
     for kind, what in (("time", "of the reach's time"), ("path", "of its path length")):
         acc, aci = r["accuracy_at_fraction"][kind], r["accuracy_at_fraction_ci"][kind]
         for f in acc:
-            e = early[kind][f]
+            e, u = early[kind][f], none[kind][f]
+            note = ([f"{e} before their first sample"] if e else []) + ([_no_prediction(u)] if u else [])
             click.echo(f"  accuracy at {100 * float(f):>4.0f} % {what}: {acc[f]:.3f}  "
-                       f"[{aci[f][0]:.3f}, {aci[f][1]:.3f}]" + (f"  ({e} before their first sample)" if e else ""))
+                       f"[{aci[f][0]:.3f}, {aci[f][1]:.3f}]" + (f"  ({'; '.join(note)})" if note else ""))
     click.echo(f"  (rounding: {r['rounding']})")
     click.echo(f"  accuracy over the first 1.5 s: {r['accuracy']:.3f}")
-    labels, mat = r["confusion"]["labels"], r["confusion"]["matrix"]
+    labels, mat, undecided = (r["confusion"]["labels"], r["confusion"]["matrix"],
+                              r["confusion"]["no_prediction"])
     w = max(6, max(len(n) for n in labels) + 1)
-    click.echo("  confusion (rows true, columns predicted):")
-    click.echo("  " + " " * w + "".join(f"{n:>{w}}" for n in labels))
-    for n, row in zip(labels, mat):
-        click.echo(f"  {n:>{w}}" + "".join(f"{v:>{w}}" for v in row))
+    click.echo("  confusion (rows true, columns predicted; none: no prediction, counted wrong):")
+    click.echo("  " + " " * w + "".join(f"{n:>{w}}" for n in labels) + f"{'none':>{w}}")
+    for n, row, u in zip(labels, mat, undecided):
+        click.echo(f"  {n:>{w}}" + "".join(f"{v:>{w}}" for v in row) + f"{u:>{w}}")
+
+
+def _no_prediction(count: int) -> str:
+    return f"{count} without a prediction (the model could not tell; counted wrong)"
 
 
 def _print_paired(p, a, b) -> None:

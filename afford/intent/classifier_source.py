@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from afford.intent.decision import tied
 from afford.intent.features import eq5
 from afford.intent.models import load_model, shipped_model
 from afford.intent.models.model_base import IntentModel
@@ -65,6 +66,7 @@ class ClassifierIntent:
         self._places_cache: Any = None
         self._last = None  # the predictor's last answer, and the approach set computed with it
         self._approaching: frozenset[str] = frozenset()
+        self._tied: frozenset[str] = frozenset()  # nodes whose place the model cannot tell from another
         self.probs: dict[str, float] = {}  # the last probabilities, per node (for logs)
         self._t_in: float | None = None  # time of the last sample fed to the model
         self._decision: str | None = None
@@ -106,6 +108,8 @@ class ClassifierIntent:
         parts = [f"p({target}) = {q:.2f} against the threshold {p.on:.2f}, held for {p.hold:.2f} s"]
         if target not in self._approaching:
             parts.append("the hand is not approaching it")
+        if target in self._tied:
+            parts.append("the classifier cannot tell it from another object (equal probabilities)")
         if self.trigger.engaged not in (None, target):
             parts.append(f"{self.trigger.engaged} is engaged")
         return "; ".join(parts)
@@ -128,5 +132,7 @@ class ClassifierIntent:
             d, ddot, _ = eq5(self._pred.kin.pos, self._pred.kin.vel, pts)
             near = (ddot < -APPROACH_SPEED) | (d < NEAR)
             self._approaching = frozenset(n for n in group if near[group[n]])
+            tie = tied(probs)  # between places: nodes of one place share its probability
+            self._tied = frozenset(n for n in group if tie[group[n]])
         return self.trigger.update(t, self.probs, frozenset(a for a in allowed if a in objects),
-                                   self._approaching)
+                                   self._approaching, self._tied)

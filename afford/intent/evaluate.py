@@ -3,8 +3,10 @@ reach, confusion, Wilson intervals, and what the data did not allow.
 
 For each trial the model runs causally over every sample from the trial's start. Its motion
 onset and end are found from the data (onset.trial_onset; trials carry no onset label),
-and the prediction at a horizon is the argmax of the probabilities at the **last sample at
-or before the horizon** (never a sample after it):
+and the prediction at a horizon is the most probable object at the **last sample at or
+before the horizon** (never a sample after it), or none where the model cannot tell
+(decision.predicted: the two most probable tied, as before any motion); no prediction
+counts as wrong, and `no_prediction` says at how many trials of each horizon it happened:
 
 - seconds: horizon onset + s, s = 0.25, 0.5, 1.0 (and `curve`: every 0.05 s to 1.5 s). A
   trial that ends before it is scored at its last sample and counted in `short_trials`;
@@ -19,7 +21,9 @@ or before the horizon** (never a sample after it):
   unknown, none) and `onset_at_first_sample`, the trials whose threshold onset is their
   first sample (first_sample + estimated + unknown);
 - accuracy: the mean over trials of the fraction of the curve's instants (0 to 1.5 s after
-  onset, within the trial) predicted right; confusion: counts over the same instants;
+  onset, within the trial) predicted right; confusion: counts over the same instants
+  (an instant without a prediction is in no column: `confusion.no_prediction`, per true
+  target, counts those);
 - intervals: 95 % Wilson score intervals with n = the number of trials (for `accuracy`,
   each trial counted as one fractional success, a conservative choice);
 - nll_at[s]: mean negative log-probability of the true target, a check of calibration.
@@ -37,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afford.intent.dataset import Trial
+from afford.intent.decision import NONE, predicted
 from afford.intent.onset import TrialOnset, trial_onset
 from afford.intent.velocity import smoothed_speed
 
@@ -116,6 +121,9 @@ class TrialScores:
     short: np.ndarray  # (trials, len(TIMES)) bool
     early: dict[str, np.ndarray]
     end_not_found: int
+    # per kind of horizon ("seconds", "time", "path", "curve"): no prediction, (trials, horizons)
+    undecided: dict[str, np.ndarray] = field(default_factory=dict)
+    undecided_by_target: np.ndarray | None = None  # curve instants without a prediction, per label
 
 
 def score_trials(model, trials: Sequence[Trial], fractions: Sequence[float] = FRACTIONS,
@@ -134,18 +142,23 @@ def score_trials(model, trials: Sequence[Trial], fractions: Sequence[float] = FR
     short = np.zeros((m, len(TIMES)), bool)
     early = {k: np.zeros((m, n), bool) for k, n in (("seconds", len(TIMES)), ("time", len(fractions)),
                                                     ("path", len(fractions)))}
+    undecided = {k: np.zeros(a.shape, bool) for k, a in sc.items() if k in ("seconds", "time", "path", "curve")}
+    no_pred = np.zeros(len(labels), int)
     found: list[TrialOnset] = []
     has_true = bool(trials) and all("onset" in tr.meta for tr in trials)
     for i, tr in enumerate(trials):
         P = model.predict_trial(tr)
-        pred = np.argmax(P, axis=1)
+        pred = predicted(P)
         right = pred == tr.label
+        none = pred == NONE
         on = onsets[i] if onsets is not None else trial_onset(tr.t, tr.x)
         found.append(on)
         h = horizons(tr, on, fractions)
         sc["seconds"][i] = right[h.seconds]
         sc["time"][i] = right[h.time]
         sc["path"][i] = right[h.path]
+        for kind in ("seconds", "time", "path"):
+            undecided[kind][i] = none[getattr(h, kind)]
         short[i] = h.short
         for kind, flags in early.items():
             flags[i] = h.early[kind]
@@ -154,9 +167,13 @@ def score_trials(model, trials: Sequence[Trial], fractions: Sequence[float] = FR
         for j, s in enumerate(CURVE):
             k = _at(tr.t, on.time + s)
             sc["curve"][i, j] = right[k]
+            undecided["curve"][i, j] = none[k]
             if s <= span + 1e-9:
                 used.append(right[k])
-                conf[li[tr.target], li[tr.names[int(pred[k])]]] += 1
+                if none[k]:
+                    no_pred[li[tr.target]] += 1
+                else:
+                    conf[li[tr.target], li[tr.names[int(pred[k])]]] += 1
         overall[i] = float(np.mean(used)) if used else float(right[_at(tr.t, on.time)])
         for j, k in enumerate(h.seconds):
             sc["nll"][i, j] = -math.log(max(float(P[k, tr.label]), 1e-12))
@@ -167,7 +184,7 @@ def score_trials(model, trials: Sequence[Trial], fractions: Sequence[float] = FR
             progress(f"eval {i}/{m}")
     return TrialScores(model.kind, fractions, sc["seconds"], sc["time"], sc["path"], sc["curve"],
                        overall, sc["nll"], sc["true"] if has_true else None, conf, labels, found,
-                       short, early, sum(on.end is None for on in found))
+                       short, early, sum(on.end is None for on in found), undecided, no_pred)
 
 
 def _keyed(values, keys) -> dict:
@@ -198,10 +215,17 @@ def summarise(s: TrialScores) -> dict:
                                     "path": _keyed(ci(s.path), s.fractions)},
         "rounding": ROUNDING,
         "nll_at": _keyed([float(v) for v in s.nll.mean(axis=0)] if n else [0.0] * len(TIMES), TIMES),
-        "curve": {"t": list(CURVE), "accuracy": acc(s.curve), "ci": ci(s.curve)},
+        "curve": {"t": list(CURVE), "accuracy": acc(s.curve), "ci": ci(s.curve),
+                  "no_prediction": [int(v) for v in s.undecided["curve"].sum(axis=0)]
+                  if "curve" in s.undecided else []},
         "confusion": {"labels": s.labels, "matrix": s.confusion.tolist(),
                       "rows": "true target", "columns": "predicted",
-                      "counts": "instants every 0.05 s from onset to 1.5 s after"},
+                      "counts": "instants every 0.05 s from onset to 1.5 s after",
+                      "no_prediction": [int(v) for v in (s.undecided_by_target if s.undecided_by_target
+                                                         is not None else np.zeros(len(s.labels)))]},
+        "no_prediction": {k: _keyed([int(v) for v in s.undecided[k].sum(axis=0)],
+                                    TIMES if k == "seconds" else s.fractions)
+                          for k in ("seconds", "time", "path") if k in s.undecided},
         "short_trials": _keyed([int(v) for v in s.short.sum(axis=0)], TIMES),
         "before_first_sample": {k: _keyed([int(v) for v in a.sum(axis=0)],
                                           TIMES if k == "seconds" else s.fractions)

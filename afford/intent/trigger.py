@@ -8,6 +8,8 @@ an allowed neighbour must not inherit its mass and lock a fixture.
 - Engage: the best allowed target has p ≥ `on` continuously for `hold` seconds (and, when
   the caller says which targets the hand is approaching, is one of them: a classifier
   trained on reaches says little sensible about a hand that retreats from everything).
+  Never on a tie: a target whose p another object's equals (decision.tied) is no
+  candidate, whatever the threshold, since the model cannot tell the two apart.
 - Release: the engaged target's p falls below `off` (< on: hysteresis), or it is no longer
   allowed. While engaged the trigger returns that target (when allowed), None otherwise.
 - Recovery: a target that was engaged and then stopped being allowed (the supervisor took
@@ -20,6 +22,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+
+import numpy as np
+
+from afford.intent.decision import tied as tied_probs
 
 
 @dataclass(frozen=True)
@@ -53,10 +59,18 @@ class Trigger:
         self._blocked: dict[str, float] = {}  # target -> time it was blocked
 
     def update(self, t: float, probs: Mapping[str, float], allowed: frozenset[str],
-               approaching: frozenset[str] | None = None) -> str | None:
-        """One tick: time [s], probability per object name, allowed target names, and
-        (optionally) the targets the hand is approaching: only those may engage."""
+               approaching: frozenset[str] | None = None,
+               tied: frozenset[str] | None = None) -> str | None:
+        """One tick: time [s], probability per object name, allowed target names,
+        (optionally) the targets the hand is approaching: only those may engage, and the
+        names the model cannot tell from another object (None: those whose probability
+        another name's equals; a caller whose names share an object's probability says
+        which): none of them may engage."""
         p = self.p
+        if tied is None:
+            names = list(probs)
+            flags = tied_probs(np.fromiter((probs[g] for g in names), float, len(names)))
+            tied = frozenset(g for g, f in zip(names, flags) if f)
         for g in list(self._taken):
             if g in allowed:  # back where g can be intended: the operator left g's funnel
                 self._taken.discard(g)
@@ -76,7 +90,7 @@ class Trigger:
             q = probs.get(g, 0.0)
             if q > best_p and g not in self._blocked and (approaching is None or g in approaching):
                 best, best_p = g, q
-        if best is None or best_p < p.on:
+        if best is None or best_p < p.on or best in tied:
             self._cand = None
         elif best != self._cand:
             self._cand, self._cand_since = best, t

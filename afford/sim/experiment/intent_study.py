@@ -23,6 +23,7 @@ from typing import Callable
 import numpy as np
 
 from afford.intent.dataset import Trial
+from afford.intent.decision import decide
 from afford.intent.evaluate import wilson
 from afford.intent.models import make_model
 from afford.intent.operator import OperatorParams, observe, plan_reach
@@ -69,10 +70,11 @@ def segment_ends(tr: Trial) -> list[float]:
     return ends
 
 
-def _classify(model, tr: Trial, ends: list[float]) -> list[int]:
+def _classify(model, tr: Trial, ends: list[float]) -> list[int | None]:
+    """The prediction at each segment's end (None where the model cannot tell)."""
     P = model.predict_trial(tr)
     idx = [max(0, int(np.searchsorted(tr.t, e, side="right")) - 1) for e in ends]
-    return [int(np.argmax(P[k])) for k in idx]
+    return [decide(P[k]) for k in idx]
 
 
 def cross_validate(trials: list[Trial], kind: str, seed: int = 0,
@@ -82,6 +84,7 @@ def cross_validate(trials: list[Trial], kind: str, seed: int = 0,
     li = {n: i for i, n in enumerate(labels)}
     conf = np.zeros((len(labels), len(labels)), int)
     per_trial = []
+    segments = undecided = 0
     for f in range(folds):
         train = [tr for tr in trials if tr.meta["repeat"] % folds != f]
         test = [tr for tr in trials if tr.meta["repeat"] % folds == f]
@@ -89,14 +92,18 @@ def cross_validate(trials: list[Trial], kind: str, seed: int = 0,
         for tr in test:
             ends = segment_ends(tr)
             preds = _classify(model, tr, ends)
-            per_trial.append(sum(tr.names[p] == tr.target for p in preds))
+            per_trial.append(sum(p is not None and tr.names[p] == tr.target for p in preds))
+            segments += len(preds)
             for p in preds:
-                conf[li[tr.target], li[tr.names[p]]] += 1
+                if p is None:  # counted wrong: in the segments, in no column
+                    undecided += 1
+                else:
+                    conf[li[tr.target], li[tr.names[p]]] += 1
         if progress:
             progress()
-    n = int(conf.sum())
+    n = segments
     hits = int(np.trace(conf))
-    return {"model": kind, "segments": n, "correct": hits,
+    return {"model": kind, "segments": n, "correct": hits, "no_prediction": undecided,
             "accuracy": hits / n if n else 0.0, "accuracy_ci": list(wilson(hits, n)),
             "confusion": {"labels": labels, "matrix": conf.tolist(),
                           "rows": "true target", "columns": "predicted"}}
