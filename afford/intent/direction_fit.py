@@ -22,6 +22,7 @@ the best-fitting onset among the candidates (which finds a "motion" in pure nois
 
 from __future__ import annotations
 
+import functools
 from collections import deque
 
 import numpy as np
@@ -60,17 +61,22 @@ class DirectionFit:
         The model: x(t) = S + c h(t), h = max(0, t − t0)^p, for the (t0, p) of least
         squared residual among t0 at the buffer's samples (the hand rested at S until t0)
         or before its first (already moving: p = 1 is the plain line), p in POWERS."""
-        if len(self.samples) < MIN_SAMPLES:
+        n = len(self.samples)
+        if n < MIN_SAMPLES:
             return None
         a = np.array(self.samples)
         t, x = a[:, 0] - a[-1, 0], a[:, 1:]  # t <= 0, now at 0
-        n = len(t)
         # onsets: before the first sample, or at one with at least two samples after it
-        t0 = np.concatenate([[t[0] - 0.1], t[np.linspace(0, n - 3, min(n - 2, CANDIDATES)).astype(int)]])
-        H = np.concatenate([np.maximum(0.0, t[None, :] - t0[:, None]) ** p for p in POWERS])  # (C, n)
+        idx = _onset_samples(n)
+        t0 = np.empty(len(idx) + 1)
+        t0[0] = t[0] - 0.1
+        t0[1:] = t[idx]
+        base = t[None, :] - t0[:, None]
+        np.maximum(base, 0.0, out=base)
+        H = _powers(base)  # (C, n)
         H /= H[:, -1:]  # h(now) = 1 (now is after every t0): c is the displacement since the rest [m]
         sh, shh = H.sum(axis=1), np.einsum("cn,cn->c", H, H)
-        xm = x.mean(axis=0)
+        xm = x.sum(axis=0) / n  # as x.mean(axis=0), without its wrapper
         xc = x - xm  # centred: the sums below do not depend on where the frame's origin is
         shx = H @ xc  # (C, 3)
         det = n * shh - sh * sh
@@ -86,6 +92,21 @@ class DirectionFit:
         k = int(np.argmin(rss))
         s2 = max(float(rss[k]) / (3 * max(n - 2, 1)), NOISE_FLOOR ** 2)
         return c[k], S[k], s2 * n / det[k]
+
+@functools.cache
+def _onset_samples(n: int) -> np.ndarray:
+    """The buffer indices tried as onsets with n samples (the same for every fit of n)."""
+    return np.linspace(0, n - 3, min(n - 2, CANDIDATES)).astype(int)
+
+
+def _powers(base: np.ndarray) -> np.ndarray:
+    """The hinges base^p for p in POWERS, stacked (one array, no list of temporaries)."""
+    c = len(base)
+    out = np.empty((c * len(POWERS),) + base.shape[1:])
+    for k, p in enumerate(POWERS):
+        np.power(base, p, out=out[k * c:(k + 1) * c])
+    return out
+
 
 def fit_evidence(fit: tuple[np.ndarray, np.ndarray, float] | None,
                  objects: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:

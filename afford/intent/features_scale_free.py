@@ -74,7 +74,7 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     d, _, theta = eq5(p, v, objects)
     d0v = objects - S
     d0 = np.sqrt(np.einsum("ij,ij->i", d0v, d0v))
-    R = max(float(d0.mean()), MIN_SCALE)
+    R = max(float(d0.sum()) / len(d0), MIN_SCALE)  # the mean, without its wrapper
     u = math.sqrt(float(v @ v))
     w = u * u / (u * u + V0 * V0)
     cos = np.cos(theta)
@@ -113,4 +113,5 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
         sh = kappa / (kappa + 1.0)
         fc = sh * fc
         cols += [fc, fc.max() - fc, flp, np.full(len(d), sh)]
-    return np.stack(cols, axis=1)
+    # one array of the columns, transposed: a view, cheaper than stacking them along axis 1
+    return np.array(cols).T

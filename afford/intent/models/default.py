@@ -59,11 +59,14 @@ TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time sco
 
 
 @functools.cache
-def _late_columns(feature_set: str) -> tuple[int, list[int]]:
+def _late_columns(feature_set: str) -> tuple[int, np.ndarray]:
     """The columns of `travelled` and of LATE_FEATURES in a feature set (looked up once, not
     at every scoring step)."""
     names = FEATURE_SETS[feature_set]
-    return names.index("travelled"), [names.index(c) for c in LATE_FEATURES]
+    return names.index("travelled"), np.array([names.index(c) for c in LATE_FEATURES])
+
+
+LOGP, TRAVELLED = FEATURES_SCALE_FREE.index("logp"), FEATURES_SCALE_FREE.index("travelled")
 
 
 class DefaultPredictor(Predictor):
@@ -146,14 +149,14 @@ class DefaultModel(IntentModel):
         """
         if self.feature_set == "v1":
             return np.zeros(feats.shape[:-1])
-        return feats[..., FEATURES_SCALE_FREE.index("logp")]
+        return feats[..., LOGP]
 
     def weight(self, feats: np.ndarray) -> np.ndarray:
         """How much the learned part counts, per row of objects: L/R / (L/R + gate), so
         that at the start of a reach min-cost's answer speaks alone (1 with gate 0)."""
         if self.gate <= 0 or self.feature_set == "v1":
             return np.ones(feats.shape[:-2])
-        tr = feats[..., 0, FEATURES_SCALE_FREE.index("travelled")]
+        tr = feats[..., 0, TRAVELLED]
         return tr / (tr + self.gate)
 
     def standardised(self, feats: np.ndarray) -> np.ndarray:
