@@ -23,7 +23,6 @@ the best-fitting onset among the candidates (which finds a "motion" in pure nois
 from __future__ import annotations
 
 import functools
-from collections import deque
 
 import numpy as np
 
@@ -44,16 +43,31 @@ class DirectionFit:
 
     def __init__(self, window: float = WINDOW):
         self.window = window
-        self.samples: deque[tuple[float, float, float, float]] = deque()
+        # rows (t, x, y, z) in one array, the window's from _lo to _hi: a fit reads them as
+        # a view instead of building an array from a queue of tuples every time
+        self._buf = np.empty((64, 4))
+        self._lo = self._hi = 0
+
+    @property
+    def samples(self) -> np.ndarray:
+        """The window's samples, rows (t [s], x, y, z [m]), oldest first."""
+        return self._buf[self._lo:self._hi]
 
     def reset(self) -> None:
-        self.samples.clear()
+        self._lo = self._hi = 0
 
     def add(self, t: float, x) -> None:
-        s = self.samples
-        s.append((t, float(x[0]), float(x[1]), float(x[2])))
-        while s and s[0][0] < t - self.window - 1e-9:
-            s.popleft()
+        buf = self._buf
+        if self._hi == len(buf):  # full: move the window to the front, growing if it fills half
+            k = self._hi - self._lo
+            new = np.empty((2 * len(buf), 4)) if 2 * k > len(buf) else buf
+            new[:k] = buf[self._lo:self._hi]
+            self._buf, self._lo, self._hi, buf = new, 0, k, new
+        buf[self._hi] = (t, float(x[0]), float(x[1]), float(x[2]))
+        self._hi += 1
+        start = t - self.window - 1e-9
+        while self._lo < self._hi and buf[self._lo, 0] < start:
+            self._lo += 1
 
     def fit(self) -> tuple[np.ndarray, np.ndarray, float] | None:
         """(direction c, start S [m], variance of each axis of c), or None with too few samples.
@@ -64,7 +78,7 @@ class DirectionFit:
         n = len(self.samples)
         if n < MIN_SAMPLES:
             return None
-        a = np.array(self.samples)
+        a = self.samples
         t, x = a[:, 0] - a[-1, 0], a[:, 1:]  # t <= 0, now at 0
         # onsets: before the first sample, or at one with at least two samples after it
         idx = _onset_samples(n)
