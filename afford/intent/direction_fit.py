@@ -134,7 +134,7 @@ def fit_evidence(fit: tuple[np.ndarray, np.ndarray, float] | None,
     if u2 <= 0:
         return np.zeros(n), np.full(n, -np.log(n)), 0.0
     to = objects - xm
-    dist = np.maximum(np.sqrt(np.einsum("ij,ij->i", to, to)), 1e-6)
+    dist = np.maximum(np.sqrt(np.add.reduce(to * to, axis=1)), 1e-6)
     cos = (to @ b) / (dist * np.sqrt(u2))
     snr2 = u2 / max(var, 1e-30)
     # the best of many hinge candidates fits some noise: only evidence beyond SELECT counts

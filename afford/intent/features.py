@@ -196,13 +196,13 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
 def _bow_cos(p, v, start, objects, u, w):
     """cos between v and the tangent of the single-bow path S -> object through p (NaN: none)."""
     delta = objects - start
-    dd = np.einsum("ij,ij->i", delta, delta)
+    dd = np.add.reduce(delta * delta, axis=1)
     rel = p - start
     s = (delta @ rel) / np.maximum(dd, 1e-12)
     b = rel[None, :] - s[:, None] * delta
     ok = (s > 0.05) & (s < 0.95) & (dd > 1e-6) & (u > 0)
     sc = np.clip(s, 0.05, 0.95)
     tangent = delta + b * ((1 - 2 * sc) / (sc * (1 - sc)))[:, None]
-    tn = np.sqrt(np.einsum("ij,ij->i", tangent, tangent))
+    tn = np.sqrt(np.add.reduce(tangent * tangent, axis=1))
     c = w * (tangent @ v) / np.maximum(tn * max(u, 1e-12), 1e-12)
     return np.where(ok, c, np.nan)

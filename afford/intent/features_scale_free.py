@@ -73,7 +73,7 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     p, v, S = kin.pos, kin.vel, kin.start
     d, _, theta = eq5(p, v, objects)
     d0v = objects - S
-    d0 = np.sqrt(np.einsum("ij,ij->i", d0v, d0v))
+    d0 = np.sqrt(np.add.reduce(d0v * d0v, axis=1))  # row norms: add.reduce has no Python wrapper
     R = max(float(d0.sum()) / len(d0), MIN_SCALE)  # the mean, without its wrapper
     u = math.sqrt(float(v @ v))
     w = u * u / (u * u + V0 * V0)
@@ -96,7 +96,7 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     step = AHEAD * R * w
     q = p + (step / u) * v if u > 0 else p
     av = objects - q
-    ahead = (L + step + np.sqrt(np.einsum("ij,ij->i", av, av)) - d0) / R
+    ahead = (L + step + np.sqrt(np.add.reduce(av * av, axis=1)) - d0) / R
     bc = _bow_cos(p, v, S, objects, u, w)
     bow = np.where(np.isnan(bc), cos, bc)
     z = -BETA_R * excess
