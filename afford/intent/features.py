@@ -193,10 +193,12 @@ def object_features(kin: Kinematics, objects: np.ndarray, heading: np.ndarray | 
     return out, heading
 
 
-def _bow_cos(p, v, start, objects, u, w):
-    """cos between v and the tangent of the single-bow path S -> object through p (NaN: none)."""
-    delta = objects - start
-    dd = np.add.reduce(delta * delta, axis=1)
+def _bow_cos(p, v, start, objects, u, w, delta=None, dd=None):
+    """cos between v and the tangent of the single-bow path S -> object through p (NaN: none);
+    delta = objects − start and dd its squared row lengths, if the caller has them."""
+    if delta is None or dd is None:
+        delta = objects - start
+        dd = np.add.reduce(delta * delta, axis=1)
     rel = p - start
     s = (delta @ rel) / np.maximum(dd, 1e-12)
     b = rel[None, :] - s[:, None] * delta

@@ -66,15 +66,28 @@ class ScaleFreeState:
     def __init__(self) -> None:
         self.heading: np.ndarray | None = None
         self.path = 0.0
+        self._start_key: tuple[bytes, bytes] | None = None
+        self._start: tuple[np.ndarray, np.ndarray, np.ndarray, float] | None = None
+
+    def from_start(self, objects: np.ndarray, S: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """(S → each object, its squared length, its length, the reach's scale R): the same
+        at every step of a movement (S moves only while the hand rests), so kept until the
+        objects or S change."""
+        key = (objects.tobytes(), S.tobytes())
+        if key != self._start_key or self._start is None:
+            d0v = objects - S
+            dd = np.add.reduce(d0v * d0v, axis=1)
+            d0 = np.sqrt(dd)
+            self._start_key = key
+            self._start = (d0v, dd, d0, max(float(d0.sum()) / len(d0), MIN_SCALE))  # R: the mean
+        return self._start
 
 
 def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeState) -> np.ndarray:
     """The rows of FEATURES_SCALE_FREE for each object, shape (n, len(FEATURES_SCALE_FREE))."""
     p, v, S = kin.pos, kin.vel, kin.start
     d, _, theta = eq5(p, v, objects)
-    d0v = objects - S
-    d0 = np.sqrt(np.add.reduce(d0v * d0v, axis=1))  # row norms: add.reduce has no Python wrapper
-    R = max(float(d0.sum()) / len(d0), MIN_SCALE)  # the mean, without its wrapper
+    d0v, dd, d0, R = state.from_start(objects, S)
     u = math.sqrt(float(v @ v))
     w = u * u / (u * u + V0 * V0)
     cos = np.cos(theta)
@@ -96,8 +109,8 @@ def scale_free_features(kin: Kinematics, objects: np.ndarray, state: ScaleFreeSt
     step = AHEAD * R * w
     q = p + (step / u) * v if u > 0 else p
     av = objects - q
-    ahead = (L + step + np.sqrt(np.add.reduce(av * av, axis=1)) - d0) / R
-    bc = _bow_cos(p, v, S, objects, u, w)
+    ahead = (L + step + np.sqrt(np.add.reduce(av * av, axis=1)) - d0) / R  # row norms, no einsum wrapper
+    bc = _bow_cos(p, v, S, objects, u, w, d0v, dd)
     bow = np.where(np.isnan(bc), cos, bc)
     z = -BETA_R * excess
     z = z - z.max()
