@@ -22,7 +22,7 @@ the best-fitting onset among the candidates (which finds a "motion" in pure nois
 
 from __future__ import annotations
 
-from collections import deque
+import functools
 
 import numpy as np
 
@@ -43,16 +43,31 @@ class DirectionFit:
 
     def __init__(self, window: float = WINDOW):
         self.window = window
-        self.samples: deque[tuple[float, float, float, float]] = deque()
+        # rows (t, x, y, z) in one array, the window's from _lo to _hi: a fit reads them as
+        # a view instead of building an array from a queue of tuples every time
+        self._buf = np.empty((64, 4))
+        self._lo = self._hi = 0
+
+    @property
+    def samples(self) -> np.ndarray:
+        """The window's samples, rows (t [s], x, y, z [m]), oldest first."""
+        return self._buf[self._lo:self._hi]
 
     def reset(self) -> None:
-        self.samples.clear()
+        self._lo = self._hi = 0
 
     def add(self, t: float, x) -> None:
-        s = self.samples
-        s.append((t, float(x[0]), float(x[1]), float(x[2])))
-        while s and s[0][0] < t - self.window - 1e-9:
-            s.popleft()
+        buf = self._buf
+        if self._hi == len(buf):  # full: move the window to the front, growing if it fills half
+            k = self._hi - self._lo
+            new = np.empty((2 * len(buf), 4)) if 2 * k > len(buf) else buf
+            new[:k] = buf[self._lo:self._hi]
+            self._buf, self._lo, self._hi, buf = new, 0, k, new
+        buf[self._hi] = (t, float(x[0]), float(x[1]), float(x[2]))
+        self._hi += 1
+        start = t - self.window - 1e-9
+        while self._lo < self._hi and buf[self._lo, 0] < start:
+            self._lo += 1
 
     def fit(self) -> tuple[np.ndarray, np.ndarray, float] | None:
         """(direction c, start S [m], variance of each axis of c), or None with too few samples.
@@ -60,17 +75,22 @@ class DirectionFit:
         The model: x(t) = S + c h(t), h = max(0, t − t0)^p, for the (t0, p) of least
         squared residual among t0 at the buffer's samples (the hand rested at S until t0)
         or before its first (already moving: p = 1 is the plain line), p in POWERS."""
-        if len(self.samples) < MIN_SAMPLES:
+        n = len(self.samples)
+        if n < MIN_SAMPLES:
             return None
-        a = np.array(self.samples)
+        a = self.samples
         t, x = a[:, 0] - a[-1, 0], a[:, 1:]  # t <= 0, now at 0
-        n = len(t)
         # onsets: before the first sample, or at one with at least two samples after it
-        t0 = np.concatenate([[t[0] - 0.1], t[np.linspace(0, n - 3, min(n - 2, CANDIDATES)).astype(int)]])
-        H = np.concatenate([np.maximum(0.0, t[None, :] - t0[:, None]) ** p for p in POWERS])  # (C, n)
+        idx = _onset_samples(n)
+        t0 = np.empty(len(idx) + 1)
+        t0[0] = t[0] - 0.1
+        t0[1:] = t[idx]
+        base = t[None, :] - t0[:, None]
+        np.maximum(base, 0.0, out=base)
+        H = _powers(base)  # (C, n)
         H /= H[:, -1:]  # h(now) = 1 (now is after every t0): c is the displacement since the rest [m]
         sh, shh = H.sum(axis=1), np.einsum("cn,cn->c", H, H)
-        xm = x.mean(axis=0)
+        xm = x.sum(axis=0) / n  # as x.mean(axis=0), without its wrapper
         xc = x - xm  # centred: the sums below do not depend on where the frame's origin is
         shx = H @ xc  # (C, 3)
         det = n * shh - sh * sh
@@ -87,6 +107,21 @@ class DirectionFit:
         s2 = max(float(rss[k]) / (3 * max(n - 2, 1)), NOISE_FLOOR ** 2)
         return c[k], S[k], s2 * n / det[k]
 
+@functools.cache
+def _onset_samples(n: int) -> np.ndarray:
+    """The buffer indices tried as onsets with n samples (the same for every fit of n)."""
+    return np.linspace(0, n - 3, min(n - 2, CANDIDATES)).astype(int)
+
+
+def _powers(base: np.ndarray) -> np.ndarray:
+    """The hinges base^p for p in POWERS, stacked (one array, no list of temporaries)."""
+    c = len(base)
+    out = np.empty((c * len(POWERS),) + base.shape[1:])
+    for k, p in enumerate(POWERS):
+        np.power(base, p, out=out[k * c:(k + 1) * c])
+    return out
+
+
 def fit_evidence(fit: tuple[np.ndarray, np.ndarray, float] | None,
                  objects: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """(cos of the fitted direction to each object, its log-likelihood per object (log
@@ -99,7 +134,7 @@ def fit_evidence(fit: tuple[np.ndarray, np.ndarray, float] | None,
     if u2 <= 0:
         return np.zeros(n), np.full(n, -np.log(n)), 0.0
     to = objects - xm
-    dist = np.maximum(np.sqrt(np.einsum("ij,ij->i", to, to)), 1e-6)
+    dist = np.maximum(np.sqrt(np.add.reduce(to * to, axis=1)), 1e-6)
     cos = (to @ b) / (dist * np.sqrt(u2))
     snr2 = u2 / max(var, 1e-30)
     # the best of many hinge candidates fits some noise: only evidence beyond SELECT counts
