@@ -64,7 +64,7 @@ def run(quick: bool = False) -> dict:
     row_of = np.clip(np.searchsorted([r[0] for r in raw], stream.t, side="right") - 1, 0, len(raw) - 1)
     sup = Supervisor(SCENE, profile=True)
     out: dict[str, list] = {k: [] for k in ("tick", "tracking", *STAGES, "err", "violations")}
-    # the same replay with the shipped intention classifier as the source (issue 4's trigger)
+    # the same replay with the shipped intention classifier as the source (what triggers the assists)
     from afford.intent.classifier_source import ClassifierIntent
 
     sup_c = Supervisor(SCENE, profile=True, intent=ClassifierIntent())

@@ -24,7 +24,7 @@ def bench_command(as_json: bool, quick: bool, only: tuple[str, ...], live_second
                   robots: tuple[str, ...], targets: int | None) -> None:
     """Measure compile time, the control tick and its stages, the IK step and solve, intention, physics.
 
-    Times are wall-clock on this machine: run it on a quiet machine. Targets (issue figures):
+    Times are wall-clock on this machine: run it on a quiet machine. Targets (the project's brief):
     tick p50 <= 100 µs and p99 <= 1 ms; IK step <= 0.2x a pink step; 1000 objects compile
     in < 2 s; full-pose random-target IK success >= 99.8 % at <= 0.5 ms mean; the kitchen's physics
     world built in < 1 s and run >= 10x faster than real time at 500 Hz.

@@ -1,7 +1,7 @@
 """The scene's `objects`: names unique, each with pose, actions, slots, states and shape.
 
 A stateful object lists its states (each with its own actions and slots) and the initial
-one; a slot's `becomes` names one of its object's states (issue 10).
+one; a slot's `becomes` names one of its object's states.
 """
 
 from __future__ import annotations

@@ -73,7 +73,7 @@ def _why(s: dict) -> list[str]:
                  f"{r['fixture']['mean_time_s']:.2f} s" for r in rows]
         out.append("- The benefit depends mostly on the tracking noise (mean time without → with, "
                    "noise fixed per axis): " + "; ".join(parts) + ". The paper does not report its "
-                   "tracking noise; the intention issue's range (3-10 mm) is used in the main run.")
+                   "tracking noise; the simulated operator's range (3-10 mm) is used in the main run.")
     return out
 
 

@@ -1,7 +1,7 @@
 """The paper's intention study: 45 reaches (3 objects × 3 positions × 5), 1 s segments,
 the paper's network and the project's default model, each by 5-fold cross-validation.
 
-Reaches are the intention issue's simulated operator (`plan_reach`, `observe`) in the
+Reaches come from the simulated operator (`plan_reach`, `observe`) in the
 kitchen scene: each object in turn at its scene position and at two others 8.5 cm away
 (the paper moved "each object in three different positions"), the other two where the scene
 puts them, from the gripper's rest. Each trial goes on `hold` seconds past the reach's end

@@ -1,9 +1,9 @@
 """Every number of the closed-loop operator and of the task, each with its source.
 
-"brief" marks a figure given by issue 5 of this project; "assumed" marks a figure this
-project chose, with the reasoning beside it (docs/experiment.md discusses each). The
-tracking (noise, latency, rate, outliers, dropouts) and the reach (duration, bow, rest,
-undershoot) come from the intention issue's `afford.intent.operator.OperatorParams`.
+"brief" marks a figure given by the project's brief of the experiment; "assumed" marks a
+figure this project chose, with the reasoning beside it (docs/experiment.md discusses each).
+The tracking (noise, latency, rate, outliers, dropouts) and the reach (duration, bow, rest,
+undershoot) come from the simulated operator's `afford.intent.operator.OperatorParams`.
 """
 
 from __future__ import annotations
@@ -48,10 +48,10 @@ class LoopParams:
             aimed movement take ~135-260 ms).
         sdn: signal-dependent motor noise: each sub-movement's endpoint scatters per axis
             with SD = sdn · amplitude / duration [s] (noise proportional to speed: Meyer et
-            al. 1988's S = K·D/T; Harris & Wolpert 1998). 0.033 s gives the intention
-            issue's 1 cm aim scatter (van Beers et al. 2004) for a 0.3 m reach in 1 s.
+            al. 1988's S = K·D/T; Harris & Wolpert 1998). 0.033 s gives the simulated
+            operator's 1 cm aim scatter (van Beers et al. 2004) for a 0.3 m reach in 1 s.
         correction_duration: duration of a corrective sub-movement [s] (Meyer et al. 1988,
-            as the intention issue's corrections: 0.25-0.4 s).
+            as the simulated operator's corrections: 0.25-0.4 s).
         gain: fraction of the seen error a correction removes (1: aims at the target).
         criterion: the operator corrects a seen error above this fraction of the task's
             tolerance. Assumed 0.5: people aim at the middle of what they are asked to hit.

@@ -22,7 +22,7 @@ class Tracker:
 
     Args:
         rng: the draws' generator (used only here, at construction).
-        params: the intention issue's operator parameters (tracking part).
+        params: the simulated operator's parameters (tracking part).
         duration: how long to draw samples for [s].
         max_gap: a sample older than this gives a gap [s].
     """
