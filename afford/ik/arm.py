@@ -95,9 +95,9 @@ class ArmIK:
         solver: the casadi conic plugin (default daqp: fastest and exact here, docs/ik.md).
         weights: the QP's weights.
         solver_options: plugin options merged over afford.ik.qp.SOLVER_OPTIONS.
-        keep_info: fill `last_step_info` on successful ticks too (costs a few µs).
+        keep_info: fill `last_step_info` on successful ticks too (slows each tick).
 
-    The plugin's own success flag is not read (that costs ~11 µs, and qrqp's can be wrong):
+    The plugin's own success flag is not read (fetching it is slow, and qrqp's can be wrong):
     every answer is checked by its bound violation and KKT residual instead.
     """
 
@@ -119,7 +119,7 @@ class ArmIK:
         self._w_axis = np.array([w.position, 0.0, w.orientation, w.centring, w.centring_gain])
         self._w_full = np.array([w.position, w.orientation, 0.0, w.centring, w.centring_gain])
         self._qps: dict[int, TickQP] = {}
-        # Built now so no tick pays for a build (~10 ms each): exact sizes for a funnel's 4 rows
+        # Built now so no tick pays for a build: exact sizes for a funnel's 4 rows
         # and a region's 6 (a smaller QP is faster), 8 for any other count up to 8; more
         # rows build a padded QP (16, 32, ...) on first use.
         for m in PREBUILT_ROWS:
@@ -223,7 +223,7 @@ class ArmIK:
         if not (math.isfinite(dt) and dt > 0):
             return self._hold(q, dt, "dt not positive")
         # Finiteness of q and p_target is checked only when a tick fails its certificate: a NaN
-        # or inf in either always does (it reaches x or Σx), and the common tick saves ~3 µs.
+        # or inf in either always does (it reaches x or Σx), and the common tick skips the check.
         p_target = np.asarray(p_target, dtype=float)
         if p_target.shape != (3,):
             return self._hold(q, dt, "bad p_target")

@@ -43,7 +43,7 @@ def clean_rows(rows: Any) -> tuple[tuple[np.ndarray, np.ndarray], bool]:
 def nearest_rotation(R: np.ndarray) -> np.ndarray:
     """The rotation nearest to R (a caller's matrix may have drifted from orthonormal)."""
     a, b, c, d, e, f, g, h, i = R.ravel().tolist()
-    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)  # np.linalg.det: ~10 µs
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)  # np.linalg.det is slow for a 3x3 in a tick
     if det > 0 and np.abs(R.T @ R - _I3).max() < ORTHONORMAL_TOL:
         return R
     U, _, Vt = np.linalg.svd(R)

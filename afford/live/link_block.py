@@ -26,7 +26,7 @@ TEXT_AT, TEXT_MAX = 256, 1024  # [bytes] where the status line is, and its longe
 FRAME = struct.Struct("<9d")  # kind, q0..q6 [rad], gripper (0 open .. 1 closed)
 COMMAND, CLOSE = 1.0, 2.0
 CLOSE_FRAME = FRAME.pack(CLOSE, *([0.0] * 8))
-READS = 1000  # tries before a read gives up (the writer holds the counter odd for ~1 µs)
+READS = 1000  # tries before a read gives up (the writer holds the counter odd only while it copies)
 _COUNTER = struct.Struct("<d")  # at byte 0
 _STATE = struct.Struct("<8d")  # at byte 8: received, q0..q6
 

@@ -2,8 +2,8 @@
 
 Why a process of its own: roslibpy runs Twisted's reactor in a thread that decodes every
 joint state (100 Hz, 17 joints) and frames every command while holding Python's interpreter
-lock. In the loop's process that thread made `publish` take 0.3 ms at the median and up to
-20 ms (measured over 10 000 ticks, docs/live.md), the loop's deadline misses. Here it
+lock. In the loop's process that thread made `publish` slow and sometimes stall past the
+loop's deadline (docs/live.md has the figures). Here it
 shares no lock with the loop: the loop writes a fixed-size command frame to this process's
 standard input (one non-blocking write) and reads the newest joint state from a shared
 memory block (link_block), written under a sequence counter.
@@ -137,8 +137,8 @@ class RosbridgeLink:
             raise LinkFailed(f"no /robot/joint_states with the {arm} arm's joints ({', '.join(self.names)}) "
                              f"within {state_wait:.0f} s; is the robot up?")
         limb = f"/robot/limb/{arm}"
-        # a short queue: rosbridge's publisher dropped up to 18 % of the 100 Hz commands with
-        # queue_size 1; 10 (0.1 s) absorbs its stalls without sending stale commands for long
+        # a short queue: rosbridge's publisher drops commands with queue_size 1 (docs/live.md);
+        # 10 (0.1 s) absorbs its stalls without sending stale commands for long
         self._cmd = topic(self._ros, f"{limb}/joint_command", "baxter_core_msgs/JointCommand", queue_size=10)
         self._gripper = topic(self._ros, f"/robot/end_effector/{arm}_gripper/command",
                               "baxter_core_msgs/EndEffectorCommand")

@@ -5,11 +5,11 @@ row, costs the 100 Hz loop more than its own input and robot work when done one 
 time (a dozen small numpy calls, forty numbers formatted, all with cold caches after the
 sleep). A tick only keeps its result; every BATCH ticks (0.1 s) and at the end, the kept
 ticks are checked together, vectorised, and handed to the log, so a crash loses at most
-the last 0.1 s. The batch is small on purpose: a second's worth (100 rows) took 5-7 ms to
-format here, a burst that a loaded machine could push past the next deadline; ten rows
-take under 1 ms, after the command has left. The commands themselves were already checked by the
-supervisor's own limit check before they were sent: this is the count the session reports,
-by the same rule (afford.command_limits).
+the last 0.1 s. The batch is small on purpose: a second's worth of rows is a burst of
+formatting that a loaded machine could push past the next deadline; ten rows are done
+well within a period, after the command has left. The commands themselves were already
+checked by the supervisor's own limit check before they were sent: this is the count the
+session reports, by the same rule (afford.command_limits).
 """
 
 from __future__ import annotations

@@ -34,7 +34,7 @@ Vec = Sequence[float] | np.ndarray  # a point as 3 numbers: a tuple, a list, a (
 
 
 def _cross(a: Vec, b: Vec) -> tuple[float, float, float]:
-    # Plain floats: np.cross costs ~10 µs per call, this costs well under 1.
+    # Plain floats: np.cross is slow for 3-vectors in a tick.
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 

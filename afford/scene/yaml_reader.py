@@ -15,7 +15,7 @@ from afford.errors import Diagnostic, SceneError, Span
 from afford.scene.limits import MAX_ALIAS_NODES, MAX_DEPTH, MAX_NODES
 from afford.scene.spanned_tree import Node, Quantity
 
-# libyaml's loader when present (about 10x faster on large scenes), the same safe semantics.
+# libyaml's loader when present (much faster on large scenes), the same safe semantics.
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 # The only tags a scene may use: the core schema's. Anything else (!!python/object, !custom)
