@@ -43,7 +43,11 @@ EXAMPLE = '{"t": 0.0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0}'
 
 
 class MessageError(ValueError):
-    """A message the loop does not understand: the reason, for the operator."""
+    """A message the loop does not understand: the reason, for the operator.
+
+    Internal to the live inputs: the UDP input catches it and counts the datagram as refused,
+    so it never reaches a caller.
+    """
 
 
 @dataclass(frozen=True, eq=False)

@@ -52,7 +52,11 @@ GRIPPER_ID = 65538  # Baxter's electric gripper; replaced by the id its state re
 
 
 class LinkFailed(Exception):
-    """The connection could not be made; the message says what to check."""
+    """The connection could not be made; the message says what to check.
+
+    Internal to the link process: its main catches it and hands the message to the loop
+    through the shared block, so it never crosses into the loop's process.
+    """
 
 
 class _KeepLast(logging.Handler):
