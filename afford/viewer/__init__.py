@@ -26,8 +26,9 @@ address (it waits for the viewer process to listen), `live.drawn` the frames dra
 `live.shown_state` the state last drawn, `live.close()` stops it. The server listens on the
 loopback address only, disconnects pages from other sites, and with `hand=True` lets only
 the page opened at `live.url` (it carries a token of the session) drive the hand
-(afford.viewer.drive_gate); its process ends with the one that started it. `afford bench --only viewer` measures the tick at 100 Hz without a
-viewer, with one, and with headless Chromium connected to it.
+(afford.viewer.drive_gate); its process ends with the one that started it. `afford bench
+--only viewer` measures the tick at 100 Hz without a viewer, with one, and with headless
+Chromium connected to it.
 """
 
 from __future__ import annotations
