@@ -52,7 +52,7 @@ SHARED = Path(os.environ.get("AFFORD_SHARED_DIR", ROOT.parent / "shared"))
 
 class LoopedReplay:
     """The recording again and again (it starts and ends at the same rest pose), read once:
-    re-reading the file at each loop took ~20 ms inside a tick, a deadline miss every 11 s."""
+    re-reading the file at each loop, inside a tick, missed that tick's deadline."""
 
     description = "replay (looped)"
 
