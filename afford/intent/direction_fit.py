@@ -1,5 +1,5 @@
 """The hand's direction of travel fitted over the recent samples: evidence that averages
-the tracking noise (issue 13).
+the tracking noise.
 
 Early in a reach the hand has moved a few millimetres to a couple of centimetres, about
 the tracker's noise (3-15 mm a sample). The minimum-cost predictor compares the start

@@ -1,4 +1,4 @@
-"""Per-object features that carry no person's scale or speed (the default model, issue 13).
+"""Per-object features that carry no person's scale or speed (the default model's).
 
 A model that sees metres and metres per second learns how far and how fast the people it
 was trained on reach. Here every length is divided by the reach's own scale R = the mean
@@ -51,7 +51,7 @@ FEATURES_SCALE_FREE = (
     "progress", "disp_cos", "disp_rel", "miss", "miss_rel", "heading", "heading_rel",
     "ahead", "ahead_rel", "bow_cos", "bow_rel", "logp", "travelled",
 )
-# with the direction fitted over the recent samples (direction_fit; issue 13's denoised evidence)
+# with the direction fitted over the recent samples (direction_fit: the tracking noise averaged)
 FEATURES_SCALE_FREE_FIT = FEATURES_SCALE_FREE + ("fit_cos", "fit_rel", "fit_logp", "fit_kappa")
 MIN_SCALE = 0.05  # [m] smallest reach scale R
 DISP0 = 0.015  # [m] displacement within the tracking noise

@@ -37,8 +37,9 @@ class Space:
 
 # SPACES["wide"]: nearer and further objects, a wider table and shelves, for the shipped
 # model's training (people do not all reach as far as this project's brief says).
-# SPACES["desk"]: a desk task like issue 13's real data (objects spread over a desk, a hand
-# reach or so apart, none placed behind another): for evaluation beside the hard spaces.
+# SPACES["desk"]: a desk task like the real reaches recorded on a desk (objects spread over
+# it, a hand reach or so apart, none placed behind another): for evaluation beside the hard
+# spaces.
 SPACES = {
     "default": Space(),
     "wide": Space((0.15, 0.65), ((0.35, 1.05), (-0.6, 0.6), (-0.15, 0.15)),

@@ -2,8 +2,8 @@
 
 Shared with the experiment: `plan_reach` gives the hand's true path (a `Reach`, evaluated
 with `Reach.position(t)`), `observe` turns a true path into tracked samples. Every number
-is given with its source ("brief" marks a figure taken from issue 4 of this project, which
-itself quotes the literature); docs/intent.md discusses them.
+is given with its source ("brief" marks a figure taken from the project's brief of the
+intention model, which itself quotes the literature); docs/intent.md discusses them.
 """
 
 from __future__ import annotations

@@ -8,11 +8,11 @@ L/R / (L/R + late_gate). Trained once by maximum likelihood (L-BFGS, L2 penalty)
 temperature T is then fitted on held-out trials so that the probabilities are calibrated.
 
 Two feature sets (the file names its features, so either loads):
-- `scale_free` (features_scale_free; the default since issue 13): no metres or seconds of
+- `scale_free` (features_scale_free; the default): no metres or seconds of
   the person; training samples of the first EARLY_FRACTION of each reach (onset to end of
   motion, onset.trial_onset) weigh `early_weight`;
 - `v1` (features.object_features: eq. 5, the excess, the miss distance, a 0.25 s heading,
-  speed, contrasts; issue 4's model): samples of the first EARLY seconds weigh `early_weight`.
+  speed, contrasts; the first model): samples of the first EARLY seconds weigh `early_weight`.
 """
 
 from __future__ import annotations
@@ -51,8 +51,8 @@ SHIPPED_GATE = 0.3  # the learned part weighs L/R / (L/R + 0.3)
 SHIPPED_L2 = 0.01
 # features that say which of the objects along the hand's way (distance, progress) or how
 # well the velocity points at each: the learned part sees them at L/R / (L/R + late_gate)
-# of their deviation from the training mean (issue 13: early on, trained on bowed reaches,
-# they made the model pick nearer objects on straight ones; studies/NOTEBOOK.md)
+# of their deviation from the training mean (early on, trained on bowed reaches, they made
+# the model pick nearer objects on straight ones; docs/intent.md)
 LATE_FEATURES = ("d", "d_rel", "progress", "cos", "cos_rel", "miss", "miss_rel", "bow_cos", "bow_rel")
 SHIPPED_LATE_GATE = 1.0
 TRAIN_RATE = 15.0  # [Hz] scoring steps that teach (scale_free; the run time scores at 30 Hz)
