@@ -15,8 +15,9 @@ from afford.untrusted.shown_name import shown
 @click.argument("scene", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--log", "log", type=click.Path(dir_okay=False, path_type=Path),
               help="A log from `afford simulate` to replay (timeline slider, play, speed).")
-@click.option("--port", type=click.IntRange(1, 65535), default=8080, show_default=True,
-              help="The port on the loopback address (the next free one if taken).")
+@click.option("--port", type=click.IntRange(1, 65535), default=None,
+              help="The port on the loopback address; refused if taken. Default 8080, or the next free "
+                   "one if that is taken.")
 @click.option("--export", "export", type=click.Path(dir_okay=False, path_type=Path),
               help="Write the replay to FILE.html (a page that opens in any browser, with the "
                    "panel: state machine, intention, object states, events, a timeline) or "
@@ -27,7 +28,7 @@ from afford.untrusted.shown_name import shown
               help="Open the replay at time T [s] (default its start).")
 @click.option("--play", is_flag=True, help="Start playing at once.")
 @click.option("--no-robot", "no_robot", is_flag=True, help="Do not draw Baxter's meshes.")
-def view_command(scene: Path, log: Path | None, port: int, export: Path | None, fps: float,
+def view_command(scene: Path, log: Path | None, port: int | None, export: Path | None, fps: float,
                  start: float | None, play: bool, no_robot: bool) -> None:
     """Show SCENE in the browser: Baxter, the objects, every fixture, and with --log a replay.
 
@@ -68,7 +69,8 @@ def view_command(scene: Path, log: Path | None, port: int, export: Path | None, 
     quiet = (lambda: contextlib.redirect_stdout(io.StringIO())) if export is not None else contextlib.nullcontext
     with quiet():
         viewer = Viewer(world, f"{world.spec.scene}" + (f" · {log.name}" if log else ""), shapes,
-                        base, world.spec.arm, not no_robot, port=port)
+                        base, world.spec.arm, not no_robot, port=8080 if port is None else port,
+                        exact_port=port is not None)
     try:
         if track is None:
             from afford.ik.arm import MIRROR, Q_NEUTRAL_LEFT

@@ -235,6 +235,16 @@ def test_a_port_given_and_taken_is_refused():
             view.close()
 
 
+def test_view_refuses_an_explicit_port_that_is_taken():
+    from cli_in_process import afford
+
+    port = _free_port()
+    with _taken(port):
+        run = afford("view", "scenes/kitchen.yaml", "--no-robot", "--port", str(port))
+    assert run.returncode == 2 and f"port {port} on 127.0.0.1 is taken" in run.stderr, run.stderr
+    assert "Traceback" not in run.stderr
+
+
 def test_the_default_port_taken_moves_to_the_next_free_one_and_says_so():
     sup = Supervisor("scenes/kitchen.yaml")
     try:
