@@ -20,7 +20,7 @@ import yaml
 from afford.errors import InputError
 
 FIELDS = ("description", "urdf", "arms", "joints", "tool", "tool_offset", "approach", "home", "mirror",
-          "gripper", "limits", "sources")
+          "gripper", "limits", "reach", "sources")
 REQUIRED = ("description", "urdf", "joints", "tool", "approach", "home", "sources")
 LIMIT_KINDS = ("lower", "upper", "velocity")
 MAX_ARM_JOINTS = 32  # an arm's joints, base to tool (a scene's `joints`, a URDF's chain)
@@ -61,6 +61,14 @@ def known_robots() -> tuple[str, ...]:
     """The names of the shipped robot data files, sorted."""
     files = importlib.resources.files(__name__).iterdir()
     return tuple(sorted(f.name[:-5] for f in files if f.name.endswith(".yaml")))
+
+
+def reach_of(name: str) -> float | None:
+    """A known robot's reach [m]: no posture puts its tool farther from the base; None if unknown."""
+    if name not in known_robots():
+        return None
+    reach = _raw(name).get("reach")
+    return float(reach) if isinstance(reach, (int, float)) and not isinstance(reach, bool) else None
 
 
 def arms_of(name: str) -> tuple[str, ...]:

@@ -6,7 +6,9 @@ tool: j2s6s200_end_effector
 approach: [0, 0, 1]
 home: [0.5051, 4.0978, 1.7777, -1.2188, 5.0671, -0.7577]
 gripper: []
+reach: 1.27
 sources:
+  reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   tool: the URDF's j2s6s200_end_effector, between the (fixed) fingers
   approach: the end effector's z points out of the hand
   home: "the hand pointing down at (0, -0.5, 0.3) m: afford's tick iterated from mid range with the joint-centring term (13 % of each range from the nearest limit)"

@@ -6,7 +6,9 @@ tool: panda_hand_tcp
 approach: [0, 0, 1]
 home: [0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854]
 gripper: [panda_finger_joint1, panda_finger_joint2]
+reach: 1.43
 sources:
+  reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   tool: panda.srdf names panda_hand_tcp the end effector
   approach: the fingers close across the hand's y and point along its z
   home: "franka_ros's ready pose (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4)"

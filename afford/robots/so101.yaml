@@ -8,7 +8,9 @@ home: [0.0, 0.0, 0.0, 0.0, 0.0]
 gripper: [gripper]
 limits:
   velocity: {shoulder_pan: 4.7, shoulder_lift: 4.7, elbow_flex: 4.7, wrist_flex: 4.7, wrist_roll: 4.7}
+reach: 0.56
 sources:
+  reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   tool: the URDF's gripper_frame_link, between the jaws
   approach: gripper_frame_link's z points out of the jaws
   home: the middle of every joint's range

@@ -6,7 +6,9 @@ tool: tool0
 approach: [0, 0, 1]
 home: [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0]
 gripper: []
+reach: 1.33
 sources:
+  reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   tool: the URDF's tool0, the flange (ROS-Industrial's convention)
   approach: tool0's z points out of the flange
   home: the tool pointing down in front of the base, elbow up (UR's usual start posture)

@@ -6,7 +6,9 @@ tool: link_eef
 approach: [0, 0, 1]
 home: [0.0, 0.0, 0.0, 1.5708, 0.0, 1.5708, 0.0]
 gripper: []
+reach: 1.09
 sources:
+  reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   tool: the URDF's link_eef (at joint7's flange)
   approach: link_eef's z points out of the flange
   home: the tool pointing down in front of the base (joints 4 and 6 at pi/2)

@@ -64,6 +64,7 @@ class Pose:
     position: Vec3 = (0.0, 0.0, 0.0)
     rpy: Vec3 | None = None
     quaternion: Quat | None = None
+    span: Span | None = _nospan()  # where the position is written (a warning's place)
 
     def rotation(self) -> np.ndarray:
         if self.quaternion is not None:
@@ -109,6 +110,7 @@ class Slot:
     # The state the slot's object is in once this is done to it (`becomes: open`), or None.
     becomes: str | None = None
     becomes_span: Span | None = _nospan()
+    fixture_span: Span | None = _nospan()  # where its approach or region is written
 
     @property
     def constraint(self) -> Funnel | Region:

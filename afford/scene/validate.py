@@ -33,7 +33,7 @@ def build_scene(tree: Node, source: str, sha256: str | None = None,
     """Validate a spanned tree into a Scene; raise SceneError listing every problem.
 
     Returns the scene and its warnings (labels no slot accepts, edges from objects the robot
-    cannot hold, unknown robot models). A scene that expands into more than `max_edges`
+    cannot hold, unknown robot models, afford.compiler.likely_mistakes). A scene that expands into more than `max_edges`
     affordance edges is a SceneError (see afford.scene.limits.MAX_EDGES).
     """
     r = Reader()
@@ -42,8 +42,9 @@ def build_scene(tree: Node, source: str, sha256: str | None = None,
     if scene is None:
         raise SceneError(diagnostics)
     from afford.compiler.affordance_graph import graph_warnings
+    from afford.compiler.likely_mistakes import likely_mistakes
 
-    warnings = diagnostics + graph_warnings(scene, max_edges)
+    warnings = diagnostics + graph_warnings(scene, max_edges) + likely_mistakes(scene)
     return scene, warnings
 
 

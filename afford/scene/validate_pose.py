@@ -32,7 +32,8 @@ def read_pose(r: Reader, node: Node, where: str) -> Pose | None:
         bad |= quaternion is None
     if bad:
         return None
-    return Pose(position=position, rpy=rpy, quaternion=quaternion)  # type: ignore[arg-type]  # r.vector(.., n) gives n numbers
+    span = f["position"].span if "position" in f else node.span
+    return Pose(position=position, rpy=rpy, quaternion=quaternion, span=span)  # type: ignore[arg-type]  # r.vector(.., n) gives n numbers
 
 
 def read_point(r: Reader, f: dict[str, Node], key: str, what: str,

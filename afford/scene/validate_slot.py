@@ -42,7 +42,8 @@ def read_slot(r: Reader, node: Node, where: str) -> Slot | None:
     if "becomes" in f and becomes is None:
         return None
     return Slot(label=label, approach=approach, region=region, span=f["name"].span,
-                becomes=becomes, becomes_span=f["becomes"].span if "becomes" in f else None)
+                becomes=becomes, becomes_span=f["becomes"].span if "becomes" in f else None,
+                fixture_span=next((f[k].span for k in ("approach", "region") if k in f), None))
 
 
 def read_approach(r: Reader, node: Node, where: str) -> Funnel | None:
