@@ -115,4 +115,9 @@ def test_shipped_scenes_are_valid_without_warnings(path: Path) -> None:
     scene, warnings = load_scene_with_warnings(path)
     assert scene.objects
     assert not [w for w in warnings if w.severity == "error"]
-    assert warnings == [], warnings
+    from afford.compiler.likely_mistakes import likely_mistakes
+    from tests.test_likely_mistakes import WITH_WARNINGS
+
+    # drawer and locks warn of a likely mistake (tests/test_likely_mistakes.py says which), nothing else
+    expected = likely_mistakes(scene) if path.name in WITH_WARNINGS else []
+    assert warnings == expected, warnings

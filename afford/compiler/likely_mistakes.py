@@ -92,29 +92,22 @@ def _placed_funnels(scene: Scene) -> list[_Placed]:
     return out
 
 
-def _samples(f: PlacedFunnel) -> list[np.ndarray]:
-    """Points of the funnel's cone of approach, from the goal out to its depth, on the axis and rim."""
-    ex, ey = f.frame[:, 0], f.frame[:, 1]
-    rim = [math.cos(2 * math.pi * k / SAMPLES_AROUND) * ex + math.sin(2 * math.pi * k / SAMPLES_AROUND) * ey
-           for k in range(SAMPLES_AROUND)]
-    out = []
-    for i in range(SAMPLES_ALONG):
-        c = f.point + f.axis * (f.depth * i / (SAMPLES_ALONG - 1))
-        out.append(c)
-        out += [c + f.radius * r for r in rim]
+def _samples(f: PlacedFunnel) -> np.ndarray:
+    """Points of the funnel's cylinder of approach, goal to depth, on the axis and rim (N x 3)."""
+    turns = np.linspace(0.0, 2.0 * math.pi, SAMPLES_AROUND, endpoint=False)
+    rim = np.outer(np.cos(turns), f.frame[:, 0]) + np.outer(np.sin(turns), f.frame[:, 1])
+    ring = np.vstack([np.zeros(3), f.radius * rim])
+    along = np.outer(np.linspace(0.0, f.depth, SAMPLES_ALONG), f.axis) + f.point
+    out: np.ndarray = (along[:, None, :] + ring[None, :, :]).reshape(-1, 3)
     return out
 
 
-def _in_front(f: PlacedFunnel, x: np.ndarray) -> bool:
-    """Inside `f` and not behind its goal: where an approach through its mouth puts the hand."""
-    return f.inside(x) and f.local(x)[2] >= 0.0
-
-
-def _meet(a: PlacedFunnel, b: PlacedFunnel) -> bool:
-    reach_a, reach_b = math.hypot(a.radius, a.depth), math.hypot(b.radius, b.depth)
-    if math.dist(a.point, b.point) > reach_a + reach_b:  # cheap: far apart, no sampling
-        return False
-    return any(_in_front(b, x) for x in _samples(a)) or any(_in_front(a, x) for x in _samples(b))
+def _any_in_front(f: PlacedFunnel, xs: np.ndarray) -> bool:
+    """Any of `xs` inside `f` (Funnel.inside's test, for many points at once) and not behind its
+    goal: where an approach through its mouth puts the hand."""
+    a = (xs - f.point) @ f.frame
+    lateral = a[:, 0] ** 2 + a[:, 1] ** 2 <= f.radius * f.radius
+    return bool(np.any(lateral & (a[:, 2] <= f.depth) & (a[:, 2] >= 0.0)))
 
 
 def _at(s: Span | None) -> str:
@@ -125,14 +118,20 @@ def _overlaps(placed: list[_Placed]) -> list[Diagnostic]:
     if len(placed) > MAX_PAIRED_FUNNELS:
         return [Diagnostic(None, f"{len(placed)} funnels: the test for overlapping funnels is skipped beyond "
                                  f"{MAX_PAIRED_FUNNELS}", "warning")]
+    if len(placed) < 2:
+        return []
+    # each funnel's cylinder lies in a ball about its middle: two balls apart, no sampling
+    middles = np.array([p.funnel.point + 0.5 * p.funnel.depth * p.funnel.axis for p in placed])
+    balls = np.array([math.hypot(p.funnel.radius, 0.5 * p.funnel.depth) for p in placed])
+    near = np.linalg.norm(middles[:, None, :] - middles[None, :, :], axis=2) <= balls[:, None] + balls[None, :]
+    samples = [_samples(p.funnel) for p in placed]
     out = []
     for i, b in enumerate(placed):
-        for a in placed[:i]:
-            if a.obj is b.obj and a.state != b.state and a.state is not None and b.state is not None:
-                continue  # two states of one object are never offered together
-            if a.slot is b.slot:
-                continue  # a shared slot, placed once per state
-            if _meet(a.funnel, b.funnel):
+        for j in np.flatnonzero(near[i, :i]):
+            a = placed[j]
+            if a.obj is b.obj and a.state != b.state:
+                continue  # two states of one object (or a shared slot in each) are never offered together
+            if _any_in_front(b.funnel, samples[j]) or _any_in_front(a.funnel, samples[i]):
                 out.append(Diagnostic(b.span, f"the funnel of {b.name} overlaps the funnel of {a.name}{_at(a.span)}: "
                                               "the hand can be inside both; move one or narrow it", "warning"))
                 break
