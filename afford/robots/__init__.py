@@ -2,7 +2,8 @@
 
 A file names an `example-robot-data` URDF, the arm's joints (base to tool), the tool frame (and an
 offset from it), the tool axis that points into the object, a home posture, the gripper's joints,
-limits that override the URDF's placeholders, and where each number comes from (`sources`).
+limits that override the URDF's placeholders, a bound of its reach from the base [m], and where each
+number comes from (`sources`).
 A two-armed robot lists `arms`; its names hold `{arm}` (or `{a}`, the arm's first letter, as in
 Baxter's `l_gripper_l_finger_joint`) and `mirror` gives the other arm's home.
 """
