@@ -64,6 +64,20 @@ def test_overlapping_funnels_warn_at_the_second_one(tmp_path: Path) -> None:
     assert w.startswith(f"s.yaml:{b}: warning: the funnel of 'grasp' of b overlaps the funnel of 'grasp' of a (line {a})")
 
 
+def test_past_the_bound_the_overlap_test_is_skipped_with_a_note(tmp_path: Path) -> None:
+    from afford.compiler.likely_mistakes import MAX_PAIRED_FUNNELS
+
+    objects = "".join(f"  - name: o{i}\n    pose: {{position: [0.5, 0, 0]}}\n    slots: [grasp]\n"
+                      for i in range(MAX_PAIRED_FUNNELS + 1))  # all in one place: every pair overlaps
+    (tmp_path / "s.yaml").write_text(f"afford: 1\nscene: s\nrobot: {{name: panda, actions: [grasp]}}\nobjects:\n{objects}")
+    r = afford("check", "s.yaml", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    (w,) = _warnings(r.stderr)  # at the first funnel past the bound (its bare slot label)
+    line = 5 + 3 * MAX_PAIRED_FUNNELS + 2
+    assert w == (f"s.yaml:{line}:13: warning: {MAX_PAIRED_FUNNELS + 1} funnels: the test for overlapping funnels "
+                 f"is skipped beyond {MAX_PAIRED_FUNNELS}")
+
+
 def test_locks_warns_of_its_toggle_and_its_grasp_at_the_keyhole() -> None:
     # unlock and lock share the keyhole, so after either the hand is at the other's goal, and
     # the open padlock's bare `grasp` (the default funnel) holds the lock funnel

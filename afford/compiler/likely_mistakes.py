@@ -43,7 +43,7 @@ class _Placed:
 
 
 def likely_mistakes(scene: Scene) -> list[Diagnostic]:
-    """The scene's warnings of this module, in file order of the things they are about."""
+    """The scene's likely mistakes as warnings: out of reach, then overlaps, then state changes."""
     out = _beyond_reach(scene)
     placed = _placed_funnels(scene)
     out += _overlaps(placed)
@@ -52,7 +52,7 @@ def likely_mistakes(scene: Scene) -> list[Diagnostic]:
 
 
 def _beyond_reach(scene: Scene) -> list[Diagnostic]:
-    reach = reach_of(scene.robot.name)
+    reach = None if scene.robot.urdf is not None else reach_of(scene.robot.name)  # an own URDF: unknown
     if reach is None:
         return []
     hint = " (`units: {length: cm}`)" if scene.length_unit == "m" else ""
@@ -116,8 +116,8 @@ def _at(s: Span | None) -> str:
 
 def _overlaps(placed: list[_Placed]) -> list[Diagnostic]:
     if len(placed) > MAX_PAIRED_FUNNELS:
-        return [Diagnostic(None, f"{len(placed)} funnels: the test for overlapping funnels is skipped beyond "
-                                 f"{MAX_PAIRED_FUNNELS}", "warning")]
+        return [Diagnostic(placed[MAX_PAIRED_FUNNELS].span, f"{len(placed)} funnels: the test for overlapping "
+                                                            f"funnels is skipped beyond {MAX_PAIRED_FUNNELS}", "warning")]
     if len(placed) < 2:
         return []
     # each funnel's cylinder lies in a ball about its middle: two balls apart, no sampling
