@@ -2,7 +2,8 @@
 
 A file names an `example-robot-data` URDF, the arm's joints (base to tool), the tool frame (and an
 offset from it), the tool axis that points into the object, a home posture, the gripper's joints,
-limits that override the URDF's placeholders, and where each number comes from (`sources`).
+limits that override the URDF's placeholders, a bound of its reach from the base [m], and where each
+number comes from (`sources`).
 A two-armed robot lists `arms`; its names hold `{arm}` (or `{a}`, the arm's first letter, as in
 Baxter's `l_gripper_l_finger_joint`) and `mirror` gives the other arm's home.
 """
@@ -20,7 +21,7 @@ import yaml
 from afford.errors import InputError
 
 FIELDS = ("description", "urdf", "arms", "joints", "tool", "tool_offset", "approach", "home", "mirror",
-          "gripper", "limits", "sources")
+          "gripper", "limits", "reach", "sources")
 REQUIRED = ("description", "urdf", "joints", "tool", "approach", "home", "sources")
 LIMIT_KINDS = ("lower", "upper", "velocity")
 MAX_ARM_JOINTS = 32  # an arm's joints, base to tool (a scene's `joints`, a URDF's chain)
@@ -61,6 +62,14 @@ def known_robots() -> tuple[str, ...]:
     """The names of the shipped robot data files, sorted."""
     files = importlib.resources.files(__name__).iterdir()
     return tuple(sorted(f.name[:-5] for f in files if f.name.endswith(".yaml")))
+
+
+def reach_of(name: str) -> float | None:
+    """A known robot's reach [m]: no posture puts its tool farther from the base; None if unknown."""
+    if name not in known_robots():
+        return None
+    reach = _raw(name).get("reach")
+    return float(reach) if isinstance(reach, (int, float)) and not isinstance(reach, bool) else None
 
 
 def arms_of(name: str) -> tuple[str, ...]:
