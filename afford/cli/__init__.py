@@ -29,6 +29,7 @@ COMMANDS = {
     "experiment": "afford.cli.cmd_experiment:experiment_command",
     "view": "afford.cli.cmd_view:view_command",
     "plot": "afford.cli.cmd_plot:plot_command",
+    "explain": "afford.cli.cmd_explain:explain_command",
     "run": "afford.cli.cmd_run:run_command",
     "send": "afford.cli.cmd_send:send_command",
 }
@@ -48,6 +49,7 @@ HELP = {
     "bench": "Measure compile, tick, IK and intention timings.",
     "view": "Show a scene, a replay or a live run in the browser (3D viewer).",
     "plot": "Plot a simulate log: states, distance to the fixture, intentions, trajectories.",
+    "explain": "Say what a log's supervisor was in at a time T and what it waited for.",
     "run": "Drive a robot live at 100 Hz from a tracker, a recording or the viewer.",
     "send": "Send hand samples to `afford run --input udp://...` (an example tracker).",
 }
