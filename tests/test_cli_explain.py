@@ -151,3 +151,15 @@ def test_a_tracking_gap_in_the_log_is_replayed_as_a_gap(tmp_path: Path) -> None:
     assert moment.supervisor.holds == len(gaps)  # each gap row held the arm, as in the log
     end = afford("explain", str(log), "--scene", KITCHEN, "--at", str(track.t[-1]))
     assert end.returncode == 0 and "the replay agrees with the log" in end.stdout, end.stdout
+
+
+def test_a_classifier_log_needs_its_intent_source_and_is_told_so(tmp_path: Path) -> None:
+    log = tmp_path / "log.csv"
+    assert afford("simulate", KITCHEN, "--operator", OPERATOR, "--intent", "classifier", "-q",
+                  "-o", str(log)).returncode == 0
+    t = mid_span(log, "ACTION(lid)")
+    plain = afford("explain", str(log), "--scene", KITCHEN, "--at", f"{t:.3f}")
+    assert plain.returncode == 0 and "NOTE: the replay differs from the log" in plain.stdout
+    assert "give --intent classifier" in plain.stdout
+    right = afford("explain", str(log), "--scene", KITCHEN, "--at", f"{t:.3f}", "--intent", "classifier")
+    assert right.returncode == 0 and "the replay agrees with the log" in right.stdout, right.stdout

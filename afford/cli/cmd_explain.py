@@ -59,7 +59,11 @@ def explain_command(log: Path, at: float, scene: Path, arm: str | None, intent: 
         source = ClassifierIntent(None if intent == "classifier" else intent)
     sup = supervisor_for(spec, track, arm=arm, intent=source)
     moment = rebuild(sup, track, at, str(scene), progress=True)
-    click.echo("\n".join(describe(moment, shown(log))))
+    lines = describe(moment, shown(log))
+    if moment.first_difference is not None and intent == "geometric" and any(track.probs):
+        lines.insert(2, "  the log has an intention classifier's probabilities: give --intent classifier "
+                        "(or the model file it was made with)")
+    click.echo("\n".join(lines))
 
 
 def describe(moment: LogMoment, log: str) -> list[str]:
