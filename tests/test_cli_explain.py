@@ -163,3 +163,22 @@ def test_a_classifier_log_needs_its_intent_source_and_is_told_so(tmp_path: Path)
     assert "give --intent classifier" in plain.stdout
     right = afford("explain", str(log), "--scene", KITCHEN, "--at", f"{t:.3f}", "--intent", "classifier")
     assert right.returncode == 0 and "the replay agrees with the log" in right.stdout, right.stdout
+
+
+def test_a_physics_log_is_replayed_with_its_measured_poses(tmp_path: Path) -> None:
+    log, scene = tmp_path / "log.csv", "scenes/kitchen_physics.yaml"
+    r = afford("simulate", scene, "--operator", OPERATOR, "--physics", "-o", str(log))
+    assert r.returncode == 0, r.stderr
+    said = r.stdout.split("waiting for:\n", 1)[1].split("\nevents:", 1)[0].splitlines()
+    end = afford("explain", str(log), "--scene", scene, "--at", str(read_log(log).t[-1]))
+    assert end.returncode == 0 and "the replay agrees with the log" in end.stdout, end.stdout
+    assert end.stdout.splitlines()[-len(said):] == said  # the distances from where the lid was measured
+    lines = log.read_text().splitlines()
+    qw = lines[0].split(",").index("obj.lid.qw")
+    cells = lines[5].split(",")
+    cells[qw] = cells[qw - 1] = cells[qw - 2] = cells[qw - 3] = "0"
+    lines[5] = ",".join(cells)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join(lines) + "\n")
+    r = afford("explain", str(bad), "--scene", scene, "--at", "1")
+    assert r.returncode == 2 and f"{bad}:6:" in r.stderr and "has a zero quaternion" in r.stderr, r.stderr

@@ -27,9 +27,7 @@ class MeasuredWorld:
         """The arm at the supervisor's joints, objects where the scene puts them."""
         self.arm.reset(sup.q)
         self._sent = {}
-        known = list(sup.objects)
-        self._nodes = {name: [n for n in known if n == name or n.startswith(name + ".")]
-                       for name in self.arm.world.objects}
+        self._nodes = nodes_of(self.arm.world.objects, sup.objects)
         self.last = self.arm.measure()
 
     def tick(self, sup: Any, q: Any, gripper: float) -> list[float]:
@@ -51,6 +49,11 @@ class MeasuredWorld:
         if moved:
             sup.update_poses(moved)
         return values
+
+
+def nodes_of(objects: Any, known: Any) -> dict[str, list[str]]:
+    """Each physics object -> the supervisor's nodes it carries (itself and `NAME.state` nodes)."""
+    return {name: [n for n in known if n == name or n.startswith(name + ".")] for name in objects}
 
 
 def _quaternion_xyzw(R: np.ndarray) -> list[float]:

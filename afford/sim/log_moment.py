@@ -10,7 +10,7 @@ which the recorded columns alone do not hold; the logged `state` column checks t
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -75,9 +75,12 @@ def row_at(track: LogTrack, t: float) -> int:
     return track.index_at(t + 1e-9)
 
 
-def replay_to(sup: Supervisor, track: LogTrack, index: int, progress: bool = False) -> LogMoment:
-    """Reset `sup` and feed it the log's rows 0..index (hand, gripper, gaps, object states)."""
+def replay_to(sup: Supervisor, track: LogTrack, index: int, progress: bool = False,
+              poses: Sequence[Mapping[str, np.ndarray]] | None = None) -> LogMoment:
+    """Reset `sup` and feed it the log's rows 0..index (hand, gripper, gaps, object states
+    and, from a physics log, the measured poses: afford.sim.logged_poses)."""
     sup.reset()
+    feed = _PoseFeed(sup, poses) if poses else None
     first_difference = None
     bar = progress_bar(index + 1, "replaying the log", progress)
     try:
@@ -86,6 +89,8 @@ def replay_to(sup: Supervisor, track: LogTrack, index: int, progress: bool = Fal
             seen = _observed(sup, track, k)
             hand = GAP if any(e.lstrip("!") == "gap" for e in track.events[k]) else track.ref[k]
             r = sup.step(t, hand, float(track.gripper[k]), states=seen or None)
+            if feed is not None:
+                feed.tick(k)
             late = _differing(sup.object_states, track, k)
             if late:  # changed by this tick's own event in the log: seen once the event is in
                 sup.observe_states(late, t)
@@ -96,6 +101,31 @@ def replay_to(sup: Supervisor, track: LogTrack, index: int, progress: bool = Fal
         bar.render_finish()
     return LogMoment(sup, index, float(track.t[index]), track.state[index], first_difference,
                      float(np.linalg.norm(sup.ee - track.ee[index])))
+
+
+class _PoseFeed:
+    """The measured poses given after each tick, as the physics replay gives them: those that
+    moved, with the supervisor putting nothing down itself."""
+
+    def __init__(self, sup: Supervisor, poses: Sequence[Mapping[str, np.ndarray]]):
+        from afford.physics.feedback import nodes_of
+
+        self.sup, self.poses = sup, poses
+        sup.put_down = False
+        self.nodes = nodes_of(poses[0], sup.objects)
+        self.sent: dict[str, np.ndarray] = {}
+
+    def tick(self, k: int) -> None:
+        from afford.physics.feedback import MOVED
+
+        moved: dict[str, np.ndarray] = {}
+        for name, T in self.poses[k].items():
+            before = self.sent.get(name)
+            if before is None or np.abs(T - before).max() > MOVED:
+                moved.update(dict.fromkeys(self.nodes[name], T))
+                self.sent[name] = T
+        if moved:
+            self.sup.update_poses(moved)
 
 
 def _differing(states: Mapping[str, str], track: LogTrack, k: int) -> dict[str, str]:
@@ -115,9 +145,19 @@ def _observed(sup: Supervisor, track: LogTrack, k: int) -> dict[str, str]:
 
 
 def rebuild(sup: Supervisor, track: LogTrack, t: float, scene: str, progress: bool = False) -> LogMoment:
-    """The supervisor at time t of the log (check_scene, row_at, replay_to)."""
+    """The supervisor at time t of the log (check_scene, row_at, replay_to with the log's
+    measured poses, if it has them)."""
+    from afford.sim.logged_poses import read_logged_poses
+
     check_scene(track, sup, scene)
-    return replay_to(sup, track, row_at(track, t), progress)
+    index = row_at(track, t)
+    poses = read_logged_poses(track.source) if track.source else None
+    if poses is not None:
+        strangers = sorted(set(poses[0]) - {n.split(".")[0] for n in sup.objects})
+        if strangers:
+            raise DataError(f"objects {', '.join(map(shown, strangers))} are not in {shown(scene)}; give "
+                            "--scene the scene the log was made with", file=track.source)
+    return replay_to(sup, track, index, progress, poses)
 
 
 def supervisor_for(spec: Any, track: LogTrack, arm: str | None = None, intent: Any = None) -> Supervisor:
