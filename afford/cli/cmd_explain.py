@@ -29,9 +29,8 @@ def explain_command(log: Path, at: float, scene: Path, arm: str | None, intent: 
 
     LOG is a log of `afford simulate` or of a session (`afford run -o`). The log's inputs
     (the operator reference, the gripper, tracking gaps, the objects' states, a physics log's
-    measured object poses) are replayed
-    up to --at through a supervisor of --scene; the rebuilt state is checked against the
-    log's `state` column, and any difference is said. Then: the state, the end effector
+    measured object poses) are replayed up to --at through a supervisor of --scene; the
+    rebuilt state is checked against the log's `state` column, and any difference is said. Then: the state, the end effector
     and the gripper, and each way out of the state with what it waits for (the library's
     `Supervisor.explain()`, docs/runtime.md "Why nothing happens").
 
