@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import click
 
+from afford.cli.common import intent_source
 from afford.untrusted import shown
 
 if TYPE_CHECKING:
@@ -52,11 +53,7 @@ def explain_command(log: Path, at: float, scene: Path, arm: str | None, intent: 
     track = read_log(log)
     spec = load_spec(scene)
     parse_spec(spec, str(scene))  # every field checked, errors named by the file
-    source = None
-    if intent != "geometric":
-        from afford.intent.classifier_source import ClassifierIntent
-
-        source = ClassifierIntent(None if intent == "classifier" else intent)
+    source = intent_source(intent)
     sup = supervisor_for(spec, track, arm=arm, intent=source)
     moment = rebuild(sup, track, at, str(scene), progress=True)
     lines = describe(moment, shown(log))

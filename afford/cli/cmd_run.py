@@ -86,6 +86,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
       afford run scenes/kitchen.yaml --input udp://0.0.0.0:5005 --allow-remote --key afford.key
       afford run scenes/kitchen.yaml --input replay:scenes/recordings/kitchen_operator.csv --dry-run
     """
+    from afford.cli.common import intent_source
     from afford.cli.live_endpoints import check_input, open_input, open_robot
     from afford.errors import InputError
     from afford.ik import ArmIK
@@ -109,11 +110,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
         mapping = BaseMapping(offset) if offset is not None else BaseMapping()
     except ValueError as e:
         raise InputError(f"--offset: {e}") from None
-    intent_source = None
-    if intent != "geometric":
-        from afford.intent.classifier_source import ClassifierIntent
-
-        intent_source = ClassifierIntent(None if intent == "classifier" else intent)
+    intention = intent_source(intent)
     ik = ArmIK(arm=arm)
     sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
@@ -128,7 +125,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
         if out:
             raise InputError(f"--robot {robot}: the arm is outside its joint limits ({', '.join(out)}); "
                              "move it inside them before starting")
-        sup = Supervisor(spec, arm=arm, ik=ik, intent=intent_source, fixtures=not no_fixture, law=law,
+        sup = Supervisor(spec, arm=arm, ik=ik, intent=intention, fixtures=not no_fixture, law=law,
                          q0=state.q)
         if hasattr(link, "attach"):  # the mujoco robot: measured object poses to the supervisor
             link.attach(sup)

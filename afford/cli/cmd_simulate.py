@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from afford.cli.common import max_edges_option
+from afford.cli.common import intent_source, max_edges_option
 from afford.untrusted.shown_name import shown
 
 BAD_ROWS_PRINTED = 20
@@ -105,11 +105,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         click.echo(f"{shown(rec.source)}:{line}: skipped: {msg}", err=True)
     if len(rec.bad) > BAD_ROWS_PRINTED:
         click.echo(f"{shown(rec.source)}: ... and {len(rec.bad) - BAD_ROWS_PRINTED} more bad rows", err=True)
-    source = None
-    if intent != "geometric":
-        from afford.intent.classifier_source import ClassifierIntent
-
-        source = ClassifierIntent(None if intent == "classifier" else intent)
+    source = intent_source(intent)
     observed: list[tuple[float, str, str]] | tuple[()] = ()
     if states is not None:
         from afford.sim.observed_states import read_observed_states

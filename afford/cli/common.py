@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 import traceback
+from typing import Any
 
 import click
 
@@ -40,6 +41,16 @@ def max_edges_option(f):
     return click.option("--max-edges", type=click.IntRange(min=0), default=MAX_EDGES, show_default=True, metavar="N",
                         help="Refuse a scene that expands into more affordance edges than N "
                              "(each gives up to one state and ~2 KB of output).")(f)
+
+
+def intent_source(intent: str) -> Any:
+    """The `--intent` option's intention source: None for `geometric` (the supervisor's own),
+    else the shipped classifier (`classifier`) or a model file."""
+    if intent == "geometric":
+        return None
+    from afford.intent.classifier_source import ClassifierIntent
+
+    return ClassifierIntent(None if intent == "classifier" else intent)
 
 
 def print_warnings(diagnostics) -> None:
