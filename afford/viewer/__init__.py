@@ -19,7 +19,7 @@ Live, for a control loop (`afford run --view`)::
 points, the joints, the intention) and the supervisor's object positions, held offset and
 intention probabilities (`supervisor.intent_source.probs`, when the source has them) into
 shared memory under a sequence counter, queues the tick's events (bounded, never waiting),
-and returns in a few microseconds. The viewer runs in its own process (afford.viewer.live),
+and returns in a few microseconds. The viewer runs in its own process (afford.viewer.live_process, fed through afford.viewer.live_block),
 which redraws the latest tick at most `rate` times a second: its drawing never holds the
 control loop's GIL, and a fault there never reaches the control loop. `live.url` is the
 address (it waits for the viewer process to listen), `live.drawn` the frames drawn,

@@ -15,9 +15,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing as mp
-import os
 import queue
-import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -27,31 +25,14 @@ import numpy as np
 from afford.errors import InputError
 from afford.viewer.app import DEFAULT_PORT
 from afford.viewer.drive_gate import drive_url, new_token
-from afford.viewer.world import Frame, World
+from afford.viewer.live_block import BlockLayout, seq_copy, seq_write
+from afford.viewer.live_process import serve
+from afford.viewer.world import World
 
 HOST = "127.0.0.1"
 START_TIMEOUT = 120.0  # [s] for the viewer process to listen (loading Baxter's meshes on a busy machine)
 EVENTS_QUEUED = 256  # events waiting for the viewer at most; beyond, the oldest are dropped
 CHANGES_QUEUED = 64  # object state changes (with why) waiting for the viewer at most
-
-
-class _Layout:
-    """Where each field lives in the shared block of float64 (after the sequence counter)."""
-
-    def __init__(self, world: World):
-        self.nodes = sorted(world.nominal)
-        self.states = world.states
-        self.stateful = sorted(world.stateful)  # each as the index of its state in world.stateful
-        n = len(self.nodes)
-        sizes = [("t", 1), ("gripper", 1), ("state", 1), ("intent", 1), ("ref", 3), ("cref", 3),
-                 ("ee", 3), ("q", 7), ("offset", 3), ("objects", 3 * n), ("probs", n),
-                 ("world", len(self.stateful))]
-        self.slices: dict[str, slice] = {}
-        at = 1  # [0] is the sequence counter
-        for name, size in sizes:
-            self.slices[name] = slice(at, at + size)
-            at += size
-        self.size = at
 
 
 def _shared_count(name: str, doc: str) -> property:
@@ -87,7 +68,7 @@ class LiveView:
                  start: np.ndarray | None = None):
         self.sup = supervisor
         self.world = World(supervisor.spec)
-        self.layout = _Layout(self.world)
+        self.layout = BlockLayout(self.world)
         ctx = mp.get_context("spawn")  # no fork of a process that may hold threads and locks
         self._block = ctx.Array("d", self.layout.size, lock=False)
         self._buf = np.frombuffer(self._block, dtype=np.float64)
@@ -119,7 +100,7 @@ class LiveView:
         self._world_index = {o: {st: i for i, st in enumerate(self.world.stateful[o])}
                              for o in self.layout.stateful}
         self._proc = ctx.Process(
-            target=_serve, name="afford-live-view", daemon=True,
+            target=serve, name="afford-live-view", daemon=True,
             args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
                   host, port, self._token, robot, self._block, self._events, self._changes, self._shown,
                   self._shown_world, self._drawn,
@@ -210,7 +191,7 @@ class LiveView:
     def hand(self) -> tuple[np.ndarray, float, int] | None:
         """(hand target (3,) [m, base], gripper 0/1, browsers connected that drive) from the
         viewer's hand gizmo and button, or None while the viewer process is writing them."""
-        h = _seq_copy(self._hand)
+        h = seq_copy(self._hand)
         return None if h is None else (h[1:4], float(h[4]), self.drivers)
 
     def command(self, *msg: Any) -> None:
@@ -259,7 +240,7 @@ class LiveView:
             except queue.Full:
                 pass  # the panel misses why; the state itself is in the block
             self._changes_sent += 1
-        _seq_write(self._buf, row)
+        seq_write(self._buf, row)
         if result.events:
             for e in result.events:
                 try:
@@ -274,151 +255,3 @@ class LiveView:
         if self._proc.is_alive():
             self._proc.terminate()
             self._proc.join(timeout=5)
-
-
-def _seq_write(buf: np.ndarray, values: Any) -> None:
-    """Write values after the sequence counter at buf[0], which is odd while they are written."""
-    buf[0] += 1.0  # odd: a write is under way
-    buf[1:1 + len(values)] = values
-    buf[0] += 1.0  # even: the values are whole
-
-
-def _seq_copy(buf: np.ndarray) -> np.ndarray | None:
-    """One try at a whole copy of a block that _seq_write writes: None while a write is under way."""
-    seq = buf[0]
-    if seq % 2:
-        return None
-    copy = buf.copy()
-    return copy if buf[0] == seq else None
-
-
-def _read(buf: np.ndarray) -> np.ndarray | None:
-    """A consistent copy of the block, or None while a write is under way or before the first."""
-    for _ in range(100):
-        copy = _seq_copy(buf)
-        if copy is not None:
-            return copy if copy[0] > 0 else None
-        time.sleep(0.0005)
-    return None
-
-
-def _frame(world: World, L: _Layout, a: np.ndarray, why: dict[str, str] | None = None) -> Frame:
-    s = L.slices
-    state = L.states[int(a[s["state"]][0])] if a[s["state"]][0] >= 0 else world.spec.initial
-    k = int(a[s["intent"]][0])
-    objects = {n: a[s["objects"]][3 * i:3 * i + 3].copy() for i, n in enumerate(L.nodes)}
-    offset = a[s["offset"]].copy()
-    held = world.held(state)
-    if held is not None:  # the held object rides with the gripper
-        for node, obj in world.object_of.items():
-            if obj == world.object_of.get(held):
-                objects[node] = a[s["ee"]] - offset
-    probs = {n: float(p) for n, p in zip(L.nodes, a[s["probs"]]) if math.isfinite(p)}
-    states = {}
-    for obj, v in zip(L.stateful, a[s["world"]]):
-        if math.isfinite(v) and 0 <= int(v) < len(world.stateful[obj]):
-            states[obj] = world.stateful[obj][int(v)]
-    return Frame(t=float(a[s["t"]][0]), state=state, ref=a[s["ref"]].copy(),
-                 cref=a[s["cref"]].copy(), ee=a[s["ee"]].copy(), q=a[s["q"]].copy(),
-                 gripper=float(a[s["gripper"]][0]), intent=L.nodes[k] if k >= 0 else None,
-                 probs=probs, objects=objects, held_offset=offset, object_states=states,
-                 object_why={o: (why or {}).get(o, "initial") for o in states})
-
-
-def _end_with_parent() -> None:
-    """End this process as soon as the process that started it is gone, however it went (a
-    daemon process is ended only by a parent that exits normally)."""
-    parent = mp.parent_process()
-    if parent is None:
-        return
-
-    def watch() -> None:
-        from multiprocessing.connection import wait
-
-        wait([parent.sentinel])
-        os._exit(0)  # nobody is left to stop the viewer: free its port at once
-
-    threading.Thread(target=watch, name="afford-viewer-parent", daemon=True).start()
-
-
-def _serve(spec, arm, scene, rate, host, port, token, robot, block, events, changes, shown,
-           shown_world, drawn, clients, drivers, refused, url, stop, hand_start, hand_block,
-           commands, applied):
-    """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
-    import sys
-
-    from afford.viewer.app import Viewer, scene_shapes
-    from afford.viewer.hand_controls import HandControls
-
-    _end_with_parent()
-    # viser's banner and "Server stopped": the parent prints the address itself, and its
-    # stdout may be a JSON report
-    sys.stdout = open(os.devnull, "w")  # noqa: SIM115 -- for the process's life
-    if hasattr(os, "sched_setscheduler"):
-        try:  # a child inherits the loop's SCHED_FIFO: the viewer must never preempt the loop
-            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
-        except OSError:
-            pass
-    try:
-        os.nice(10)  # below the control loop: on a busy machine the tick gets the CPU first
-    except OSError:
-        pass
-
-    world = World(spec)
-    L = _Layout(world)
-    shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
-    try:
-        viewer = Viewer(world, f"live · {spec.scene}", shapes, base, arm, robot, host,
-                        DEFAULT_PORT if port is None else port, exact_port=port is not None, token=token)
-    except InputError as refusal:
-        url.put(("refused", str(refusal)))
-        return
-    controls = None if hand_start is None else HandControls(viewer.server, viewer.gate, hand_start)
-    url.put(("listening", viewer.server.get_port()))
-    buf = np.frombuffer(block, dtype=np.float64)
-    hand = np.frombuffer(hand_block, dtype=np.float64)
-    last_seq = None
-    reasons: dict[str, str] = {}  # stateful object -> why it is in its state
-    try:
-        while not stop.wait(1.0 / rate):
-            clients.value = len(viewer.server.get_clients())
-            drivers.value, refused.value = len(viewer.gate.drivers), viewer.gate.refused
-            if controls is not None:
-                while True:  # a drag or a click from a script or a test, as a driving page's
-                    try:
-                        msg = commands.get_nowait()
-                    except queue.Empty:
-                        break
-                    if msg[0] == "hand":
-                        controls.move(msg[1])
-                    elif msg[0] == "click":
-                        controls.toggle()
-                    applied.value += 1
-                _seq_write(hand, [*controls.position, controls.grip])
-            while True:
-                try:
-                    ct, obj, _st, reason = changes.get_nowait()
-                except queue.Empty:
-                    break
-                reasons[str(obj)] = f"{reason} at {float(ct):.2f} s"
-                last_seq = None  # redraw: the panel's reasons changed
-            while True:
-                try:
-                    t, e, why = events.get_nowait()
-                except queue.Empty:
-                    break
-                viewer.panel.note_events(Frame(t, "", *(np.zeros(3),) * 3, np.zeros(7),
-                                               events=(e,), why=(why,)))
-            a = _read(buf)
-            if a is None or a[0] == last_seq:
-                continue
-            last_seq = a[0]
-            f = _frame(world, L, a, reasons)
-            viewer.show(f)
-            shown.value = L.states.index(f.state)
-            for i, obj in enumerate(L.stateful):
-                st = f.object_states.get(obj)
-                shown_world[i] = world.stateful[obj].index(st) if st is not None else -1
-            drawn.value += 1
-    finally:
-        viewer.stop()
