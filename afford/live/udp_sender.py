@@ -9,6 +9,7 @@ source by its own and keeps `send`.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import socket
@@ -19,21 +20,20 @@ from pathlib import Path
 from afford.errors import DataError, InputError
 from afford.live.endpoint import parse_endpoint
 from afford.live.udp_key import sign
-from afford.untrusted.file_failure import cannot_read
+from afford.sim.operator_csv import MAX_BYTES
+from afford.untrusted import read_text
 
 
 def replay_rows(path: str | Path) -> Iterator[dict]:
-    """The rows of an operator or skeleton CSV as message dicts (every column a number)."""
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as f:
-            for line, row in enumerate(csv.DictReader(f), start=2):
-                try:
-                    yield {k.strip(): float(v) for k, v in row.items()}
-                except (AttributeError, TypeError, ValueError):
-                    raise DataError("a row whose columns are not all numbers; give an operator or skeleton "
-                                    "CSV (a header, then numbers)", file=str(path), line=line) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise DataError(cannot_read(e) if isinstance(e, OSError) else "not UTF-8 text", file=str(path)) from None
+    """The rows of an operator or skeleton CSV as message dicts (every column a number), the
+    file read through the recordings' size cap (a device or a FIFO is refused unread)."""
+    text = read_text(path, MAX_BYTES)
+    for line, row in enumerate(csv.DictReader(io.StringIO(text, newline="")), start=2):
+        try:
+            yield {k.strip(): float(v) for k, v in row.items()}
+        except (AttributeError, TypeError, ValueError):
+            raise DataError("a row whose columns are not all numbers; give an operator or skeleton "
+                            "CSV (a header, then numbers)", file=str(path), line=line) from None
 
 
 def circle(center: tuple[float, float, float] = (0.65, 0.20, 0.15), radius: float = 0.05,

@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import re
 import socket
 import subprocess
@@ -278,6 +279,23 @@ def test_afford_send_with_a_key_drives_a_keyed_input(key_file, capsys):
         assert code == 0 and "(signed)" in capsys.readouterr().out
         poll_until(inp, 10.0, 10)
         assert inp.bad == 0 and inp.received == 10  # 0.3 s at 30 Hz
+    finally:
+        inp.close()
+
+
+def test_afford_send_reads_its_recording_through_the_size_cap(tmp_path, capsys):
+    fifo = tmp_path / "rec.csv"
+    os.mkfifo(fifo)  # nobody writes it: an unbounded open would wait for ever
+    code = run_guarded(cli, ["send", "--to", "udp://127.0.0.1:9", "--replay", str(fifo)])
+    err = capsys.readouterr().err
+    assert code == 2 and "not a regular file" in err and "Traceback" not in err
+    rec = tmp_path / "op.csv"
+    rec.write_text("t,x,y,z,gripper\n" + "".join(f"{k / 30:.4f},0.6,0.2,0.15,0\n" for k in range(6)))
+    inp = UdpInput("127.0.0.1", 0)
+    try:
+        assert run_guarded(cli, ["send", "--to", f"udp://127.0.0.1:{inp.port}", "--replay", str(rec)]) == 0
+        poll_until(inp, 10.0, 6)
+        assert inp.bad == 0 and inp.received == 6
     finally:
         inp.close()
 
