@@ -145,7 +145,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
 
     writer = SessionLog(log) if log is not None else None
     audit = TickAudit(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, dt, writer)
-    names = getattr(sup.ik, "joint_names", None) or tuple(f"q{i}" for i in range(7))  # (a test's IK has none)
+    names = getattr(sup.ik, "joint_names", None) or tuple(f"q{i}" for i in range(len(sup.q)))  # (a test's IK has none)
     watch = JointWatch(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, names,
                        speed_ratio=getattr(robot, "speed_ratio", 1.0), latency=track_latency, track=not dry_run)
     refused_inputs = RefusalNotice(source.description, "input(s)", source.bad)
