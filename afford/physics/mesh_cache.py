@@ -8,12 +8,10 @@ processes converting the same mesh never leave a half-written one.
 
 from __future__ import annotations
 
-import hashlib
-import os
 from pathlib import Path
 
 from afford.errors import DataError
-from afford.user_cache import user_cache
+from afford.user_cache import converted_mesh, user_cache
 
 READABLE = (".stl", ".obj", ".msh")  # what MuJoCo's mesh decoders take
 
@@ -28,26 +26,14 @@ def readable_mesh(source: Path, cache: Path | None = None) -> Path:
     if source.suffix.lower() in READABLE:
         return source
     try:
-        st = source.stat()
+        source.stat()
     except OSError as e:
         raise DataError(f"cannot read the collision mesh: {e.strerror}", file=str(source)) from None
-    key = hashlib.sha256(f"{source.resolve()}|{st.st_size}|{st.st_mtime_ns}".encode()).hexdigest()[:16]
     folder = cache or cache_dir()
-    out = folder / f"{source.stem}-{key}.stl"
-    if out.is_file():
-        return out
-    import trimesh
-
     try:
-        mesh = trimesh.load(str(source), force="mesh")
-    except Exception as e:
-        raise DataError(f"trimesh cannot convert this mesh ({type(e).__name__}: {e})", file=str(source)) from None
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(f".{out.name}.{os.getpid()}.partial")
-        mesh.export(str(tmp), file_type="stl")
-        os.replace(tmp, out)
+        return converted_mesh(source, "stl", folder)
+    except ValueError as e:
+        raise DataError(f"trimesh cannot convert this mesh ({e})", file=str(source)) from None
     except OSError as e:
         raise DataError(f"cannot write the converted mesh: {e.strerror}; the cache folder must be writable "
-                        "(set XDG_CACHE_HOME to another folder)", file=str(out)) from None
-    return out
+                        "(set XDG_CACHE_HOME to another folder)", file=str(folder)) from None

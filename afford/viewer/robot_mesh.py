@@ -11,8 +11,6 @@ neutral pose.
 from __future__ import annotations
 
 import functools
-import hashlib
-import os
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +19,7 @@ import numpy as np
 from afford.errors import IKError
 from afford.ik.arm import MIRROR, Q_NEUTRAL_LEFT
 from afford.ik.robot import ARMS, JOINTS, find_urdf
-from afford.user_cache import user_cache
+from afford.user_cache import converted_mesh
 
 PACKAGE = "package://"
 CACHE_VERSION = "glb1"  # part of every cache key: a new way of converting never reads an old file
@@ -94,32 +92,9 @@ def _mesh_file(fname: str, share: Path) -> str:
         raise IKError(f"Baxter's mesh {fname} is not in example-robot-data ({path})")
     if path.suffix.lower() != ".dae":
         return str(path)
-    cached = _cache_file(path)
-    if cached is not None and cached.is_file():
-        return str(cached)
-    import trimesh
-
     try:
-        mesh: Any = trimesh.load(str(path), force="mesh", process=False)
-    except Exception as e:
-        raise IKError(f"cannot load the mesh {path} ({type(e).__name__}: {e}); "
-                      "`.DAE` meshes need pycollada") from None
-    if cached is None:
-        return str(path)
-    try:
-        cached.parent.mkdir(parents=True, exist_ok=True)
-        tmp = cached.with_suffix(f".{os.getpid()}.tmp.glb")
-        tmp.write_bytes(mesh.export(file_type="glb"))
-        os.replace(tmp, cached)
+        return str(converted_mesh(path, "glb", process=False, version=CACHE_VERSION))
+    except ValueError as e:
+        raise IKError(f"cannot load the mesh {path} ({e}); `.DAE` meshes need pycollada") from None
     except OSError:
-        return str(path)  # no writable cache: read the file again next time
-    return str(cached)
-
-
-def _cache_file(path: Path) -> Path | None:
-    try:
-        st = os.stat(path)
-    except OSError:
-        return None
-    key = hashlib.sha256(f"{CACHE_VERSION}|{path}|{st.st_size}|{st.st_mtime_ns}".encode()).hexdigest()
-    return user_cache("meshes", f"{key[:32]}.glb")
+        return str(path)  # no writable cache: yourdfpy reads the file itself, again next time
