@@ -16,6 +16,7 @@ import time
 
 import rospy
 from baxter_core_msgs.msg import EndEffectorCommand, JointCommand
+from ros_node_tools import publish_state, run_at, step_towards
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
 
@@ -77,22 +78,17 @@ def main():
     rospy.Subscriber(f"{limb}/joint_command_timeout", Float64, on_timeout)
     rospy.Subscriber(f"/robot/end_effector/{a.arm}_gripper/command", EndEffectorCommand, on_gripper)
     pub = rospy.Publisher("/robot/joint_states", JointState, queue_size=10, tcp_nodelay=True)
-    dt, nxt = 0.01, time.monotonic()
-    while not rospy.is_shutdown():
+    dt = 0.01
+
+    def tick():
         with lock:
             if s["last"] is not None and time.monotonic() - s["last"] > s["timeout"]:
                 s["target"], s["last"] = list(s["q"]), None  # command timeout: hold here
-            for i in range(7):
-                step = s["ratio"] * VMAX[i] * dt
-                s["q"][i] += max(-step, min(step, s["target"][i] - s["q"][i]))
+            step_towards(s["q"], s["target"], [s["ratio"] * v for v in VMAX], dt)
             q = list(s["q"])
-        msg = JointState(name=names + other, position=q + [0.0] * 7, velocity=[], effort=[])
-        msg.header.stamp = rospy.Time.now()
-        pub.publish(msg)
-        files["states"].write(f"{time.time():.6f}," + ",".join(f"{v:.9f}" for v in q) + "\n")
-        nxt += dt
-        time.sleep(max(0.0, nxt - time.monotonic()))
+        publish_state(pub, names + other, q + [0.0] * 7, files["states"], q)
 
+    run_at(dt, tick)
 
 if __name__ == "__main__":
     main()

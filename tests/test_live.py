@@ -434,8 +434,8 @@ def test_joint_states_from_the_robot_are_checked_before_use():
 def test_the_shared_block_gives_the_newest_whole_state_and_never_a_half_written_one():
     from afford.live.link_block import SEQ, new_block, open_block
 
-    mine, fd = new_block()
-    theirs = open_block(fd)  # the link process's view: the same memory
+    mine, fd = new_block(7)
+    theirs = open_block(fd, 7)  # the link process's view: the same memory
     assert mine.read_state() is None  # nothing written yet
     for k in range(3):
         theirs.write_state(np.arange(7.0) + k, 10.0 + k)
@@ -455,8 +455,10 @@ def test_the_shared_block_gives_the_newest_whole_state_and_never_a_half_written_
 def test_the_link_sends_only_the_newest_of_queued_commands_and_stops_at_close():
     import os
 
-    from afford.live.link_block import CLOSE_FRAME, COMMAND, FRAME
+    from afford.live.link_block import COMMAND, close_frame, command_frame
     from afford.live.rosbridge_link import serve
+
+    FRAME, CLOSE_FRAME = command_frame(7), close_frame(7)
 
     class Sent:
         def __init__(self):
@@ -478,12 +480,12 @@ def test_the_link_sends_only_the_newest_of_queued_commands_and_stops_at_close():
             time.sleep(0.005)
         os.write(w, blob[40:])
         os._exit(0)
-    serve(link, r)
+    serve(link, r, FRAME)
     os.waitpid(pid, 0)
     assert [g for _q, g in link.got] == [0.2, 0.4]  # the newest of each read
     assert link.got[-1][0] == [4.0] * 7
     os.close(w)
-    serve(Sent(), r)  # the writer gone (its end closed): serve returns
+    serve(Sent(), r, FRAME)  # the writer gone (its end closed): serve returns
     os.close(r)
 
 

@@ -1,18 +1,12 @@
 """`afford run` against the real middleware: a ROS 1 master and rosbridge (../shared/ros), a
 rospy node playing Baxter's arm (tests/ros_fake_baxter.py), and checks from the robot side.
 
-The machinery needs Debian's ROS 1 packages (the shared script installs them as root with
-apt-get) and the message manifests rosbridge loads types by (libstd-msgs-dev,
-libsensor-msgs-dev; `make test-slow` installs them). Where any of that cannot be had, the tests
-skip and say which.
+The machinery (tests/ros_machinery.py) skips, saying why, where ROS cannot be had.
 """
 
-import csv
 import os
-import random
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -20,61 +14,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from ros_machinery import free_port, lines, robot_node, running_bridge, stop_node, table
 
 pytestmark = pytest.mark.slow
 
-ROOT = Path(__file__).resolve().parent.parent
-SHARED = Path(os.environ.get("AFFORD_SHARED_DIR", ROOT.parent / "shared"))  # CI: ../shared
-SCRIPT = SHARED / "ros" / "rosbridge"
 FAKE = Path(__file__).with_name("ros_fake_baxter.py")
 EXE = shutil.which("afford", path=str(Path(sys.executable).parent))
 KITCHEN = "scenes/kitchen.yaml"
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
-MANIFESTS = ("/usr/share/std_msgs/package.xml", "/usr/share/sensor_msgs/package.xml")
-
-
-def _why_not() -> str:
-    if not SCRIPT.exists():
-        return f"no {SCRIPT} (the repository's ../shared/ros, laid beside it in CI)"
-    have_ros = shutil.which("roscore") is not None
-    if not have_ros and (os.geteuid() != 0 or shutil.which("apt-get") is None):
-        return "ROS 1 is not installed and cannot be (needs root and apt-get)"
-    if not all(Path(m).exists() for m in MANIFESTS):
-        return ("rosbridge cannot load std_msgs and sensor_msgs without their package.xml: install "
-                "libstd-msgs-dev libsensor-msgs-dev (`make test-slow` does, as root)")
-    return ""
-
-
-def _free_port() -> int:
-    for _ in range(50):
-        p = random.randrange(20000, 40000)
-        try:
-            for q in (p, p + 2000):  # rosbridge and its master
-                with socket.socket() as s:
-                    s.bind(("127.0.0.1", q))
-            return p
-        except OSError:
-            continue
-    raise RuntimeError("no free port pair")
-
-
-@pytest.fixture(scope="module")
-def bridge(tmp_path_factory):
-    why = _why_not()
-    if why:
-        pytest.skip(why)
-    d = tmp_path_factory.mktemp("ros")
-    port = _free_port()
-    res = subprocess.run([str(SCRIPT), "start", str(d), str(port)], capture_output=True, text=True, timeout=900, check=False)
-    if res.returncode != 0:
-        subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60, check=False)
-        pytest.skip(f"the ROS master and rosbridge did not start: {res.stderr.strip()[-300:]}")
-    # The robot's side runs on its own computer in real life; on this shared machine it gets a
-    # real-time priority where allowed, so that the test sees afford's timing, not starvation.
-    for name in ("rosbridge", "roscore"):
-        _realtime_pid((d / f"{name}.pid").read_text().strip())
-    yield {"dir": d, "port": port, "url": f"rosbridge://127.0.0.1:{port}"}
-    subprocess.run([str(SCRIPT), "stop", str(d)], capture_output=True, timeout=60, check=False)
+_lines, _table, _free_port = lines, table, free_port
+bridge = pytest.fixture(scope="module")(running_bridge)
 
 
 @pytest.fixture
@@ -83,44 +32,9 @@ def robot(bridge, tmp_path, left_ik):
     out = tmp_path / "robot"
     out.mkdir()
     q0 = " ".join(f"{v:.6f}" for v in left_ik.q_neutral)
-    cmd = f"source {bridge['dir']}/env.sh && exec {_realtime_prefix()} /usr/bin/python3 {FAKE} --q0 {q0} --out {out}"
-    with (tmp_path / "node.log").open("w") as log:  # the child keeps its own copy of the descriptor
-        node = subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.DEVNULL, stderr=log)
-    end = time.monotonic() + 30
-    while time.monotonic() < end and len(_lines(out / "states.csv")) < 20:
-        time.sleep(0.1)
-    if len(_lines(out / "states.csv")) < 20:
-        node.kill()
-        pytest.fail("the fake Baxter node did not publish: " + (tmp_path / "node.log").read_text()[-500:])
+    node = robot_node(bridge, FAKE, f"--q0 {q0}", out, tmp_path / "node.log")
     yield out
-    node.send_signal(signal.SIGINT)
-    try:
-        node.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        node.kill()
-
-
-def _may_chrt() -> bool:
-    return shutil.which("chrt") is not None and os.geteuid() == 0
-
-
-def _realtime_pid(pid: str) -> None:
-    """SCHED_FIFO 5 for every thread of a running process, where allowed."""
-    if _may_chrt():
-        subprocess.run(["chrt", "-a", "-f", "-p", "5", pid], capture_output=True, timeout=10, check=False)
-
-
-def _realtime_prefix() -> str:
-    return "chrt -f 5" if _may_chrt() else ""
-
-
-def _lines(p: Path) -> list[str]:
-    return p.read_text().splitlines() if p.exists() else []
-
-
-def _table(p: Path) -> list[dict]:
-    with p.open() as f:
-        return list(csv.DictReader(f))
+    stop_node(node)
 
 
 def _run(bridge, tmp_path, *args, timeout=120):

@@ -5,11 +5,16 @@ from __future__ import annotations
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
+from afford.cli.ros_options import ros_options
 from afford.untrusted.shown_name import shown as shown_name
 from afford.untrusted.shown_name import terminal_safe
+
+if TYPE_CHECKING:
+    from afford.live.ros_topics import RosTopics
 
 EXIT_ROBOT_LOST = 1
 
@@ -30,7 +35,8 @@ EXIT_ROBOT_LOST = 1
 @click.option("--robot", "robot", default="sim", show_default=True, metavar="DST",
               help="sim (the kinematic Baxter of `simulate`), mujoco (Baxter and the scene's objects "
                    "in MuJoCo, grasps by contact: docs/physics.md; SCENE must be a scene file) or "
-                   "rosbridge://HOST:PORT (a Baxter through rosbridge).")
+                   "rosbridge://HOST:PORT (the scene's robot through rosbridge: Baxter on its own topics, "
+                   "any other arm on ROS's controller topics, options below).")
 @click.option("--view", is_flag=True, help="Show the arm, the hand and the fixture in the browser (viser).")
 @click.option("--dry-run", "dry_run", is_flag=True,
               help="Run everything (state, input, supervisor, log) but send nothing to the robot.")
@@ -52,6 +58,7 @@ EXIT_ROBOT_LOST = 1
               show_default=True, help="rosbridge: Baxter's joint speed ratio.")
 @click.option("--command-timeout", "command_timeout", type=click.FloatRange(min=0.02, max=2.0), default=0.2,
               show_default=True, help="rosbridge: Baxter stops following after this long without a command [s].")
+@ros_options
 @click.option("--track-latency", "track_latency", type=click.FloatRange(min=0.05, max=2.0), default=0.25,
               show_default=True, help="How far [s] the measured arm may lag its commands before the "
                                       "session ends as robot lost (docs/live.md).")
@@ -65,8 +72,8 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
                 view: bool, dry_run: bool,
                 arm: str | None, intent: str, no_fixture: bool, law: str,
                 offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
-                state_timeout: float, speed_ratio: float, command_timeout: float, track_latency: float,
-                log: Path | None,
+                state_timeout: float, speed_ratio: float, command_timeout: float, ros_topics: RosTopics | None,
+                track_latency: float, log: Path | None,
                 realtime: bool, quiet: bool) -> None:
     """Drive a robot live from an operator input at 100 Hz, through SCENE's supervisor.
 
@@ -87,7 +94,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
       afford run scenes/kitchen.yaml --input replay:scenes/recordings/kitchen_operator.csv --dry-run
     """
     from afford.cli.common import intent_source
-    from afford.cli.live_endpoints import check_input, open_input, open_robot
+    from afford.cli.live_endpoints import check_input, check_robot, open_input, open_robot
     from afford.errors import InputError
     from afford.ik import ArmIK
     from afford.live.live_loop import run_live
@@ -104,6 +111,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
                                  ("model", None if intent in ("geometric", "classifier") else intent),
                                  ("key", key)])
     check_input(source, key, allow_remote)
+    check_robot(robot, ros_topics)
     spec = load_spec(scene)
     arm = arm or str(spec.get("arm", "left"))
     try:
@@ -114,7 +122,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
     ik = ArmIK(arm=arm)
     sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
-                      command_timeout=command_timeout, scene=scene)
+                      command_timeout=command_timeout, scene=scene, model=ik.model, topics=ros_topics)
     closers = [link.close]
     try:
         state = link.read_state()

@@ -13,6 +13,7 @@ import numpy as np
 
 from afford.errors import InputError
 from afford.live.live_types import OperatorInput, Robot
+from afford.live.ros_topics import RosTopics
 from afford.runtime.tracking import BaseMapping
 
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
@@ -89,14 +90,25 @@ def _port(spec: str, name: str, default: int) -> int:
     return port
 
 
+def check_robot(spec: str, topics: RosTopics | None) -> None:
+    """Refuse, before anything starts, ROS topics given to a robot that is not reached through ROS."""
+    if topics is not None and not spec.startswith("rosbridge://"):
+        raise InputError(f"--robot {spec!r}: --state-topic, --command-topic, --command-type and --ros-version "
+                         "are for --robot rosbridge://HOST:PORT")
+
+
 def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
                speed_ratio: float = 0.3, command_timeout: float = 0.2,
-               connect_timeout: float = 5.0, scene: Any = None) -> Robot:
+               connect_timeout: float = 5.0, scene: Any = None, model: Any = None,
+               topics: RosTopics | None = None, period: float = 0.01) -> Robot:
     """The robot that `spec` names, connected and (unless `send` is False) enabled.
 
     `q_start` is the sim and mujoco robots' start pose; a real robot starts where it is.
-    `scene`: the scene file, which the mujoco robot builds its world from.
+    `scene`: the scene file, which the mujoco robot builds its world from. `model`: the arm's
+    ArmModel (default Baxter's `arm`), whose robot's data file says which ROS messages drive it
+    through rosbridge; `topics`: the user's ROS options; `period`: the loop's [s].
     """
+    check_robot(spec, topics)
     if spec == "sim":
         from afford.live.sim_robot import SimRobot
 
@@ -106,9 +118,13 @@ def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
 
         return MujocoRobot(scene, arm, q_start)
     if spec.startswith("rosbridge://"):
+        from afford.live.ros_topics import RosArm, ros_arm
         from afford.live.rosbridge_robot import RosbridgeRobot, parse_rosbridge
 
         host, port = parse_rosbridge(spec)
-        return RosbridgeRobot(host, port, arm, send=send, speed_ratio=speed_ratio,
-                              command_timeout=command_timeout, connect_timeout=connect_timeout)
+        name, side, joints = (("baxter", arm, RosArm.baxter(arm).joints) if model is None
+                              else (model.name, model.arm, model.joint_names))
+        target = ros_arm(name, side, joints, topics)
+        return RosbridgeRobot(host, port, target, send=send, speed_ratio=speed_ratio, command_timeout=command_timeout,
+                              connect_timeout=connect_timeout, period=period)
     raise InputError(f"--robot {spec!r}: unknown robot; give {ROBOTS_HELP}")

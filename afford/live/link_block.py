@@ -19,24 +19,39 @@ import tempfile
 
 import numpy as np
 
+from afford.robots import MAX_ARM_JOINTS
+
 SIZE = 4096
-SEQ, BAD, STATUS, LOST = 0, 9, 10, 11  # float indices; 1..8 hold the state (_STATE)
+SEQ, BAD, STATUS, LOST = 0, 1, 2, 3  # float indices; the state (received, q) follows at STATE_AT
 STARTING, READY, FAILED = 0.0, 1.0, 2.0
-TEXT_AT, TEXT_MAX = 256, 1024  # [bytes] where the status line is, and its longest
-FRAME = struct.Struct("<9d")  # kind, q0..q6 [rad], gripper (0 open .. 1 closed)
+STATE_AT = 32  # [bytes]
+TEXT_AT, TEXT_MAX = 512, 1024  # [bytes] where the status line is (past the longest state), and its longest
 COMMAND, CLOSE = 1.0, 2.0
-CLOSE_FRAME = FRAME.pack(CLOSE, *([0.0] * 8))
 READS = 1000  # tries before a read gives up (the writer holds the counter odd only while it copies)
 _COUNTER = struct.Struct("<d")  # at byte 0
-_STATE = struct.Struct("<8d")  # at byte 8: received, q0..q6
+
+
+def command_frame(n: int) -> struct.Struct:
+    """The command frame of an arm of `n` joints: kind, q0..q(n-1) [rad or m], gripper (0 open .. 1 closed)."""
+    if not 0 < n <= MAX_ARM_JOINTS:
+        raise ValueError(f"an arm has 1 to {MAX_ARM_JOINTS} joints, not {n}")
+    return struct.Struct(f"<{n + 2}d")
+
+
+def close_frame(n: int) -> bytes:
+    """The frame that ends the link (it sends the last command once more)."""
+    return command_frame(n).pack(CLOSE, *([0.0] * (n + 1)))
 
 
 class LinkBlock:
-    """The shared block, as either process sees it."""
+    """The shared block of an arm of `n` joints, as either process sees it."""
 
-    def __init__(self, buf: mmap.mmap):
+    def __init__(self, buf: mmap.mmap, n: int):
         self.buf = buf
-        self.f = np.frombuffer(buf, dtype=np.float64, count=TEXT_AT // 8)
+        self.n = n
+        self.f = np.frombuffer(buf, dtype=np.float64, count=STATE_AT // 8)
+        self._state = struct.Struct(f"<{n + 1}d")  # at STATE_AT: received, q0..q(n-1)
+        command_frame(n)  # the same bound on n
 
     # -- the link's side ------------------------------------------------------------------
 
@@ -44,7 +59,7 @@ class LinkBlock:
         buf = self.buf
         seq = _COUNTER.unpack_from(buf, 0)[0]
         _COUNTER.pack_into(buf, 0, seq + 1.0)  # odd: being written
-        _STATE.pack_into(buf, 8, received, *q)
+        self._state.pack_into(buf, STATE_AT, received, *q)
         _COUNTER.pack_into(buf, 0, seq + 2.0)
 
     def count_bad(self) -> None:
@@ -80,7 +95,7 @@ class LinkBlock:
             seq = _COUNTER.unpack_from(buf, 0)[0]
             if seq % 2.0:
                 continue
-            received, *q = _STATE.unpack_from(buf, 8)
+            received, *q = self._state.unpack_from(buf, STATE_AT)
             if _COUNTER.unpack_from(buf, 0)[0] == seq:
                 return None if seq == 0.0 else (seq, received, q)
         return None
@@ -103,17 +118,17 @@ class LinkBlock:
         return bytes(self.buf[TEXT_AT + 2:TEXT_AT + 2 + n]).decode("utf-8", "replace")
 
 
-def new_block() -> tuple[LinkBlock, int]:
-    """A zeroed block and its file descriptor (to pass to the link process)."""
+def new_block(n: int) -> tuple[LinkBlock, int]:
+    """A zeroed block for `n` joints and its file descriptor (to pass to the link process)."""
     if hasattr(os, "memfd_create"):
         fd = os.memfd_create("afford-link", 0)  # Linux: no file anywhere
     else:
         with tempfile.TemporaryFile() as tmp:  # elsewhere: an unlinked file, kept by its descriptor
             fd = os.dup(tmp.fileno())
     os.ftruncate(fd, SIZE)
-    return LinkBlock(mmap.mmap(fd, SIZE)), fd
+    return LinkBlock(mmap.mmap(fd, SIZE), n), fd
 
 
-def open_block(fd: int) -> LinkBlock:
-    """The block of `fd`, in the link process."""
-    return LinkBlock(mmap.mmap(fd, SIZE))
+def open_block(fd: int, n: int) -> LinkBlock:
+    """The block of `fd` for `n` joints, in the link process."""
+    return LinkBlock(mmap.mmap(fd, SIZE), n)

@@ -8,23 +8,17 @@ shares no lock with the loop: the loop writes a fixed-size command frame to this
 standard input (one non-blocking write) and reads the newest joint state from a shared
 memory block (link_block), written under a sequence counter.
 
-Topics (baxter_core_msgs, ../shared/ros/README.md): the command on
-/robot/limb/<arm>/joint_command (JointCommand, mode 1 = position, the arm's seven joint
-names) once per tick; the state from /robot/joint_states; the speed ratio and the command
-timeout (latched) on /robot/limb/<arm>/set_speed_ratio and .../joint_command_timeout; the
-robot enabled on /robot/set_super_enable; the gripper on
-/robot/end_effector/<arm>_gripper/command (EndEffectorCommand "go", position 0 closed ..
-100 open), sent when it switches. On close (or when the loop's process is gone: its end of
-the pipe closes) the last command is sent once more and nothing after it: the robot holds
-that position (its command timeout ends position mode), and it is never disabled, so the
-arm does not drop.
+What it says to the robot is the arm's protocol: Baxter's own messages (baxter_protocol)
+or ROS's usual controller topics (controller_protocol), as the robot's data file says
+(ros_topics). On close (or when the loop's process is gone: its end of the pipe closes) the
+last command is sent once more and nothing after it: the arm holds that position.
 
 Messages from the robot are untrusted: a joint state with the wrong shape, more than
 MAX_JOINTS entries, or an arm position that is not a number within MAX_POSITION (NaN, an
 infinity, a 400-digit integer, a string) is ignored and counted; the loop goes on.
 
-Run by rosbridge_robot as `python -m afford.live.rosbridge_link HOST PORT ARM SEND SPEED
-TIMEOUT CONNECT_WAIT STATE_WAIT BLOCK_FD`; not a user command.
+Run by rosbridge_robot as `python -m afford.live.rosbridge_link SETTINGS BLOCK_FD` (SETTINGS:
+the JSON of `link_settings`); not a user command.
 """
 
 from __future__ import annotations
@@ -33,22 +27,23 @@ import json
 import logging
 import os
 import signal
+import struct
 import sys
 import threading
 import time
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
-from afford.live.link_block import CLOSE_FRAME, COMMAND, FRAME, LinkBlock, open_block
+from afford.live.link_block import COMMAND, LinkBlock, close_frame, command_frame, open_block
+from afford.live.ros_topics import BAXTER, RosArm
 from afford.runtime.events import CLOSED
 
-JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
-MAX_JOINTS = 64  # Baxter publishes 17 (head, torso, both arms and grippers)
-# [rad] Baxter's joints travel within ±3.1 rad; a reading past that but within this bound is
-# a state the loop's joint watch refuses by name, beyond it no joint angle at all
+MAX_JOINTS = 64  # Baxter publishes 17 (head, torso, both arms and grippers); a Panda 9
+# [rad] Baxter's and the Panda's joints travel within ±3.1 rad, a UR's within ±6.3; a reading
+# past a limit but within this bound is a state the loop's joint watch refuses by name,
+# beyond it no joint angle at all
 MAX_POSITION = 10.0
-GRIPPER_ID = 65538  # Baxter's electric gripper; replaced by the id its state reports
 
 
 class LinkFailed(Exception):
@@ -57,6 +52,42 @@ class LinkFailed(Exception):
     Internal to the link process: its main catches it and hands the message to the loop
     through the shared block, so it never crosses into the loop's process.
     """
+
+
+class ArmProtocol(Protocol):
+    """What the link says to one arm and hears from it (baxter_protocol, controller_protocol)."""
+
+    names: tuple[str, ...]
+    state_topic: str
+    state_type: str
+
+    def listen(self, topic: Any) -> None: ...
+
+    def missing(self, wait: float) -> str: ...
+
+    def advertise(self, topic: Any) -> None: ...
+
+    def command(self, q: list[float]) -> None: ...
+
+    def gripper(self, closed: bool) -> None: ...
+
+
+def link_settings(host: str, port: int, arm: RosArm, *, send: bool, speed_ratio: float, command_timeout: float,
+                  connect_timeout: float, state_wait: float, period: float) -> str:
+    """The link process's settings, as its first argument."""
+    return json.dumps({"host": host, "port": port, "arm": arm.to_json(), "send": send, "speed_ratio": speed_ratio,
+                       "command_timeout": command_timeout, "connect_timeout": connect_timeout,
+                       "state_wait": state_wait, "period": period})
+
+
+def protocol_of(arm: RosArm, *, speed_ratio: float, command_timeout: float, period: float) -> ArmProtocol:
+    if arm.protocol == BAXTER:
+        from afford.live.baxter_protocol import BaxterProtocol
+
+        return BaxterProtocol(arm.arm, arm.joints, speed_ratio=speed_ratio, command_timeout=command_timeout)
+    from afford.live.controller_protocol import ControllerProtocol
+
+    return ControllerProtocol(arm.joints, arm.topics, period=period)
 
 
 class _KeepLast(logging.Handler):
@@ -104,21 +135,19 @@ def arm_positions(msg: Any, names: tuple[str, ...], cache: dict) -> np.ndarray |
 
 
 class RosbridgeLink:
-    """One arm of a Baxter through rosbridge, in this process; states go to `block`."""
+    """One arm through rosbridge, in this process; states go to `block`."""
 
-    def __init__(self, block: LinkBlock, host: str, port: int, arm: str, *, send: bool, speed_ratio: float,
-                 command_timeout: float, connect_timeout: float, state_wait: float):
+    def __init__(self, block: LinkBlock, host: str, port: int, protocol: ArmProtocol, *, send: bool,
+                 connect_timeout: float, state_wait: float):
         import roslibpy  # type: ignore[import-untyped]
 
-        self._roslibpy = roslibpy
         self.block = block
-        self.names = tuple(f"{arm}_{j}" for j in JOINTS)
+        self.protocol = protocol
+        self.names = protocol.names
         self.sending = send
         self.link_error = ""
         self._cache: dict = {}
-        self._gripper_id = GRIPPER_ID
         self._closed_sent: bool | None = None
-        self._seq = 0
         self._last_q: list[float] | None = None
         self._first = threading.Event()
         _quiet(self)
@@ -130,33 +159,18 @@ class RosbridgeLink:
             raise LinkFailed(f"cannot reach rosbridge ({e}); is rosbridge running on the robot's ROS "
                              "system at that address?") from None
         self._ros.on("close", self._on_close)
-        topic = roslibpy.Topic
-        self._state_topic = topic(self._ros, "/robot/joint_states", "sensor_msgs/JointState", queue_length=1)
+
+        def topic(name: str, kind: str, **options: Any) -> Any:
+            return roslibpy.Topic(self._ros, name, kind, **options)
+
+        self._state_topic = topic(protocol.state_topic, protocol.state_type, queue_length=1)
         self._state_topic.subscribe(self._on_state)
-        self._gripper_state = topic(self._ros, f"/robot/end_effector/{arm}_gripper/state",
-                                    "baxter_core_msgs/EndEffectorState", queue_length=1, throttle_rate=1000)
-        self._gripper_state.subscribe(self._on_gripper_state)
+        protocol.listen(topic)
         if not self._first.wait(state_wait):
             self.shut()
-            raise LinkFailed(f"no /robot/joint_states with the {arm} arm's joints ({', '.join(self.names)}) "
-                             f"within {state_wait:.0f} s; is the robot up?")
-        limb = f"/robot/limb/{arm}"
-        # a short queue: rosbridge's publisher drops commands with queue_size 1 (docs/live.md);
-        # 10 (0.1 s) absorbs its stalls without sending stale commands for long
-        self._cmd = topic(self._ros, f"{limb}/joint_command", "baxter_core_msgs/JointCommand", queue_size=10)
-        self._gripper = topic(self._ros, f"/robot/end_effector/{arm}_gripper/command",
-                              "baxter_core_msgs/EndEffectorCommand")
+            raise LinkFailed(protocol.missing(state_wait))
         if send:
-            self._latched(topic, "/robot/set_super_enable", "std_msgs/Bool", True)
-            self._latched(topic, f"{limb}/set_speed_ratio", "std_msgs/Float64", float(speed_ratio))
-            self._latched(topic, f"{limb}/joint_command_timeout", "std_msgs/Float64", float(command_timeout))
-            self._cmd.advertise()
-            self._gripper.advertise()
-
-    def _latched(self, topic: Any, name: str, kind: str, value: Any) -> None:
-        t = topic(self._ros, name, kind, latch=True)
-        t.advertise()
-        t.publish(self._roslibpy.Message({"data": value}))
+            protocol.advertise(topic)
 
     # -- callbacks, on roslibpy's thread --------------------------------------------------
 
@@ -168,36 +182,25 @@ class RosbridgeLink:
         self.block.write_state(q, time.monotonic())
         self._first.set()
 
-    def _on_gripper_state(self, msg: Any) -> None:
-        gid = msg.get("id") if isinstance(msg, dict) else None
-        if isinstance(gid, int) and not isinstance(gid, bool) and 0 < gid < 2**32:
-            self._gripper_id = gid
-
     def _on_close(self, *_: Any) -> None:
         self.block.set_lost("the rosbridge connection closed" + (f" ({self.link_error})" if self.link_error else ""))
 
     # -- commands, from the loop's frames -------------------------------------------------
 
-    def _command(self, q: list[float]) -> None:
-        self._cmd.publish(self._roslibpy.Message({"mode": 1, "command": q, "names": self.names}))
-
     def send(self, q: list[float], gripper: float) -> None:
         if not self.sending or self.block.lost:
             return
         self._last_q = q
-        self._command(q)
+        self.protocol.command(q)
         closed = gripper >= CLOSED
         if closed != self._closed_sent:
             self._closed_sent = closed
-            self._seq += 1
-            self._gripper.publish(self._roslibpy.Message({
-                "id": self._gripper_id, "command": "go", "args": json.dumps({"position": 0.0 if closed else 100.0}),
-                "sender": "afford", "sequence": self._seq}))
+            self.protocol.gripper(closed)
 
     def hold(self) -> None:
         """The last command once more, then nothing: the robot holds there."""
         if self.sending and not self.block.lost and self._last_q is not None:
-            self._command(self._last_q)
+            self.protocol.command(self._last_q)
             time.sleep(0.05)  # let the reactor put it on the wire before the socket closes
 
     def shut(self) -> None:
@@ -207,33 +210,34 @@ class RosbridgeLink:
             pass
 
 
-def serve(link: RosbridgeLink, fd: int) -> None:
+def serve(link: RosbridgeLink, fd: int, frame: struct.Struct) -> None:
     """Publish the loop's command frames until a close frame or the end of the pipe.
 
     Frames that queued up while this process was held up are stale but for the newest: only
     that one goes out (the robot interpolates towards the newest target anyway).
     """
-    pending = b""
+    pending, size, n = b"", frame.size, frame.size // 8 - 2
+    closing = close_frame(n)
     while True:
         try:
-            chunk = os.read(fd, 64 * FRAME.size)
+            chunk = os.read(fd, 64 * size)
         except InterruptedError:
             continue
         if not chunk:
             return  # the loop's process is gone
         pending += chunk
-        whole = len(pending) - len(pending) % FRAME.size
+        whole = len(pending) - len(pending) % size
         frames, pending = pending[:whole], pending[whole:]
         newest = None
-        for k in range(0, whole, FRAME.size):
-            frame = frames[k:k + FRAME.size]
-            if frame == CLOSE_FRAME:
+        for k in range(0, whole, size):
+            one = frames[k:k + size]
+            if one == closing:
                 if newest is not None:
                     link.send(*newest)
                 return
-            kind, *values = FRAME.unpack(frame)
+            kind, *values = frame.unpack(one)
             if kind == COMMAND:
-                newest = (values[:7], values[7])
+                newest = (values[:n], values[n])
         if newest is not None:
             link.send(*newest)
 
@@ -251,14 +255,16 @@ def _below_the_loop() -> None:
 
 
 def main(argv: list[str]) -> int:
-    host, port, arm, send, speed, timeout, connect_wait, state_wait, fd = argv
-    block = open_block(int(fd))
+    settings, fd = json.loads(argv[0]), int(argv[1])
+    arm = RosArm.from_json(settings["arm"])
+    block = open_block(fd, len(arm.joints))
     _below_the_loop()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the loop's: it ends the session and closes
     try:
-        link = RosbridgeLink(block, host, int(port), arm, send=send == "1", speed_ratio=float(speed),
-                             command_timeout=float(timeout), connect_timeout=float(connect_wait),
-                             state_wait=float(state_wait))
+        protocol = protocol_of(arm, speed_ratio=settings["speed_ratio"], command_timeout=settings["command_timeout"],
+                               period=settings["period"])
+        link = RosbridgeLink(block, settings["host"], settings["port"], protocol, send=settings["send"],
+                             connect_timeout=settings["connect_timeout"], state_wait=settings["state_wait"])
     except LinkFailed as e:
         block.set_failed(str(e))
         return 2
@@ -267,7 +273,7 @@ def main(argv: list[str]) -> int:
         return 1
     block.set_ready()
     try:
-        serve(link, sys.stdin.fileno())
+        serve(link, sys.stdin.fileno(), command_frame(len(arm.joints)))
         link.hold()
     finally:
         block.set_lost(block.lost or "closed")

@@ -1,7 +1,7 @@
-"""`rosbridge://HOST:PORT`: a Baxter arm reached through rosbridge with roslibpy (no ROS here).
+"""`rosbridge://HOST:PORT`: an arm reached through rosbridge with roslibpy (no ROS here).
 
-The connection lives in a process of its own (rosbridge_link says which topics it uses and
-why it is a process): this side writes one command frame per tick to that process's pipe
+Baxter's arms on Baxter's own messages, any other arm on ROS's usual controller topics
+(ros_topics). The connection lives in a process of its own (rosbridge_link says why): this side writes one command frame per tick to that process's pipe
 without ever blocking, and reads the newest joint state from the memory they share
 (link_block). If the link process stalls, frames that do not fit the pipe are dropped and
 counted (the robot's command timeout holds the arm); if it dies, its joint states stop and
@@ -20,8 +20,10 @@ import numpy as np
 
 from afford.errors import InputError
 from afford.live.endpoint import parse_endpoint
-from afford.live.link_block import CLOSE_FRAME, COMMAND, FAILED, FRAME, READY, new_block
+from afford.live.link_block import COMMAND, FAILED, READY, close_frame, command_frame, new_block
 from afford.live.live_types import RobotState
+from afford.live.ros_topics import BAXTER, RosArm
+from afford.live.rosbridge_link import link_settings
 
 STATE_WAIT = 5.0  # [s] for the first joint state
 START_WAIT = 30.0  # [s] for the link process to import roslibpy (slow on a busy machine)
@@ -34,22 +36,31 @@ def parse_rosbridge(spec: str) -> tuple[str, int]:
 
 
 class RosbridgeRobot:
-    """One arm of a Baxter through rosbridge. `send=False` (--dry-run) publishes nothing at all."""
+    """One arm through rosbridge: `arm` a RosArm, or Baxter's "left" or "right". `send=False`
+    (--dry-run) publishes nothing at all. `period` [s]: the loop's (a trajectory's point is
+    that far ahead); `speed_ratio` and `command_timeout` are Baxter's settings."""
 
-    def __init__(self, host: str, port: int, arm: str, *, send: bool = True, speed_ratio: float = 0.3,
-                 command_timeout: float = 0.2, connect_timeout: float = 5.0, state_wait: float = STATE_WAIT):
+    def __init__(self, host: str, port: int, arm: str | RosArm, *, send: bool = True, speed_ratio: float = 0.3,
+                 command_timeout: float = 0.2, connect_timeout: float = 5.0, state_wait: float = STATE_WAIT,
+                 period: float = 0.01):
         self.description = f"rosbridge://{host}:{port}"
-        self.arm = arm
+        self.ros_arm = arm if isinstance(arm, RosArm) else RosArm.baxter(arm)
+        self.arm = self.ros_arm.arm
+        n = len(self.ros_arm.joints)
+        self._frame, self._close_frame = command_frame(n), close_frame(n)
         self.sending = send
-        self.speed_ratio = float(speed_ratio)  # how fast the arm follows (the loop's joint watch)
+        # how fast the arm follows (the loop's joint watch): Baxter at its speed ratio; a
+        # controller tracks its commands, which the supervisor keeps within the speed limits
+        self.speed_ratio = float(speed_ratio) if self.ros_arm.protocol == BAXTER else 1.0
         self.dropped = 0  # command frames the link process had no room for
         self._closed = False
         self._seq = -1.0
         self._state: RobotState | None = None
-        self._block, fd = new_block()
+        self._block, fd = new_block(n)
         self._errors = tempfile.TemporaryFile()  # noqa: SIM115 -- the link's stderr, open for its life
-        args = [host, str(port), arm, "1" if send else "0", repr(float(speed_ratio)), repr(float(command_timeout)),
-                repr(float(connect_timeout)), repr(float(state_wait)), str(fd)]
+        args = [link_settings(host, port, self.ros_arm, send=send, speed_ratio=float(speed_ratio),
+                              command_timeout=float(command_timeout), connect_timeout=float(connect_timeout),
+                              state_wait=float(state_wait), period=float(period)), str(fd)]
         try:
             self._proc = subprocess.Popen([sys.executable, "-m", "afford.live.rosbridge_link", *args],
                                           stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self._errors,
@@ -112,7 +123,7 @@ class RosbridgeRobot:
         if not self.sending or self._closed:
             return
         try:
-            os.write(self._pipe, FRAME.pack(COMMAND, *q.tolist(), gripper))
+            os.write(self._pipe, self._frame.pack(COMMAND, *q.tolist(), gripper))
         except (BlockingIOError, BrokenPipeError):
             self.dropped += 1
 
@@ -121,7 +132,7 @@ class RosbridgeRobot:
             return
         self._closed = True
         try:  # the link sends the last command once more and ends (at the pipe's end too)
-            os.write(self._pipe, CLOSE_FRAME)
+            os.write(self._pipe, self._close_frame)
         except OSError:
             pass
         self._shut()

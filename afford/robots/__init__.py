@@ -2,8 +2,9 @@
 
 A file names an `example-robot-data` URDF, the arm's joints (base to tool), the tool frame (and an
 offset from it), the tool axis that points into the object, a home posture, the gripper's joints,
-limits that override the URDF's placeholders, a bound of its reach from the base [m], and where each
-number comes from (`sources`).
+limits that override the URDF's placeholders, a bound of its reach from the base [m], the ROS
+messages it is driven by (`ros`: `baxter`, its SDK's own; by default `controller`, ROS's usual
+controller topics: afford.live.ros_topics), and where each number comes from (`sources`).
 A two-armed robot lists `arms`; its names hold `{arm}` (or `{a}`, the arm's first letter, as in
 Baxter's `l_gripper_l_finger_joint`) and `mirror` gives the other arm's home.
 """
@@ -21,9 +22,10 @@ import yaml
 from afford.errors import InputError
 
 FIELDS = ("description", "urdf", "arms", "joints", "tool", "tool_offset", "approach", "home", "mirror",
-          "gripper", "limits", "reach", "sources")
+          "gripper", "limits", "reach", "ros", "sources")
 REQUIRED = ("description", "urdf", "joints", "tool", "approach", "home", "sources")
 LIMIT_KINDS = ("lower", "upper", "velocity")
+ROS_PROTOCOLS = ("baxter", "controller")  # afford.live.ros_topics.PROTOCOLS
 MAX_ARM_JOINTS = 32  # an arm's joints, base to tool (a scene's `joints`, a URDF's chain)
 
 
@@ -41,6 +43,7 @@ class RobotData:
         home: the start posture [rad or m], one per joint.
         gripper: the gripper's joints (not driven by the IK).
         limits: per joint name, overrides of "lower", "upper" [rad or m], "velocity" [rad/s or m/s].
+        ros: the ROS messages that drive it through rosbridge ("baxter" or "controller").
     """
 
     name: str
@@ -55,6 +58,7 @@ class RobotData:
     gripper: tuple[str, ...]
     limits: dict[str, dict[str, float]] = field(default_factory=dict)
     arms: tuple[str, ...] = ()
+    ros: str = "controller"
 
 
 @functools.lru_cache(maxsize=1)
@@ -117,7 +121,8 @@ def robot_data(name: str, arm: str | None = None) -> RobotData:
         name=name, arm=side, description=str(doc["description"]), urdf=str(doc["urdf"]), joints=joints,
         tool=str(doc["tool"]).format(arm=side), tool_offset=_vec3(doc.get("tool_offset", (0, 0, 0))),
         approach=_vec3(doc["approach"]), home=tuple(home),
-        gripper=tuple(str(g).format(arm=side, a=side[:1]) for g in doc.get("gripper") or ()), limits=limits, arms=arms)
+        gripper=tuple(str(g).format(arm=side, a=side[:1]) for g in doc.get("gripper") or ()), limits=limits, arms=arms,
+        ros=str(doc.get("ros", "controller")))
     _check(data, doc)
     return data
 
@@ -137,5 +142,7 @@ def _check(data: RobotData, doc: dict[str, Any]) -> None:
         raise InputError(f"{where}: limits are {', '.join(LIMIT_KINDS)}")
     if set(data.limits) - set(data.joints):
         raise InputError(f"{where}: limits name joints that are not in joints")
+    if data.ros not in ROS_PROTOCOLS:
+        raise InputError(f"{where}: ros is {' or '.join(ROS_PROTOCOLS)}")
     if not all(math.isfinite(v) for v in data.home + data.tool_offset):
         raise InputError(f"{where}: home and tool_offset must be finite")

@@ -9,6 +9,7 @@ home: [-0.3474, -1.0846, -0.7614, 1.6503, 0.3608, 1.1512, -0.4148]
 mirror: [-1, 1, -1, 1, -1, 1, -1]
 gripper: ["{a}_gripper_l_finger_joint", "{a}_gripper_r_finger_joint"]
 reach: 1.72
+ros: baxter
 sources:
   reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   joints: the URDF's seven joints of each arm, shoulder to wrist
@@ -16,3 +17,4 @@ sources:
   approach: the fingers point along the gripper frame's z
   home: "the left arm's minimum of the joint-centring cost with the fingers down at (0.65, 0.2, 0.15) m, solved offline with SLSQP (docs/ik.md); the right arm's is its mirror image"
   limits: the URDF's (the arm joints have none that are placeholders)
+  ros: "Rethink's SDK: baxter_core_msgs/JointCommand on /robot/limb/<arm>/joint_command, not ROS's controller topics (baxter_interface)"
