@@ -246,20 +246,6 @@ def test_bench_refuses_an_unknown_robot_and_targets_alone(capsys, args, message)
     assert code == 2 and message in capsys.readouterr().err
 
 
-def test_a_one_armed_robots_scene_compiles_and_the_run_time_refuses_it_clearly(tmp_path: Path, capsys):
-    from afford.cli import cli
-    from afford.cli.common import run_guarded
-
-    scene = tmp_path / "p.yaml"
-    scene.write_text("afford: 1\nscene: p\nrobot: {name: panda, actions: [grasp]}\nobjects:\n  - name: cup\n"
-                     "    pose: {position: [0.5, 0, 0.1]}\n    slots: [grasp]\n")
-    assert run_guarded(cli, ["compile", str(scene), "-o", str(tmp_path / "out")]) == 0
-    capsys.readouterr()
-    code = run_guarded(cli, ["simulate", str(tmp_path / "out" / "supervisor.json"), "--skeleton",
-                             str(tmp_path / "s.csv"), "-o", str(tmp_path / "sim")])
-    assert code == 2 and "robot 'panda' has one arm: the run time drives Baxter's arms only so far" in capsys.readouterr().err
-
-
 def test_the_schema_takes_a_known_robot_or_a_urdf_and_refuses_a_robot_with_neither():
     import jsonschema
 

@@ -199,7 +199,7 @@ def test_a_failed_solve_falls_back_to_the_clipped_dls_step(ik, monkeypatch):
 
 
 def test_every_plugin_failure_is_caught_not_raised():
-    weak = ArmIK("left", weights=IKWeights(centring=0.0, orientation=0.0))  # singular H: daqp fails
+    weak = ArmIK("left", weights=IKWeights(centring=0.0, orientation=0.0, error_damping=0.0))  # singular H: daqp fails
     q = weak.q_neutral.copy()
     target = weak.fk(q)[0] + [0.01, 0, 0]
     q_next = weak.step(q, target)

@@ -27,7 +27,7 @@ from afford.live.live_types import Sample
 from afford.live.session_log import LOOP_COLUMNS
 from afford.live.sim_robot import SimRobot
 from afford.runtime.supervisor import Supervisor
-from afford.sim.replay_log import COLUMNS
+from afford.sim.replay_log import log_columns
 
 KITCHEN = "scenes/kitchen.yaml"
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
@@ -202,7 +202,7 @@ def test_a_stale_input_holds_the_arm_and_says_so(sup, tmp_path, fake_time):
     res = run_live(sup, ScriptedInput(sup.ee, stop_after=0.3), robot, seconds=0.9, stale_after=0.1,
                    log=tmp_path / "log.csv", report=said.append)
     rows = read_log(tmp_path / "log.csv")
-    assert list(rows[0]) == list(COLUMNS) + list(LOOP_COLUMNS)
+    assert list(rows[0]) == log_columns(7) + list(LOOP_COLUMNS)
     f = res.figures
     assert res.ended == "time limit" and len(rows) == f.ticks == 90 and f.skipped == f.misses == 0
     stale = [r for r in rows if r["stale"] == "1"]

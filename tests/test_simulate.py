@@ -13,7 +13,7 @@ from afford.cli.common import run_guarded
 from afford.errors import DataError
 from afford.sim.operator_csv import Recording, read_operator, read_skeleton, resample
 from afford.sim.replay import simulate
-from afford.sim.replay_log import COLUMNS, SIM_COLUMNS
+from afford.sim.replay_log import log_columns
 
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
 SKELETON = "scenes/recordings/kitchen_skeleton.csv"
@@ -85,9 +85,9 @@ def test_the_log_is_complete_and_finite(kitchen_run):
     result, log = kitchen_run
     with open(log, newline="") as f:
         rows = list(csv.DictReader(f))
-    assert list(rows[0]) == SIM_COLUMNS and len(rows) == result.ticks
+    assert list(rows[0]) == [*log_columns(7), "world"] and len(rows) == result.ticks
     assert {r["world"] for r in rows} == {""}  # the kitchen has no stateful object
-    numeric = [c for c in COLUMNS if c not in ("state", "intent", "event", "why", "probs")]
+    numeric = [c for c in log_columns(7) if c not in ("state", "intent", "event", "why", "probs")]
     assert all(math.isfinite(float(r[c])) for r in rows for c in numeric)
     assert {r["state"] for r in rows} == set(TASK)
     events = [r["event"] for r in rows if r["event"]]

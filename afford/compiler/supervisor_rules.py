@@ -20,6 +20,7 @@ from afford.compiler.affordance_graph import facets, holdable
 from afford.compiler.fixtures import constraint_spec, mat, vec
 from afford.compiler.gcpause import gc_paused
 from afford.scene.model import Scene, Slot
+from afford.spec.robot_spec import RobotModelSpec
 from afford.spec.supervisor_spec import FREE_MOTION, StateSpec, SupervisorSpec, TransitionSpec
 
 
@@ -111,8 +112,10 @@ def _compile(graph: nx.MultiDiGraph[str], scene: Scene) -> SupervisorSpec:
     )
     transitions = _ordered(states, transitions)
     initial_states = {obj.name: obj.initial for obj in scene.objects if obj.stateful and obj.initial}
-    return SupervisorSpec(scene.name, robot, scene.robot.arm, tuple(states), tuple(transitions), objects,
-                          source=scene.source, sha256=scene.sha256, initial_states=initial_states)
+    r = scene.robot
+    model = None if r.urdf is None or r.tool is None else RobotModelSpec(r.urdf, r.tool, r.joints, r.tool_offset)
+    return SupervisorSpec(scene.name, robot, r.arm, tuple(states), tuple(transitions), objects,
+                          source=scene.source, sha256=scene.sha256, initial_states=initial_states, robot_model=model)
 
 
 def _ordered(states: list[StateSpec], transitions: list[TransitionSpec]) -> list[TransitionSpec]:

@@ -42,6 +42,7 @@ DOWN = np.array([0.0, 0.0, -1.0])
 BOUND_TOL = LIMIT_TOL  # [rad] a solver's result may exceed its box by the command check's slack (then clipped)
 KKT_TOL = 1e-8  # [1] accepted KKT residual: dq's error <= KKT_TOL / w_c in the weakest direction
 MAX_TASK_ERROR = 0.5  # [m] the position error one tick asks for is clamped to this length
+DAMPING_FREE_ERROR = 0.01  # [m] a tick's error up to this (a hand at 1 m/s) is not damped
 PREBUILT_ROWS = (0, 4, 6, 8)  # QP sizes built with the ArmIK (a funnel gives 4 rows, a region 6)
 
 
@@ -57,6 +58,8 @@ class IKWeights:
         centring_gain: k per second [rad²/s]: z = -centring_gain · dt · ∇H(q).
         slack: quadratic weight of a row's slack [1/m²].
         slack_linear: linear weight of a row's slack [1/m] (an exact penalty above w_p·|e|).
+        error_damping: [1/m²] the tick's w_c grows by w_p·error_damping·(|e| - DAMPING_FREE_ERROR)² (docs/ik.md): a
+            target beyond the reach leaves the stretched arm still instead of swinging.
     """
 
     position: float = 1.0
@@ -66,6 +69,7 @@ class IKWeights:
     centring_gain: float = 1.0
     slack: float = 1e4
     slack_linear: float = 1e2
+    error_damping: float = 30.0
 
 
 @dataclass
@@ -254,6 +258,11 @@ class ArmIK:
         else:
             qp.axis[:] = DOWN if axis is None else -axis
             qp.w[:] = self._w_axis
+        # damping that grows with the error asked for (Levenberg-Marquardt): a target beyond the
+        # reach would otherwise make a stretched, near-singular arm swing between two postures
+        excess = min(float(np.linalg.norm(p_target - p)), MAX_TASK_ERROR) - DAMPING_FREE_ERROR
+        if excess > 0.0:
+            qp.w[3] += self.weights.position * self.weights.error_damping * excess * excess
         if qp.m:
             k = len(b)
             qp.A[:k] = A

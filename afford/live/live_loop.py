@@ -143,7 +143,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
         if report is not None:
             report(m)
 
-    writer = SessionLog(log) if log is not None else None
+    writer = SessionLog(log, joints=len(sup.q)) if log is not None else None
     audit = TickAudit(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, dt, writer)
     names = getattr(sup.ik, "joint_names", None) or tuple(f"q{i}" for i in range(len(sup.q)))  # (a test's IK has none)
     watch = JointWatch(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, names,

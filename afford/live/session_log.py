@@ -21,7 +21,7 @@ import os
 from pathlib import Path
 
 from afford.errors import DataError
-from afford.sim.replay_log import COLUMNS
+from afford.sim.replay_log import DEFAULT_JOINTS, log_columns
 from afford.untrusted.file_failure import cannot_write
 
 LOOP_COLUMNS = ("wall", "late_us", "tick_us", "input_age_ms", "cmd_age_ms", "stale", "sent", "miss")
@@ -41,7 +41,7 @@ def _f(v: float, digits: int) -> str:
 class SessionLog:
     """Appends one row per tick; `close` flushes the rest."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, joints: int = DEFAULT_JOINTS):
         self.path = Path(path)
         self.rows = 0
         self.problem = ""  # why the log stopped ("" while it is written)
@@ -54,7 +54,7 @@ class SessionLog:
             raise DataError(cannot_write(e, "the log"), file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
         try:
-            self._w.writerow((*COLUMNS, *LOOP_COLUMNS))
+            self._w.writerow((*log_columns(joints), *LOOP_COLUMNS))
             self._f.flush()
         except OSError as e:
             self._stop(e)

@@ -41,6 +41,7 @@ from afford.runtime.snapshot import Snapshot
 from afford.runtime.target_offer import TargetOffer
 from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
+from afford.spec.robot_spec import check_robot_arm
 from afford.spec.supervisor_spec import SupervisorSpec, parse_spec
 
 if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is built
@@ -68,15 +69,15 @@ class Supervisor:
     Args:
         spec: the compiled supervisor dict (docs/artefacts.md), a SupervisorSpec, a Scene or
             a path (see `afford.runtime.load.load_spec`).
-        arm: "left" or "right"; default the spec's arm.
-        ik: an `afford.ik.backend.IKBackend`; default `afford.ik.ArmIK(arm)`.
+        arm: the other arm of a two-armed robot ("left" or "right"); default the spec's arm.
+        ik: an `afford.ik.backend.IKBackend`; default an `afford.ik.ArmIK` on the spec's robot.
         intent: an IntentSource; default `GeometricIntent` on this supervisor's candidates.
         fixtures: False runs the state machine but passes the operator's reference through.
         dt: control period [s] (100 Hz: Baxter's joint position mode).
         law: the funnel law, "paper" (default) or "rim".
         tolerances: thresholds of the event rules.
         use_rows: also give the state's fixture to the QP as linear rows.
-        q0: initial joint positions (7,) [rad]; default the IK's neutral pose.
+        q0: initial joint positions (n,) [rad or m]; default the IK's neutral pose.
         profile: record each stage's duration [ns] of the last tick in `timing`.
         put_down: a released object is put down where the gripper let it go (its pose
             moves there, with every fixture on it); False leaves poses to the caller.
@@ -90,13 +91,12 @@ class Supervisor:
         raw = load_spec(spec)
         where = str(spec) if isinstance(spec, (str, PathLike)) else None
         self.spec: SupervisorSpec = parse_spec(raw, where)  # checked before the machine is built from the same data
-        self.arm: str = arm or self.spec.arm
-        if self.arm not in ("left", "right"):
-            raise InputError(f"arm must be 'left' or 'right', not {self.arm!r}")
+        self.arm: str = self.spec.arm if arm is None else _checked_arm(self.spec, arm)
         if ik is None:
             from afford.ik import ArmIK
+            from afford.ik.spec_arm import arm_model_of
 
-            ik = ArmIK(arm=self.arm)
+            ik = ArmIK(robot=arm_model_of(self.spec, self.arm))
         self.ik: IKBackend = ik
         self.fixtures: bool = fixtures
         self.dt: float = checked_period(dt)
@@ -413,3 +413,9 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
 
+
+def _checked_arm(spec: SupervisorSpec, arm: str) -> str:
+    try:
+        return check_robot_arm(spec.robot, arm, spec.robot_model)
+    except ValueError as e:
+        raise InputError(str(e)) from None

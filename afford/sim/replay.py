@@ -164,7 +164,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     if physics is not None:
         physics.start(sup)
         sup.put_down = False  # objects are where the physics measures them
-    writer = LogWriter(log, physics.columns if physics is not None else ()) if log is not None else None
+    writer = (LogWriter(log, physics.columns if physics is not None else (), joints=len(sup.q))
+              if log is not None else None)
     jsonl = _open_events(events_log)
     counts: Counter[str] = Counter()
     pending = list(observed)

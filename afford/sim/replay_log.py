@@ -1,7 +1,7 @@
 """The simulation log: one CSV row per control tick (INTERFACES.md "Operator and log files").
 
 Columns: t, state, ref_x..z (operator reference), cref_x..z (constrained reference), ee_x..z
-(end effector after IK), q0..q6 (joint command), intent, and beyond the contract: gripper,
+(end effector after IK), q0..qN-1 (joint command: the arm's N joints, base to tool), intent, and beyond the contract: gripper,
 event (this tick's events, `!` marking a refused one, `;`-separated), hold (1 when the tick
 held the last command), err (|ee − cref| [m]), qd_max (largest joint speed [rad/s]),
 qd_frac (largest joint speed over its limit), why (the events' reasons, in the order of
@@ -29,12 +29,14 @@ from pathlib import Path
 from afford.errors import AffordError, DataError
 from afford.untrusted.file_failure import cannot_write
 
-COLUMNS = (
-    ["t", "state", "ref_x", "ref_y", "ref_z", "cref_x", "cref_y", "cref_z", "ee_x", "ee_y", "ee_z"]
-    + [f"q{i}" for i in range(7)]
-    + ["intent", "gripper", "event", "hold", "err", "qd_max", "qd_frac", "why", "probs"]
-)
-SIM_COLUMNS = [*COLUMNS, "world"]  # the simulate log: COLUMNS (shared with the session log), then world
+DEFAULT_JOINTS = 7  # the joint columns when the writer is not told the arm's (a seven-joint arm)
+
+
+def log_columns(joints: int = DEFAULT_JOINTS) -> list[str]:
+    """The columns shared by the simulate and the session log, for an arm of `joints` joints."""
+    return (["t", "state", "ref_x", "ref_y", "ref_z", "cref_x", "cref_y", "cref_z", "ee_x", "ee_y", "ee_z"]
+            + [f"q{i}" for i in range(joints)]
+            + ["intent", "gripper", "event", "hold", "err", "qd_max", "qd_frac", "why", "probs"])
 
 
 def _num(v: float, digits: int) -> str:
@@ -47,7 +49,7 @@ class LogWriter:
     """Writes log rows to a temporary file that `commit` moves to `path`; use as a context
     manager (a clean exit commits, an exception discards)."""
 
-    def __init__(self, path: str | Path, extra_columns: Sequence[str] = ()):
+    def __init__(self, path: str | Path, extra_columns: Sequence[str] = (), joints: int = DEFAULT_JOINTS):
         self.path = Path(path)
         # through a symlink to its target; a device or FIFO (/dev/null) is written as it is:
         # replacing it with a regular file would take it away from everyone else
@@ -62,7 +64,7 @@ class LogWriter:
         except OSError as e:
             raise DataError(cannot_write(e, "the log"), file=str(path)) from None
         self._w = csv.writer(self._f, lineterminator="\n")
-        self._w.writerow([*SIM_COLUMNS, *extra_columns])
+        self._w.writerow([*log_columns(joints), "world", *extra_columns])  # world: this log only
         self.rows = 0
 
     def write(self, t: float, r, gripper: float, err: float, qd_max: float, qd_frac: float,

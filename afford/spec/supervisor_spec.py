@@ -14,6 +14,7 @@ from typing import Any, Callable, Mapping
 
 from afford.constraints.spec_bounds import check_constraint, point3, rotation, text
 from afford.errors import DataError
+from afford.spec.robot_spec import RobotModelSpec, check_robot_arm, read_robot_model
 from afford.untrusted.describe import describe
 
 FREE_MOTION = "FREE_MOTION"
@@ -82,6 +83,8 @@ class SupervisorSpec:
     sha256: str | None = None
     # stateful object -> the state it is in at start (the scene's `initial`)
     initial_states: Mapping[str, str] = field(default_factory=dict, hash=False)
+    # a robot given by its URDF (None: a known robot, named by `robot`)
+    robot_model: RobotModelSpec | None = None
 
     @cached_property
     def by_name(self) -> Mapping[str, StateSpec]:
@@ -122,6 +125,7 @@ class SupervisorSpec:
             "sha256": self.sha256,
             "robot": self.robot,
             "arm": self.arm,
+            **({} if self.robot_model is None else {"robot_model": self.robot_model.to_dict()}),
             "initial": self.initial,
             "initial_states": dict(self.initial_states),
             "auto_transitions": False,
@@ -244,15 +248,12 @@ def _build(spec: Mapping[str, Any]) -> SupervisorSpec:
     for info in states:
         if info.effect is not None and (info.effect[0], info.effect[1]) not in _node_states(tuple(objects)):
             raise ValueError(f"state {info.name!r}: effect names {info.effect[0]}.{info.effect[1]}, which is no object node")
-    arm = spec.get("arm", "left")
-    if arm == "":  # a one-armed robot's scene (robot.name panda, ur5, ..., or robot.urdf)
-        raise ValueError(f"robot {describe(spec.get('robot'))} has one arm: the run time drives Baxter's arms "
-                         "only so far (compile, check, fmt and viz take any robot)")
-    if arm not in ("left", "right"):
-        raise ValueError(f"arm must be 'left' or 'right'; found {describe(arm)}")
+    robot = text(spec.get("robot"), "robot") or ""
+    model = read_robot_model(spec.get("robot_model"))
+    arm = check_robot_arm(robot, spec.get("arm"), model)
     return SupervisorSpec(
-        scene=text(spec.get("scene"), "scene") or "", robot=text(spec.get("robot"), "robot") or "",
-        arm=str(arm), states=tuple(states), transitions=tuple(transitions), objects=tuple(objects),
+        scene=text(spec.get("scene"), "scene") or "", robot=robot, arm=arm, robot_model=model,
+        states=tuple(states), transitions=tuple(transitions), objects=tuple(objects),
         initial=initial, source=text(spec.get("source"), "source", limit=8192),
         sha256=text(spec.get("sha256"), "sha256"), initial_states=initial_states,
     )

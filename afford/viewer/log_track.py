@@ -9,6 +9,7 @@ live session logs, which have no `world`) still load.
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,13 +17,14 @@ from pathlib import Path
 import numpy as np
 
 from afford.errors import DataError
+from afford.robots import MAX_ARM_JOINTS
 from afford.untrusted.file_failure import cannot_read
 
 MAX_BYTES = 256 * 1024 * 1024  # a 100 Hz log of several hours
 MAX_ROWS = 2_000_000
 MAX_FIELD = 4096  # characters in one text cell (events, probabilities)
 REQUIRED = ("t", "state", "ref_x", "ref_y", "ref_z", "cref_x", "cref_y", "cref_z",
-            "ee_x", "ee_y", "ee_z", *(f"q{i}" for i in range(7)))
+            "ee_x", "ee_y", "ee_z", "q0")  # then q1, q2, ...: as many as the arm has joints
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,7 +33,7 @@ class LogTrack:
 
     Attributes:
         t: times [s] (n,); state: state names (n,); ref, cref, ee: (n, 3) [m, base].
-        q: arm joints (n, 7) [rad]; intent: intended target per tick ("" for none).
+        q: arm joints (n, N) [rad or m], the log's q0..qN-1; intent: intended target per tick ("" for none).
         gripper: (n,) 0 open .. 1 closed (zeros when the log lacks it).
         events: per tick, the events' texts (`!` marks a refused one); why their reasons.
         probs: per tick, {target: probability} (empty when the log has none).
@@ -121,7 +123,8 @@ def _parse(rows, src: str) -> LogTrack:
     if missing:
         raise DataError(f"missing column(s) {', '.join(missing)}; is this an `afford simulate` log?",
                         file=src, line=1)
-    nums = [col[c] for c in REQUIRED if c != "state"]
+    joints = list(itertools.takewhile(lambda c: c in col, (f"q{i}" for i in range(MAX_ARM_JOINTS))))
+    nums = [col[c] for c in REQUIRED if c not in ("state", "q0")] + [col[c] for c in joints]
     opt = {k: col.get(k) for k in ("intent", "gripper", "event", "why", "probs", "world")}
     values: list[list[float]] = []
     state, intent, events, why, probs, grip = [], [], [], [], [], []
@@ -163,7 +166,7 @@ def _parse(rows, src: str) -> LogTrack:
         raise DataError("the log has a header and no rows", file=src, line=2)
     a = np.asarray(values, dtype=float)
     return LogTrack(t=a[:, 0], state=tuple(state), ref=a[:, 1:4], cref=a[:, 4:7],
-                    ee=a[:, 7:10], q=a[:, 10:17], intent=tuple(intent),
+                    ee=a[:, 7:10], q=a[:, 10:], intent=tuple(intent),
                     gripper=np.asarray(grip), events=tuple(events), why=tuple(why),
                     probs=tuple(probs), world=tuple(world) if opt["world"] is not None else None,
                     source=src)

@@ -35,7 +35,7 @@ from afford.live.live_types import Sample
 from afford.live.rosbridge_link import arm_positions
 from afford.live.sim_robot import SimRobot
 from afford.runtime.supervisor import Supervisor
-from afford.sim.replay_log import COLUMNS
+from afford.sim.replay_log import log_columns
 
 KITCHEN = "scenes/kitchen.yaml"
 OPERATOR = "scenes/recordings/kitchen_operator.csv"
@@ -288,7 +288,7 @@ def assert_ended_in_order_without_its_log(res: subprocess.CompletedProcess, log:
     with log.open(newline="") as f:
         rows = list(csv.reader(f))
     assert 10 < len(rows) < 400 and all(len(r) == len(rows[0]) for r in rows)  # cut at a whole row
-    assert rows[0][:len(COLUMNS)] == list(COLUMNS)
+    assert rows[0][:len(log_columns(7))] == log_columns(7)
 
 
 @pytest.mark.slow  # a 4 s session in a subprocess

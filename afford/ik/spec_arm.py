@@ -1,0 +1,30 @@
+"""The arm a supervisor spec names, as an ArmModel: a known robot's (by name and arm) or a URDF's."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from afford.ik.robot import ArmModel, load_arm, load_urdf_arm
+from afford.robots import arms_of
+from afford.spec.supervisor_spec import SupervisorSpec
+
+
+def arm_model_of(spec: SupervisorSpec, arm: str | None = None) -> ArmModel:
+    """The spec's arm (or `arm` of the same two-armed robot) as a reduced model.
+
+    A URDF's path is relative to the scene file the spec was compiled from (its `source`), or to
+    the working folder when the spec has none.
+
+    Raises:
+        InputError: an arm the robot does not have, a URDF that cannot be read or lacks the frames.
+        IKError: a URDF whose joints the chain does not handle.
+    """
+    m = spec.robot_model
+    if m is not None:
+        base = Path(spec.source).parent if spec.source else Path()
+        return load_urdf_arm(base / m.urdf, m.tool, m.joints, m.tool_offset)
+    name = spec.robot or "baxter"
+    if not arms_of(name):
+        return load_arm(None, name)
+    return load_arm(arm or spec.arm, name)
+
