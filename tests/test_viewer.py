@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from afford.constraints import Funnel
 from afford.errors import DataError
+from afford.robots import arms_of, known_robots, robot_data
 from afford.runtime.load import load_spec
 from afford.sim.operator_csv import read_operator
 from afford.sim.replay import simulate
@@ -152,30 +153,39 @@ def test_the_panel_marks_the_current_state_and_escapes(world):
 
 # -- live --------------------------------------------------------------------------------------
 
-def test_baxter_is_drawn_from_its_urdf_and_follows_the_arm():
-    """Every <visual> of Baxter's URDF is loaded (its package:// meshes found), the gripper is
-    where the IK's kinematics put it, and a new arm configuration moves the drawing."""
+@pytest.mark.parametrize("name", known_robots())
+def test_each_robot_is_drawn_from_its_urdf_and_follows_the_arm(name):
+    """Every link's visual of the robot's URDF is loaded (its package:// meshes found), the drawn tool
+    is where the IK's kinematics put it, and a new arm configuration moves only the arm."""
     import xml.etree.ElementTree as ET
 
     import viser
 
-    from afford.ik import ArmIK
-    from afford.ik.robot import find_urdf
-    from afford.viewer.robot_mesh import BaxterVisual
+    from afford.ik.kinematics import Kinematics
+    from afford.ik.robot import load_arm, urdf_file
+    from afford.viewer.robot_mesh import RobotVisual
 
-    visuals = [v for v in ET.parse(find_urdf()).getroot().iter("visual") if v.find("geometry") is not None]
     server = viser.ViserServer(host="127.0.0.1", port=8189, verbose=False)
     try:
-        for arm in ("left", "right"):
-            baxter = BaxterVisual(server, arm, root=f"/baxter_{arm}")
-            assert len(baxter.urdf.scene.geometry) == len(visuals)
-            q = np.array([0.3, -0.5, 0.2, 1.0, -0.3, 0.6, 0.1])
-            assert baxter.gripper(q) == pytest.approx(ArmIK(arm=arm).fk(q)[0], abs=1e-9)
-            before = [f.wxyz.copy() for f in baxter.view._joint_frames]
-            baxter.show(q)
-            after = [f.wxyz.copy() for f in baxter.view._joint_frames]
+        for arm in arms_of(name) or ("",):
+            model = load_arm(arm or None, name)
+            links = [link for link in ET.parse(urdf_file(model)).getroot().iter("link")
+                     if any(v.find("geometry") is not None for v in link.iter("visual"))]
+            drawn = RobotVisual(server, model, root=f"/robot_{arm}")
+            # yourdfpy 0.0.60 keeps one of two unnamed visuals of a link (SO-100's motor covers)
+            assert len(drawn.urdf.scene.graph.nodes_geometry) >= len(links)
+            lo, hi = model.sample_range()
+            q = lo + (hi - lo) * np.linspace(0.3, 0.7, model.n)
+            before = [f.wxyz.copy() for f in drawn.view._joint_frames]
+            drawn.show(q)
+            after = [f.wxyz.copy() for f in drawn.view._joint_frames]
             moved = sum(not np.allclose(a, b) for a, b in zip(before, after))
-            assert 1 <= moved <= 7  # the teleoperated arm's joints, nothing else
+            assert 1 <= moved <= model.n  # the teleoperated arm's joints, nothing else
+            tool = robot_data(name, arm or None)
+            if tool.tool in drawn.urdf.link_map and not any(tool.tool_offset):
+                drawn.urdf.update_cfg(drawn.cfg)
+                at = drawn.urdf.get_transform(tool.tool)[:3, 3]
+                assert at == pytest.approx(Kinematics(model).fk(q)[0], abs=1e-9)
     finally:
         server.stop()
 

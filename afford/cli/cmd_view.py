@@ -27,10 +27,10 @@ from afford.untrusted.shown_name import shown
 @click.option("--time", "start", type=float, default=None, metavar="T",
               help="Open the replay at time T [s] (default its start).")
 @click.option("--play", is_flag=True, help="Start playing at once.")
-@click.option("--no-robot", "no_robot", is_flag=True, help="Do not draw Baxter's meshes.")
+@click.option("--no-robot", "no_robot", is_flag=True, help="Do not draw the robot's meshes.")
 def view_command(scene: Path, log: Path | None, port: int | None, export: Path | None, fps: float,
                  start: float | None, play: bool, no_robot: bool) -> None:
-    """Show SCENE in the browser: Baxter, the objects, every fixture, and with --log a replay.
+    """Show SCENE in the browser: the robot, the objects, every fixture, and with --log a replay.
 
     Open the printed address in a browser. The panel draws the supervisor's state machine
     with the current state lit, the intention probabilities, the objects with their run-time
@@ -46,8 +46,6 @@ def view_command(scene: Path, log: Path | None, port: int | None, export: Path |
       afford view scenes/kitchen.yaml --log log.csv --export kitchen.html
     """
     import time
-
-    import numpy as np
 
     from afford.runtime.load import load_spec
     from afford.viewer.app import Replay, Viewer, scene_shapes
@@ -73,12 +71,14 @@ def view_command(scene: Path, log: Path | None, port: int | None, export: Path |
                         exact_port=port is not None)
     try:
         if track is None:
-            from afford.ik.arm import MIRROR, Q_NEUTRAL_LEFT
+            from afford.ik.kinematics import Kinematics
+            from afford.ik.spec_arm import arm_model_of
 
-            q = Q_NEUTRAL_LEFT * (1.0 if world.spec.arm == "left" else MIRROR)
+            model = arm_model_of(world.spec)
+            q = model.home
             p = {n: v[:3, 3] for n, v in world.nominal.items()}
-            zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else np.zeros(3)
-            viewer.show(Frame(0.0, world.spec.initial, zero, zero, zero, q, objects=p))
+            tool = Kinematics(model).fk(q)[0]
+            viewer.show(Frame(0.0, world.spec.initial, tool, tool, tool, q, objects=p))
         frames = world.frames(track) if track is not None else []
         if export is not None:
             from afford.viewer.export import export_replay

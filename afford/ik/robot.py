@@ -20,7 +20,7 @@ import pinocchio as pin
 
 from afford.errors import IKError, InputError
 from afford.ik.chain import joint_motions
-from afford.robots import MAX_ARM_JOINTS, RobotData, arms_of, robot_data
+from afford.robots import MAX_ARM_JOINTS, RobotData, arms_of, known_robots, robot_data
 
 ARMS = ("left", "right")  # Baxter's
 JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")  # Baxter's, after the arm's prefix
@@ -110,6 +110,13 @@ def example_robot_data_file(relative: str) -> Path:
             if path.is_file():
                 return path
     raise IKError(f"example-robot-data ships no robots/{relative}")
+
+
+def urdf_file(arm: ArmModel) -> Path:
+    """The URDF file an arm's model was read from (example-robot-data's, or a scene's)."""
+    if arm.name in known_robots():
+        return example_robot_data_file(robot_data(arm.name, arm.arm or None).urdf)
+    return Path(arm.name)
 
 
 def find_urdf() -> Path:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from afford.errors import InputError
 from afford.ik.robot import ArmModel, load_arm, load_urdf_arm
 from afford.robots import arms_of
 from afford.spec.supervisor_spec import SupervisorSpec
@@ -21,8 +22,11 @@ def arm_model_of(spec: SupervisorSpec, arm: str | None = None) -> ArmModel:
     """
     m = spec.robot_model
     if m is not None:
-        base = Path(spec.source).parent if spec.source else Path()
-        return load_urdf_arm(base / m.urdf, m.tool, m.joints, m.tool_offset)
+        path = (Path(spec.source).parent if spec.source else Path()) / m.urdf
+        if not path.is_file():
+            raise InputError(f"robot_model.urdf {m.urdf!r} is relative to the scene {spec.source or '(none)'}, and "
+                             f"{path} is no file: run from the folder the scene was compiled from, or give the scene")
+        return load_urdf_arm(path, m.tool, m.joints, m.tool_offset)
     name = spec.robot or "baxter"
     if not arms_of(name):
         return load_arm(None, name)

@@ -69,7 +69,7 @@ class LiveResult:
 
     def summary(self) -> str:
         f = self.figures
-        head = (f"scene {self.scene}, {self.arm} arm, {self.input} -> {self.robot}"
+        head = (f"scene {self.scene}, {self.arm + ' arm, ' if self.arm else ''}{self.input} -> {self.robot}"
                 + (" (dry run: nothing sent)" if self.dry_run else "")
                 + f": {self.duration:.2f} s, ended: {self.ended}")
         out = [head, f.line(),

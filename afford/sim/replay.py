@@ -81,7 +81,7 @@ class SimResult:
 
     def summary(self) -> str:
         """A few lines a person reads: states entered, errors, limits, bad rows, the log."""
-        out = [f"scene {shown(self.scene)}, {self.arm} arm, fixtures {'on' if self.fixtures else 'off'}: "
+        out = [f"scene {shown(self.scene)}, {self.arm + ' arm, ' if self.arm else ''}fixtures {'on' if self.fixtures else 'off'}: "
                f"{self.ticks} ticks, {self.duration:.2f} s"
                + (f" from {shown(self.source)}" if self.source else "")]
         out.append("states entered:")

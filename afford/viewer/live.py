@@ -68,7 +68,7 @@ class LiveView:
                  start: np.ndarray | None = None):
         self.sup = supervisor
         self.world = World(supervisor.spec)
-        self.layout = BlockLayout(self.world)
+        self.layout = BlockLayout(self.world, len(supervisor.q))
         ctx = mp.get_context("spawn")  # no fork of a process that may hold threads and locks
         self._block = ctx.Array("d", self.layout.size, lock=False)
         self._buf = np.frombuffer(self._block, dtype=np.float64)
@@ -101,7 +101,7 @@ class LiveView:
                              for o in self.layout.stateful}
         self._proc = ctx.Process(
             target=serve, name="afford-live-view", daemon=True,
-            args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
+            args=(supervisor.spec, supervisor.arm, len(supervisor.q), None if scene is None else str(scene), rate,
                   host, port, self._token, robot, self._block, self._events, self._changes, self._shown,
                   self._shown_world, self._drawn,
                   self._clients, self._drivers, self._refused, self._url, self._stop,

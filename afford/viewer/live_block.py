@@ -12,15 +12,15 @@ from afford.viewer.world import World
 
 
 class BlockLayout:
-    """Where each field lives in the shared block of float64 (after the sequence counter)."""
+    """Where each field lives in the shared block of float64 (after the sequence counter); `joints`: the arm's."""
 
-    def __init__(self, world: World):
+    def __init__(self, world: World, joints: int):
         self.nodes = sorted(world.nominal)
         self.states = world.states
         self.stateful = sorted(world.stateful)  # each as the index of its state in world.stateful
         n = len(self.nodes)
         sizes = [("t", 1), ("gripper", 1), ("state", 1), ("intent", 1), ("ref", 3), ("cref", 3),
-                 ("ee", 3), ("q", 7), ("offset", 3), ("objects", 3 * n), ("probs", n),
+                 ("ee", 3), ("q", joints), ("offset", 3), ("objects", 3 * n), ("probs", n),
                  ("world", len(self.stateful))]
         self.slices: dict[str, slice] = {}
         at = 1  # [0] is the sequence counter

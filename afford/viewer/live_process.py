@@ -56,7 +56,7 @@ def _end_with_parent() -> None:
     threading.Thread(target=watch, name="afford-viewer-parent", daemon=True).start()
 
 
-def serve(spec, arm, scene, rate, host, port, token, robot, block, events, changes, shown,
+def serve(spec, arm, joints, scene, rate, host, port, token, robot, block, events, changes, shown,
            shown_world, drawn, clients, drivers, refused, url, stop, hand_start, hand_block,
            commands, applied):
     """The viewer process: draw the latest tick at most `rate` times a second until stopped."""
@@ -80,7 +80,7 @@ def serve(spec, arm, scene, rate, host, port, token, robot, block, events, chang
         pass
 
     world = World(spec)
-    L = BlockLayout(world)
+    L = BlockLayout(world, joints)
     shapes, base = scene_shapes(scene) if scene is not None else ({}, None)
     try:
         viewer = Viewer(world, f"live · {spec.scene}", shapes, base, arm, robot, host,

@@ -41,7 +41,7 @@ class SceneView:
             is drawn for an object without one.
         base_dir: the folder mesh shapes are relative to (the scene file's).
         arm: the teleoperated arm.
-        robot: draw Baxter's meshes (False: only the points, for tests of the rest).
+        robot: draw the robot's meshes (False: only the points, for tests of the rest).
     """
 
     def __init__(self, server: Any, world: World, shapes: Mapping[str, Any] | None = None,
@@ -49,15 +49,16 @@ class SceneView:
         self.server, self.world, self.arm = server, world, arm
         sc = server.scene
         sc.set_up_direction("+z")
-        sc.add_grid("/ground", width=2.0, height=2.0, cell_size=0.1, position=(0.6, 0.0, -0.1))
+        sc.add_grid("/ground", width=2.0, height=2.0, cell_size=0.1, position=_ground(world))
         sc.add_frame("/base", axes_length=0.15, axes_radius=0.004)
         self.robot = None
         if robot:
-            from afford.viewer.robot_mesh import BaxterVisual
+            from afford.ik.spec_arm import arm_model_of
+            from afford.viewer.robot_mesh import RobotVisual
 
-            self.robot = BaxterVisual(server, arm)
+            self.robot = RobotVisual(server, arm_model_of(world.spec, arm or None))
         self._mark = sc.add_icosphere("/teleop/marker", radius=0.03, color=ACTIVE, opacity=0.35)
-        self._mark_label = sc.add_label("/teleop/marker/label", f"teleoperated: {arm} arm")
+        self._mark_label = sc.add_label("/teleop/marker/label", f"teleoperated: {arm} arm" if arm else "tool")
         self._objects: dict[str, Any] = {}
         for obj in world.objects():
             shape = (shapes or {}).get(obj)
@@ -158,3 +159,10 @@ class SceneView:
 
 def _safe(name: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in name)
+
+
+def _ground(world: World) -> tuple[float, float, float]:
+    """Under the objects, 5 cm below the lowest: where the table is (the base, without objects)."""
+    points = np.array([pose[:3, 3] for pose in world.nominal.values()]) if world.nominal else np.zeros((1, 3))
+    x, y = points[:, :2].mean(axis=0)
+    return float(x), float(y), float(points[:, 2].min() - (0.05 if world.nominal else 0.0))
