@@ -64,12 +64,14 @@ test-slow: $(STAMP_TEST) debian-packages ros-apt
 	$(BIN)/python -m pytest -q -p no:cacheprovider studies/tests
 
 # The live tests' ROS side: ../shared/ros installs ROS 1 itself on first use; rosbridge also
-# needs the package.xml of std_msgs and sensor_msgs to load their types, which Debian ships in
-# the -dev packages. Installed only as root with apt-get and ../shared beside (as in CI).
-ROS_APT := libstd-msgs-dev libsensor-msgs-dev
+# needs the package.xml of std_msgs, sensor_msgs and trajectory_msgs to load their types, which
+# Debian ships in the -dev packages, and the fake Panda node trajectory_msgs' Python module.
+# Installed only as root with apt-get and ../shared beside (as in CI).
+ROS_APT := libstd-msgs-dev libsensor-msgs-dev libtrajectory-msgs-dev python3-trajectory-msgs
 ros-apt:
 	@if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null && [ -d ../shared/ros ] \
-	    && ! [ -f /usr/share/sensor_msgs/package.xml ]; then \
+	    && ! { [ -f /usr/share/sensor_msgs/package.xml ] && [ -f /usr/share/trajectory_msgs/package.xml ] \
+	           && /usr/bin/python3 -c "import trajectory_msgs.msg" 2>/dev/null; }; then \
 	  apt-get update -q >/dev/null 2>&1 || true; \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $(ROS_APT) >/dev/null; \
 	fi

@@ -45,7 +45,7 @@ class OperatorInput(Protocol):
 
 
 class RobotState(NamedTuple):
-    """The arm's measured joint positions (7,) [rad] and when they arrived [s, monotonic]."""
+    """The arm's measured joint positions (n,) [rad or m] and when they arrived [s, monotonic]."""
 
     q: np.ndarray
     received: float
@@ -61,7 +61,7 @@ class Robot(Protocol):
         ...
 
     def send(self, q: np.ndarray, gripper: float) -> None:
-        """One joint position command (7,) [rad] and the gripper (0 open .. 1 closed)."""
+        """One joint position command (n,) [rad or m] and the gripper (0 open .. 1 closed)."""
         ...
 
     @property
