@@ -85,3 +85,27 @@ def test_the_same_task_runs_on_every_known_robot_within_its_urdfs_limits(name: s
     ee = np.array([[float(r[f"ee_{a}"]) for a in "xyz"] for r in rows])
     cref = np.array([[float(r[f"cref_{a}"]) for a in "xyz"] for r in rows])
     assert np.median(np.linalg.norm(ee - cref, axis=1)) < 1e-3  # the arm follows its reference
+
+
+KITCHENS = sorted(p for p in (Path(__file__).parents[1] / "scenes").glob("kitchen_*.yaml") if p.stem != "kitchen_physics")
+
+
+def test_a_kitchen_is_bundled_for_each_robot_family():
+    names = {p.stem.removeprefix("kitchen_") for p in KITCHENS}
+    assert {"panda", "ur5", "xarm7", "kinova", "z1", "so101"} <= names
+
+
+@pytest.mark.parametrize("scene", KITCHENS, ids=lambda p: p.stem)
+def test_each_bundled_kitchen_is_reached_and_its_task_done(scene: Path, tmp_path: Path):
+    """The paper's task on each robot's kitchen: no warning (every object in reach, no funnels that
+    overlap), and the lid covers the pot, the scoop fills it, within the arm's limits."""
+    check = afford("check", str(scene))
+    assert check.returncode == 0 and "warning" not in check.stderr, check.stderr
+    task = "grasp lid; cover pot; release; grasp scoop; fill pot; release"
+    op = afford("operator", str(scene), "--task", task, "-o", str(tmp_path / "op.csv"))
+    assert op.returncode == 0, op.stderr
+    sim = afford("simulate", str(scene), "--operator", str(tmp_path / "op.csv"), "-o", str(tmp_path / "log.csv"))
+    assert sim.returncode == 0, sim.stderr
+    for state in ("INTERACTION(lid, pot)", "INTERACTION(scoop, pot)"):
+        assert state in sim.stdout
+    assert "joint limit or speed violations: 0" in sim.stdout

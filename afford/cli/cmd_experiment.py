@@ -17,10 +17,15 @@ from afford.untrusted.shown_name import shown
               help="Seed of every random draw: the same seed gives the same numbers.")
 @click.option("--quick", is_flag=True,
               help="A short run (under a minute): 6 trials, 2 folds, no noise sweep.")
+@click.option("--robot", default=None, metavar="NAME",
+              help="Run it on the bundled kitchen of another robot (scenes/kitchen_NAME.yaml: panda, ur5, "
+                   "xarm7, kinova, z1, so101); default Baxter's scenes/kitchen.yaml.")
+@click.option("--scene", "scene_file", default=None, type=click.Path(dir_okay=False, path_type=Path),
+              help="Run it on this scene instead (it needs a lid to grasp: ACTION(lid)).")
 @click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),
               help="Folder for report.md, summary.json and the figures.")
-def experiment_command(trials, seed, quick, out) -> None:
-    """Reproduce the paper's experiment on scenes/kitchen.yaml with a simulated operator.
+def experiment_command(trials, seed, quick, robot, scene_file, out) -> None:
+    """Reproduce the paper's experiment on scenes/kitchen.yaml (or another arm's kitchen) with a simulated operator.
 
     \b
     1. intention: 45 reaches (3 objects x 3 positions x 5) cut into 1 s segments; the
@@ -33,15 +38,18 @@ def experiment_command(trials, seed, quick, out) -> None:
        t-test, a Wilcoxon signed-rank test, effect sizes and intervals).
     \b
     The operator model and every parameter's source: docs/experiment.md.
-    Example:
+    Examples:
       afford experiment --quick -o out/experiment
+      afford experiment --robot panda --quick -o out/experiment_panda
     """
     from afford.data import kitchen_scene
     from afford.sim.experiment.trials import run_experiment
     from afford.untrusted import refuse_input_as_output
 
-    scene = kitchen_scene()
+    if robot is not None and scene_file is not None:
+        raise click.UsageError("give --robot or --scene, not both")
+    scene = scene_file if scene_file is not None else kitchen_scene(robot)
     refuse_input_as_output(out, [("scene", scene), ("scene's folder", scene.parent)])
-    report = run_experiment(out, trials=trials, seed=seed, quick=quick, progress=sys.stderr.isatty())
+    report = run_experiment(out, trials=trials, seed=seed, quick=quick, progress=sys.stderr.isatty(), scene=scene)
     click.echo(f"report: {shown(report)}")
     click.echo(f"summary: {shown(report.parent / 'summary.json')}")

@@ -66,11 +66,37 @@ def _one_of(name: str, shipped: list[Path], what: str) -> Path:
                      f"{', '.join(p.name for p in shipped)} (`afford scenes` lists them)")
 
 
-def kitchen_scene() -> Path:
-    """scenes/kitchen.yaml of the working folder when it has one (a checkout, as the README
-    runs the commands), else the bundled copy: the kitchen's commands run from any folder."""
-    local = Path("scenes") / KITCHEN
-    return local if local.is_file() else bundled_scene()
+def kitchen_scene(robot: str | None = None) -> Path:
+    """scenes/kitchen.yaml (the paper's), or the kitchen laid out for `robot`, of the working
+    folder when it has one (a checkout, as the README runs the commands), else the bundled copy:
+    the kitchen's commands run from any folder.
+
+    Raises:
+        InputError: no kitchen ships for that robot (the message lists the robots that have one).
+    """
+    name = KITCHEN if robot is None else kitchens().get(robot)
+    if name is None:
+        from afford.errors import InputError
+        from afford.untrusted.shown_name import shown
+
+        raise InputError(f"no kitchen ships for robot {shown(str(robot))}; the robots with one: "
+                         f"{', '.join(sorted(kitchens()))} (or give --scene)")
+    local = Path("scenes") / name
+    return local if local.is_file() else bundled_scene(name)
+
+
+def kitchens() -> dict[str, str]:
+    """Robot name -> the file name of the bundled kitchen laid out for it (the paper's first)."""
+    import yaml
+
+    out: dict[str, str] = {}
+    for path in bundled_scenes():
+        if path.name == KITCHEN or (path.stem.startswith("kitchen_") and path.suffix == ".yaml"
+                                    and path.stem != "kitchen_physics"):
+            robot = (yaml.safe_load(path.read_text(encoding="utf-8")) or {}).get("robot", {}).get("name")
+            if isinstance(robot, str):
+                out.setdefault(robot, path.name)
+    return out
 
 
 def bundled_recording(name: str) -> Path:

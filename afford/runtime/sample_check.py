@@ -24,9 +24,10 @@ from afford.errors import InputError
 from afford.untrusted.describe import describe
 
 MAX_TIME = 1e12  # [s] 31 700 years: time.time() (1.7e9) fits, inf and 1e300 do not
-# A box around Baxter's reach, base frame [m]: a hand mapped outside it is a tracking or
-# mapping fault (a wrong offset, a lost skeleton), never a place the operator means.
-WORKSPACE = ((-0.5, 1.5), (-1.5, 1.5), (-1.0, 1.5))
+# A box around the reach of every known robot (afford/robots/*.yaml: 1.88 m the longest), base
+# frame [m]: a hand mapped outside it is a tracking or mapping fault (a wrong offset, a lost
+# skeleton), never a place the operator means.
+WORKSPACE = ((-2.0, 2.0), (-2.0, 2.0), (-1.0, 2.0))
 BAD_SAMPLE = "bad sample"  # the reason of a sample that is not numbers at all
 MAX_POSITION = 1e3  # [m] per axis: an object further than a kilometre is not in the scene
 

@@ -25,7 +25,8 @@ from numpy.typing import ArrayLike
 
 # Torso (OpenNI's mid-torso joint) -> robot base [m]. A hand held forward at working height
 # is about (0.30, ±0.15, 0.0) in the torso frame; +0.35 m in x puts it at x ≈ 0.65 m, the
-# middle of Baxter's table workspace. Documented in docs/runtime.md.
+# middle of the paper's table workspace (`--offset` moves it for another arm). Documented in
+# docs/runtime.md.
 DEFAULT_OFFSET = (0.35, 0.0, 0.0)
 MIN_SEGMENT = 1e-3  # [m]: shoulders or neck-torso closer than this give no frame
 

@@ -69,8 +69,9 @@ def run_conditions(spec: SupervisorSpec, conditions, trials: int, seed: int,
     """Every condition's trials, in condition order; `tick` after each trial (progress)."""
     point, axis, _ = task_geometry(spec)
     from afford.ik import ArmIK
+    from afford.ik.spec_arm import arm_model_of
 
-    ik = ArmIK(arm=spec.arm)  # one IK for all: the supervisor resets q
+    ik = ArmIK(robot=arm_model_of(spec))  # one IK for all: the supervisor resets q
     out = {}
     for cond in conditions:
         sup = supervisor_for(spec, cond, ik, models)

@@ -158,8 +158,9 @@ def _stage(bar, label: str) -> None:
 def _rest(spec) -> np.ndarray:
     """The gripper's position at the arm's neutral posture: where every reach starts [m]."""
     from afford.ik import ArmIK
+    from afford.ik.spec_arm import arm_model_of
 
-    ik = ArmIK(arm=spec.arm)
+    ik = ArmIK(robot=arm_model_of(spec))
     return np.asarray(ik.fk(ik.q_neutral)[0], float)
 
 
