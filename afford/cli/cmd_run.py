@@ -90,11 +90,13 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
     from afford.cli.live_endpoints import check_input, open_input, open_robot
     from afford.errors import InputError
     from afford.ik import ArmIK
+    from afford.ik.spec_arm import arm_model_of
     from afford.live.live_loop import run_live
     from afford.live.realtime import make_realtime
     from afford.runtime.load import load_spec
     from afford.runtime.supervisor import Supervisor
     from afford.runtime.tracking import BaseMapping
+    from afford.spec.supervisor_spec import parse_spec
     from afford.untrusted import refuse_input_as_output
 
     if log is None:
@@ -104,14 +106,15 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
                                  ("model", None if intent in ("geometric", "classifier") else intent),
                                  ("key", key)])
     check_input(source, key, allow_remote)
-    spec = load_spec(scene)
-    arm = arm or str(spec.get("arm", "left"))
+    spec = parse_spec(load_spec(scene), str(scene))
+    model = arm_model_of(spec, arm)
+    arm = model.arm or spec.arm
     try:
         mapping = BaseMapping(offset) if offset is not None else BaseMapping()
     except ValueError as e:
         raise InputError(f"--offset: {e}") from None
     intention = intent_source(intent)
-    ik = ArmIK(arm=arm)
+    ik = ArmIK(robot=model)
     sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
                       command_timeout=command_timeout, scene=scene)
@@ -145,7 +148,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
                 closers.append(shown.close)
             on_tick = shown.publish
             click.echo(f"view: {shown.url}" + (f" ({shown.notice})" if shown.notice else ""), err=True)
-        click.echo(f"afford run: {shown_name(sup.spec.scene)}, {arm} arm, {inp.description} -> {link.description}"
+        click.echo(f"afford run: {shown_name(sup.spec.scene)}, {arm + ' arm, ' if arm else ''}{inp.description} -> {link.description}"
                    + (" (dry run: nothing is sent)" if dry_run else "")
                    + f" at {1 / sup.dt:.0f} Hz ({sched}); log {shown_name(log)}; Ctrl-C stops (the arm holds)", err=True)
         tty = sys.stderr.isatty()

@@ -7,11 +7,12 @@ from pathlib import Path
 from afford.errors import InputError
 from afford.ik.robot import ArmModel, load_arm, load_urdf_arm
 from afford.robots import arms_of
+from afford.spec.robot_spec import check_robot_arm
 from afford.spec.supervisor_spec import SupervisorSpec
 
 
 def arm_model_of(spec: SupervisorSpec, arm: str | None = None) -> ArmModel:
-    """The spec's arm (or `arm` of the same two-armed robot) as a reduced model.
+    """The spec's arm (or `arm`, another arm of the same two-armed robot) as a reduced model.
 
     A URDF's path is relative to the scene file the spec was compiled from (its `source`), or to
     the working folder when the spec has none.
@@ -20,6 +21,11 @@ def arm_model_of(spec: SupervisorSpec, arm: str | None = None) -> ArmModel:
         InputError: an arm the robot does not have, a URDF that cannot be read or lacks the frames.
         IKError: a URDF whose joints the chain does not handle.
     """
+    if arm is not None:
+        try:
+            arm = check_robot_arm(spec.robot, arm, spec.robot_model)
+        except ValueError as e:
+            raise InputError(str(e)) from None
     m = spec.robot_model
     if m is not None:
         path = (Path(spec.source).parent if spec.source else Path()) / m.urdf

@@ -72,7 +72,7 @@ def check_robot_arm(robot: str, arm: Any, model: RobotModelSpec | None) -> str:
     """
     if model is not None:
         if arm not in ("", None):
-            raise ValueError(f"a robot given by its URDF has one arm: arm must be \"\", not {describe(arm)}")
+            raise ValueError(f"a robot given by its URDF has one arm: give no arm (not {describe(arm)})")
         return ""
     name = robot or "baxter"
     if name not in known_robots():
@@ -81,7 +81,7 @@ def check_robot_arm(robot: str, arm: Any, model: RobotModelSpec | None) -> str:
     arms = arms_of(name)
     if not arms:
         if arm not in ("", None):
-            raise ValueError(f"robot {name} has one arm: arm must be \"\", not {describe(arm)}")
+            raise ValueError(f"robot {name} has one arm: give no arm (not {describe(arm)})")
         return ""
     arm = arms[0] if arm is None else arm
     if arm not in arms:

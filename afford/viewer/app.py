@@ -15,6 +15,9 @@ from typing import Any
 import numpy as np
 
 from afford.errors import InputError
+from afford.ik.reach import reach_bound
+from afford.ik.spec_arm import arm_model_of
+from afford.viewer.camera import start_camera
 from afford.viewer.drive_gate import DriveGate
 from afford.viewer.panel import EVENTS_SHOWN, Panel
 from afford.viewer.scene_view import TRAIL, SceneView
@@ -23,7 +26,6 @@ from afford.viewer.world import Frame, World
 HOST = "127.0.0.1"  # loopback only: the viewer is for the operator's own machine
 DEFAULT_PORT = 8080
 SPEEDS = ("0.25", "0.5", "1", "2", "4")
-CAMERA = ((2.05, -1.25, 1.05), (0.4, 0.1, 0.1))  # (position, look-at) [m, base]
 
 
 class Viewer:
@@ -32,7 +34,7 @@ class Viewer:
     Args:
         world: the scene's World; title: a line for the panel.
         shapes: object name -> scene shape (or None); base_dir: the scene file's folder.
-        arm: the teleoperated arm; robot: draw Baxter's meshes.
+        arm: the teleoperated arm (of a two-armed robot); robot: draw the robot's meshes.
         host, port: where the server listens (loopback by default; a busy port is
             replaced by the next free one, see `url`, unless `exact_port`: then refused,
             InputError).
@@ -53,8 +55,9 @@ class Viewer:
             raise InputError(f"port {port} on {host} is taken (another program listens there); "
                              "stop it or choose another port")
         self.gate = DriveGate(self.server, host, token)  # before anything is drawn
-        self.server.initial_camera.position, self.server.initial_camera.look_at = CAMERA
-        self.view = SceneView(self.server, world, shapes, base_dir, arm, robot)
+        model = arm_model_of(world.spec, arm or None)
+        self.server.initial_camera.position, self.server.initial_camera.look_at = start_camera(world, reach_bound(model))
+        self.view = SceneView(self.server, world, shapes, base_dir, arm, model if robot else None)
         self.state_label = self.server.scene.add_label(
             "/hud/state", "", position=(0.2, 0.0, 0.75), font_screen_scale=1.3)
         self.panel = Panel(self.server, world, title)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -22,6 +22,9 @@ from afford.viewer.fixture_mesh import (
     rotation_wxyz,
 )
 from afford.viewer.world import Frame, World
+
+if TYPE_CHECKING:
+    from afford.ik.robot import ArmModel
 
 ACTIVE = (255, 140, 0)  # the fixture that is on
 FAINT = (120, 150, 200)  # the others
@@ -41,22 +44,21 @@ class SceneView:
             is drawn for an object without one.
         base_dir: the folder mesh shapes are relative to (the scene file's).
         arm: the teleoperated arm.
-        robot: draw the robot's meshes (False: only the points, for tests of the rest).
+        robot: the arm whose robot's meshes are drawn (None: only the points, for tests of the rest).
     """
 
     def __init__(self, server: Any, world: World, shapes: Mapping[str, Any] | None = None,
-                 base_dir: Path | None = None, arm: str = "left", robot: bool = True):
+                 base_dir: Path | None = None, arm: str = "left", robot: ArmModel | None = None):
         self.server, self.world, self.arm = server, world, arm
         sc = server.scene
         sc.set_up_direction("+z")
         sc.add_grid("/ground", width=2.0, height=2.0, cell_size=0.1, position=_ground(world))
         sc.add_frame("/base", axes_length=0.15, axes_radius=0.004)
         self.robot = None
-        if robot:
-            from afford.ik.spec_arm import arm_model_of
+        if robot is not None:
             from afford.viewer.robot_mesh import RobotVisual
 
-            self.robot = RobotVisual(server, arm_model_of(world.spec, arm or None))
+            self.robot = RobotVisual(server, robot)
         self._mark = sc.add_icosphere("/teleop/marker", radius=0.03, color=ACTIVE, opacity=0.35)
         self._mark_label = sc.add_label("/teleop/marker/label", f"teleoperated: {arm} arm" if arm else "tool")
         self._objects: dict[str, Any] = {}
