@@ -14,15 +14,12 @@ from typing import Callable
 import numpy as np
 
 from afford.ik import ArmIK
-from afford.robots import arms_of
+from afford.robots import arms_of, trac_ik_of
 
 TARGETS = 10_000
 QUICK_TARGETS = 200
 TOLERANCE = 1e-5  # [m] and [rad]
 BUDGET = 0.005  # [s]
-# TRAC-IK v1.4.6's figures (success, mean ms) for the arms afford also knows by name.
-TRAC_IK = {"panda": (0.9970, 0.38), "baxter": (0.9962, 0.43), "kinova": (0.9978, 0.41)}
-TRAC_IK_ARM = {"kinova": "Jaco2"}
 
 
 def protocol(ik: ArmIK, n: int, seed: int = 7, progress: Callable[[str], None] | None = None) -> dict:
@@ -59,10 +56,10 @@ def run_robots(robots: tuple[str, ...], quick: bool = False, targets: int | None
         ik = ArmIK(arms[0] if arms else "left", robot=name)
         step, step_cpu = time_steps(ik, 500 if quick else 5000)
         entry = {"pose": protocol(ik, n, progress=progress), "ik_step_us": step, "ik_step_cpu_us": step_cpu}
-        if name in TRAC_IK:
-            success, mean_ms = TRAC_IK[name]
-            entry["trac_ik_reference"] = {"pose_success": success, "mean_ms": mean_ms,
-                                          "arm": TRAC_IK_ARM.get(name, name)}
+        published = trac_ik_of(name)  # the robot's data file: TRAC-IK v1.4.6's figures
+        if published is not None:
+            entry["trac_ik_reference"] = {"pose_success": published["success"], "mean_ms": published["mean_ms"],
+                                          "arm": published["arm"]}
         out[name] = entry
     return {"ik_robots": out}
 

@@ -4,7 +4,7 @@ Keys: ik_step_us {p50, p99} (and ik_step_cpu_us, thread CPU time); pink_step_us 
 or null (null when qpsolvers has no solver; pink_build_us then times pink's work up to the
 solver call, a lower bound on its step);
 pink_ratio; ik_solve {position, pose, pose_50ms} over random reachable targets; ik_tracking on a
-pick-and-place at 100 Hz; trac_ik_reference, TRAC-IK's published Baxter figures. With
+pick-and-place at 100 Hz; trac_ik_reference, TRAC-IK's published figures for that arm. With
 `--robot NAME`: ik_robots {NAME: {pose, ik_step_us, trac_ik_reference}} (afford.bench.ik_protocol).
 """
 
@@ -16,8 +16,9 @@ import warnings
 import numpy as np
 
 from afford.ik import ArmIK
+from afford.robots import DEFAULT_ROBOT
 
-TRAC_IK = {"pose_success": 0.9983, "mean_ms": 0.37}  # Beeson & Ames 2015, Baxter arm, C++
+TRAC_IK = {"pose_success": 0.9983, "mean_ms": 0.37}  # Beeson & Ames 2015, C++, on the default robot's arm
 PINK_SOLVERS = ("daqp", "proxqp")
 
 
@@ -211,7 +212,7 @@ def table(result: dict) -> list[tuple[str, str]]:
                      f"{100 * r['success']:.2f} % in {r['mean_ms']:.3f} ms mean "
                      f"({r['mean_cpu_ms']:.3f} CPU), {r['mean_iterations']:.1f} iterations{extra}"))
     t, ref = result["ik_tracking"], result["trac_ik_reference"]
-    rows.append(("TRAC-IK Baxter (published, C++)", f"{100 * ref['pose_success']:.2f} % in {ref['mean_ms']} ms"))
+    rows.append((f"TRAC-IK {DEFAULT_ROBOT} (published, C++)", f"{100 * ref['pose_success']:.2f} % in {ref['mean_ms']} ms"))
     rows.append(("tracking pick-and-place median / p95", f"{t['median_mm']:.3f} / {t['p95_mm']:.3f} mm"))
     rows.append(("tracking limit violations / max speed",
                  f"{t['limit_violations']} / {100 * t['max_speed_fraction']:.1f} % of vmax"))

@@ -6,6 +6,8 @@ import random
 
 import yaml
 
+from afford.robots import DEFAULT_ROBOT
+
 LABELS = ("cover", "fill", "unlock", "lock", "pour", "wipe", "place", "stack", "push", "hang")
 
 
@@ -37,5 +39,5 @@ def synthetic_scene(n_objects: int, seed: int = 0, actions_per_object: int = 2) 
         objects.append(obj)
     if n_objects:
         objects[0]["actions"] = list(objects[0]["actions"]) + ["unlock", "lock"]
-    doc = {"afford": 1, "scene": f"synthetic{n_objects}", "robot": {"name": "baxter", "actions": ["grasp"]}, "objects": objects}
+    doc = {"afford": 1, "scene": f"synthetic{n_objects}", "robot": {"name": DEFAULT_ROBOT, "actions": ["grasp"]}, "objects": objects}
     return yaml.safe_dump(doc, sort_keys=False, default_flow_style=None)

@@ -25,7 +25,7 @@ def demo_command(out: Path) -> None:
     The scene is scenes/kitchen.yaml when the working folder has one (a checkout),
     else the one shipped with afford: it runs from any folder. At the end it prints
     where each result is and the commands that show the replay in 3D and drive the
-    simulated Baxter live. Exit codes: 0 done, 2 bad input (DIR is a file, or
+    simulated arm live. Exit codes: 0 done, 2 bad input (DIR is a file, or
     lies inside the scene's folder), 1 internal fault.
     \b
     Example:

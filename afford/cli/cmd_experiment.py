@@ -19,7 +19,7 @@ from afford.untrusted.shown_name import shown
               help="A short run (under a minute): 6 trials, 2 folds, no noise sweep.")
 @click.option("--robot", default=None, metavar="NAME",
               help="Run it on the bundled kitchen of another robot (scenes/kitchen_NAME.yaml: panda, ur5, "
-                   "xarm7, kinova, z1, so101); default Baxter's scenes/kitchen.yaml.")
+                   "xarm7, kinova, z1, so101); default the paper's scenes/kitchen.yaml.")
 @click.option("--scene", "scene_file", default=None, type=click.Path(dir_okay=False, path_type=Path),
               help="Run it on this scene instead (it needs a lid to grasp: ACTION(lid)).")
 @click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),

@@ -53,7 +53,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
                      intent: str, states: Path | None, events: Path | None, out: Path,
                      max_duration: float, physics: bool, quiet: bool, max_edges: int) -> None:
-    """Replay a recording of the operator on SCENE with a kinematic Baxter at 100 Hz.
+    """Replay a recording of the operator on SCENE with the scene's arm, kinematic, at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
     generated supervisor.py). Each tick: intention (geometric default: inside an allowed

@@ -1,7 +1,7 @@
 """Differential inverse kinematics on any serial arm: a CasADi QP per tick (PAPER.md §6, docs/ik.md).
 
     from afford.ik import ArmIK
-    ik = ArmIK(arm="left")              # Baxter's left arm; ArmIK(robot="panda"), ...
+    ik = ArmIK(arm="left")              # the default robot's left arm; ArmIK(robot="panda"), ...
     q = ik.step(q, p_target)            # one tick, safe by construction
     result = ik.solve(p_target, R)      # iterated to convergence
 """

@@ -1,4 +1,4 @@
-"""`ArmIK`: one differential-IK step per control tick on one arm (PAPER.md §6): Baxter's or any other.
+"""`ArmIK`: one differential-IK step per control tick on one arm (PAPER.md §6), of any known robot or URDF.
 
 Each tick solves one QP (afford/ik/qp.py) over the joint step dq [rad]: the position task
 (weight w_p), the orientation as a soft task below it (w_o: the tool's approach axis only, yaw
@@ -28,15 +28,11 @@ from afford.ik.kinematics import R_DOWN, Kinematics
 from afford.ik.qp import TickQP
 from afford.ik.robot import ArmModel, load_arm
 from afford.ik.tolerances import ACTIVE_BOUND_TOL, FALLBACK_DAMPING
-from afford.robots import robot_data
+from afford.robots import DEFAULT_ROBOT
 
 if TYPE_CHECKING:
     from afford.ik.solve import IKResult
 
-# Baxter's home postures (afford/robots/baxter.yaml: their source): the left arm's, and the joint
-# signs that mirror it onto the right.
-Q_NEUTRAL_LEFT = np.array(robot_data("baxter", "left").home)
-MIRROR = np.array(robot_data("baxter", "right").home) / Q_NEUTRAL_LEFT
 FULL_POSE_JOINTS = 6  # an arm with fewer joints keeps only the approach axis of an R_target
 DOWN = np.array([0.0, 0.0, -1.0])
 BOUND_TOL = LIMIT_TOL  # [rad] a solver's result may exceed its box by the command check's slack (then clipped)
@@ -94,7 +90,7 @@ class ArmIK:
     """Differential inverse kinematics for one arm, a CasADi conic QP per tick.
 
     Args:
-        arm: "left" or "right" on a two-armed robot (Baxter); ignored on a one-armed one.
+        arm: "left" or "right" on a two-armed robot; ignored on a one-armed one.
         robot: a known robot's name (afford/robots/), or an ArmModel (e.g. `load_urdf_arm`'s).
         solver: the casadi conic plugin (default daqp: fastest and exact here, docs/ik.md).
         weights: the QP's weights.
@@ -107,7 +103,7 @@ class ArmIK:
 
     def __init__(self, arm: str = "left", solver: str = "daqp", weights: IKWeights | None = None,
                  solver_options: dict[str, Any] | None = None, keep_info: bool = False,
-                 robot: str | ArmModel = "baxter"):
+                 robot: str | ArmModel = DEFAULT_ROBOT):
         self.model = robot if isinstance(robot, ArmModel) else load_arm(arm, robot)
         self.arm = self.model.arm or arm
         self.n = self.model.n

@@ -20,7 +20,7 @@ import pinocchio as pin
 
 from afford.errors import IKError, InputError
 from afford.ik.chain import joint_motions
-from afford.robots import MAX_ARM_JOINTS, RobotData, arms_of, known_robots, robot_data
+from afford.robots import DEFAULT_ROBOT, MAX_ARM_JOINTS, RobotData, arms_of, known_robots, robot_data
 
 ARMS = ("left", "right")  # Baxter's
 JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")  # Baxter's, after the arm's prefix
@@ -36,7 +36,7 @@ class ArmModel:
     """One arm's reduced pinocchio model and its limits.
 
     Attributes:
-        name: the robot's name ("baxter", "panda", ...) or its URDF's path.
+        name: the robot's name (afford/robots/: "panda", "ur5", ...) or its URDF's path.
         arm: "left" or "right" on a two-armed robot, else "".
         model: the reduced pinocchio model (the arm's joints; all others locked at their neutral).
         frame_id: the id of the tool frame in `model`.
@@ -131,11 +131,11 @@ def _full_model(urdf: str = URDF_SUFFIX.removeprefix("robots/")) -> pin.Model:
 
 
 @functools.lru_cache(maxsize=32)
-def load_arm(arm: str | None = "left", robot: str = "baxter") -> ArmModel:
+def load_arm(arm: str | None = "left", robot: str = DEFAULT_ROBOT) -> ArmModel:
     """Load a known robot (afford/robots/<robot>.yaml) reduced to one arm's joints.
 
     Args:
-        arm: "left" or "right" on a two-armed robot (Baxter); ignored on a one-armed one (the
+        arm: "left" or "right" on a two-armed robot; ignored on a one-armed one (the
             scene refuses an arm there).
         robot: a known robot's name.
 

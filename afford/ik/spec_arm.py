@@ -6,7 +6,7 @@ from pathlib import Path
 
 from afford.errors import InputError
 from afford.ik.robot import ArmModel, load_arm, load_urdf_arm
-from afford.robots import arms_of
+from afford.robots import DEFAULT_ROBOT, arms_of
 from afford.spec.robot_spec import check_robot_arm
 from afford.spec.supervisor_spec import SupervisorSpec
 
@@ -33,7 +33,7 @@ def arm_model_of(spec: SupervisorSpec, arm: str | None = None) -> ArmModel:
             raise InputError(f"robot_model.urdf {m.urdf!r} is relative to the scene {spec.source or '(none)'}, and "
                              f"{path} is no file: run from the folder the scene was compiled from, or give the scene")
         return load_urdf_arm(path, m.tool, m.joints, m.tool_offset)
-    name = spec.robot or "baxter"
+    name = spec.robot or DEFAULT_ROBOT
     if not arms_of(name):
         return load_arm(None, name)
     return load_arm(arm or spec.arm, name)

@@ -1,7 +1,7 @@
 """The watchdog on the robot's measured joints: do they follow the commands, inside the limits?
 
-Baxter's joint position mode moves each joint towards the newest command at most at
-speed ratio x its speed limit. The watch runs that follower (the model) on the commands it
+A joint position mode (the paper's robot's, a ROS position controller's) moves each joint
+towards the newest command at most at speed ratio x its speed limit. The watch runs that follower (the model) on the commands it
 was told were sent. A position-mode arm lies, per joint, between the model (the slowest
 arm that still keeps up) and the newest command (an arm that jumps there, as the sim robot
 does), give or take what the model cannot know: the commands' and states' way over the link
@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 # [s] how far behind the model a following arm may be: rosbridge's command queue holds up
-# to 0.1 s of commands, a joint state may wait a tick or two on its way back, and Baxter's
+# to 0.1 s of commands, a joint state may wait a tick or two on its way back, and a position
 # controller ramps up to its speed (about 0.1 s) instead of starting at it
 TRACK_LATENCY = 0.25
 TRACK_TOLERANCE = 0.05  # [rad] position control settles near its target, not on it; gravity and cables add some
@@ -33,7 +33,7 @@ class JointWatch:
     def __init__(self, q0: np.ndarray, lower: np.ndarray, upper: np.ndarray, vmax: np.ndarray,
                  names: Sequence[str], *, speed_ratio: float = 1.0, latency: float = TRACK_LATENCY,
                  tolerance: float = TRACK_TOLERANCE, ticks: int = TRACK_TICKS, track: bool = True):
-        """q0: the measured start [rad]; speed_ratio: the robot's (Baxter's position mode);
+        """q0: the measured start [rad]; speed_ratio: the robot's (its position mode's);
         track: False when nothing is sent (a dry run), so only the limits are checked."""
         self._model = np.asarray(q0, dtype=float).tolist()
         self._cmd = list(self._model)

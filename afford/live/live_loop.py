@@ -37,7 +37,7 @@ from afford.runtime.supervisor import Supervisor
 
 GAP = np.full(3, math.nan)  # the supervisor holds on a non-finite hand (a tracking gap)
 STALE_AFTER = 0.25  # [s] without a new sample: hold (a 30 Hz tracker is 33 ms a sample)
-STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (Baxter publishes at 100 Hz)
+STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (a robot publishes at 100 Hz)
 STATE_REFUSED = "not the arm's seven joints as finite numbers in range"
 
 

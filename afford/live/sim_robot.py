@@ -10,7 +10,7 @@ from afford.live.live_types import RobotState
 
 
 class SimRobot:
-    """The kinematic Baxter of `afford simulate`: in joint position mode the command is the state."""
+    """The kinematic arm of `afford simulate`: in joint position mode the command is the state."""
 
     description = "sim"
 

@@ -6,7 +6,7 @@ y left, z up [m]), starting where the gripper is; the button opens and closes th
 The address carries a token of the session: only a page opened with it drives, any other
 page on the port only watches, and a page from another site is disconnected. While no
 driving page is connected the samples age and the loop holds the arm, so closing the tab is
-a safe stop. The page is afford's viewer of the running supervisor (Baxter, objects,
+a safe stop. The page is afford's viewer of the running supervisor (the robot, objects,
 fixtures, the panel: afford.viewer.live), served by its own process on the loopback address
 only; `--view` draws the loop's ticks on the same page.
 """

@@ -21,10 +21,11 @@ import yaml
 from afford.errors import InputError
 
 FIELDS = ("description", "urdf", "arms", "joints", "tool", "tool_offset", "approach", "home", "mirror",
-          "gripper", "limits", "reach", "sources")
+          "gripper", "limits", "reach", "trac_ik", "sources")
 REQUIRED = ("description", "urdf", "joints", "tool", "approach", "home", "sources")
 LIMIT_KINDS = ("lower", "upper", "velocity")
 MAX_ARM_JOINTS = 32  # an arm's joints, base to tool (a scene's `joints`, a URDF's chain)
+DEFAULT_ROBOT = "baxter"  # the paper's: the robot of a spec that names none, and of ArmIK by default
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,12 @@ def reach_of(name: str) -> float | None:
         return None
     reach = _raw(name).get("reach")
     return float(reach) if isinstance(reach, (int, float)) and not isinstance(reach, bool) else None
+
+
+def trac_ik_of(name: str) -> dict[str, Any] | None:
+    """TRAC-IK's published figures for a known robot's arm ({success, mean_ms, arm}), or None."""
+    fig = _raw(name).get("trac_ik") if name in known_robots() else None
+    return dict(fig) if isinstance(fig, dict) else None
 
 
 def arms_of(name: str) -> tuple[str, ...]:

@@ -9,7 +9,9 @@ home: [-0.3474, -1.0846, -0.7614, 1.6503, 0.3608, 1.1512, -0.4148]
 mirror: [-1, 1, -1, 1, -1, 1, -1]
 gripper: ["{a}_gripper_l_finger_joint", "{a}_gripper_r_finger_joint"]
 reach: 1.72
+trac_ik: {success: 0.9962, mean_ms: 0.43, arm: Baxter}
 sources:
+  trac_ik: TRAC-IK v1.4.6 (C++) README's table, full pose at 1e-5 within 5 ms from mid range
   reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   joints: the URDF's seven joints of each arm, shoulder to wrist
   tool: the URDF's <arm>_gripper frame, between the fingers

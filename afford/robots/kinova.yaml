@@ -7,7 +7,9 @@ approach: [0, 0, 1]
 home: [0.5051, 4.0978, 1.7777, -1.2188, 5.0671, -0.7577]
 gripper: []
 reach: 1.27
+trac_ik: {success: 0.9978, mean_ms: 0.41, arm: Jaco2}
 sources:
+  trac_ik: TRAC-IK v1.4.6 (C++) README's table, full pose at 1e-5 within 5 ms from mid range
   reach: "the chain's offsets summed base to tool (afford.ik.reach.reach_bound), rounded up; no posture puts the tool farther from the base"
   tool: the URDF's j2s6s200_end_effector, between the (fixed) fingers
   approach: the end effector's z points out of the hand

@@ -73,7 +73,7 @@ class Supervisor:
         ik: an `afford.ik.backend.IKBackend`; default an `afford.ik.ArmIK` on the spec's robot.
         intent: an IntentSource; default `GeometricIntent` on this supervisor's candidates.
         fixtures: False runs the state machine but passes the operator's reference through.
-        dt: control period [s] (100 Hz: Baxter's joint position mode).
+        dt: control period [s] (100 Hz: the paper's joint position mode).
         law: the funnel law, "paper" (default) or "rim".
         tolerances: thresholds of the event rules.
         use_rows: also give the state's fixture to the QP as linear rows.

@@ -134,7 +134,7 @@ def scene_schema() -> dict[str, Any]:
                 "properties": {
                     "name": {**IDENT, "description": "a known robot (" + ", ".join(known_robots()) + "), or any name "
                                                      "for a robot given by its URDF"},
-                    "arm": {"enum": ["left", "right"], "description": "the arm of a two-armed robot (baxter)"},
+                    "arm": {"enum": ["left", "right"], "description": "the arm of a two-armed robot"},
                     "urdf": {"type": "string", "maxLength": 255,
                              "description": "any other serial arm: its URDF, relative to the scene file"},
                     "tool": {**URDF_NAME, "description": "with urdf: the tool's link or frame"},

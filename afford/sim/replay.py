@@ -1,7 +1,7 @@
 """The replay: operator stream -> supervisor (intention, events, fixtures) -> IK -> log.
 
-The robot is a kinematic Baxter arm: the joint command is the next joint state, as in
-Baxter's joint position mode at 100 Hz. A held object moves with the gripper, and the
+The robot is the scene's arm, kinematic: the joint command is the next joint state, as in a
+joint position mode at 100 Hz. A held object moves with the gripper, and the
 supervisor puts it down where the gripper let it go, so later fixtures on it follow it.
 """
 
@@ -122,7 +122,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None, observed: Any = (),
              events_log: str | Path | None = None, physics: Any = None) -> SimResult:
-    """Replay an operator recording on a kinematic Baxter.
+    """Replay an operator recording on the scene's arm, kinematic.
 
     Args:
         scene_or_spec: a scene path or Scene, a spec dict, or compiled artefacts' path.
@@ -131,7 +131,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         arm: "left" or "right"; default the scene's.
         log: the CSV log to write, or None; it replaces an earlier one only once the replay
             has finished (a failed replay leaves the earlier log as it was).
-        ik, intent: passed to the Supervisor (default: Baxter's ArmIK, the geometric intent).
+        ik, intent: passed to the Supervisor (default: an ArmIK on the scene's robot, the geometric intent).
         dt: control period [s]; max_gap: longest hole between samples that is interpolated [s];
             max_duration: longest recording replayed [s] (DataError beyond; see check_span).
         law: the funnel law ("paper" or "rim").

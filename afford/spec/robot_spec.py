@@ -3,7 +3,7 @@
 A known robot (afford/robots/) needs only `robot` and `arm` ("" on a one-armed robot); a robot
 given by its URDF also carries `robot_model`: the URDF's path relative to the scene file, the
 tool frame, the arm's joints (null: every joint before the tool) and the tool offset [m].
-Files written before any arm but Baxter ran have neither a one-armed `arm` nor `robot_model`.
+Files written before any other arm ran name afford.robots.DEFAULT_ROBOT or no robot at all.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from afford.robots import MAX_ARM_JOINTS, arms_of, known_robots
+from afford.robots import DEFAULT_ROBOT, MAX_ARM_JOINTS, arms_of, known_robots
 from afford.untrusted.describe import describe
 
 MAX_PATH = 1024  # characters of a URDF path
@@ -65,7 +65,7 @@ def read_robot_model(v: Any) -> RobotModelSpec | None:
 def check_robot_arm(robot: str, arm: Any, model: RobotModelSpec | None) -> str:
     """The arm, checked against the robot: one of a two-armed robot's, "" on a one-armed robot or a URDF.
 
-    A spec without a robot name is Baxter's (the only robot of the first files).
+    A spec without a robot name is DEFAULT_ROBOT's (the only robot of the first files).
 
     Raises:
         ValueError: an arm the robot does not have, or a robot afford does not know and no robot_model.
@@ -74,7 +74,7 @@ def check_robot_arm(robot: str, arm: Any, model: RobotModelSpec | None) -> str:
         if arm not in ("", None):
             raise ValueError(f"a robot given by its URDF has one arm: give no arm (not {describe(arm)})")
         return ""
-    name = robot or "baxter"
+    name = robot or DEFAULT_ROBOT
     if name not in known_robots():
         raise ValueError(f"robot {describe(robot)} is not a robot afford knows ({', '.join(known_robots())}) "
                          "and the spec has no robot_model")

@@ -1,4 +1,4 @@
-"""The 3D browser viewer (viser): Baxter, the objects, the fixtures, replay and live.
+"""The 3D browser viewer (viser): the robot, the objects, the fixtures, replay and live.
 
 Replay: `afford view SCENE --log LOG.csv` (afford.cli.cmd_view) builds a `World` from the
 compiled supervisor, turns the log into `Frame`s (`World.frames`) and plays them on a

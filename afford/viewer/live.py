@@ -30,7 +30,7 @@ from afford.viewer.live_process import serve
 from afford.viewer.world import World
 
 HOST = "127.0.0.1"
-START_TIMEOUT = 120.0  # [s] for the viewer process to listen (loading Baxter's meshes on a busy machine)
+START_TIMEOUT = 120.0  # [s] for the viewer process to listen (loading the robot's meshes on a busy machine)
 EVENTS_QUEUED = 256  # events waiting for the viewer at most; beyond, the oldest are dropped
 CHANGES_QUEUED = 64  # object state changes (with why) waiting for the viewer at most
 
@@ -56,7 +56,7 @@ class LiveView:
         rate: redraws per second, at most.
         host, port: where the viewer listens (loopback). A port given and taken is refused
             (`url` raises InputError); none given: 8080, or the next free one if taken.
-        robot: draw Baxter's meshes.
+        robot: draw the robot's meshes.
         hand: add the operator's hand target (a gizmo to drag, starting at `start`, by
             default the gripper) and a gripper button, read back by `hand()`: the
             `afford run --input viewer` input. Only a page opened at `url`, which carries

@@ -1,4 +1,4 @@
-"""The 3D scene in viser: Baxter, the objects, every slot's fixture, the three points and trails.
+"""The 3D scene in viser: the robot, the objects, every slot's fixture, the three points and trails.
 
 `SceneView.show(frame)` poses everything for one `Frame`; it is called from the viewer's own
 thread (replay or live), never from the control loop. Names in the scene tree are built from

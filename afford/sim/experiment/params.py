@@ -23,7 +23,7 @@ class TaskParams:
 
     Attributes:
         lateral_tol: largest distance of the gripper from the grasp axis [m]. Assumed: half
-            the free space between Baxter's open fingers and the lid's knob, (60 − 30) / 2 mm
+            the free space between the paper's open fingers and the lid's knob, (60 − 30) / 2 mm
             for fingers set about 60 mm apart around a knob about 30 mm across.
         height_tol: largest distance from the grasp height along the axis [m]. Assumed: half
             a knob about 30 mm tall: the finger pads must overlap the knob.
@@ -101,5 +101,5 @@ class ExperimentParams:
     task: TaskParams = field(default_factory=TaskParams)
     loop: LoopParams = field(default_factory=LoopParams)
     operator: OperatorParams = field(default_factory=OperatorParams)
-    dt: float = 0.01  # [s] control period: Baxter's joint position mode at 100 Hz
+    dt: float = 0.01  # [s] control period: the paper's joint position mode at 100 Hz
     max_gap: float = 0.1  # [s] older last sample than this: a tracking gap, the robot holds
