@@ -120,9 +120,10 @@ def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
     if spec.startswith("rosbridge://"):
         from afford.live.ros_topics import RosArm, ros_arm
         from afford.live.rosbridge_robot import RosbridgeRobot, parse_rosbridge
+        from afford.robots import DEFAULT_ROBOT
 
         host, port = parse_rosbridge(spec)
-        name, side, joints = (("baxter", arm, RosArm.baxter(arm).joints) if model is None
+        name, side, joints = ((DEFAULT_ROBOT, arm, RosArm.baxter(arm).joints) if model is None
                               else (model.name, model.arm, model.joint_names))
         target = ros_arm(name, side, joints, topics)
         return RosbridgeRobot(host, port, target, send=send, speed_ratio=speed_ratio, command_timeout=command_timeout,
