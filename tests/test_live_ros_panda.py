@@ -7,6 +7,9 @@ within the limits, the arm holding when they stop, bad states refused and counte
 The machinery (tests/ros_machinery.py) skips, saying why, where ROS cannot be had.
 """
 
+import shutil
+import subprocess
+import sys
 import time
 from contextlib import closing
 from pathlib import Path
@@ -165,3 +168,41 @@ def test_a_topic_without_the_arms_joint_states_is_refused_saying_which(bridge, s
     # ROS 2's type names on this ROS 1 bridge: it cannot subscribe, and says so as the same refusal
     with pytest.raises(InputError, match=r"\(sensor_msgs/msg/JointState\).*--ros-version 2"):
         _link(bridge, RosTopics(ros_version=2), state_wait=1.0)
+
+
+# -- afford run, end to end -------------------------------------------------------------------
+
+KITCHEN_PANDA = "scenes/kitchen_panda.yaml"
+EXE = shutil.which("afford", path=str(Path(sys.executable).parent))
+
+
+def test_afford_run_drives_the_panda_kitchen_through_rosbridge(bridge, start_panda, tmp_path):
+    op = subprocess.run([EXE, "operator", KITCHEN_PANDA, "--task", "grasp lid; cover pot; release",
+                         "-o", str(tmp_path / "op.csv")], capture_output=True, text=True, timeout=120, check=False)
+    assert op.returncode == 0, op.stderr
+    out = start_panda(POSITION)
+    res = subprocess.run([EXE, "run", KITCHEN_PANDA, "--input", f"replay:{tmp_path / 'op.csv'}", "--robot",
+                          bridge["url"], "--seconds", "8", "-o", str(tmp_path / "live.csv")],
+                         capture_output=True, text=True, timeout=120, check=False)
+    done = time.time()
+    assert res.returncode == 0, res.stderr
+    assert "ended: time limit" in res.stdout and "INTERACTION(lid, pot)" in res.stdout
+    assert "robot states refused: 0" in res.stdout
+    time.sleep(0.5)
+    log = [r for r in table(tmp_path / "live.csv") if r["sent"] == "1"]
+    cmds = table(out / "commands.csv")
+    assert {(c["ok"], c["in_limits"]) for c in cmds} == {("1", "1")}  # seven values, within the limits
+    assert len(cmds) >= 0.95 * len(log) + 1
+    qc, ql = _q(cmds, "c"), _q(log, "q")
+    assert np.abs(qc[-1] - ql[-1]).max() < 2e-6  # the session's last command, held
+    j = 0
+    for i, c in enumerate(qc[:-1]):  # each received command is the next logged one, in the chain's order
+        while j < len(ql) and np.abs(ql[j] - c).max() > 2e-6:
+            j += 1
+        assert j < len(ql), f"received command {i} was never sent"
+    wall = np.array([float(c["wall"]) for c in cmds[:-1]])
+    assert np.median(np.diff(wall)) == pytest.approx(0.01, abs=0.002)
+    states = table(out / "states.csv")
+    sw, sq = np.array([float(s["wall"]) for s in states]), _q(states, "q")
+    after = sq[sw > done + 0.2]
+    assert len(after) > 20 and np.abs(after - after[0]).max() < 1e-9 and np.abs(after[0] - qc[-1]).max() < 1e-6
