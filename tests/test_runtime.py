@@ -386,3 +386,38 @@ def test_the_machine_only_takes_the_graphs_transitions(kitchen, seq):
             refused += 1
             assert key not in allowed and sup.state == before
     assert sup.refused == refused
+
+
+class Recording:
+    """An IntentSource that keeps where it was told each node is, tick by tick."""
+
+    def __init__(self):
+        self.seen: list[dict[str, np.ndarray]] = []
+
+    def reset(self):
+        self.seen = []
+
+    def update(self, t, position, objects, allowed):
+        self.seen.append({n: np.array(objects[n]) for n in objects})
+        return None
+
+
+def test_the_intention_sees_each_offered_node_at_its_slots_goal_and_the_others_at_their_origin(kitchen):
+    """Free: the lid and the scoop at their grasp funnels' points (4 and 3 cm above them), the pot,
+    not offered, at its origin. Holding the lid: the pot at its cover funnel's point moved by
+    where the hand holds the lid, which is where the hand must go to cover it."""
+    src = Recording()
+    sup = Supervisor(kitchen, ik=PointIK(), intent=src)
+    origin = {n: np.array(p) for n, p in sup.objects.items()}
+    sup.step(0.0, [0.6, 0.1, 0.2], 0)
+    seen = src.seen[-1]
+    np.testing.assert_allclose(seen["lid"], origin["lid"] + [0, 0, 0.04])
+    np.testing.assert_allclose(seen["scoop"], origin["scoop"] + [0, 0, 0.03])
+    np.testing.assert_allclose(seen["pot"], origin["pot"])
+    grasp = origin["lid"] + [0, 0, 0.04]
+    sup.step(0.01, grasp, 0, intent="lid")
+    sup.fire(afford.runtime.Event("grasp"), 0.02)
+    assert sup.state == "FREE_MOTION(lid)"
+    sup.step(0.03, grasp, 1)
+    seen = src.seen[-1]
+    np.testing.assert_allclose(seen["pot"], origin["pot"] + [0, 0, 0.12] + sup.held_offset, atol=1e-9)

@@ -268,7 +268,7 @@ class Supervisor:
         closed = g >= CLOSED
         self._offer.forget_spent(self.state, x)
         allowed = self.allowed()
-        predicted = self.intent_source.update(t, x, self.objects, allowed)
+        predicted = self.intent_source.update(t, x, self._offer.goals(self.state, self.objects), allowed)
         want = intent if intent is not None else predicted
         t1 = perf_counter_ns()
         events = self._events(t, x, closed, want, allowed)

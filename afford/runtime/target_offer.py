@@ -8,7 +8,9 @@ re-grasp on letting go. Both answers are cached (they are asked every tick).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections import ChainMap
+from collections.abc import Callable, Mapping, MutableMapping
+from typing import cast
 
 import numpy as np
 
@@ -37,10 +39,24 @@ class TargetOffer:
         self.spent: str | None = None  # the node just let go of or pressed, until the hand leaves it
         self._allowed_now: tuple[str, int, str | None, frozenset[str]] | None = None
         self._candidates: dict[str, Constraint] | None = None
+        self._goals: tuple[frozenset[str], ChainMap[str, np.ndarray]] | None = None
 
     def changed(self) -> None:
         """The fixtures or object states changed: candidates are computed again."""
         self._candidates = None
+        self._goals = None
+
+    def goals(self, state: str, origins: Mapping[str, np.ndarray]) -> Mapping[str, np.ndarray]:
+        """Node -> where the hand would go for it: an offered node's slot (the funnel's point, the
+        region's centre, as placed now), any other at its object's origin (`origins`), so that a
+        hand heading for a node not offered is still seen, and said to be refused."""
+        allowed = self.allowed(state)
+        if self._goals is None or self._goals[0] != allowed:
+            fixtures = self.candidates(state)
+            # over the live origins (a held or put-down object moves between ticks)
+            live = cast("MutableMapping[str, np.ndarray]", origins)  # only read: ChainMap writes to its first map
+            self._goals = (allowed, ChainMap({n: fixtures[n].goal for n in allowed if n in fixtures}, live))
+        return self._goals[1]
 
     def allowed(self, state: str) -> frozenset[str]:
         """Target nodes an intention may name now: the state's, whose objects are in their state."""
