@@ -60,6 +60,9 @@ EXIT_ROBOT_LOST = 1
 @click.option("--realtime/--no-realtime", default=True, show_default=True,
               help="Ask for SCHED_FIFO scheduling (or a lower niceness) for the loop where allowed.")
 @click.option("-q", "--quiet", is_flag=True, help="No live status line (notices and the summary stay).")
+@click.option("--reaches", "reaches_dir", type=click.Path(file_okay=False, path_type=Path), metavar="DIR",
+              help="At the end, write the reaches the supervisor confirmed (a grasp, an interaction "
+                   "done) as an intention dataset folder, labelled for free.")
 @click.pass_context
 def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, allow_remote: bool, robot: str,
                 view: bool, dry_run: bool,
@@ -67,7 +70,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
                 offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
                 state_timeout: float, speed_ratio: float, command_timeout: float, track_latency: float,
                 log: Path | None,
-                realtime: bool, quiet: bool) -> None:
+                realtime: bool, quiet: bool, reaches_dir: Path | None) -> None:
     """Drive a robot live from an operator input at 100 Hz, through SCENE's supervisor.
 
     Each 10 ms tick (absolute deadlines: no drift) takes the input's newest sample, steps
@@ -101,6 +104,12 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
 
     if log is None:
         log = Path(time.strftime("afford-live-%Y%m%d-%H%M%S.csv"))
+    reaches = None
+    if reaches_dir is not None:
+        from afford.sim.confirmed_reaches import ConfirmedReaches
+
+        refuse_input_as_output(reaches_dir, [("scene", scene), ("log", log), ("key", key)])
+        reaches = ConfirmedReaches()
     refuse_input_as_output(log, [("scene", scene),
                                  ("recording", source[len("replay:"):] if source.startswith("replay:") else None),
                                  ("model", None if intent in ("geometric", "classifier") else intent),
@@ -160,6 +169,8 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
         def notice(m: str) -> None:
             click.echo(("\n" if tty and status else "") + m, err=True)
 
+        if reaches is not None:
+            on_tick = reaches.following(sup, on_tick)
         result = run_live(sup, inp, link, dry_run=dry_run, seconds=seconds, stale_after=stale_after,
                           state_timeout=state_timeout, track_latency=track_latency, log=log, report=notice, status=status,
                           status_every=every, on_tick=on_tick)
@@ -170,5 +181,9 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
         for close in reversed(closers):
             close()
     click.echo(terminal_safe(result.summary()))  # the live loop names its scene and log
+    if reaches is not None and reaches_dir is not None:
+        reaches.write(reaches_dir)
+        click.echo(f"reaches: {len(reaches.trials)} confirmed -> {shown_name(reaches_dir)}")
     if result.robot_lost:
         ctx.exit(EXIT_ROBOT_LOST)
+

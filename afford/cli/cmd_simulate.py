@@ -47,12 +47,16 @@ BAD_ROWS_PRINTED = 20
               help="Replay in MuJoCo: the commands drive the arm, grasps hold by contact only, and "
                    "the measured object poses feed the supervisor and the log (docs/physics.md). "
                    "SCENE must be a scene file with the objects' shapes.")
+@click.option("--reaches", "reaches_dir", type=click.Path(file_okay=False, path_type=Path), metavar="DIR",
+              help="Write the reaches the supervisor confirmed (a grasp, an interaction done) as an "
+                   "intention dataset folder, labelled for free, for `afford intent train`/`eval`.")
 @click.option("-q", "--quiet", is_flag=True, help="Print no summary.")
 @max_edges_option
 def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, no_fixture: bool,
                      arm: str | None, offset: tuple[float, float, float] | None, law: str,
                      intent: str, states: Path | None, events: Path | None, out: Path,
-                     max_duration: float, physics: bool, quiet: bool, max_edges: int) -> None:
+                     max_duration: float, physics: bool, reaches_dir: Path | None, quiet: bool,
+                     max_edges: int) -> None:
     """Replay a recording of the operator on SCENE with the scene's arm, kinematic, at 100 Hz.
 
     SCENE is a scene file (.yaml, .afford) or compiled artefacts (supervisor.json, or the
@@ -116,8 +120,18 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         from afford.physics.from_scene import physics_for
 
         world = physics_for(scene, arm)
+    reaches = None
+    if reaches_dir is not None:
+        from afford.sim.confirmed_reaches import ConfirmedReaches
+
+        refuse_input_as_output(reaches_dir, [("scene", scene), ("recording", operator or skeleton), ("log", out)])
+        reaches = ConfirmedReaches()
     result = simulate(spec, rec, fixtures=not no_fixture, arm=arm, log=out, law=law,
                       intent=source, progress=True, max_duration=max_duration, observed=observed,
-                      events_log=events, physics=world)
+                      events_log=events, physics=world, reaches=reaches)
     if not quiet:
         click.echo(result.summary())
+    if reaches is not None and reaches_dir is not None:
+        reaches.write(reaches_dir)
+        targets = ", ".join(t.target for t in reaches.trials) or "none"
+        click.echo(f"reaches: {len(reaches.trials)} confirmed ({targets}) -> {shown(reaches_dir)}")

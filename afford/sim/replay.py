@@ -12,7 +12,7 @@ import math
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,6 +21,9 @@ from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import MAX_DURATION, Recording, Stream, resample
 from afford.sim.progress import progress_bar
 from afford.sim.replay_log import LogWriter
+
+if TYPE_CHECKING:
+    from afford.sim.confirmed_reaches import ConfirmedReaches
 from afford.untrusted.shown_name import shown
 
 GAP = np.full(3, math.nan)
@@ -121,7 +124,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
              max_duration: float = MAX_DURATION, law: str = "paper",
              keep_trace: bool = False, progress: bool = False,
              supervisor: Supervisor | None = None, observed: Any = (),
-             events_log: str | Path | None = None, physics: Any = None) -> SimResult:
+             events_log: str | Path | None = None, physics: Any = None,
+             reaches: ConfirmedReaches | None = None) -> SimResult:
     """Replay an operator recording on the scene's arm, kinematic.
 
     Args:
@@ -145,6 +149,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
         physics: an afford.physics.feedback.MeasuredWorld: each command drives it, the measured
             object poses replace the supervisor's (its `put_down` is turned off); the log gains
             their columns.
+        reaches: an afford.sim.confirmed_reaches.ConfirmedReaches that keeps the reaches the
+            supervisor confirmed (labels for free).
     """
     stream = samples if isinstance(samples, Stream) else resample(samples, dt, max_gap, max_duration)
     sup = supervisor or Supervisor(scene_or_spec, arm=arm, ik=ik, intent=intent,
@@ -159,7 +165,7 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
     names = {name: i for i, name in enumerate(sup.spec.by_name)}
     trace: dict[str, Any] | None = {k: np.zeros((n, 3)) for k in ("ref", "cref", "ee")} if keep_trace else None
     if trace is not None:
-        trace.update(t=stream.t.copy(), q=np.zeros((n, 7)), state=np.zeros(n, dtype=int),
+        trace.update(t=stream.t.copy(), q=np.zeros((n, len(sup.q))), state=np.zeros(n, dtype=int),
                      gripper=stream.gripper.copy(), states=list(sup.spec.by_name))
     if physics is not None:
         physics.start(sup)
@@ -190,6 +196,8 @@ def simulate(scene_or_spec: Any, samples: Recording | Stream, *, fixtures: bool 
                 gaps += 1
                 r = sup.step(t, GAP, g, states=seen or None)
             measured = physics.tick(sup, r.q, g) if physics is not None else ()
+            if reaches is not None:
+                reaches.tick(sup, t, r)
             dq = np.abs(r.q - q_prev)
             qd_max = float(dq.max()) / dt
             qd_frac = float((dq / (vmax * dt)).max())
