@@ -9,7 +9,7 @@ space (six objects spread on a desk, like issue 13's real data; never trained on
 Accuracy at 0.25/0.5/1.0 s and at 10/25/50/75 % of the reach (by time and by path length),
 and the paired exact McNemar test of default against mincost. Never validated within one
 style. With --ship it first trains the shipped model on every style
-(afford/data/intent_default.json) and times it. --styles holds out only those styles,
+(afford/data/intent_default.json: the `learned` model of studies.learned_study) and times it. --styles holds out only those styles,
 --layouts sets the hard test set's layouts per space (the desk set has a third as many):
 reduced runs while iterating. Writes style_study.json and style_study.md into DIR.
 """
@@ -25,7 +25,7 @@ from typing import Any
 
 from afford.data import data_file
 from afford.intent.evaluate import FRACTIONS, score_trials, summarise
-from afford.intent.models import load_model, save_model
+from afford.intent.models import load_model
 from afford.intent.models.default import DefaultModel
 from afford.intent.onset import trial_onset
 from afford.intent.paired import compare
@@ -69,14 +69,13 @@ def training_set(styles, seed: int = 3000) -> list:
 
 
 def ship(path: Path) -> tuple[float, float]:
-    """Train the shipped default model on every style; returns the training time [s], wall
-    clock and this process's CPU (on a shared machine the two differ by the load)."""
-    data = training_set(list(STYLES))
-    t0, c0 = time.perf_counter(), time.process_time()
-    m = default_model().fit(data, seed=0)
-    dt, dc = time.perf_counter() - t0, time.process_time() - c0
-    save_model(m, path)
-    return dt, dc
+    """Train the shipped model (now the `learned` one: studies.learned_study.ship) on every
+    style; returns the training time [s], wall clock and this process's CPU (on a shared
+    machine the two differ by the load)."""
+    from studies.learned_study import ship as ship_learned  # it imports this module
+
+    info = ship_learned(path)
+    return info["wall_s"], info["cpu_s"]
 
 
 def held_out_sets(held: str, i: int, layouts: int, truth: bool = False) -> dict:

@@ -152,7 +152,7 @@ def test_shipped_model_loads_and_works_for_any_count():
     from afford.intent.models import shipped_model
 
     m = shipped_model()
-    assert m.kind == "default" and load_model("default").to_dict() == m.to_dict()
+    assert m.kind == "learned" and load_model("default").to_dict() == m.to_dict()
     for n in (1, 2, 7):
         t, x, objs = _stream(n, n)
         pr = m.predictor([f"o{i}" for i in range(n)])
@@ -209,14 +209,16 @@ def test_sampling_rate_changes_little(models):
     assert finals[0] == pytest.approx(finals[1], abs=0.15)
 
 
-def test_shipped_model_does_not_care_how_large_the_reach_is():
+def test_the_issue_13_model_does_not_care_how_large_the_reach_is():
     """Scale-free features: the same reach and layout 1.6 times larger (same timing, so
     faster) gives nearly the same probabilities early in the reach (where they are far
-    from 0 and 1); only the tracker's noise scales (V0, the rest radius) are absolute."""
-    from afford.intent.models import shipped_model
+    from 0 and 1); only the tracker's noise scales (V0, the rest radius) are absolute.
+    (The model shipped before the `learned` one: its golden copy.)"""
+    from pathlib import Path
+
     from afford.intent.operator import OPERATORS, observe, plan_reach, with_ranges
 
-    m = shipped_model()
+    m = load_model(Path(__file__).parent / "data" / "intent_default_fit.json")
     assert m.feature_set == "scale_free_fit" and m.gate > 0 and m.late_gate > 0
     rng = np.random.default_rng(4)
     lay = sample_layout(rng, 5, hard=0.0)

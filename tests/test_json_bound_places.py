@@ -54,7 +54,7 @@ def test_a_spoiled_spec_is_refused_at_its_token(tmp_path: Path, name: str, spoil
 
 def test_a_model_with_nan_is_refused_at_its_token(tmp_path: Path) -> None:
     data = json.loads(MODEL.read_text())
-    text = json.dumps(data, indent=1).replace('"l2": ', '"l2": NaN, "was": ', 1)
+    text = json.dumps(data, indent=1).replace('"beta0": ', '"beta0": NaN, "was": ', 1)
     (tmp_path / "m.json").write_text(text)
     res = afford("simulate", str(KITCHEN), "--operator", str(RECORDING), "--intent", "m.json", "-o", "log.csv",
                  cwd=tmp_path)

@@ -45,13 +45,15 @@ def intent_group() -> None:
       paper    the paper's network (one hidden layer of 30, 1 s segments, fixed object count)
       mincost  the minimum-cost goal predictor (Dragan & Srinivasa): training-free (name it
                `mincost` in eval and simulate --intent), or beta fitted by `train`
-      default  a shared per-object scorer: any number of objects, any names (`default`:
-               the shipped one)
+      learned  mincost plus what the dataset's operators teach (where they stop, how they
+               curve, how fast), shrunk towards mincost by cross-validation over the
+               operators (meta.operator), sessions or layouts (`default`: the shipped one)
+      default  issue 13's shared per-object network: any number of objects, any names
     \b
     Example:
       afford intent dataset --layouts 200 --trials 6 --seed 1 -o data/train
       afford intent dataset --layouts 50 --trials 6 --seed 2 -o data/test
-      afford intent train data/train --model default -o model.json
+      afford intent train data/train -o model.json
       afford intent eval model.json data/test --json
       afford intent eval default data/test --against mincost
       afford intent import recordings/ --objects objects.csv -o data/lab
@@ -86,8 +88,8 @@ def dataset_command(layouts, trials, seed, objects, operator, hard, space, out) 
 
 @intent_group.command("train")
 @click.argument("dataset", type=click.Path(path_type=Path))
-@click.option("--model", "kind", type=click.Choice(["paper", "mincost", "default"]),
-              default="default", show_default=True, help="Which classifier to train.")
+@click.option("--model", "kind", type=click.Choice(["learned", "paper", "mincost", "default"]),
+              default="learned", show_default=True, help="Which classifier to train.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the initial weights.")
 @click.option("-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
               help="Model file to write (JSON).")

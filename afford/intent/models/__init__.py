@@ -2,7 +2,7 @@
 
 A model is named by a file, or by a word: `default` (the shipped model) or a training-free
 kind (`mincost`, with its default β), so those need no training run. A model file is JSON:
-{"kind": "paper" | "mincost" | "default", "format": 1, "filter": {...},
+{"kind": "paper" | "mincost" | "default" | "learned", "format": 1, "filter": {...},
 ...the model's arrays}. Loading validates every field and raises DataError on a bad file.
 """
 
@@ -14,6 +14,7 @@ from pathlib import Path
 
 from afford.errors import DataError
 from afford.intent.models.default import DefaultModel
+from afford.intent.models.learned import LearnedModel
 from afford.intent.models.mincost import MinCost
 from afford.intent.models.model_base import (
     FORMAT,
@@ -25,7 +26,8 @@ from afford.intent.models.model_base import (
 from afford.intent.models.paper import PaperModel
 from afford.untrusted import read_json
 
-KINDS: dict[str, type[IntentModel]] = {"paper": PaperModel, "mincost": MinCost, "default": DefaultModel}
+KINDS: dict[str, type[IntentModel]] = {"paper": PaperModel, "mincost": MinCost, "default": DefaultModel,
+                                       "learned": LearnedModel}
 MAX_MODEL_BYTES = 64 << 20
 SHIPPED = "intent_default.json"  # in afford/data: the shipped default model
 TRAINING_FREE = ("mincost",)  # kinds usable untrained: `load_model("mincost")`
