@@ -1,4 +1,4 @@
-"""`ArmIK`: one differential-IK step per control tick on one arm (PAPER.md §6): Baxter's or any other.
+"""`ArmIK`: one differential-IK step per control tick on one arm (PAPER.md §6), of any known robot or URDF.
 
 Each tick solves one QP (afford/ik/qp.py) over the joint step dq [rad]: the position task
 (weight w_p), the orientation as a soft task below it (w_o: the tool's approach axis only, yaw
@@ -28,20 +28,17 @@ from afford.ik.kinematics import R_DOWN, Kinematics
 from afford.ik.qp import TickQP
 from afford.ik.robot import ArmModel, load_arm
 from afford.ik.tolerances import ACTIVE_BOUND_TOL, FALLBACK_DAMPING
-from afford.robots import robot_data
+from afford.robots import DEFAULT_ROBOT
 
 if TYPE_CHECKING:
     from afford.ik.solve import IKResult
 
-# Baxter's home postures (afford/robots/baxter.yaml: their source): the left arm's, and the joint
-# signs that mirror it onto the right.
-Q_NEUTRAL_LEFT = np.array(robot_data("baxter", "left").home)
-MIRROR = np.array(robot_data("baxter", "right").home) / Q_NEUTRAL_LEFT
 FULL_POSE_JOINTS = 6  # an arm with fewer joints keeps only the approach axis of an R_target
 DOWN = np.array([0.0, 0.0, -1.0])
 BOUND_TOL = LIMIT_TOL  # [rad] a solver's result may exceed its box by the command check's slack (then clipped)
 KKT_TOL = 1e-8  # [1] accepted KKT residual: dq's error <= KKT_TOL / w_c in the weakest direction
 MAX_TASK_ERROR = 0.5  # [m] the position error one tick asks for is clamped to this length
+DAMPING_FREE_ERROR = 0.01  # [m] a tick's error up to this (a hand at 1 m/s) is not damped
 PREBUILT_ROWS = (0, 4, 6, 8)  # QP sizes built with the ArmIK (a funnel gives 4 rows, a region 6)
 
 
@@ -57,6 +54,8 @@ class IKWeights:
         centring_gain: k per second [rad²/s]: z = -centring_gain · dt · ∇H(q).
         slack: quadratic weight of a row's slack [1/m²].
         slack_linear: linear weight of a row's slack [1/m] (an exact penalty above w_p·|e|).
+        error_damping: [1/m²] the tick's w_c grows by w_p·error_damping·(|e| - DAMPING_FREE_ERROR)² (docs/ik.md): a
+            target beyond the reach leaves the stretched arm still instead of swinging.
     """
 
     position: float = 1.0
@@ -66,6 +65,7 @@ class IKWeights:
     centring_gain: float = 1.0
     slack: float = 1e4
     slack_linear: float = 1e2
+    error_damping: float = 30.0
 
 
 @dataclass
@@ -90,7 +90,7 @@ class ArmIK:
     """Differential inverse kinematics for one arm, a CasADi conic QP per tick.
 
     Args:
-        arm: "left" or "right" on a two-armed robot (Baxter); ignored on a one-armed one.
+        arm: "left" or "right" on a two-armed robot; ignored on a one-armed one.
         robot: a known robot's name (afford/robots/), or an ArmModel (e.g. `load_urdf_arm`'s).
         solver: the casadi conic plugin (default daqp: fastest and exact here, docs/ik.md).
         weights: the QP's weights.
@@ -103,7 +103,7 @@ class ArmIK:
 
     def __init__(self, arm: str = "left", solver: str = "daqp", weights: IKWeights | None = None,
                  solver_options: dict[str, Any] | None = None, keep_info: bool = False,
-                 robot: str | ArmModel = "baxter"):
+                 robot: str | ArmModel = DEFAULT_ROBOT):
         self.model = robot if isinstance(robot, ArmModel) else load_arm(arm, robot)
         self.arm = self.model.arm or arm
         self.n = self.model.n
@@ -254,6 +254,11 @@ class ArmIK:
         else:
             qp.axis[:] = DOWN if axis is None else -axis
             qp.w[:] = self._w_axis
+        # damping that grows with the error asked for (Levenberg-Marquardt): a target beyond the
+        # reach would otherwise make a stretched, near-singular arm swing between two postures
+        excess = min(float(np.linalg.norm(p_target - p)), MAX_TASK_ERROR) - DAMPING_FREE_ERROR
+        if excess > 0.0:
+            qp.w[3] += self.weights.position * self.weights.error_damping * excess * excess
         if qp.m:
             k = len(b)
             qp.A[:k] = A

@@ -37,7 +37,7 @@ from afford.runtime.supervisor import Supervisor
 
 GAP = np.full(3, math.nan)  # the supervisor holds on a non-finite hand (a tracking gap)
 STALE_AFTER = 0.25  # [s] without a new sample: hold (a 30 Hz tracker is 33 ms a sample)
-STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (Baxter publishes at 100 Hz)
+STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (a robot publishes at 100 Hz)
 STATE_REFUSED = "not the arm's seven joints as finite numbers in range"
 
 
@@ -69,7 +69,7 @@ class LiveResult:
 
     def summary(self) -> str:
         f = self.figures
-        head = (f"scene {self.scene}, {self.arm} arm, {self.input} -> {self.robot}"
+        head = (f"scene {self.scene}, {self.arm + ' arm, ' if self.arm else ''}{self.input} -> {self.robot}"
                 + (" (dry run: nothing sent)" if self.dry_run else "")
                 + f": {self.duration:.2f} s, ended: {self.ended}")
         out = [head, f.line(),
@@ -143,7 +143,7 @@ def run_live(sup: Supervisor, source: OperatorInput, robot: Robot, *, dry_run: b
         if report is not None:
             report(m)
 
-    writer = SessionLog(log) if log is not None else None
+    writer = SessionLog(log, joints=len(sup.q)) if log is not None else None
     audit = TickAudit(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, dt, writer)
     names = getattr(sup.ik, "joint_names", None) or tuple(f"q{i}" for i in range(len(sup.q)))  # (a test's IK has none)
     watch = JointWatch(sup.q, sup.ik.lower, sup.ik.upper, sup.ik.vmax, names,

@@ -30,7 +30,7 @@ from afford.viewer.live_process import serve
 from afford.viewer.world import World
 
 HOST = "127.0.0.1"
-START_TIMEOUT = 120.0  # [s] for the viewer process to listen (loading Baxter's meshes on a busy machine)
+START_TIMEOUT = 120.0  # [s] for the viewer process to listen (loading the robot's meshes on a busy machine)
 EVENTS_QUEUED = 256  # events waiting for the viewer at most; beyond, the oldest are dropped
 CHANGES_QUEUED = 64  # object state changes (with why) waiting for the viewer at most
 
@@ -56,7 +56,7 @@ class LiveView:
         rate: redraws per second, at most.
         host, port: where the viewer listens (loopback). A port given and taken is refused
             (`url` raises InputError); none given: 8080, or the next free one if taken.
-        robot: draw Baxter's meshes.
+        robot: draw the robot's meshes.
         hand: add the operator's hand target (a gizmo to drag, starting at `start`, by
             default the gripper) and a gripper button, read back by `hand()`: the
             `afford run --input viewer` input. Only a page opened at `url`, which carries
@@ -68,7 +68,7 @@ class LiveView:
                  start: np.ndarray | None = None):
         self.sup = supervisor
         self.world = World(supervisor.spec)
-        self.layout = BlockLayout(self.world)
+        self.layout = BlockLayout(self.world, len(supervisor.q))
         ctx = mp.get_context("spawn")  # no fork of a process that may hold threads and locks
         self._block = ctx.Array("d", self.layout.size, lock=False)
         self._buf = np.frombuffer(self._block, dtype=np.float64)
@@ -101,7 +101,7 @@ class LiveView:
                              for o in self.layout.stateful}
         self._proc = ctx.Process(
             target=serve, name="afford-live-view", daemon=True,
-            args=(supervisor.spec, supervisor.arm, None if scene is None else str(scene), rate,
+            args=(supervisor.spec, supervisor.arm, len(supervisor.q), None if scene is None else str(scene), rate,
                   host, port, self._token, robot, self._block, self._events, self._changes, self._shown,
                   self._shown_world, self._drawn,
                   self._clients, self._drivers, self._refused, self._url, self._stop,
