@@ -134,7 +134,7 @@ def test_at_a_movements_start_every_object_ties(above_model):
     t = np.arange(20) / 30.0
     objs = np.array([[0.6, -0.2, 0.0], [0.7, 0.0, 0.0], [0.8, 0.2, 0.0]])
     still = Trial("a", ("a", "b", "c"), objs, t, np.tile([0.45, 0.0, 0.15], (20, 1)))
-    for m in (above_model, above_model.with_shrink(True, 1.0)):
+    for m in (above_model, above_model.with_choice(True, 1.0)):
         assert np.ptp(m.predict_trial(still), axis=1).max() < 1e-12
 
 

@@ -33,7 +33,7 @@ def test_eval_mincost_without_training(tmp_path, capsys):
     capsys.readouterr()
     assert main_rc(["intent", "eval", "mincost", str(d), "--against", "default", "--json"]) == 0
     r = json.loads(capsys.readouterr().out)
-    assert r["model"] == "mincost" and r["against"]["model"] == "default"
+    assert r["model"] == "mincost" and r["against"]["model"] == "learned"  # `default` names the shipped model, a learned one
     assert r["paired"]["trials"] == 9 and set(r["paired"]["time"]) == {"0.1", "0.25", "0.5", "0.75"}
 
 

@@ -79,7 +79,7 @@ def run(quick: bool = False, progress=None) -> dict:
         "intent_source_us_100hz": {str(n): _time_source(model, n, samples, 100.0) for n in (3, 10)},
     }
     if isinstance(model, LearnedModel):
-        on = model.with_shrink(True, 1.0)
+        on = model.with_choice(True, 1.0)
         out["intent_predict_us_learned_on"] = {str(n): _time_predictor(on, n, samples) for n in (3, 10)}
     train = simulate_trials(6, 3, 1)
     mincost = make_model("mincost").fit(train)

@@ -153,8 +153,10 @@ DATASETS: dict[str, str] = {
 }
 
 
-def _shipped_model_text() -> str:
-    return (Path(__file__).parents[2] / "afford" / "data" / "intent_default.json").read_text(encoding="utf-8")
+def _default_model_text() -> str:
+    """A `default` model file (issue 13's shipped one, kept as a golden copy): its fields
+    are the ones the corpus breaks."""
+    return (Path(__file__).parents[1] / "data" / "intent_default_fit.json").read_text(encoding="utf-8")
 
 
 def corpus() -> dict[str, str]:
@@ -174,7 +176,7 @@ def corpus() -> dict[str, str]:
         out[f"specs/{name}"] = src
     for name, src in RECORDINGS.items():
         out[f"recordings/{name}"] = src
-    model = _shipped_model_text()
+    model = _default_model_text()
     hidden = '"hidden":' + str(json.loads(model)["hidden"])
     assert hidden in model
     filled = {

@@ -219,7 +219,7 @@ class LearnedModel(IntentModel):
             progress(f"offset {'on' if self.use_offset else 'off'}, λ {self.shrink} chosen over {n_groups} {what} groups")
         return self
 
-    def with_shrink(self, use_offset: bool, lam: float) -> LearnedModel:
+    def with_choice(self, use_offset: bool, lam: float) -> LearnedModel:
         """The same fitted parts with another candidate (studies and the bench)."""
         return LearnedModel._from_params({**self._params(), "use_offset": use_offset, "shrink": float(lam)},
                                          self.filter_params)
