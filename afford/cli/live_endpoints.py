@@ -13,9 +13,8 @@ import numpy as np
 
 from afford.errors import InputError
 from afford.live.live_types import OperatorInput, Robot
-from afford.runtime.tracking import BaseMapping
+from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping
 
-DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 INPUTS_HELP = "udp://HOST:PORT, replay:FILE.csv, viewer or spacemouse"
 ROBOTS_HELP = "sim, mujoco or rosbridge://HOST:PORT"
 

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from afford.runtime.sample_check import MAX_TIME
-from afford.runtime.tracking import BaseMapping, hand_in_base
+from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping, hand_in_base
 from afford.untrusted import MAX_INT_DIGITS, shown
 
 MAX_BYTES = 4096  # a skeleton message is ~600 bytes
@@ -38,7 +38,6 @@ MAX_NUMBER = 40  # characters of a number: a measurement needs 17 digits, conver
 HAND_KEYS = frozenset(("t", "x", "y", "z", "gripper"))
 JOINTS = ("ls", "rs", "neck", "torso", "lhand", "rhand")  # the skeleton CSV's joints
 SKELETON_KEYS = frozenset(("t",) + tuple(f"{j}_{a}" for j in JOINTS for a in "xyz"))
-DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 EXAMPLE = '{"t": 0.0, "x": 0.6, "y": 0.2, "z": 0.1, "gripper": 0}'
 
 

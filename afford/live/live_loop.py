@@ -23,7 +23,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from typing_extensions import Self
 
 from afford.live.deadline_clock import DeadlineClock
@@ -33,9 +32,9 @@ from afford.live.loop_stats import Figures, LoopStats
 from afford.live.refusal_notice import RefusalNotice
 from afford.live.session_log import SessionLog, stale_reason
 from afford.live.tick_audit import TickAudit
+from afford.runtime.sample_check import GAP
 from afford.runtime.supervisor import Supervisor
 
-GAP = np.full(3, math.nan)  # the supervisor holds on a non-finite hand (a tracking gap)
 STALE_AFTER = 0.25  # [s] without a new sample: hold (a 30 Hz tracker is 33 ms a sample)
 STATE_TIMEOUT = 0.25  # [s] without a robot state: stop sending (a robot publishes at 100 Hz)
 STATE_REFUSED = "not the arm's seven joints as finite numbers in range"

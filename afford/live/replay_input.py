@@ -13,10 +13,8 @@ from pathlib import Path
 
 from afford.errors import DataError
 from afford.live.live_types import Sample
-from afford.runtime.tracking import BaseMapping
+from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping
 from afford.sim.operator_csv import MAX_DURATION, check_span, read_recording
-
-DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
 
 
 class ReplayInput:

@@ -19,9 +19,7 @@ from afford.live.endpoint import parse_endpoint
 from afford.live.hand_message import MAX_BYTES, MessageError, parse_message
 from afford.live.live_types import Sample
 from afford.live.udp_key import TAG_BYTES, looks_signed, signed_message
-from afford.runtime.tracking import BaseMapping
-
-DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset
+from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping
 
 DRAIN = 256  # datagrams read per poll at most: a flood cannot stall the tick
 READ_BUDGET = 0.0005  # [s] of reading per poll, then one datagram more at most (a parse: <= 0.5 ms)

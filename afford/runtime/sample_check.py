@@ -29,6 +29,8 @@ MAX_TIME = 1e12  # [s] 31 700 years: time.time() (1.7e9) fits, inf and 1e300 do 
 # skeleton), never a place the operator means.
 WORKSPACE = ((-2.0, 2.0), (-2.0, 2.0), (-1.0, 2.0))
 BAD_SAMPLE = "bad sample"  # the reason of a sample that is not numbers at all
+GAP = np.full(3, math.nan)  # the hand of a tick without a sample: the supervisor holds (a tracking gap)
+GAP.setflags(write=False)
 MAX_POSITION = 1e3  # [m] per axis: an object further than a kilometre is not in the scene
 
 # whatever converting a caller's value raises (TypeError, ValueError, OverflowError, or the

@@ -17,12 +17,12 @@ from typing import Any
 import numpy as np
 
 from afford.errors import DataError
+from afford.runtime.sample_check import GAP
 from afford.runtime.supervisor import Supervisor
 from afford.sim.progress import progress_bar
 from afford.untrusted.shown_name import shown
 from afford.viewer.log_track import LogTrack
 
-GAP = np.full(3, math.nan)
 DEFAULT_DT = 0.01
 EE_AGREES = 1e-3  # [m] the rebuilt end effector within this of the logged one agrees
 

@@ -8,7 +8,6 @@ supervisor puts it down where the gripper let it go, so later fixtures on it fol
 from __future__ import annotations
 
 import json
-import math
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,9 +23,9 @@ from afford.sim.replay_log import LogWriter
 
 if TYPE_CHECKING:
     from afford.sim.confirmed_reaches import ConfirmedReaches
+from afford.runtime.sample_check import GAP
 from afford.untrusted.shown_name import shown
 
-GAP = np.full(3, math.nan)
 BAD_ROWS_SHOWN = 5
 SETTLED = 0.005  # [m] the move to the first sample ends when |ee - cref| first falls below this
 
