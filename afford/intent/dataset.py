@@ -29,7 +29,12 @@ MAX_COORD = 1e3  # [m] a hand or object further than a kilometre is not data
 
 @dataclass(frozen=True)
 class Trial:
-    """One reach: the target's name, the objects (names and positions), and the samples."""
+    """One reach: the target's name, the objects (names and where the hand goes for each), and the samples.
+
+    `objects` are the points the models compare the hand with: each object's goal when the
+    trial gives one (a funnel's point, a region's centre: JSON `goals`), else its position;
+    `origins` keeps the objects' own positions when goals were given (None otherwise).
+    """
 
     target: str
     names: tuple[str, ...]
@@ -38,21 +43,31 @@ class Trial:
     x: np.ndarray  # (m, 3) [m]
     meta: dict = field(default_factory=dict, compare=False)
     source: str = ""
+    origins: np.ndarray | None = field(default=None, compare=False)
 
     @property
     def label(self) -> int:
         return self.names.index(self.target)
 
     def to_json(self) -> dict:
-        out = {
-            "target": self.target,
-            "objects": {n: [round(float(c), 6) for c in p] for n, p in zip(self.names, self.objects)},
+        out = _head(self)
+        out.update({
             "t": [round(float(v), 6) for v in self.t],
             "x": [[round(float(c), 6) for c in p] for p in self.x],
-        }
+        })
         if self.meta:
             out["meta"] = self.meta
         return out
+
+
+def _head(trial: Trial) -> dict:
+    """The trial's target, objects (their positions) and, when it has them, goals."""
+    def points(a: np.ndarray) -> dict[str, list[float]]:
+        return {n: [round(float(c), 6) for c in p] for n, p in zip(trial.names, a)}
+
+    if trial.origins is None:
+        return {"target": trial.target, "objects": points(trial.objects)}
+    return {"target": trial.target, "objects": points(trial.origins), "goals": points(trial.objects)}
 
 
 def _fail(path: str, msg: str) -> DataError:
@@ -110,7 +125,13 @@ def trial_from_json(data, path: str = "<trial>") -> Trial:
     names = tuple(objs)
     pts = np.array([_point(objs[n], path, f"object {n!r}") for n in names])
     meta = data.get("meta") if isinstance(data.get("meta"), dict) else {}
-    return Trial(target, names, pts, tt, xx, meta, path)  # type: ignore[arg-type]  # meta: a dict by the test above
+    goals = data.get("goals")
+    if goals is None:
+        return Trial(target, names, pts, tt, xx, meta, path)  # type: ignore[arg-type]  # meta: a dict by the test above
+    if not isinstance(goals, dict) or set(goals) - set(objs):
+        raise _fail(path, "'goals' must be an object {name: [x, y, z]} naming only objects of 'objects'")
+    at = np.array([_point(goals[n], path, f"goal of {n!r}") if n in goals else pts[k] for k, n in enumerate(names)])
+    return Trial(target, names, at, tt, xx, meta, path, origins=pts)  # type: ignore[arg-type]
 
 
 def read_trial(path: str | Path) -> Trial:
@@ -159,9 +180,7 @@ def rounded(values: np.ndarray, digits: int = 6) -> list[float]:
 def trial_text(trial: Trial) -> str:
     """`json.dumps(trial.to_json(), separators=(",", ":"))`, byte for byte, made from the arrays
     without building a list per sample."""
-    head = {"target": trial.target,
-            "objects": {n: [round(float(c), 6) for c in p] for n, p in zip(trial.names, trial.objects)}}
-    parts = [json.dumps(head, separators=(",", ":"))[:-1], ',"t":[']
+    parts = [json.dumps(_head(trial), separators=(",", ":"))[:-1], ',"t":[']
     for i in range(0, len(trial.t), _CHUNK):  # a chunk at a time: one chunk's strings at once
         parts += ["," if i else "", ",".join(map(repr, rounded(trial.t[i:i + _CHUNK])))]
     parts.append('],"x":[')

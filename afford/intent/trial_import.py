@@ -113,10 +113,13 @@ def _number(cells: list[str], i: int, path: Path, line: int, what: str) -> float
 
 
 def read_object_table(path: Path, scale: float) -> dict[str, dict[str, np.ndarray]]:
-    """{trial stem or "": {name: position [m]}} from the object table."""
+    """{trial stem or "": {name: position [m]}} from the object table; with its goal columns
+    (`goal_x, goal_y, goal_z`, a row's cells empty for an object without a goal), each value
+    is (2, 3): the position, then the goal (NaN where none is given)."""
     header, rows = _csv_rows(path)
     cols = _columns(header, ("name", "x", "y", "z"), path)
     tcol = header.index("trial") if "trial" in header else None
+    gcols = _columns(header, GOAL_COLUMNS, path) if any(c in header for c in GOAL_COLUMNS) else None
     out: dict[str, dict[str, np.ndarray]] = {}
     for line, cells in rows:
         name = cells[cols[0]] if cols[0] < len(cells) else ""
@@ -125,6 +128,11 @@ def read_object_table(path: Path, scale: float) -> dict[str, dict[str, np.ndarra
                             file=str(path), line=line)
         trial = cells[tcol] if tcol is not None and tcol < len(cells) else ""
         p = np.array([_number(cells, c, path, line, a) for c, a in zip(cols[1:], "xyz")]) * scale
+        if gcols is not None:
+            given = [cells[c].strip() if c < len(cells) else "" for c in gcols]
+            goal = (np.array([_number(cells, c, path, line, a) for c, a in zip(gcols, GOAL_COLUMNS)]) * scale
+                    if any(given) else np.full(3, np.nan))
+            p = np.vstack([p, goal])
         if np.any(np.abs(p) > MAX_COORD):
             raise DataError("object position further than a kilometre; check --units", file=str(path), line=line)
         group = out.setdefault(trial, {})
@@ -137,6 +145,9 @@ def read_object_table(path: Path, scale: float) -> dict[str, dict[str, np.ndarra
     if not out:
         raise DataError("no objects; expected rows name,x,y,z", file=str(path))
     return out
+
+
+GOAL_COLUMNS = ("goal_x", "goal_y", "goal_z")  # optional: where the hand goes for the object
 
 
 class _Samples:
@@ -237,8 +248,13 @@ def read_trial_csv(path: Path, spec: ImportSpec, objects: dict[str, np.ndarray],
         raise DataError("a trial needs at least 2 samples with a position", file=str(path))
     names = tuple(objects)
     times = np.frombuffer(samples.t, dtype=float)
-    trial = Trial(target, names, np.array([objects[n] for n in names]), times - times[0],
-                  np.frombuffer(samples.x, dtype=float).reshape(-1, 3).copy(), {"imported_from": path.name}, str(path))
+    placed = [np.asarray(objects[n], dtype=float).reshape(-1, 3) for n in names]  # position [, goal]
+    origins = np.array([r[0] for r in placed])
+    goals = np.array([r[1] if len(r) > 1 and np.isfinite(r[1]).all() else r[0] for r in placed])
+    with_goals = any(len(r) > 1 and np.isfinite(r[1]).all() for r in placed)
+    trial = Trial(target, names, goals, times - times[0],
+                  np.frombuffer(samples.x, dtype=float).reshape(-1, 3).copy(), {"imported_from": path.name}, str(path),
+                  origins=origins if with_goals else None)
     return trial, skipped
 
 

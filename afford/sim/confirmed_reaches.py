@@ -7,7 +7,8 @@ ACTION(X), or `done` complete (a contact action done, an interaction done). A re
 ends in `leave` or an abandoned state is dropped, as is one whose free state offers fewer than
 two nodes (nothing to choose between). Each trial is the dataset format of `afford intent`
 (INTERFACES.md "Datasets"): the nodes the free state offers (the one just let go of too), at
-their objects' positions when the reach began.
+their objects' positions when the reach began, with their slots' goals (the funnel's point,
+the region's centre), as the run time's intention sees them.
 """
 
 from __future__ import annotations
@@ -33,7 +34,8 @@ class ConfirmedReaches:
         self._state: str | None = None  # the state after the last tick
         self._t: list[float] = []
         self._x: list[Sequence[float]] = []
-        self._offered: dict[str, np.ndarray] = {}
+        self._offered: dict[str, np.ndarray] = {}  # node -> its object's position
+        self._goals: dict[str, np.ndarray] = {}  # node -> where its slot asks the hand to go
         self._pending: tuple[str, Trial] | None = None  # (state, its reach) awaiting confirmation
 
     def tick(self, sup: Any, t: float, r: Any) -> None:
@@ -62,14 +64,18 @@ class ConfirmedReaches:
             self._pending = None
             self._t, self._x = [], []
             self._offered = {n: np.array(sup.objects[n], dtype=float) for n in spec.intents[state] if n in sup.objects}
+            fixtures = sup.candidates()
+            self._goals = {n: np.array(fixtures[n].goal, dtype=float) if n in fixtures else p
+                           for n, p in self._offered.items()}
             return
         target = spec.target_of(state)
         if kind in ("action", "interaction") and target in self._offered and len(self._offered) >= 2 \
                 and len(self._t) >= MIN_SAMPLES:
             names = tuple(sorted(self._offered))
-            trial = Trial(target=target, names=names, objects=np.array([self._offered[n] for n in names]),
+            trial = Trial(target=target, names=names, objects=np.array([self._goals[n] for n in names]),
                           t=np.array(self._t) - self._t[0], x=np.array(self._x),
-                          meta={"source": "confirmed", "scene": spec.scene, "start": round(self._t[0], 6)})
+                          meta={"source": "confirmed", "scene": spec.scene, "start": round(self._t[0], 6)},
+                          origins=np.array([self._offered[n] for n in names]))
             self._pending = (state, trial)
         else:
             self._pending = None
