@@ -8,6 +8,7 @@ operator closes the gripper (the next tick sends it, so the supervisor sees its 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -81,6 +82,18 @@ class WrongFirst:
         return got
 
 
+def seen_over(ee: np.ndarray, k: int, dt: float, a: float, b: float, shift: float = 0.0) -> tuple[np.ndarray, float]:
+    """What the operator saw of the gripper from time a to b [s] (plus `shift`), up to tick k of
+    `ee` (positions per tick [m]): its mean position [m] and its speed [m/s]."""
+    i = max(0, min(int(round((a + shift) / dt)), k))
+    j = max(i + 1, min(int(round((b + shift) / dt)) + 1, k + 1))
+    seg = ee[i:j]
+    if len(seg) < 2:
+        return seg.mean(axis=0), 0.0
+    h = len(seg) // 2  # speed: the two halves' means, h ticks apart
+    return seg.mean(axis=0), float(np.linalg.norm(seg[h:].mean(axis=0) - seg[:h].mean(axis=0))) / (h * dt)
+
+
 def run_trial(sup, cond: Condition, seed: int, trial: int, target, axis,
               params: ExperimentParams = ExperimentParams()) -> TrialResult:
     """Run one trial on a supervisor (built for this condition; it is reset here)."""
@@ -94,19 +107,10 @@ def run_trial(sup, cond: Condition, seed: int, trial: int, target, axis,
     ee = np.zeros((n + 1, 3))  # the gripper at each tick, for what the operator sees
     ee[0] = sup.ee
 
-    def seen(a: float, b: float):
-        i = max(0, min(int(round(a / dt)), k))
-        j = max(i + 1, min(int(round(b / dt)) + 1, k + 1))
-        seg = ee[i:j]
-        if len(seg) < 2:
-            return seg.mean(axis=0), 0.0
-        h = len(seg) // 2  # speed: the two halves' means, h ticks apart
-        return seg.mean(axis=0), float(np.linalg.norm(seg[h:].mean(axis=0) - seg[:h].mean(axis=0))) / (h * dt)
-
     exits, closed_at, grasped, k, last = 0, None, False, 0, 0
     for k in range(1, n + GRASP_TICKS):
         t = k * dt
-        op.think(t, seen)
+        op.think(t, functools.partial(seen_over, ee, k, dt))
         ref = tracker.reference(t, op.position)
         r = sup.step(t, ref, 1.0 if closed_at is not None else 0.0)
         ee[min(k, n)] = r.ee

@@ -28,8 +28,10 @@ class Draws:
     """Every random number of one trial, drawn in advance from (seed, trial) so that the two
     conditions of a pair use the same ones (common random numbers), stream by stream."""
 
-    def __init__(self, seed: int, trial: int):
-        streams = np.random.SeedSequence([int(seed), int(trial)]).spawn(4)
+    def __init__(self, seed: int, trial: int, phase: int = 0):
+        # phase 0 is the pick; later phases of a trial (the carry, the lowering) get their own
+        key = [int(seed), int(trial)] + ([int(phase)] if phase else [])
+        streams = np.random.SeedSequence(key).spawn(4)
         self.plan, self.track, m, v = (np.random.default_rng(s) for s in streams)
         self.motor = m.normal(size=(N_DRAWS, 3))
         self.durations = m.uniform(size=N_DRAWS)

@@ -95,6 +95,37 @@ class LoopParams:
 
 
 @dataclass(frozen=True)
+class PlaceParams:
+    """The pick-and-place task of `afford experiment --physics` (all assumed; docs/physics.md).
+
+    Attributes:
+        clearance: the carry aims this far above the lowering point along the place axis [m]:
+            the lid's bottom clears the pot's rim on the way despite the reach's bow.
+        above: the lid is let go this far above its place [m] (it is lowered onto the pot,
+            not pressed into it).
+        grip: the operator keeps still this long after closing the gripper [s] (the fingers
+            clamp in about 0.2 s at their speed).
+        settle: the lid's pose is judged this long after the release [s].
+        lateral_tol, height_tol: the lid's origin within these of the place point, across
+            and along the place axis [m], to be on the pot.
+        tilt_tol: its axis within this angle of the place axis [deg]: upright.
+        time_limit: a trial not released by then is a failure [s].
+        carried: the lid counts as carried when it was this far above its start at the end of
+            the carry [m].
+    """
+
+    clearance: float = 0.08
+    above: float = 0.01
+    grip: float = 0.4
+    settle: float = 1.0
+    lateral_tol: float = 0.03
+    height_tol: float = 0.01
+    tilt_tol: float = 10.0
+    time_limit: float = 30.0
+    carried: float = 0.05
+
+
+@dataclass(frozen=True)
 class ExperimentParams:
     """The whole experiment's fixed numbers (the operator, the task, the control rate)."""
 
