@@ -35,6 +35,8 @@ def view_command(scene: Path, log: Path | None, port: int | None, export: Path |
     Open the printed address in a browser. The panel draws the supervisor's state machine
     with the current state lit, the intention probabilities, the objects with their run-time
     states, and the last events with their reasons.
+    A log of `afford simulate --physics` (obj.NAME.x .. .qw columns) shows each object
+    where, and as turned as, MuJoCo measured it, and its fixtures with it.
     Ctrl-C stops the viewer. SCENE is a scene file (.yaml, .afford).
 
     \b
@@ -79,7 +81,12 @@ def view_command(scene: Path, log: Path | None, port: int | None, export: Path |
             p = {n: v[:3, 3] for n, v in world.nominal.items()}
             zero = viewer.view.robot.gripper(q) if viewer.view.robot is not None else np.zeros(3)
             viewer.show(Frame(0.0, world.spec.initial, zero, zero, zero, q, objects=p))
-        frames = world.frames(track) if track is not None else []
+        if track is not None:
+            from afford.sim.logged_poses import read_logged_poses
+
+            frames = world.frames(track, read_logged_poses(track.source))  # measured poses, from a physics log
+        else:
+            frames = []
         if export is not None:
             from afford.viewer.export import export_replay
 

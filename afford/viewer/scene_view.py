@@ -112,7 +112,10 @@ class SceneView:
             self._mark.position = frame.ee
             for obj, handle in self._objects.items():
                 node = next((n for n, o in self.world.object_of.items() if o == obj), None)
-                if node is not None and node in frame.objects:
+                measured = frame.poses.get(obj)
+                if measured is not None:  # a physics log: where and how it was measured
+                    handle.position, handle.wxyz = measured[:3, 3], rotation_wxyz(measured[:3, :3])
+                elif node is not None and node in frame.objects:
                     pose = self.world.nominal[node]
                     handle.position, handle.wxyz = frame.objects[node], rotation_wxyz(pose[:3, :3])
             self._show_fixtures(frame)
@@ -132,7 +135,7 @@ class SceneView:
         # redrawn only when a fixture moved with its object or was switched on or off
         active = self.world.slot_of_state.get(frame.state)
         for key in self.world.slots:
-            c = self.world.fixture(key, frame.objects)
+            c = self.world.fixture(key, frame.objects, frame.poses)
             now = (tuple(np.round(c.goal, 4)), key == active)
             if self._placed.get(key) == now:
                 continue

@@ -41,6 +41,8 @@ class Frame:
         held_offset: gripper - held object's origin [m] (zeros when nothing is held).
         object_states: stateful object -> its state; object_why: stateful object -> why it
             is in that state ("unlock done at 3.20 s", "observed at 0.00 s", "initial").
+        poses: object name -> its measured 4x4 pose (base <- object), from a physics log;
+            those objects are drawn so, turned as measured (empty without the physics).
     """
 
     t: float
@@ -58,6 +60,7 @@ class Frame:
     held_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     object_states: Mapping[str, str] = field(default_factory=dict)
     object_why: Mapping[str, str] = field(default_factory=dict)
+    poses: Mapping[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,17 +117,23 @@ class World:
         """Object names, in scene order (a stateful object's nodes share one)."""
         return list(dict.fromkeys(self.object_of.values()))
 
-    def fixture(self, key: str, positions: Mapping[str, np.ndarray]) -> Constraint:
-        """A slot's fixture on its object where the object is now."""
+    def fixture(self, key: str, positions: Mapping[str, np.ndarray],
+                poses: Mapping[str, np.ndarray] | None = None) -> Constraint:
+        """A slot's fixture on its object where the object is now (turned with it when its
+        measured pose is in `poses`, object name -> 4x4)."""
         slot = self.slots[key]
         c = slot.constraint
+        measured = (poses or {}).get(self.object_of.get(slot.node, slot.node))
         pos = positions.get(slot.node)
-        if pos is None or slot.node not in self.nominal:
+        if slot.node not in self.nominal:
             return c
         pose = self.nominal[slot.node].copy()
-        if np.allclose(pose[:3, 3], pos):
+        if measured is not None:
+            pose = np.asarray(measured, dtype=float)
+        elif pos is None or np.allclose(pose[:3, 3], pos):
             return c
-        pose[:3, 3] = pos
+        else:
+            pose[:3, 3] = pos
         try:
             return c.placed(pose)
         except ValueError:  # a fixture without local parts stays where it was compiled
@@ -135,7 +144,7 @@ class World:
         key = self.slot_of_state.get(frame.state)
         if key is None:
             return None
-        c = self.fixture(key, frame.objects)
+        c = self.fixture(key, frame.objects, frame.poses)
         if self.spec.by_name[frame.state].kind == "interaction":
             c = c.shifted(np.asarray(frame.held_offset, dtype=float))
         return c
@@ -145,12 +154,21 @@ class World:
         s = self.spec.by_name.get(state)
         return s.object if s is not None and s.kind in ("holding", "interaction") else None
 
-    def frames(self, track: LogTrack) -> list[Frame]:
+    def frames(self, track: LogTrack, poses: list[dict[str, np.ndarray]] | None = None) -> list[Frame]:
         """A log as frames, moving a held object with the gripper (the replay's world rule).
 
+        poses: a physics log's measured poses per row (afford.sim.logged_poses); the objects
+        they name are where they were measured, held or not.
+
         Raises:
-            DataError: the log's `world` column names an object or state not in this scene.
+            DataError: the log's `world` column names an object or state not in this scene,
+                or `poses` an object the scene does not have.
         """
+        if poses:
+            strangers = sorted(set(poses[0]) - set(self.object_of.values()))
+            if strangers or len(poses) != len(track):
+                raise DataError(f"the measured poses name {', '.join(strangers)}, not in this scene" if strangers
+                                else f"{len(poses)} rows of measured poses for {len(track)} ticks", file=track.source)
         pos = {k: v[:3, 3].copy() for k, v in self.nominal.items()}
         offset = np.zeros(3)
         held: str | None = None
@@ -168,6 +186,10 @@ class World:
             elif held is not None:
                 offset = np.zeros(3)
             held = now
+            measured = poses[k] if poses else {}
+            for obj, T in measured.items():
+                for node in self._nodes_of(obj):
+                    pos[node] = T[:3, 3].copy()
             self._follow_states(states, track, k)
             intent = track.intent[k] or None
             out.append(Frame(
@@ -175,7 +197,7 @@ class World:
                 ee=track.ee[k], q=track.q[k], gripper=float(track.gripper[k]), intent=intent,
                 probs=track.probs[k], events=track.events[k], why=track.why[k],
                 objects={n: p.copy() for n, p in pos.items()}, held_offset=offset.copy(),
-                object_states=dict(states.view), object_why=why_of(states)))
+                object_states=dict(states.view), object_why=why_of(states), poses=measured))
         return out
 
     def _follow_states(self, states: ObjectStates, track: LogTrack, k: int) -> None:
