@@ -9,7 +9,7 @@ from cli_in_process import afford
 
 from afford import build_graph, compile_supervisor, loads_scene
 from afford.physics.feedback import MeasuredWorld
-from afford.physics.robot_description import baxter
+from afford.physics.robot_description import description_for
 from afford.physics.step import PhysicsArm
 from afford.physics.world import build_world
 from afford.sim.experiment import protocol
@@ -24,7 +24,7 @@ def _rig(text: str, cond):
     scene = loads_scene(text, "k.yaml")[0]
     spec = compile_supervisor(build_graph(scene), scene)
     sup = protocol.supervisor_for(spec, cond)
-    world = MeasuredWorld(PhysicsArm(build_world(scene, baxter("left")), None))
+    world = MeasuredWorld(PhysicsArm(build_world(scene, description_for("baxter", "left")), None))
     return sup, world, place_geometry(spec, "lid")
 
 

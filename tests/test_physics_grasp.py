@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import afford
-from afford.physics.robot_description import baxter
+from afford.physics.robot_description import description_for
 from afford.physics.step import PhysicsArm
 from afford.physics.world import build_world
 
@@ -41,7 +41,7 @@ def rig():
 
     scene = afford.loads_scene(SCENE % {"table": TABLE}, "grasps.afford")[0]
     ik = ArmIK("left")
-    return PhysicsArm(build_world(scene, baxter("left")), ik.q_neutral), ik
+    return PhysicsArm(build_world(scene, description_for("baxter", "left")), ik.q_neutral), ik
 
 
 def _pick(rig, name, start, close=True, release_at_top=False):

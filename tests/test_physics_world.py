@@ -8,7 +8,7 @@ import pytest
 import afford
 from afford.errors import DataError
 from afford.physics.mesh_cache import readable_mesh
-from afford.physics.robot_description import baxter
+from afford.physics.robot_description import description_for
 from afford.physics.world import build_world
 
 SCENE = """afford 1
@@ -26,7 +26,7 @@ object mark at (50, 0, 0) { slot grasp }
 @pytest.fixture(scope="module")
 def world(tmp_path_factory):
     scene = afford.loads_scene(SCENE, "w.afford")[0]
-    return build_world(scene, baxter(), mesh_cache=tmp_path_factory.mktemp("meshes"))
+    return build_world(scene, description_for("baxter"), mesh_cache=tmp_path_factory.mktemp("meshes"))
 
 
 def test_each_shaped_object_is_a_body_free_or_fixed_and_the_rest_take_no_part(world):
@@ -98,13 +98,13 @@ def test_a_mesh_shape_is_a_body_of_its_file_and_a_broken_file_is_a_data_error(tm
     (tmp_path / "broken.stl").write_bytes(b"solid nothing\nendsolid\n")
     text = SCENE.split("object lid")[0] + 'object cup at (70, 0, 0) { shape mesh file "%s" scale 1 mass 0.1 }\n'
     scene = afford.loads_scene(text % "handle.stl", "m.afford")[0]
-    world = build_world(scene, baxter("right"), base_dir=tmp_path, mesh_cache=tmp_path / "cache")
+    world = build_world(scene, description_for("baxter", "right"), base_dir=tmp_path, mesh_cache=tmp_path / "cache")
     m = world.model
     cup = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:cup")
     assert world.objects == ("cup",) and m.body_mass[cup] == pytest.approx(0.1)
     assert world.robot.arm_joints[0] == "right_s0"
     with pytest.raises(DataError):
-        build_world(afford.loads_scene(text % "broken.stl", "m.afford")[0], baxter("right"),
+        build_world(afford.loads_scene(text % "broken.stl", "m.afford")[0], description_for("baxter", "right"),
                     base_dir=tmp_path, mesh_cache=tmp_path / "cache")
 
 

@@ -1,12 +1,16 @@
 """What the world builder needs to know of an arm: its URDF, arm joints, tool frame, fingers.
 
-Plain data, so that a robot data file can supply it; `baxter(arm)` gives Baxter's.
+Plain data; `description_for(robot, arm)` makes it from a robot's data file (afford/robots/)
+and its URDF, for any robot that has gripper joints.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
+
+from afford.errors import DataError
 
 
 @dataclass(frozen=True)
@@ -35,21 +39,65 @@ class RobotDescription:
     finger_speed: float = 0.1
 
 
-def baxter(arm: str = "left") -> RobotDescription:
-    """Baxter's `arm` with its electric gripper, from example-robot-data's URDF."""
-    from afford.ik.robot import JOINTS, find_urdf
+SATURATION = 0.02  # [rad or m]: an arm servo reaches the joint's effort limit at this error
+FINGER_FORCE = 20.0  # [N or N·m] at most, the URDF's effort if lower
+FINGER_SATURATION = 0.01  # [m or rad]: the finger servo's gain is its force over this
 
-    urdf = find_urdf()
-    side = arm[0]
-    # robots/baxter_description/urdf/baxter.urdf -> the share folder holding example-robot-data
-    share = urdf.parents[4]
-    stroke = 0.020833  # the URDF's finger limit: left finger 0..+stroke, right -stroke..0
+
+def description_for(robot: str, arm: str | None = None) -> RobotDescription:
+    """The physics description of a known robot's arm, from its data file (afford/robots/) and URDF.
+
+    The arm joints, tool frame and gripper joints are the data file's; each arm servo's gain is
+    the URDF's effort over SATURATION; each finger opens to the end of its URDF range farther
+    from zero and closes to the other end.
+
+    Raises:
+        InputError: an unknown robot or arm; DataError: a robot without gripper joints, or a
+            URDF that lacks a joint the data file names or its effort and limits.
+    """
+    from afford.ik.robot import example_robot_data_file
+    from afford.robots import arms_of, robot_data
+
+    data = robot_data(robot, arm if arms_of(robot) else None)
+    urdf = example_robot_data_file(data.urdf)
+    if not data.gripper:
+        raise DataError(f"robot {robot} has no gripper joints in its data file: the physics needs fingers "
+                        "to grasp with")
+    limits = _joint_limits(urdf)
+    missing = [j for j in (*data.joints, *data.gripper) if j not in limits]
+    if missing:
+        raise DataError(f"the URDF has no limited joint {', '.join(missing)}", file=str(urdf))
+    fingers = []
+    finger_force = FINGER_FORCE
+    for j in data.gripper:
+        lower, upper, effort = limits[j]
+        opened, closed = (upper, lower) if abs(upper) >= abs(lower) else (lower, upper)
+        fingers.append((j, opened, closed))
+        finger_force = min(finger_force, effort)
+    # share/example-robot-data/robots/...: package://example-robot-data/... resolves under share
+    share = next((p.parent for p in urdf.parents if p.name == "example-robot-data"), urdf.parent)
     return RobotDescription(
-        urdf=urdf,
-        arm_joints=tuple(f"{arm}_{j}" for j in JOINTS),
-        tool_frame=f"{arm}_gripper",
-        fingers=((f"{side}_gripper_l_finger_joint", stroke, 0.0),
-                 (f"{side}_gripper_r_finger_joint", -stroke, 0.0)),
-        package_root=share,
-        kp=(3000.0, 3000.0, 2000.0, 2000.0, 800.0, 800.0, 500.0),
-    )
+        urdf=urdf, arm_joints=data.joints, tool_frame=data.tool, fingers=tuple(fingers), package_root=share,
+        kp=tuple(limits[j][2] / SATURATION for j in data.joints),
+        finger_kp=finger_force / FINGER_SATURATION, finger_force=finger_force)
+
+
+def _joint_limits(urdf: Path) -> dict[str, tuple[float, float, float]]:
+    """Joint name -> (lower, upper, effort) of each joint of the URDF with a full <limit>."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(urdf).getroot()
+    except (OSError, ET.ParseError) as e:
+        raise DataError(f"cannot read this URDF ({e})", file=str(urdf)) from None
+    out = {}
+    for joint in root.iter("joint"):
+        lim = joint.find("limit")
+        if lim is None or joint.get("type") not in ("revolute", "prismatic"):
+            continue
+        try:
+            out[str(joint.get("name"))] = (float(lim.get("lower", "nan")), float(lim.get("upper", "nan")),
+                                           float(lim.get("effort", "nan")))
+        except ValueError:
+            continue
+    return {k: v for k, v in out.items() if all(map(math.isfinite, v)) and v[2] > 0}
