@@ -103,6 +103,9 @@ class PlaceParams:
             the lid's bottom clears the pot's rim on the way despite the reach's bow.
         above: the lid is let go this far above its place [m] (it is lowered onto the pot,
             not pressed into it).
+        hover_tol: the points above (the lid, the place) are reached when the gripper (then
+            the lid) passes within this of them, across and along the axis [m], with no dwell:
+            they only have to clear what is below.
         grip: the operator keeps still this long after closing the gripper [s] (the fingers
             clamp in about 0.2 s at their speed).
         settle: the lid's pose is judged this long after the release [s].
@@ -116,6 +119,7 @@ class PlaceParams:
 
     clearance: float = 0.08
     above: float = 0.01
+    hover_tol: float = 0.03
     grip: float = 0.4
     settle: float = 1.0
     lateral_tol: float = 0.03

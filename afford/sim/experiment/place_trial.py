@@ -122,8 +122,10 @@ def run_place_trial(sup, world, cond: Condition, seed: int, trial: int, geo: Pla
     draws = Draws(seed, trial)
     tracker = Tracker(draws.track, params.operator, place.time_limit + 1.0, params.max_gap)
     hand = _Hand()
-    ee = np.zeros((n + 1, 3))
-    ee[0] = sup.ee
+    # what the operator watches, per tick: the gripper on the way to the lid, then the lid
+    # (as the gripper would be were the lid where it was in the hand at the lift)
+    watched = np.zeros((n + 1, 3))
+    watched[0] = sup.ee
     k = 0
 
     def begin(t0: float, aim: np.ndarray, axis: np.ndarray, phase: int) -> DwellMonitor:
@@ -131,7 +133,9 @@ def run_place_trial(sup, world, cond: Condition, seed: int, trial: int, geo: Pla
         op = LoopOperator(start, aim, axis, Draws(seed, trial, phase), params, tracker.latency,
                           cond.excursion and phase == 0)
         hand.phases.append((t0, op))
-        return DwellMonitor(aim, axis, task)
+        # a point above only has to be passed near: no dwell, looser tolerances
+        rule = replace(task, lateral_tol=place.hover_tol, height_tol=place.hover_tol, dwell=0.0) if phase in (0, 2) else task
+        return DwellMonitor(aim, axis, rule)
 
     # the moves, each ended by the dwell rule: above the lid, down to its grasp point, (close),
     # above the place, down onto it, (open); the place's aims use the offset the operator sees
@@ -143,18 +147,18 @@ def run_place_trial(sup, world, cond: Condition, seed: int, trial: int, geo: Pla
     monitor = begin(0.0, moves[0](), geo.grasp_axis, 0)
     picked = released = None
     grasped = carried = False
-    start_z = float(world.last.poses[geo.target][2, 3]) if geo.target in world.last.poses else 0.0
+    start_z = float(world.last.poses[geo.target][2, 3])
     for k in range(1, n):
         t = k * dt
         if until == math.inf:  # a move: the operator watches and corrects
             t0, op = hand.phases[-1]
-            op.think(t - t0, functools.partial(seen_over, ee, k, dt, shift=t0))
+            op.think(t - t0, functools.partial(seen_over, watched, k, dt, shift=t0))
         r = sup.step(t, tracker.reference(t, hand.position), gripper)
         world.tick(sup, r.q, gripper)
-        ee[k] = r.ee
         grasped |= any(e.applied and e.trigger == "grasp" for e in r.events)
-        lid = world.last.poses.get(geo.target)
-        if until == math.inf and monitor.update(t, r.ee):
+        lid = world.last.poses[geo.target]
+        watched[k] = r.ee if phase < 2 else lid[:3, 3] + aim_offset
+        if until == math.inf and monitor.update(t, watched[k]):
             if phase == 1:  # at the grasp point: close, and keep still while the fingers clamp
                 gripper, picked, until = 1.0, t, t + place.grip
                 continue
@@ -162,13 +166,13 @@ def run_place_trial(sup, world, cond: Condition, seed: int, trial: int, geo: Pla
                 gripper, released, until = 0.0, t, t + place.settle
                 continue
             if phase == 2:
-                carried = lid is not None and float(lid[2, 3]) - start_z > place.carried
+                carried = float(lid[2, 3]) - start_z > place.carried
             phase += 1
             monitor = begin(t, moves[phase](), geo.place_axis if phase >= 2 else geo.grasp_axis, phase)
         elif t >= until:
             if released is not None:
                 break
-            if lid is not None and np.linalg.norm(r.ee - lid[:3, 3] - geo.offset) < 0.05:
+            if np.linalg.norm(r.ee - lid[:3, 3] - geo.offset) < 0.05:
                 aim_offset = r.ee - lid[:3, 3]  # where the operator sees the lid in the hand
             phase, until = 2, math.inf
             monitor = begin(t, moves[2](), geo.place_axis, 2)
