@@ -129,4 +129,5 @@ def test_released_in_the_air_it_falls_back_to_the_table(rig):
 
 def test_an_object_wider_than_the_gripper_opens_is_not_carried(rig):
     z = _pick_jittered(rig, "crate", _at(rig, "crate"), 0.0)
-    assert z["lifted"] - rig[2]["table"] < 0.02
+    # on the table: upright, or pushed over (its base's centre then at most its radius up)
+    assert z["lifted"] - rig[2]["table"] < rig[2]["wide"] + 0.005

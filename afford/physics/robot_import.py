@@ -15,6 +15,9 @@ PACKAGE = "package://"
 # the fingers' end stops, stiffer than MuJoCo's default (0.02 s): a wide object the fingers
 # come down on must not push them open past their stroke
 FINGER_LIMIT_SOLREF = (0.004, 1.0)
+# and harder than MuJoCo's default impedance (0.9, 0.95, 0.001): an arm pressing down with a
+# Panda's joint torques otherwise wedges its fingers millimetres past their stroke
+FINGER_LIMIT_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
 
 
 def resolve_mesh_path(file: str, urdf: Path, package_root: Path) -> Path:
@@ -58,6 +61,7 @@ def robot_spec(robot: RobotDescription, mesh_cache: Path | None = None) -> Any:
         _position_servo(spec, name, kp, 0.1 * kp, joint.actfrcrange if joint.actfrclimited else None)
     for name, _, _ in robot.fingers:
         spec.joint(name).solref_limit = FINGER_LIMIT_SOLREF
+        spec.joint(name).solimp_limit = FINGER_LIMIT_SOLIMP
         _position_servo(spec, name, robot.finger_kp, 0.05 * robot.finger_kp, (-robot.finger_force, robot.finger_force))
     tool = spec.body(robot.tool_frame)
     if tool is None:
