@@ -71,7 +71,8 @@ def test_a_scene_without_a_shaped_lid_or_its_place_is_refused(edit, message, tmp
         run_physics_experiment(tmp_path / "out", trials=2, scene=scene)
 
 
-@pytest.mark.parametrize("args", [["-j", "2"], ["--physics", "-j", "0"], ["--physics", "--trials", "1"]])
+@pytest.mark.parametrize("args", [["-j", "2"], ["--scene", "scenes/kitchen_physics.yaml"], ["--physics", "-j", "0"],
+                                  ["--physics", "--trials", "1"], ["--physics", "--scene", "missing.yaml"]])
 def test_bad_options_exit_2(args, tmp_path):
     r = afford("experiment", *args, "-o", str(tmp_path / "out"))
     assert r.returncode == 2 and "Traceback" not in r.stderr

@@ -20,11 +20,14 @@ from afford.untrusted.shown_name import shown
 @click.option("--physics", is_flag=True,
               help="Pick the lid and put it on the pot in MuJoCo (scenes/kitchen_physics.yaml): real grasps, "
                    "success judged from the lid's measured pose; with and without the fixture (docs/physics.md).")
+@click.option("--scene", "scene", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="With --physics: a physics-ready scene with the lid and its place on the pot "
+                   "(default scenes/kitchen_physics.yaml; scenes/kitchen_physics_panda.yaml for a Panda).")
 @click.option("-j", "--jobs", type=click.IntRange(1, 64), default=1, show_default=True,
               help="With --physics: trials run in this many processes (the results do not depend on it).")
 @click.option("-o", "--out", "out", required=True, type=click.Path(file_okay=False, path_type=Path),
               help="Folder for report.md, summary.json and the figures.")
-def experiment_command(trials, seed, quick, physics, jobs, out) -> None:
+def experiment_command(trials, seed, quick, physics, scene, jobs, out) -> None:
     """Reproduce the paper's experiment on scenes/kitchen.yaml with a simulated operator.
 
     \b
@@ -45,19 +48,20 @@ def experiment_command(trials, seed, quick, physics, jobs, out) -> None:
     Example:
       afford experiment --quick -o out/experiment
       afford experiment --physics --trials 10 -j 2 -o out/physics
+      afford experiment --physics --scene scenes/kitchen_physics_panda.yaml -j 2 -o out/panda
     """
     from afford.data import kitchen_scene
     from afford.sim.experiment.physics_experiment import physics_scene, run_physics_experiment
     from afford.sim.experiment.trials import run_experiment
     from afford.untrusted import refuse_input_as_output
 
-    if jobs != 1 and not physics:
-        raise click.UsageError("-j/--jobs applies to --physics only")
-    scene = physics_scene() if physics else kitchen_scene()
+    if (jobs != 1 or scene is not None) and not physics:
+        raise click.UsageError("-j/--jobs and --scene apply to --physics only")
+    scene = scene or (physics_scene() if physics else kitchen_scene())
     refuse_input_as_output(out, [("scene", scene), ("scene's folder", scene.parent)])
     if physics:
         report = run_physics_experiment(out, trials=trials, seed=seed, quick=quick, jobs=jobs,
-                                        progress=sys.stderr.isatty())
+                                        progress=sys.stderr.isatty(), scene=scene)
     else:
         report = run_experiment(out, trials=trials, seed=seed, quick=quick, progress=sys.stderr.isatty())
     click.echo(f"report: {shown(report)}")
