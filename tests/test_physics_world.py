@@ -117,3 +117,36 @@ def test_an_unwritable_cache_is_a_data_error_that_says_what_to_do(tmp_path):
     blocker.write_text("not a folder")
     with pytest.raises(DataError, match="set XDG_CACHE_HOME to another folder"):
         readable_mesh(dae, blocker / "cache")
+
+
+def _bare_scene(robot: str):
+    text = (f"afford 1\nscene s\nrobot {robot} {{ actions [grasp] }}\n"
+            "object box at (0.3, 0, 0) { shape box size (0.04, 0.04, 0.04) offset (0, 0, 0.02) slot grasp }\n")
+    return afford.loads_scene(text, "s.afford")[0]
+
+
+def _holds_home(robot: str) -> float:
+    from afford.physics.step import PhysicsArm
+    from afford.robots import robot_data
+
+    data = robot_data(robot, "left" if robot == "baxter" else None)
+    world = build_world(_bare_scene(robot), description_for(robot, data.arm or None))
+    assert world.robot.arm_joints == data.joints and world.robot.tool_frame == data.tool
+    assert [f for f, _, _ in world.robot.fingers] == list(data.gripper)
+    home = np.array(data.home)
+    arm = PhysicsArm(world, home)
+    for _ in range(50):  # half a second holding home, the gripper closing
+        m = arm.step(home, 1.0)
+    return float(np.abs(m.q - home).max())
+
+
+def test_an_arm_without_a_gripper_is_a_bare_arm_that_holds_its_posture():
+    assert _holds_home("ur5") < 1e-3
+
+
+@pytest.mark.slow  # ten URDFs imported, some with many meshes
+def test_every_known_robot_has_a_physics_world_that_holds_its_home():
+    from afford.robots import known_robots
+
+    drift = {name: _holds_home(name) for name in known_robots()}
+    assert max(drift.values()) < 1e-3, drift

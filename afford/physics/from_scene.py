@@ -16,7 +16,7 @@ def physics_for(scene_file: Path, arm: str | None = None, dt: float = 0.01) -> M
 
     arm: the arm of a two-armed robot (default the scene's); a one-armed robot's is ignored.
     Raises InputError when the file is not a scene (compiled artefacts carry no shapes), and
-    DataError when the scene's robot cannot be simulated (no gripper joints in its data file).
+    DataError when the scene's robot's files cannot be read.
     """
     from afford.scene.reader import DSL_SUFFIXES, YAML_SUFFIXES, load_scene
 

@@ -52,21 +52,20 @@ def description_for(robot: str, arm: str | None = None) -> RobotDescription:
     from zero and closes to the other end.
 
     Raises:
-        InputError: an unknown robot or arm; DataError: a robot without gripper joints, or a
-            URDF that lacks a joint the data file names or its effort and limits.
+        InputError: an unknown robot or arm; DataError: a URDF that lacks a joint the data
+            file names or its effort and limits.
     """
     from afford.ik.robot import example_robot_data_file
     from afford.robots import arms_of, robot_data
 
     data = robot_data(robot, arm if arms_of(robot) else None)
     urdf = example_robot_data_file(data.urdf)
-    if not data.gripper:
-        raise DataError(f"robot {robot} has no gripper joints in its data file: the physics needs fingers "
-                        "to grasp with")
     limits = _joint_limits(urdf)
-    missing = [j for j in (*data.joints, *data.gripper) if j not in limits]
+    missing = [j for j in data.joints if j not in limits]
+    missing += [j for j in data.gripper if not all(map(math.isfinite, limits.get(j, (math.nan,) * 2)[:2]))]
     if missing:
-        raise DataError(f"the URDF has no limited joint {', '.join(missing)}", file=str(urdf))
+        raise DataError(f"the URDF gives no effort (arm joints) or range (gripper joints) of {', '.join(missing)}",
+                        file=str(urdf))
     fingers = []
     finger_force = FINGER_FORCE
     for j in data.gripper:
@@ -83,7 +82,8 @@ def description_for(robot: str, arm: str | None = None) -> RobotDescription:
 
 
 def _joint_limits(urdf: Path) -> dict[str, tuple[float, float, float]]:
-    """Joint name -> (lower, upper, effort) of each joint of the URDF with a full <limit>."""
+    """Joint name -> (lower, upper, effort) of each moving joint of the URDF with an effort limit
+    (a continuous joint's lower and upper are NaN)."""
     import xml.etree.ElementTree as ET
 
     try:
@@ -93,11 +93,11 @@ def _joint_limits(urdf: Path) -> dict[str, tuple[float, float, float]]:
     out = {}
     for joint in root.iter("joint"):
         lim = joint.find("limit")
-        if lim is None or joint.get("type") not in ("revolute", "prismatic"):
+        if lim is None or joint.get("type") not in ("revolute", "prismatic", "continuous"):
             continue
         try:
             out[str(joint.get("name"))] = (float(lim.get("lower", "nan")), float(lim.get("upper", "nan")),
                                            float(lim.get("effort", "nan")))
         except ValueError:
             continue
-    return {k: v for k, v in out.items() if all(map(math.isfinite, v)) and v[2] > 0}
+    return {k: v for k, v in out.items() if math.isfinite(v[2]) and v[2] > 0}

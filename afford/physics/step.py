@@ -53,14 +53,15 @@ class PhysicsArm:
         self.substeps = max(1, int(round(dt / m.opt.timestep)))
         self.dt = self.substeps * m.opt.timestep
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in world.robot.arm_joints]
-        self._arm_qpos = np.array([m.jnt_qposadr[j] for j in jid])
+        self._arm_qpos = np.array([m.jnt_qposadr[j] for j in jid], dtype=int)
         fid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f) for f, _, _ in world.robot.fingers]
-        self._finger_qpos = np.array([m.jnt_qposadr[j] for j in fid])
-        self._open = np.array([o for _, o, _ in world.robot.fingers])
-        self._closed = np.array([c for _, _, c in world.robot.fingers])
-        self._arm_act = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, j) for j in world.robot.arm_joints])
+        self._finger_qpos = np.array([m.jnt_qposadr[j] for j in fid], dtype=int)  # none on a bare arm
+        self._open = np.array([o for _, o, _ in world.robot.fingers], dtype=float)
+        self._closed = np.array([c for _, _, c in world.robot.fingers], dtype=float)
+        self._arm_act = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, j) for j in world.robot.arm_joints],
+                                 dtype=int)
         self._finger_act = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f)
-                                     for f, _, _ in world.robot.fingers])
+                                     for f, _, _ in world.robot.fingers], dtype=int)
         self._tool = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tool")
         self._bodies = {name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"obj:{name}") for name in world.objects}
         self._free = {name: m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"obj:{name}")]
