@@ -28,9 +28,9 @@ def test_a_recorded_lid_on_the_pot_replays_with_the_lid_measured_on_the_pot(tmp_
     assert "INTERACTION(lid, pot)" in r.stdout and "measured at the end (physics): lid at" in r.stdout
     poses = read_logged_poses(log)
     assert poses is not None and set(poses[0]) == {"lid", "scoop"}
-    assert np.allclose(poses[0]["lid"][:3, 3], [0.50, -0.15, 0.0], atol=1e-3)  # where the scene puts it
+    assert np.allclose(poses[0]["lid"][:3, 3], [0.45, -0.15, 0.0], atol=1e-3)  # where the scene puts it
     assert _on_the_pot(poses[-1]["lid"], 0.01)
-    assert np.allclose(poses[-1]["scoop"][:3, 3], [0.40, 0.40, 0.0], atol=1e-3)  # never touched
+    assert np.allclose(poses[-1]["scoop"][:3, 3], [0.40, 0.35, 0.0], atol=1e-3)  # never touched
 
 
 def test_the_physics_experiments_trial_runs_on_the_panda():

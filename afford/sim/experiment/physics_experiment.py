@@ -29,12 +29,14 @@ SCENE = "kitchen_physics.yaml"
 MAX_JOBS = 64
 
 
-def physics_scene() -> Path:
-    """scenes/kitchen_physics.yaml of the working folder when it has one, else the bundled copy."""
+def physics_scene(robot: str | None = None) -> Path:
+    """scenes/kitchen_physics.yaml (Baxter's) or kitchen_physics_ROBOT.yaml of the working folder
+    when it has one, else the bundled copy; InputError when none ships for that robot."""
     from afford.data import bundled_scene
 
-    local = Path("scenes") / SCENE
-    return local if local.is_file() else bundled_scene(SCENE)
+    name = SCENE if robot in (None, "baxter") else f"kitchen_physics_{robot}.yaml"
+    local = Path("scenes") / name
+    return local if local.is_file() else bundled_scene(name)
 
 
 @functools.cache
