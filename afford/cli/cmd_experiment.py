@@ -20,7 +20,7 @@ from afford.untrusted.shown_name import shown
 @click.option("--robot", default=None, metavar="NAME",
               help="Run it on the bundled kitchen of another robot (scenes/kitchen_NAME.yaml: panda, ur5, "
                    "xarm7, kinova, z1, so101; with --physics scenes/kitchen_physics_NAME.yaml: panda); default "
-                   "Baxter's scenes/kitchen.yaml (kitchen_physics.yaml).")
+                   "the paper's scenes/kitchen.yaml (with --physics kitchen_physics.yaml).")
 @click.option("--scene", "scene_file", default=None, type=click.Path(dir_okay=False, path_type=Path),
               help="Run it on this scene instead (it needs a lid to grasp: ACTION(lid); with --physics, its "
                    "shape and its place on the pot too).")
