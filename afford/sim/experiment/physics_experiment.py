@@ -30,11 +30,12 @@ MAX_JOBS = 64
 
 
 def physics_scene(robot: str | None = None) -> Path:
-    """scenes/kitchen_physics.yaml (Baxter's) or kitchen_physics_ROBOT.yaml of the working folder
-    when it has one, else the bundled copy; InputError when none ships for that robot."""
+    """scenes/kitchen_physics.yaml (the paper's robot's) or kitchen_physics_ROBOT.yaml of the working
+    folder when it has one, else the bundled copy; InputError when none ships for that robot."""
     from afford.data import bundled_scene
+    from afford.robots import DEFAULT_ROBOT
 
-    name = SCENE if robot in (None, "baxter") else f"kitchen_physics_{robot}.yaml"
+    name = SCENE if robot in (None, DEFAULT_ROBOT) else f"kitchen_physics_{robot}.yaml"
     local = Path("scenes") / name
     return local if local.is_file() else bundled_scene(name)
 
