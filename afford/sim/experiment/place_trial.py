@@ -1,12 +1,14 @@
 """One trial with real grasps: pick the lid, carry it over the pot, lower it, let go.
 
-The same closed-loop operator as the kinematic trial (closed_loop.py), now over four phases,
+The same closed-loop operator as the kinematic trial (closed_loop.py), now over four moves,
 each a sub-movement plan of its own from where the hand is (its own draws, Draws(seed, trial,
-phase)): the pick (the kinematic trial's, draw for draw), a pause while the fingers clamp,
-the carry to a point above the pot, the lowering; the success rule (success.DwellMonitor)
-ends each moving phase. The arm and the lid are simulated (afford.physics): the lid moves
-only if the fingers squeeze it, its measured pose goes back to the supervisor every tick,
-and once it has settled after the release that pose alone decides the trial.
+move); the first move's are the kinematic trial's): above the lid, down to its grasp point
+(close, and keep still while the fingers clamp), above the pot, down onto it (open). A move
+to a point above ends when it is passed near; the others by the success rule
+(success.DwellMonitor), on the gripper before the lift and on the lid after it. The arm and
+the lid are simulated (afford.physics): the lid moves only if the fingers squeeze it, its
+measured pose goes back to the supervisor every tick, and once it has settled after the
+release that pose alone decides the trial.
 """
 
 from __future__ import annotations
@@ -126,7 +128,6 @@ def run_place_trial(sup, world, cond: Condition, seed: int, trial: int, geo: Pla
     # (as the gripper would be were the lid where it was in the hand at the lift)
     watched = np.zeros((n + 1, 3))
     watched[0] = sup.ee
-    k = 0
 
     def begin(t0: float, aim: np.ndarray, axis: np.ndarray, phase: int) -> DwellMonitor:
         start = hand.position(t0) if hand.phases else sup.ee.copy()
