@@ -8,7 +8,7 @@ import pytest
 import afford
 from afford.errors import DataError
 from afford.physics.mesh_cache import readable_mesh
-from afford.physics.robot_description import baxter
+from afford.physics.robot_description import description_for
 from afford.physics.world import build_world
 
 SCENE = """afford 1
@@ -26,7 +26,7 @@ object mark at (50, 0, 0) { slot grasp }
 @pytest.fixture(scope="module")
 def world(tmp_path_factory):
     scene = afford.loads_scene(SCENE, "w.afford")[0]
-    return build_world(scene, baxter(), mesh_cache=tmp_path_factory.mktemp("meshes"))
+    return build_world(scene, description_for("baxter"), mesh_cache=tmp_path_factory.mktemp("meshes"))
 
 
 def test_each_shaped_object_is_a_body_free_or_fixed_and_the_rest_take_no_part(world):
@@ -98,13 +98,13 @@ def test_a_mesh_shape_is_a_body_of_its_file_and_a_broken_file_is_a_data_error(tm
     (tmp_path / "broken.stl").write_bytes(b"solid nothing\nendsolid\n")
     text = SCENE.split("object lid")[0] + 'object cup at (70, 0, 0) { shape mesh file "%s" scale 1 mass 0.1 }\n'
     scene = afford.loads_scene(text % "handle.stl", "m.afford")[0]
-    world = build_world(scene, baxter("right"), base_dir=tmp_path, mesh_cache=tmp_path / "cache")
+    world = build_world(scene, description_for("baxter", "right"), base_dir=tmp_path, mesh_cache=tmp_path / "cache")
     m = world.model
     cup = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "obj:cup")
     assert world.objects == ("cup",) and m.body_mass[cup] == pytest.approx(0.1)
     assert world.robot.arm_joints[0] == "right_s0"
     with pytest.raises(DataError):
-        build_world(afford.loads_scene(text % "broken.stl", "m.afford")[0], baxter("right"),
+        build_world(afford.loads_scene(text % "broken.stl", "m.afford")[0], description_for("baxter", "right"),
                     base_dir=tmp_path, mesh_cache=tmp_path / "cache")
 
 
@@ -117,3 +117,36 @@ def test_an_unwritable_cache_is_a_data_error_that_says_what_to_do(tmp_path):
     blocker.write_text("not a folder")
     with pytest.raises(DataError, match="set XDG_CACHE_HOME to another folder"):
         readable_mesh(dae, blocker / "cache")
+
+
+def _bare_scene(robot: str):
+    text = (f"afford 1\nscene s\nrobot {robot} {{ actions [grasp] }}\n"
+            "object box at (0.3, 0, 0) { shape box size (0.04, 0.04, 0.04) offset (0, 0, 0.02) slot grasp }\n")
+    return afford.loads_scene(text, "s.afford")[0]
+
+
+def _holds_home(robot: str) -> float:
+    from afford.physics.step import PhysicsArm
+    from afford.robots import robot_data
+
+    data = robot_data(robot, "left" if robot == "baxter" else None)
+    world = build_world(_bare_scene(robot), description_for(robot, data.arm or None))
+    assert world.robot.arm_joints == data.joints and world.robot.tool_frame == data.tool
+    assert [f for f, _, _ in world.robot.fingers] == list(data.gripper)
+    home = np.array(data.home)
+    arm = PhysicsArm(world, home)
+    for _ in range(50):  # half a second holding home, the gripper closing
+        m = arm.step(home, 1.0)
+    return float(np.abs(m.q - home).max())
+
+
+def test_an_arm_without_a_gripper_is_a_bare_arm_that_holds_its_posture():
+    assert _holds_home("ur5") < 1e-3
+
+
+@pytest.mark.slow  # ten URDFs imported, some with many meshes
+def test_every_known_robot_has_a_physics_world_that_holds_its_home():
+    from afford.robots import known_robots
+
+    drift = {name: _holds_home(name) for name in known_robots()}
+    assert max(drift.values()) < 1e-3, drift

@@ -92,7 +92,7 @@ def kitchens() -> dict[str, str]:
     out: dict[str, str] = {}
     for path in bundled_scenes():
         if path.name == KITCHEN or (path.stem.startswith("kitchen_") and path.suffix == ".yaml"
-                                    and path.stem != "kitchen_physics"):
+                                    and not path.stem.startswith("kitchen_physics")):
             robot = (yaml.safe_load(path.read_text(encoding="utf-8")) or {}).get("robot", {}).get("name")
             if isinstance(robot, str):
                 out.setdefault(robot, path.name)
