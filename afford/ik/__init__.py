@@ -9,10 +9,10 @@
 from afford.ik.arm import ArmIK, IKStats, IKWeights
 from afford.ik.backend import IKBackend
 from afford.ik.kinematics import R_DOWN, approach_rotation, centring_cost, centring_gradient
-from afford.ik.robot import ArmModel, find_urdf, load_arm, load_urdf_arm
+from afford.ik.robot import ArmModel, load_arm, load_urdf_arm
 from afford.ik.solve import IKResult, solve_ik
 
 __all__ = [
     "ArmIK", "ArmModel", "IKBackend", "IKResult", "IKStats", "IKWeights", "R_DOWN", "approach_rotation",
-    "centring_cost", "centring_gradient", "find_urdf", "load_arm", "load_urdf_arm", "solve_ik",
+    "centring_cost", "centring_gradient", "load_arm", "load_urdf_arm", "solve_ik",
 ]

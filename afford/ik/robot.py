@@ -22,9 +22,6 @@ from afford.errors import IKError, InputError
 from afford.ik.chain import joint_motions
 from afford.robots import DEFAULT_ROBOT, MAX_ARM_JOINTS, RobotData, arms_of, known_robots, robot_data
 
-ARMS = ("left", "right")  # Baxter's
-JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")  # Baxter's, after the arm's prefix
-URDF_SUFFIX = "robots/baxter_description/urdf/baxter.urdf"
 ROBOTS_DIR = "share/example-robot-data/robots/"
 TOOL_FRAME = "afford_tool"  # the frame added at a tool offset
 MAX_URDF_BYTES = 8 << 20  # a scene's URDF is read up to this size
@@ -119,13 +116,8 @@ def urdf_file(arm: ArmModel) -> Path:
     return Path(arm.name)
 
 
-def find_urdf() -> Path:
-    """The Baxter URDF shipped by `example-robot-data`."""
-    return example_robot_data_file(URDF_SUFFIX.removeprefix("robots/"))
-
-
 @functools.lru_cache(maxsize=16)
-def _full_model(urdf: str = URDF_SUFFIX.removeprefix("robots/")) -> pin.Model:
+def _full_model(urdf: str) -> pin.Model:
     # Kinematics only: no meshes, so no package:// resolution is needed.
     return pin.buildModelFromUrdf(str(example_robot_data_file(urdf)))
 
