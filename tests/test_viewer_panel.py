@@ -5,6 +5,7 @@ replay shows (from the log's `world` column, or from the `done` effects of a log
 from __future__ import annotations
 
 import csv
+import html
 import re
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from afford.runtime.load import load_spec
 from afford.viewer import fsm_picture
 from afford.viewer.fsm_picture import FsmPicture
 from afford.viewer.log_track import read_log
-from afford.viewer.panel import fsm_html, objects_html
+from afford.viewer.panel import fsm_html, objects_html, whole_html, whole_lit_html
 from afford.viewer.world import World
 
 WORKSHOP = "scenes/workshop.afford"
@@ -36,7 +37,7 @@ def kitchen_picture(kitchen_spec) -> FsmPicture:
 
 def test_each_state_gets_its_own_picture_with_only_it_lit(kitchen_picture):
     pic = kitchen_picture
-    assert pic.drawn
+    assert pic.fits  # 7 states: drawn whole in the panel
     for name in pic.names:
         svg = pic.svg(name)
         assert _lit(svg) == [name.replace("&", "&amp;")]
@@ -60,14 +61,59 @@ def test_the_panel_shows_the_picture_and_keeps_the_state_label(kitchen_picture):
     assert "release → FREE_MOTION" in out and "intend:pot → INTERACTION(lid, pot)" in out
 
 
-def test_a_machine_past_the_bound_is_listed(monkeypatch):
+WORKBENCH = "tests/data/scenes/workbench30.yaml"  # 30 states, 58 transitions
+
+
+@pytest.fixture(scope="module")
+def workbench() -> tuple[World, FsmPicture]:
+    world = World(load_spec(WORKBENCH))
+    return world, FsmPicture(world.spec)
+
+
+def _near_states(out: str, side: str) -> set[str]:
+    rows = re.findall(rf'class="afford-near-{side}"[^>]*>(.*?)</div>', out)
+    return {html.unescape(n) for row in rows for n in re.findall(r'data-state="([^"]*)"', row)}
+
+
+def test_a_machine_too_big_for_the_panel_shows_the_current_state_and_its_neighbours(workbench):
+    world, pic = workbench
+    assert len(world.states) == 30 and pic.laid_out and not pic.fits and pic.svg("FREE_MOTION") == ""
+    assert not FsmPicture(load_spec("scenes/lab.yaml")).fits  # 10 states squeezed: text under 9 px
+    spec = world.spec.to_dict()
+    for state in ("FREE_MOTION", "FREE_MOTION(bottle)", "INTERACTION(key, box)"):
+        out = fsm_html(world, state, pic)
+        assert "<svg" not in out and re.findall(r'data-current="1" data-state="([^"]*)"', out) == [
+            html.escape(state)]
+        assert _near_states(out, "to") == {t["dest"] for t in spec["transitions"] if t["source"] == state}
+        assert _near_states(out, "from") == {t["source"] for t in spec["transitions"]
+                                             if t["dest"] == state and t["source"] != state}
+    # one row per trigger: FREE_MOTION is left by seven `leave`s and seven `release`s
+    assert fsm_html(world, "FREE_MOTION", pic).count('class="afford-near-from"') == 2
+
+
+def test_the_whole_machine_is_one_picture_lit_by_a_separate_rule(workbench):
+    world, pic = workbench
+    whole = whole_html(world, pic)
+    assert len(re.findall(r'<g id="fsm_state_\d+" class="node"', whole)) == 30
+    assert "data-current" not in whole and "<style" not in whole  # it never changes
+    width = float(re.search(r'<svg width="([0-9.]+)px"', whole).group(1))
+    assert width == pytest.approx(pic.width_pt * 4 / 3 * fsm_picture.WHOLE_SCALE, abs=1)
+    k = world.states.index("ACTION(key)")
+    lit = whole_lit_html(world, "ACTION(key)", pic)
+    assert f"#afford-whole #fsm_state_{k} polygon" in lit and set(re.findall(r"fsm_state_\d+", lit)) == {f"fsm_state_{k}"}
+    assert whole_lit_html(world, "NO SUCH STATE", pic) == "<style></style>"
+
+
+def test_past_the_layout_bound_the_whole_machine_is_a_list(monkeypatch):
     world = World(load_spec("scenes/lab.yaml"))
-    monkeypatch.setattr(fsm_picture, "MAX_DRAWN_STATES", len(world.states) - 1)
+    monkeypatch.setattr(fsm_picture, "MAX_LAID_OUT", len(world.states))
     pic = FsmPicture(world.spec)
-    assert not pic.drawn and pic.svg(world.states[0]) == ""
-    out = fsm_html(world, world.states[1], pic)
-    assert "<svg" not in out and out.count('data-current="1"') == 1
-    assert f'data-current="1">{world.states[1]}<' in out
+    assert not pic.laid_out and not pic.fits and pic.whole() == ""
+    whole = whole_html(world, pic)
+    assert "<svg" not in whole and whole.count("<tr>") == len(world.states)
+    k = world.states.index(world.states[3])
+    assert f"#afford-list-{k}{{" in whole_lit_html(world, world.states[3], pic)
+    assert f'id="afford-list-{k}"' in whole
 
 
 def test_a_small_machine_lights_its_one_state_in_the_current_colour():

@@ -73,7 +73,7 @@ class Viewer:
                     self.view._trails[name].extend(np.asarray(pts, dtype=np.float32))
             self.view.show(frame)
             aim = f"   intention {frame.intent}" if frame.intent else ""
-            self.state_label.text = f"{frame.state}{aim}   t = {frame.t:.2f} s"
+            self.state_label.text = f"{frame.state}{aim}"  # the time is the panel's (one clock)
             self.panel.show(frame)
 
     def stop(self) -> None:

@@ -3,9 +3,9 @@ self-contained `.html` page (viser's client with the recording inside) that any 
 without afford or a server.
 
 The page also carries the side panel (afford.viewer.export_panel): the serializer records
-no GUI, so the panel is HTML written into the page, moved along by one tiny RunJavascript
-message per recorded frame. The scene's own label near the robot (state and intention) is
-recorded too, so a `.viser` recording played elsewhere still names the state.
+no GUI, so the panel is HTML written into the page, moved along by the player's own clock.
+The scene's own label near the robot (state and intention) is recorded too, so a `.viser`
+recording played elsewhere still names the state.
 """
 
 from __future__ import annotations
@@ -41,8 +41,6 @@ def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: fl
         if last is not None:
             ser.insert_sleep(max(0.0, f.t - last))
         viewer.show(f)
-        if page:
-            _run_js(ser, f"window.affordShow&&window.affordShow({len(recorded)})")
         recorded.append(f)
         last, next_t = f.t, f.t + step
     if page:
@@ -57,13 +55,3 @@ def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: fl
         raise DataError(cannot_write(e, "the export"), file=str(p)) from None
     return len(data)
 
-
-def _run_js(ser: object, source: str) -> None:
-    """Record a RunJavascript message at the serializer's current time (viser has no public
-    call for it; without these the page's panel stays at the first frame)."""
-    try:
-        from viser._messages import RunJavascriptMessage
-
-        ser._insert_message(RunJavascriptMessage(source=source))  # type: ignore[attr-defined]
-    except (ImportError, AttributeError, TypeError):
-        pass

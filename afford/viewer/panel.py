@@ -11,10 +11,12 @@ import html
 from collections import deque
 from typing import Any
 
+from afford.viewer.fsm_near import near_html
 from afford.viewer.fsm_picture import CURRENT, FsmPicture
 from afford.viewer.world import Frame, World
 
 EVENTS_SHOWN = 8
+BLOCK = "font-size:0.85em;padding:0 0.75em"  # viser's HTML elements have no margin of their own
 KIND_COLOUR = {"free_motion": "#9e9e9e", "action": "#1e78ff", "holding": "#2ca02c",
                "interaction": "#d62728"}
 
@@ -23,32 +25,62 @@ def fsm_html(world: World, current: str, picture: FsmPicture | None = None) -> s
     """The state machine with the current state lit, and where it can go from here.
 
     A drawing (states as boxes, transitions as arrows with their triggers) when `picture`
-    draws this machine; past its bound (MAX_DRAWN_STATES) the states as a list.
+    fits the panel; for a larger machine the current state and its neighbours, large
+    (afford.viewer.fsm_near; the whole machine is `whole_html`); without a picture the
+    states as a list.
     """
+    head = (f'<div id="afford-state" style="{BLOCK}">'
+            f'<b>state</b>: <span id="afford-state-name">{html.escape(current)}</span>')
+    if picture is not None and not picture.fits:  # the neighbourhood says where it goes
+        return f"{head}{fsm_div(current, near_html(world.spec.to_dict(), current))}</div>"
+    body = (fsm_div(current, picture.svg(current)) if picture is not None
+            else state_list_html(world, current))
     out = [t for t in world.spec.transitions if t.source == current]
     nxt = ", ".join(f"{html.escape(t.trigger)}{':' + html.escape(t.target) if t.target else ''} → "
                     f"{html.escape(t.dest)}" for t in out) or "none"
-    svg = picture.svg(current) if picture is not None else ""
-    if svg:
-        body = (f'<div id="afford-fsm" data-current-state="{html.escape(current)}" '
-                f'style="margin:4px 0">{svg}</div>')
+    return f'{head}{body}<div style="color:#666">next: {nxt}</div></div>'
+
+
+def fsm_div(current: str, inner: str) -> str:
+    """The element the state machine's view is in (`afford-fsm`, naming the current state)."""
+    return (f'<div id="afford-fsm" data-current-state="{html.escape(current)}" '
+            f'style="margin:4px 0">{inner}</div>')
+
+
+WHOLE_ID = "afford-whole"
+WHOLE_BOX = "overflow:auto;max-height:60vh;margin:0 0.75em;border:1px solid #ddd;background:#fff"
+
+
+def whole_html(world: World, picture: FsmPicture) -> str:
+    """The whole machine for a box that scrolls (pans): its picture, or past the picture's
+    bound the list of its states, nothing lit (`whole_lit_html` lights the current one)."""
+    inner = picture.whole() or state_list_html(world, None)
+    return f'<div id="{WHOLE_ID}" style="{WHOLE_BOX}">{inner}</div>'
+
+
+def whole_lit_html(world: World, current: str, picture: FsmPicture) -> str:
+    """The style rule that lights `current` in `whole_html` (a separate element, so that the
+    whole machine is not redrawn, nor its scrolling undone, when the state changes)."""
+    if picture.whole():
+        css = picture.lit_css(current, f"#{WHOLE_ID}")
+    elif current in world.spec.by_name:
+        k = list(world.spec.by_name).index(current)
+        css = f'#{WHOLE_ID} #afford-list-{k}{{background:{CURRENT};color:#fff;font-weight:bold}}'
     else:
-        body = state_list_html(world, current)
-    return (f'<div id="afford-state" style="font-size:0.85em">'
-            f'<b>state</b>: <span id="afford-state-name">{html.escape(current)}</span>'
-            f'{body}<div style="color:#666">next: {nxt}</div></div>')
+        css = ""
+    return f"<style>{css}</style>"
 
 
-def state_list_html(world: World, current: str) -> str:
-    """The states as a list, the current one lit (machines too big to draw in the panel)."""
+def state_list_html(world: World, current: str | None) -> str:
+    """The states as a list, the current one lit (None: none)."""
     rows = []
-    for name, s in world.spec.by_name.items():
+    for k, (name, s) in enumerate(world.spec.by_name.items()):
         on = name == current
         style = (f"background:{CURRENT};color:#fff;font-weight:bold" if on
                  else f"border-left:4px solid {KIND_COLOUR.get(s.kind, '#999')}")
         mark = ' data-current="1"' if on else ""
-        rows.append(f'<tr><td style="{style};padding:1px 6px" data-state="{html.escape(name)}"'
-                    f'{mark}>{html.escape(name)}</td></tr>')
+        rows.append(f'<tr><td id="afford-list-{k}" style="{style};padding:1px 6px" '
+                    f'data-state="{html.escape(name)}"{mark}>{html.escape(name)}</td></tr>')
     return f'<table style="border-collapse:collapse;margin:4px 0">{"".join(rows)}</table>'
 
 
@@ -56,7 +88,7 @@ def probs_html(frame: Frame) -> str:
     """Bars of the intention probabilities, the intended target named."""
     if not frame.probs:
         who = html.escape(frame.intent) if frame.intent else "none"
-        return (f'<div style="font-size:0.85em"><b>intention</b>: {who}'
+        return (f'<div style="{BLOCK}"><b>intention</b>: {who}'
                 '<div style="color:#666">(this source gives no probabilities)</div></div>')
     bars = []
     for name, p in sorted(frame.probs.items(), key=lambda kv: -kv[1]):
@@ -65,7 +97,7 @@ def probs_html(frame: Frame) -> str:
         bars.append(f'<div>{html.escape(name)} {p:.2f}<div style="background:#eee;height:6px">'
                     f'<div style="width:{w:.0f}%;background:{colour};height:6px"></div></div></div>')
     who = html.escape(frame.intent) if frame.intent else "none"
-    return f'<div style="font-size:0.85em"><b>intention</b>: {who}{"".join(bars)}</div>'
+    return f'<div style="{BLOCK}"><b>intention</b>: {who}{"".join(bars)}</div>'
 
 
 def objects_html(world: World, frame: Frame) -> str:
@@ -87,7 +119,7 @@ def objects_html(world: World, frame: Frame) -> str:
                      if now else " · state unknown")
         tag = " · <b>held</b>" if obj == held_obj else ""
         rows.append(f"<div>{html.escape(obj)} {where}{state}{tag}</div>")
-    return f'<div style="font-size:0.85em"><b>objects</b>{"".join(rows)}</div>'
+    return f'<div style="{BLOCK}"><b>objects</b>{"".join(rows)}</div>'
 
 
 class Panel:
@@ -100,6 +132,11 @@ class Panel:
         gui.add_markdown(f"**afford** · {html.escape(title)}")
         self._time = gui.add_html("")
         self._fsm = gui.add_html("")
+        self._whole_lit = None
+        if not self.picture.fits:  # the panel shows the neighbourhood; the whole machine a click away
+            with gui.add_folder(f"the whole machine ({len(world.states)} states)", expand_by_default=False):
+                gui.add_html(whole_html(world, self.picture))
+                self._whole_lit = gui.add_html("")
         self._probs = gui.add_html("")
         self._objects = gui.add_html("")
         self._events_html = gui.add_html("")
@@ -117,13 +154,15 @@ class Panel:
         self._events.clear()
 
     def show(self, frame: Frame) -> None:
-        self._time.content = (f'<div style="font-size:0.85em">t = {frame.t:7.2f} s · gripper '
+        self._time.content = (f'<div style="{BLOCK}">t = {frame.t:7.2f} s · gripper '
                               f'{"closed" if frame.gripper >= 0.5 else "open"}</div>')
         if frame.state != self._last_state:
             self._fsm.content = fsm_html(self.world, frame.state, self.picture)
+            if self._whole_lit is not None:
+                self._whole_lit.content = whole_lit_html(self.world, frame.state, self.picture)
             self._last_state = frame.state
         self._probs.content = probs_html(frame)
         self._objects.content = objects_html(self.world, frame)
         rows = "".join(f"<div>{t:6.2f} s <b>{html.escape(e)}</b> {html.escape(w)}</div>"
                        for t, e, w in reversed(self._events)) or "<div>none yet</div>"
-        self._events_html.content = f'<div style="font-size:0.85em"><b>events</b>{rows}</div>'
+        self._events_html.content = f'<div style="{BLOCK}"><b>events</b>{rows}</div>'
