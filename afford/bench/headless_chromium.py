@@ -11,10 +11,7 @@ import shutil
 import subprocess
 import tempfile
 
-FLAGS = ["--headless=new", "--use-angle=swiftshader", "--no-sandbox", "--disable-gpu",
-         "--disable-background-networking", "--disable-component-update",
-         "--disable-sync", "--no-first-run", "--enable-unsafe-swiftshader",
-         "--window-size=1280,800"]
+from afford.viewer.chromium import FLAGS, find_chromium
 
 
 class HeadlessChromium:
@@ -25,7 +22,7 @@ class HeadlessChromium:
 
     @classmethod
     def start(cls, url: str) -> HeadlessChromium | None:
-        exe = shutil.which("chromium") or shutil.which("chromium-browser")
+        exe = find_chromium()
         if exe is None:
             return None
         profile = tempfile.mkdtemp(prefix="afford-bench-chromium-")

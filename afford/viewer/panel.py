@@ -154,7 +154,7 @@ class Panel:
         self._events.clear()
 
     def show(self, frame: Frame) -> None:
-        self._time.content = (f'<div style="{BLOCK}">t = {frame.t:7.2f} s · gripper '
+        self._time.content = (f'<div style="{BLOCK}">t = <span id="afford-t">{frame.t:.2f}</span> s · gripper '
                               f'{"closed" if frame.gripper >= 0.5 else "open"}</div>')
         if frame.state != self._last_state:
             self._fsm.content = fsm_html(self.world, frame.state, self.picture)
