@@ -19,6 +19,7 @@ from afford.viewer.export_panel import panel_page, with_panel
 from afford.viewer.world import Frame
 
 FORMATS = (".html", ".htm", ".viser")
+ALIGN_S = 1.0  # a log starting later than this [s] plays from its first tick at the player's 0
 
 
 def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: float = 20.0) -> int:
@@ -34,6 +35,11 @@ def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: fl
     page = p.suffix.lower() != ".viser"
     ser = viewer.server.get_scene_serializer()
     step, next_t, last = 1.0 / fps, None, None
+    # the player's clock is the log's: a log whose first tick is a moment after 0 (simulate's
+    # is at 0.01 s) starts after as long a pause; one that starts late starts at once
+    origin = 0.0 if frames and 0.0 <= frames[0].t <= ALIGN_S else (frames[0].t if frames else 0.0)
+    if frames and origin == 0.0 and frames[0].t > 0.0:
+        ser.insert_sleep(frames[0].t)
     recorded: list[Frame] = []
     for f in frames:
         if next_t is not None and f.t < next_t:
@@ -44,7 +50,8 @@ def export_replay(viewer: Viewer, frames: list[Frame], path: str | Path, fps: fl
         recorded.append(f)
         last, next_t = f.t, f.t + step
     if page:
-        panel = panel_page(viewer.world, recorded, viewer.title, viewer.panel.picture, frames)
+        panel = panel_page(viewer.world, recorded, viewer.title, viewer.panel.picture, frames,
+                           origin)
         data = with_panel(ser.as_html(), panel).encode("utf-8")
     else:
         data = ser.serialize()

@@ -24,8 +24,8 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
-from afford.viewer.fsm_picture import CURRENT, FsmPicture
 from afford.viewer.fsm_near import near_html
+from afford.viewer.fsm_picture import CURRENT, FsmPicture
 from afford.viewer.panel import EVENTS_SHOWN, KIND_COLOUR, WHOLE_ID, whole_html, whole_lit_html
 from afford.viewer.world import Frame, World
 
@@ -52,7 +52,7 @@ def _objects(world: World, f: Frame) -> str:
 
 
 def panel_data(world: World, frames: Sequence[Frame], picture: FsmPicture,
-               every: Sequence[Frame] | None = None) -> dict[str, Any]:
+               every: Sequence[Frame] | None = None, origin: float = 0.0) -> dict[str, Any]:
     """What the page's script needs: per recorded frame its texts, per state its view (the
     picture lit, or its neighbourhood and the rule lighting it in the whole machine), and
     the events of `every` frame of the log (also those between two recorded ones)."""
@@ -70,6 +70,7 @@ def panel_data(world: World, frames: Sequence[Frame], picture: FsmPicture,
                     _objects(world, f)] for f in frames],
         "events": events,
         "shown": EVENTS_SHOWN,
+        "origin": origin,  # the log's time at the player's 0
     }
 
 
@@ -137,22 +138,22 @@ document.querySelectorAll("[data-afford-zoom]").forEach(function(b){b.addEventLi
   svg.setAttribute("width",(w*z).toFixed(0)+"px"); svg.setAttribute("height",(h*z).toFixed(0)+"px"); scrollToLit();});});
 // one clock: the panel follows the player's own (its timeline slider), as it plays, pauses or
 // is dragged, in the same task that moves the slider
-function tick(){var t=player(); if(isFinite(t)) show(D.frames[0][0]+t);}
+function tick(){var t=player(); if(isFinite(t)) show(D.origin+t);}
 new MutationObserver(tick).observe(document.body,{subtree:true,attributes:true,attributeFilter:["aria-valuenow"]});
 setInterval(tick, 500);
 })();"""
 
 
 def panel_page(world: World, frames: Sequence[Frame], title: str, picture: FsmPicture,
-               every: Sequence[Frame] | None = None) -> str:
+               every: Sequence[Frame] | None = None, origin: float = 0.0) -> str:
     """The panel's HTML and script for the end of the page's body, showing the first frame.
 
     frames: the recorded frames (the script shows the last one at or before the player's
-    time); every: all
-    the log's frames, for the events and the timeline (default: frames).
+    time); every: all the log's frames, for the events and the timeline (default: frames);
+    origin: the log's time at the player's time 0.
     """
     first = frames[0]
-    data = panel_data(world, frames, picture, every)
+    data = panel_data(world, frames, picture, every, origin)
     f0 = data["frames"][0]
     view = data["view"][world.states.index(first.state)] if first.state in world.states else ""
     return (

@@ -92,6 +92,10 @@ def _seek(b: Browser, page: str, at: float) -> None:
     """Pause an exported page's player at `at` seconds, typed into its time field."""
     if not b.wait_for(f"{PLAYER_TIME} !== null", 60):
         raise InputError(f"{page}: --time is for an exported page (its player); this page has none")
-    b.eval(f"{PLAYER_TIME}.focus(); {PLAYER_TIME}.select()")
-    b.call("Input.insertText", text=f"{at:g}")
-    b.eval(f"{PLAYER_TIME}.blur()")
+    for _ in range(5):  # typing pauses the player; a tick already under way may move it on once
+        b.eval(f"{PLAYER_TIME}.focus(); {PLAYER_TIME}.select()")
+        b.call("Input.insertText", text=f"{at:g}")
+        b.eval(f"{PLAYER_TIME}.blur()")
+        time.sleep(0.3)
+        if b.eval("(document.getElementById('afford-t') || {}).textContent") == f"{at:.2f}":
+            return
