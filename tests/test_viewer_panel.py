@@ -97,7 +97,7 @@ def test_the_whole_machine_is_one_picture_lit_by_a_separate_rule(workbench):
     assert len(re.findall(r'<g id="fsm_state_\d+" class="node"', whole)) == 30
     assert "data-current" not in whole and "<style" not in whole  # it never changes
     width = float(re.search(r'<svg width="([0-9.]+)px"', whole).group(1))
-    assert width == pytest.approx(pic.width_pt * 4 / 3 * fsm_picture.WHOLE_SCALE, abs=1)
+    assert width == pytest.approx(pic.whole_pt[0] * 4 / 3 * fsm_picture.WHOLE_SCALE, abs=1)
     k = world.states.index("ACTION(key)")
     lit = whole_lit_html(world, "ACTION(key)", pic)
     assert f"#afford-whole #fsm_state_{k} polygon" in lit and set(re.findall(r"fsm_state_\d+", lit)) == {f"fsm_state_{k}"}
@@ -220,3 +220,20 @@ def test_the_exported_panel_keeps_hostile_log_text_out_of_the_markup(kitchen_pic
     assert "<script>alert" not in page and "<!--" not in page
     assert page.count("<script>") == 1 and page.count("</script>") == 1
     assert page.count('class="afford-run"') == 2
+
+
+# -- afford screenshot's bad input (no browser needed) -------------------------------------------
+
+@pytest.mark.parametrize("args, message", [
+    (["http://192.0.2.1:8080/"], "only a viewer on this machine"),
+    (["no-such-page.html"], "no such file"),
+    (["x.html", "--size", "big"], "WIDTHxHEIGHT"),
+    (["x.html", "--size", "10x10"], "200..4096"),
+])
+def test_screenshot_refuses_a_page_beyond_this_machine_and_bad_sizes(tmp_path, args, message):
+    from cli_in_process import afford
+
+    (tmp_path / "x.html").write_text("<html></html>")
+    r = afford("screenshot", *args, "-o", "shot.png", cwd=tmp_path)
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "shot.png").exists()

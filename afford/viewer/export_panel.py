@@ -109,7 +109,7 @@ function player(){var s=document.querySelector('[role="slider"][aria-valuenow]')
   return s?parseFloat(s.getAttribute("aria-valuenow")):NaN;}
 function frameAt(t){var lo=0,hi=D.frames.length-1;
   while(lo<hi){var m=(lo+hi+1)>>1; if(D.frames[m][0]<=t+1e-9){lo=m;}else{hi=m-1;}} return lo;}
-function scrollToLit(){var box=$("%s"); if(!box||!box.offsetParent) return;
+function scrollToLit(){var box=$("%s"); if(!box||!box.getClientRects().length) return;
   var g=box.querySelector("#fsm_state_"+last)||box.querySelector("#afford-list-"+last); if(!g) return;
   var a=g.getBoundingClientRect(), b=box.getBoundingClientRect();
   box.scrollLeft+=a.left+a.width/2-b.left-b.width/2; box.scrollTop+=a.top+a.height/2-b.top-b.height/2;}
@@ -177,7 +177,7 @@ def _whole(world: World, picture: FsmPicture, current: str) -> str:
                    for z, label in (("1.25", "zoom in"), ("0.8", "zoom out")))
     return (f'<details id="afford-whole-box" style="margin:4px 0"><summary>the whole machine '
             f'({len(world.states)} states)</summary><div style="margin:2px 0">{zoom}</div>'
-            f'{whole_html(world, picture)}<div id="afford-whole-lit">'
+            f'{whole_html(world, picture, right=360)}<div id="afford-whole-lit">'
             f'{whole_lit_html(world, current, picture)}</div></details>')
 
 

@@ -1,12 +1,12 @@
 """The supervisor's state machine as pictures for the viewer's panel, the current state lit.
 
-The machine is laid out once (Graphviz's `dot`, top to bottom). A machine whose picture,
+The machine is laid out by Graphviz's `dot`, top to bottom. A machine whose picture,
 squeezed to the panel's width, keeps its text readable (`fits`) is drawn there whole, each
 state's picture made from that one layout the first time the state is shown, then kept: a
 state change swaps a cached SVG text, nothing is laid out again. A larger machine is shown
 in the panel as the current state and its neighbours (afford.viewer.fsm_near), and `whole()`
-is its full picture at a readable scale, for a box the operator scrolls (pans) and opens with
-a click; there the current state is lit by a separate `<style>` rule (`lit_css`), so that the
+is its full picture laid out again left to right (columns of states) at a readable scale, for
+a box the operator opens with a click and scrolls (pans); there the current state is lit by a separate `<style>` rule (`lit_css`), so that the
 big picture itself never changes and keeps where it was scrolled to.
 """
 
@@ -44,7 +44,8 @@ class FsmPicture:
         names: the states in the spec's order (state K is the SVG group `fsm_state_K`).
         laid_out: the machine is within MAX_LAID_OUT and has a picture.
         fits: its picture is drawn whole in the panel (else the neighbourhood is).
-        width_pt: the picture's natural width [pt] (0 when not laid out).
+        width_pt: the panel picture's natural width [pt] (0 when not laid out).
+        whole_pt: the whole machine's natural (width, height) [pt] (zeros when it fits).
     """
 
     def __init__(self, spec: Any):
@@ -53,18 +54,20 @@ class FsmPicture:
         self.names = [str(s["name"]) for s in spec.get("states", [])]
         self.laid_out = len(self.names) + len(spec.get("transitions", [])) <= MAX_LAID_OUT
         self._cache: dict[str, str] = {}
-        self._svg, self.width_pt, self._height_pt = "", 0.0, 0.0
+        self._base, self._whole, self.width_pt, self.whole_pt = "", "", 0.0, (0.0, 0.0)
         if self.laid_out:
-            from afford.viz.formats import fsm_dot
-            from afford.viz.graphviz_render import dot_render
-
-            data = dot_render(fsm_dot(spec, rankdir="TB", details=False, ids=True), "svg")
-            self._svg = _COMMENT.sub("", _PROLOG.sub("", data.decode("utf-8"), count=1)).strip()
-            tag = _SVG_TAG.match(self._svg)
-            sizes = dict(_SIZE.findall(tag.group(0))) if tag else {}
-            self.width_pt, self._height_pt = float(sizes.get("width", 0)), float(sizes.get("height", 0))
-        self.fits = self.laid_out and self.width_pt * 4 / 3 * MIN_SCALE <= PANEL_PX
-        self._base = _sized(self._svg, 'width="100%"') if self.fits else ""
+            svg = _render(spec, "TB")  # tall and narrow, for the panel
+            self.width_pt = _size(svg)[0]
+            self.fits = self.width_pt * 4 / 3 * MIN_SCALE <= PANEL_PX
+            if self.fits:
+                self._base = _sized(svg, 'width="100%"')
+            else:  # left to right: columns of states, for a box that scrolls both ways
+                wide = _render(spec, "LR")
+                self.whole_pt = _size(wide)
+                w, h = (v * 4 / 3 * WHOLE_SCALE for v in self.whole_pt)
+                self._whole = _sized(wide, f'width="{w:.0f}px" height="{h:.0f}px"')
+        else:
+            self.fits = False
 
     def gid(self, state: str) -> str | None:
         """The SVG group id of `state` (None for a state the spec lacks)."""
@@ -80,12 +83,9 @@ class FsmPicture:
         return self._cache[state]
 
     def whole(self) -> str:
-        """The whole machine at WHOLE_SCALE of its natural size, nothing lit (for a box that
-        scrolls); "" when it is not laid out."""
-        if not self._svg:
-            return ""
-        w, h = self.width_pt * 4 / 3 * WHOLE_SCALE, self._height_pt * 4 / 3 * WHOLE_SCALE
-        return _sized(self._svg, f'width="{w:.0f}px" height="{h:.0f}px"')
+        """The whole machine at WHOLE_SCALE of its natural size, laid out left to right,
+        nothing lit (for a box that scrolls); "" when it fits the panel or is not laid out."""
+        return self._whole
 
     def lit_css(self, state: str, scope: str) -> str:
         """The rule that lights `state` in `whole()` shown inside `scope` ("" for no state)."""
@@ -99,6 +99,22 @@ class FsmPicture:
         out = self._base.replace(f'<g id="{gid}" class="node">',
                                  f'<g id="{gid}" class="node" data-current="1">', 1)
         return out.replace(">", f"><style>{lit_rule(gid)}</style>", 1)  # first thing inside <svg>
+
+
+def _render(spec: dict, rankdir: str) -> str:
+    """The machine's SVG element laid out by dot (no prolog, no comments)."""
+    from afford.viz.formats import fsm_dot
+    from afford.viz.graphviz_render import dot_render
+
+    data = dot_render(fsm_dot(spec, rankdir=rankdir, details=False, ids=True), "svg")
+    return _COMMENT.sub("", _PROLOG.sub("", data.decode("utf-8"), count=1)).strip()
+
+
+def _size(svg: str) -> tuple[float, float]:
+    """The SVG's natural width and height [pt]."""
+    tag = _SVG_TAG.match(svg)
+    sizes = dict(_SIZE.findall(tag.group(0))) if tag else {}
+    return float(sizes.get("width", 0)), float(sizes.get("height", 0))
 
 
 def _sized(svg: str, size: str) -> str:

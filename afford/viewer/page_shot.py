@@ -41,7 +41,8 @@ class Shot:
 
 
 def page_url(page: str) -> str:
-    """The address to open: an http address on this machine, or a file (an exported page).
+    """The address to open: an http address on this machine, or a file (an exported page, as
+    a path or a file:// address).
 
     Raises:
         InputError: an address beyond the loopback, or neither an address nor a file.
@@ -50,6 +51,10 @@ def page_url(page: str) -> str:
     if parts.scheme in ("http", "https"):
         if parts.hostname not in LOOPBACK:
             raise InputError(f"{page}: only a viewer on this machine (127.0.0.1) is shot")
+        return page
+    if parts.scheme == "file":  # an exported page with a fragment: FILE.html#afford-whole
+        if not Path(urllib.parse.unquote(parts.path)).is_file():
+            raise InputError(f"{page}: no such file")
         return page
     path = Path(page)
     if not path.is_file():
@@ -83,8 +88,8 @@ def shoot(page: str, out: str | Path, width: int = 1280, height: int = 800, wait
         time.sleep(wait)
         b.eval(DISMISS)
         time.sleep(0.5)
+        path = b.screenshot(out)  # then what the panel shows: a live page's moves on meanwhile
         shown = b.eval(f"[(document.getElementById('afford-t') || {{}}).textContent || '', {PANEL}.textContent]")
-        path = b.screenshot(out)
     return Shot(path, width, height, str(shown[0]).strip(), str(shown[1]))
 
 

@@ -48,14 +48,17 @@ def fsm_div(current: str, inner: str) -> str:
 
 
 WHOLE_ID = "afford-whole"
-WHOLE_BOX = "overflow:auto;max-height:60vh;margin:0 0.75em;border:1px solid #ddd;background:#fff"
+# over the 3D view, beside the panel: the whole machine wants more room than the panel has
+WHOLE_BOX = ("overflow:auto;position:fixed;left:12px;top:12px;right:{right}px;bottom:64px;z-index:1000;"
+             "background:#fff;border:1px solid #bbb;border-radius:6px;box-shadow:0 2px 12px rgba(0,0,0,.25)")
 
 
-def whole_html(world: World, picture: FsmPicture) -> str:
+def whole_html(world: World, picture: FsmPicture, right: int = 350) -> str:
     """The whole machine for a box that scrolls (pans): its picture, or past the picture's
-    bound the list of its states, nothing lit (`whole_lit_html` lights the current one)."""
+    bound the list of its states, nothing lit (`whole_lit_html` lights the current one); a
+    box fixed over the 3D view, `right` pixels from the window's right edge (the panel's room)."""
     inner = picture.whole() or state_list_html(world, None)
-    return f'<div id="{WHOLE_ID}" style="{WHOLE_BOX}">{inner}</div>'
+    return f'<div id="{WHOLE_ID}" style="{WHOLE_BOX.format(right=right)}">{inner}</div>'
 
 
 def whole_lit_html(world: World, current: str, picture: FsmPicture) -> str:
