@@ -19,27 +19,18 @@ import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).parent))
-from chromium_cdp import Browser
-
 ROOT = Path(__file__).resolve().parent.parent
 KITCHEN = str(ROOT / "scenes/kitchen.yaml")
 OPERATOR = str(ROOT / "scenes/recordings/kitchen_operator.csv")
 WORKSHOP = str(ROOT / "scenes/workshop.afford")
-DISMISS = ("document.querySelectorAll('.mantine-Notification-root button, "
-           ".mantine-Notification-closeButton').forEach(b => b.click())")
 
 
-def shoot(url: str, out: Path, settle: float = 20.0) -> None:
-    with Browser(url) as b:
-        b.wait_for("document.getElementById('afford-state-name') !== null", 120)
-        time.sleep(settle)
-        b.eval(DISMISS)
-        b.screenshot(out)  # the first frames of software WebGL
-        time.sleep(settle)
-        b.eval(DISMISS)
-        b.screenshot(out)
-    print("wrote", out)
+def shoot(url: str, out: Path, settle: float = 40.0) -> None:
+    """`afford screenshot` of the page (software WebGL's first frames are slow: a long wait)."""
+    from afford.viewer.page_shot import shoot as page_shot
+
+    shot = page_shot(url, out, wait=settle)
+    print(f"wrote {out}: t = {shot.time} s, state {shot.state}")
 
 
 def replay(out: Path) -> None:
