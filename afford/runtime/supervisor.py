@@ -73,7 +73,7 @@ class Supervisor:
         ik: an `afford.ik.backend.IKBackend`; default an `afford.ik.ArmIK` on the spec's robot.
         intent: an IntentSource; default `GeometricIntent` on this supervisor's candidates.
         fixtures: False runs the state machine but passes the operator's reference through.
-        dt: control period [s] (100 Hz: Baxter's joint position mode).
+        dt: control period [s] (100 Hz: the paper's joint position mode).
         law: the funnel law, "paper" (default) or "rim".
         tolerances: thresholds of the event rules.
         use_rows: also give the state's fixture to the QP as linear rows.
@@ -268,7 +268,7 @@ class Supervisor:
         closed = g >= CLOSED
         self._offer.forget_spent(self.state, x)
         allowed = self.allowed()
-        predicted = self.intent_source.update(t, x, self.objects, allowed)
+        predicted = self.intent_source.update(t, x, self._offer.goals(self.state, self.objects), allowed)
         want = intent if intent is not None else predicted
         t1 = perf_counter_ns()
         events = self._events(t, x, closed, want, allowed)
