@@ -116,6 +116,30 @@ def _served(args: list[str], stream: str) -> tuple[subprocess.Popen, str]:
     pytest.fail("no address printed")
 
 
+FOLDER = ("[...document.querySelectorAll('*')].filter(e => (e.textContent || '').trim()"
+          ".startsWith('the whole machine (30 states)')).pop()")
+WHOLE_SHOWN = ("(function(){var w = document.getElementById('afford-whole'); if (!w) return 0;"
+               " var r = w.getBoundingClientRect(); var x = document.elementFromPoint(r.left + 40, r.top + 40);"
+               " return w.contains(x) ? r.width : 0;})()")
+
+
+def _the_whole_machine_opens_over_the_view_and_closes(url: str) -> None:
+    """A click on the folder shows the whole machine over the 3D view (on top: what is under
+    a point of it is its own), the current state lit; another click hides it."""
+    from afford.viewer.chromium import Browser
+
+    with Browser(url) as b:
+        assert b.wait_for("document.getElementById('afford-state-name') !== null", 120)
+        assert b.eval(WHOLE_SHOWN) == 0
+        b.eval(f"{FOLDER}.click()")
+        assert b.wait_for(f"{WHOLE_SHOWN} > 600", 20), "the whole machine did not open wide"
+        fills = b.eval("[...document.querySelectorAll('#afford-whole g.node[id^=fsm_state_] polygon, "
+                       "#afford-whole g.node[id^=fsm_state_] path')].map(e => getComputedStyle(e).fill)")
+        assert fills.count("rgb(255, 140, 0)") == 1
+        b.eval(f"{FOLDER}.click()")
+        assert b.wait_for(f"{WHOLE_SHOWN} === 0", 20), "the whole machine stayed over the view"
+
+
 def _panel_rows(img: np.ndarray) -> np.ndarray:
     """Rows of the panel's column (the right 25 %) that carry ink (text, boxes)."""
     col = img[:, int(0.75 * img.shape[1]):int(0.98 * img.shape[1])]
@@ -130,6 +154,7 @@ def test_a_live_run_of_30_states_shows_its_panel_from_the_top_and_is_shot(source
     proc, url = _served(["run", WORKBENCH, "--input", source, "--robot", "sim", "--view", "--seconds", "300",
                          "--log", str(tmp_path / "live.csv")], "stderr")
     try:
+        _the_whole_machine_opens_over_the_view_and_closes(url)
         capfd.readouterr()
         png = tmp_path / "live.png"
         assert run_guarded(cli, ["screenshot", url, "--wait", "3", "-o", str(png)]) == 0
