@@ -119,7 +119,7 @@ def _served(args: list[str], stream: str) -> tuple[subprocess.Popen, str]:
 FOLDER = ("[...document.querySelectorAll('*')].filter(e => (e.textContent || '').trim()"
           ".startsWith('the whole machine (30 states)')).pop()")
 WHOLE_SHOWN = ("(function(){var w = document.getElementById('afford-whole'); if (!w) return 0;"
-               " var r = w.getBoundingClientRect(); var x = document.elementFromPoint(r.left + 40, r.top + 40);"
+               " var r = w.getBoundingClientRect(); var x = document.elementFromPoint(r.left + r.width / 2, r.top + r.height / 2);"
                " return w.contains(x) ? r.width : 0;})()")
 
 
