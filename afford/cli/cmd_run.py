@@ -5,11 +5,16 @@ from __future__ import annotations
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
+from afford.cli.ros_options import ros_options
 from afford.untrusted.shown_name import shown as shown_name
 from afford.untrusted.shown_name import terminal_safe
+
+if TYPE_CHECKING:
+    from afford.live.ros_topics import RosTopics
 
 EXIT_ROBOT_LOST = 1
 
@@ -30,7 +35,8 @@ EXIT_ROBOT_LOST = 1
 @click.option("--robot", "robot", default="sim", show_default=True, metavar="DST",
               help="sim (the kinematic Baxter of `simulate`), mujoco (Baxter and the scene's objects "
                    "in MuJoCo, grasps by contact: docs/physics.md; SCENE must be a scene file) or "
-                   "rosbridge://HOST:PORT (a Baxter through rosbridge).")
+                   "rosbridge://HOST:PORT (the scene's robot through rosbridge: Baxter on its own topics, "
+                   "any other arm on ROS's controller topics, options below).")
 @click.option("--view", is_flag=True, help="Show the arm, the hand and the fixture in the browser (viser).")
 @click.option("--dry-run", "dry_run", is_flag=True,
               help="Run everything (state, input, supervisor, log) but send nothing to the robot.")
@@ -52,6 +58,7 @@ EXIT_ROBOT_LOST = 1
               show_default=True, help="rosbridge: Baxter's joint speed ratio.")
 @click.option("--command-timeout", "command_timeout", type=click.FloatRange(min=0.02, max=2.0), default=0.2,
               show_default=True, help="rosbridge: Baxter stops following after this long without a command [s].")
+@ros_options
 @click.option("--track-latency", "track_latency", type=click.FloatRange(min=0.05, max=2.0), default=0.25,
               show_default=True, help="How far [s] the measured arm may lag its commands before the "
                                       "session ends as robot lost (docs/live.md).")
@@ -60,14 +67,17 @@ EXIT_ROBOT_LOST = 1
 @click.option("--realtime/--no-realtime", default=True, show_default=True,
               help="Ask for SCHED_FIFO scheduling (or a lower niceness) for the loop where allowed.")
 @click.option("-q", "--quiet", is_flag=True, help="No live status line (notices and the summary stay).")
+@click.option("--reaches", "reaches_dir", type=click.Path(file_okay=False, path_type=Path), metavar="DIR",
+              help="At the end, write the reaches the supervisor confirmed (a grasp, an interaction "
+                   "done) as an intention dataset folder, labelled for free.")
 @click.pass_context
 def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, allow_remote: bool, robot: str,
                 view: bool, dry_run: bool,
                 arm: str | None, intent: str, no_fixture: bool, law: str,
                 offset: tuple[float, float, float] | None, seconds: float | None, stale_after: float,
-                state_timeout: float, speed_ratio: float, command_timeout: float, track_latency: float,
-                log: Path | None,
-                realtime: bool, quiet: bool) -> None:
+                state_timeout: float, speed_ratio: float, command_timeout: float, ros_topics: RosTopics | None,
+                track_latency: float, log: Path | None,
+                realtime: bool, quiet: bool, reaches_dir: Path | None) -> None:
     """Drive a robot live from an operator input at 100 Hz, through SCENE's supervisor.
 
     Each 10 ms tick (absolute deadlines: no drift) takes the input's newest sample, steps
@@ -87,7 +97,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
       afford run scenes/kitchen.yaml --input replay:scenes/recordings/kitchen_operator.csv --dry-run
     """
     from afford.cli.common import intent_source
-    from afford.cli.live_endpoints import check_input, open_input, open_robot
+    from afford.cli.live_endpoints import check_input, check_robot, open_input, open_robot
     from afford.errors import InputError
     from afford.ik import ArmIK
     from afford.ik.spec_arm import arm_model_of
@@ -101,11 +111,18 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
 
     if log is None:
         log = Path(time.strftime("afford-live-%Y%m%d-%H%M%S.csv"))
+    reaches = None
+    if reaches_dir is not None:
+        from afford.sim.confirmed_reaches import ConfirmedReaches
+
+        refuse_input_as_output(reaches_dir, [("scene", scene), ("log", log), ("key", key)])
+        reaches = ConfirmedReaches()
     refuse_input_as_output(log, [("scene", scene),
                                  ("recording", source[len("replay:"):] if source.startswith("replay:") else None),
                                  ("model", None if intent in ("geometric", "classifier") else intent),
                                  ("key", key)])
     check_input(source, key, allow_remote)
+    check_robot(robot, ros_topics)
     spec = parse_spec(load_spec(scene), str(scene))
     model = arm_model_of(spec, arm)
     arm = model.arm or spec.arm
@@ -117,7 +134,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
     ik = ArmIK(robot=model)
     sched = make_realtime() if realtime else "ordinary scheduling (--no-realtime)"
     link = open_robot(robot, arm, ik.q_neutral, send=not dry_run, speed_ratio=speed_ratio,
-                      command_timeout=command_timeout, scene=scene)
+                      command_timeout=command_timeout, scene=scene, model=ik.model, topics=ros_topics)
     closers = [link.close]
     try:
         state = link.read_state()
@@ -160,6 +177,8 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
         def notice(m: str) -> None:
             click.echo(("\n" if tty and status else "") + m, err=True)
 
+        if reaches is not None:
+            on_tick = reaches.following(sup, on_tick)
         result = run_live(sup, inp, link, dry_run=dry_run, seconds=seconds, stale_after=stale_after,
                           state_timeout=state_timeout, track_latency=track_latency, log=log, report=notice, status=status,
                           status_every=every, on_tick=on_tick)
@@ -170,5 +189,9 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
         for close in reversed(closers):
             close()
     click.echo(terminal_safe(result.summary()))  # the live loop names its scene and log
+    if reaches is not None and reaches_dir is not None:
+        reaches.write(reaches_dir)
+        click.echo(f"reaches: {len(reaches.trials)} confirmed -> {shown_name(reaches_dir)}")
     if result.robot_lost:
         ctx.exit(EXIT_ROBOT_LOST)
+
