@@ -12,6 +12,7 @@ import afford.ik.arm as arm_module
 from afford.errors import IKError, InputError
 from afford.ik import ArmIK, IKWeights, approach_rotation, centring_gradient, load_arm
 from afford.ik.robot import _full_model
+from afford.robots import robot_data
 
 SAFE_TOL = 1e-12  # [rad] float slack on the bounds a command must keep
 
@@ -75,7 +76,7 @@ def test_unknown_arm_is_bad_input():
 
 
 def test_fk_matches_pinocchio_on_the_full_model(ik, ik_right):
-    full = _full_model()
+    full = _full_model(robot_data("baxter", "left").urdf)
     data = full.createData()
     rng = np.random.default_rng(1)
     for arm in (ik, ik_right):

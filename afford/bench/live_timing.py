@@ -40,13 +40,14 @@ from afford.live.realtime import make_ordinary, make_realtime
 from afford.live.replay_input import ReplayInput
 from afford.live.sim_robot import SimRobot
 from afford.live.udp_input import UdpInput
+from afford.robots import DEFAULT_ROBOT
 from afford.runtime.supervisor import Supervisor
 from afford.sim.operator_csv import read_operator, resample
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = ROOT / "scenes" / "kitchen.yaml"
 OPERATOR = ROOT / "scenes" / "recordings" / "kitchen_operator.csv"
-FAKE_BAXTER = ROOT / "tests" / "ros_fake_baxter.py"
+ROBOT_NODE = ROOT / "tests" / f"ros_fake_{DEFAULT_ROBOT}.py"  # the rospy node that plays the default robot
 SHARED = Path(os.environ.get("AFFORD_SHARED_DIR", ROOT.parent / "shared"))
 
 
@@ -217,8 +218,8 @@ def _rosbridge(seconds: float) -> dict:
     script = SHARED / "ros" / "rosbridge"
     if not script.exists():
         return {"skipped": f"no {script} (../shared/ros beside the repository)"}
-    if not FAKE_BAXTER.exists():
-        return {"skipped": f"no {FAKE_BAXTER} (the robot node; run the bench from a source checkout)"}
+    if not ROBOT_NODE.exists():
+        return {"skipped": f"no {ROBOT_NODE} (the robot node; run the bench from a source checkout)"}
     d = Path(tempfile.mkdtemp(prefix="afford-bench-ros-"))
     port = _free_port()
     res = subprocess.run(_ordinary([str(script), "start", str(d), str(port)]), capture_output=True, text=True,
@@ -234,7 +235,7 @@ def _rosbridge(seconds: float) -> dict:
         sup = Supervisor(SCENE)
         (d / "robot").mkdir()
         q0 = " ".join(f"{v:.6f}" for v in sup.q)
-        cmd = f"source {d}/env.sh && exec {chrt} /usr/bin/python3 {FAKE_BAXTER} --q0 {q0} --out {d}/robot"
+        cmd = f"source {d}/env.sh && exec {chrt} /usr/bin/python3 {ROBOT_NODE} --q0 {q0} --out {d}/robot"
         node = subprocess.Popen(_ordinary(["bash", "-c", cmd]), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         from afford.errors import InputError
         from afford.live.rosbridge_robot import RosbridgeRobot

@@ -33,9 +33,9 @@ EXIT_ROBOT_LOST = 1
               help="UDP input: listen on an address beyond this machine's loopback (e.g. 0.0.0.0): "
                    "whoever reaches the port drives the arm, so give --key too.")
 @click.option("--robot", "robot", default="sim", show_default=True, metavar="DST",
-              help="sim (the kinematic Baxter of `simulate`), mujoco (Baxter and the scene's objects "
+              help="sim (the kinematic arm of `simulate`), mujoco (the scene's robot and objects "
                    "in MuJoCo, grasps by contact: docs/physics.md; SCENE must be a scene file) or "
-                   "rosbridge://HOST:PORT (the scene's robot through rosbridge: Baxter on its own topics, "
+                   "rosbridge://HOST:PORT (the scene's robot through rosbridge: on its own messages where its data file names them, "
                    "any other arm on ROS's controller topics, options below).")
 @click.option("--view", is_flag=True, help="Show the arm, the hand and the fixture in the browser (viser).")
 @click.option("--dry-run", "dry_run", is_flag=True,
@@ -55,9 +55,9 @@ EXIT_ROBOT_LOST = 1
 @click.option("--state-timeout", "state_timeout", type=click.FloatRange(min=0.02, max=5.0), default=0.25,
               show_default=True, help="Stop sending when the robot's joint state is older than this [s].")
 @click.option("--speed-ratio", "speed_ratio", type=click.FloatRange(0.0, 1.0, min_open=True), default=0.3,
-              show_default=True, help="rosbridge: Baxter's joint speed ratio.")
+              show_default=True, help="rosbridge, a robot on its own messages: its joint speed ratio.")
 @click.option("--command-timeout", "command_timeout", type=click.FloatRange(min=0.02, max=2.0), default=0.2,
-              show_default=True, help="rosbridge: Baxter stops following after this long without a command [s].")
+              show_default=True, help="rosbridge, a robot on its own messages: it stops following after this long without a command [s].")
 @ros_options
 @click.option("--track-latency", "track_latency", type=click.FloatRange(min=0.05, max=2.0), default=0.25,
               show_default=True, help="How far [s] the measured arm may lag its commands before the "

@@ -104,7 +104,7 @@ def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
 
     `q_start` is the sim and mujoco robots' start pose; a real robot starts where it is.
     `scene`: the scene file, which the mujoco robot builds its world from. `model`: the arm's
-    ArmModel (default Baxter's `arm`), whose robot's data file says which ROS messages drive it
+    ArmModel (default the default robot's `arm`), whose robot's data file says which ROS messages drive it
     through rosbridge; `topics`: the user's ROS options; `period`: the loop's [s].
     """
     check_robot(spec, topics)
@@ -119,12 +119,9 @@ def open_robot(spec: str, arm: str, q_start: np.ndarray, *, send: bool = True,
     if spec.startswith("rosbridge://"):
         from afford.live.ros_topics import RosArm, ros_arm
         from afford.live.rosbridge_robot import RosbridgeRobot, parse_rosbridge
-        from afford.robots import DEFAULT_ROBOT
-
         host, port = parse_rosbridge(spec)
-        name, side, joints = ((DEFAULT_ROBOT, arm, RosArm.baxter(arm).joints) if model is None
-                              else (model.name, model.arm, model.joint_names))
-        target = ros_arm(name, side, joints, topics)
+        target = (RosArm.of_default_robot(arm, topics) if model is None
+                  else ros_arm(model.name, model.arm, model.joint_names, topics))
         return RosbridgeRobot(host, port, target, send=send, speed_ratio=speed_ratio, command_timeout=command_timeout,
                               connect_timeout=connect_timeout, period=period)
     raise InputError(f"--robot {spec!r}: unknown robot; give {ROBOTS_HELP}")

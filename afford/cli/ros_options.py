@@ -15,17 +15,17 @@ from afford.live.ros_topics import COMMAND_TYPES, DEFAULT_COMMAND, DEFAULT_STATE
 
 _OPTIONS = (
     click.option("--state-topic", "state_topic", default=None, metavar="TOPIC",
-                 help=f"rosbridge, any arm but Baxter: its sensor_msgs/JointState topic, matched by joint name "
+                 help=f"rosbridge, an arm on ROS's controller topics: its sensor_msgs/JointState topic, matched by joint name "
                       f"(default {DEFAULT_STATE})."),
     click.option("--command-topic", "command_topic", default=None, metavar="TOPIC",
-                 help=f"rosbridge, any arm but Baxter: the controller's command topic (default "
+                 help=f"rosbridge, an arm on ROS's controller topics: the controller's command topic (default "
                       f"{DEFAULT_COMMAND[POSITION]} for {POSITION}, {DEFAULT_COMMAND[TRAJECTORY]} for "
                       f"{TRAJECTORY})."),
     click.option("--command-type", "command_type", type=click.Choice(COMMAND_TYPES, case_sensitive=False),
-                 default=None, help=f"rosbridge, any arm but Baxter: {POSITION} (a position controller, the "
+                 default=None, help=f"rosbridge, an arm on ROS's controller topics: {POSITION} (a position controller, the "
                                     f"chain's joint order; the default) or {TRAJECTORY} (one point one tick ahead)."),
     click.option("--ros-version", "ros_version", type=click.Choice(["1", "2"]), default=None,
-                 help="rosbridge, any arm but Baxter: the robot's ROS; 2 names the types as ROS 2 does "
+                 help="rosbridge, an arm on ROS's controller topics: the robot's ROS; 2 names the types as ROS 2 does "
                       "(sensor_msgs/msg/JointState). Default 1."),
 )
 

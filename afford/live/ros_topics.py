@@ -68,7 +68,7 @@ class RosTopics:
 @dataclass(frozen=True)
 class RosArm:
     """What the link drives: the protocol, the arm's joint names (base to tool) and, for the
-    controller's protocol, its topics; `arm` is Baxter's ("left", "right")."""
+    controller's protocol, its topics; `arm` the arm of a two-armed robot ("left", "right")."""
 
     protocol: str
     joints: tuple[str, ...]
@@ -76,10 +76,17 @@ class RosArm:
     topics: RosTopics = field(default_factory=RosTopics)
 
     @classmethod
-    def baxter(cls, arm: str) -> RosArm:
-        from afford.robots import robot_data
+    def of_default_robot(cls, arm: str, topics: RosTopics | None = None) -> RosArm:
+        """The default robot's `arm` (afford.robots.DEFAULT_ROBOT), on the messages its data file names."""
+        from afford.robots import DEFAULT_ROBOT, robot_data
 
-        return cls(BAXTER, robot_data("baxter", arm).joints, arm=arm)
+        return ros_arm(DEFAULT_ROBOT, arm, robot_data(DEFAULT_ROBOT, arm).joints, topics)
+
+    @property
+    def has_speed_ratio(self) -> bool:
+        """Whether the robot follows at a speed ratio it is sent (its own messages), not as a
+        controller tracks its commands."""
+        return self.protocol == BAXTER
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -88,6 +95,17 @@ class RosArm:
     def from_json(cls, doc: dict[str, Any]) -> RosArm:
         return cls(str(doc["protocol"]), tuple(str(j) for j in doc["joints"]), str(doc["arm"]),
                    RosTopics(**doc["topics"]))
+
+
+def protocol_of(arm: RosArm, *, speed_ratio: float, command_timeout: float, period: float) -> Any:
+    """What the link process says to the arm: the protocol object of its messages."""
+    if arm.protocol == BAXTER:
+        from afford.live.baxter_protocol import BaxterProtocol
+
+        return BaxterProtocol(arm.arm, arm.joints, speed_ratio=speed_ratio, command_timeout=command_timeout)
+    from afford.live.controller_protocol import ControllerProtocol
+
+    return ControllerProtocol(arm.joints, arm.topics, period=period)
 
 
 def ros_arm(robot: str, arm: str, joints: tuple[str, ...], topics: RosTopics | None = None) -> RosArm:

@@ -36,7 +36,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from afford.live.link_block import COMMAND, LinkBlock, close_frame, command_frame, open_block
-from afford.live.ros_topics import BAXTER, RosArm
+from afford.live.ros_topics import RosArm, protocol_of
 from afford.runtime.events import CLOSED
 
 MAX_JOINTS = 64  # Baxter publishes 17 (head, torso, both arms and grippers); a Panda 9
@@ -78,16 +78,6 @@ def link_settings(host: str, port: int, arm: RosArm, *, send: bool, speed_ratio:
     return json.dumps({"host": host, "port": port, "arm": arm.to_json(), "send": send, "speed_ratio": speed_ratio,
                        "command_timeout": command_timeout, "connect_timeout": connect_timeout,
                        "state_wait": state_wait, "period": period})
-
-
-def protocol_of(arm: RosArm, *, speed_ratio: float, command_timeout: float, period: float) -> ArmProtocol:
-    if arm.protocol == BAXTER:
-        from afford.live.baxter_protocol import BaxterProtocol
-
-        return BaxterProtocol(arm.arm, arm.joints, speed_ratio=speed_ratio, command_timeout=command_timeout)
-    from afford.live.controller_protocol import ControllerProtocol
-
-    return ControllerProtocol(arm.joints, arm.topics, period=period)
 
 
 class _KeepLast(logging.Handler):
@@ -261,7 +251,7 @@ def main(argv: list[str]) -> int:
     _below_the_loop()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the loop's: it ends the session and closes
     try:
-        protocol = protocol_of(arm, speed_ratio=settings["speed_ratio"], command_timeout=settings["command_timeout"],
+        protocol: ArmProtocol = protocol_of(arm, speed_ratio=settings["speed_ratio"], command_timeout=settings["command_timeout"],
                                period=settings["period"])
         link = RosbridgeLink(block, settings["host"], settings["port"], protocol, send=settings["send"],
                              connect_timeout=settings["connect_timeout"], state_wait=settings["state_wait"])

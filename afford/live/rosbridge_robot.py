@@ -22,7 +22,7 @@ from afford.errors import InputError
 from afford.live.endpoint import parse_endpoint
 from afford.live.link_block import COMMAND, FAILED, READY, close_frame, command_frame, new_block
 from afford.live.live_types import RobotState
-from afford.live.ros_topics import BAXTER, RosArm
+from afford.live.ros_topics import RosArm
 from afford.live.rosbridge_link import link_settings
 
 STATE_WAIT = 5.0  # [s] for the first joint state
@@ -44,14 +44,14 @@ class RosbridgeRobot:
                  command_timeout: float = 0.2, connect_timeout: float = 5.0, state_wait: float = STATE_WAIT,
                  period: float = 0.01):
         self.description = f"rosbridge://{host}:{port}"
-        self.ros_arm = arm if isinstance(arm, RosArm) else RosArm.baxter(arm)
+        self.ros_arm = arm if isinstance(arm, RosArm) else RosArm.of_default_robot(arm)
         self.arm = self.ros_arm.arm
         n = len(self.ros_arm.joints)
         self._frame, self._close_frame = command_frame(n), close_frame(n)
         self.sending = send
-        # how fast the arm follows (the loop's joint watch): Baxter at its speed ratio; a
+        # how fast the arm follows (the loop's joint watch): on its own messages at its speed ratio; a
         # controller tracks its commands, which the supervisor keeps within the speed limits
-        self.speed_ratio = float(speed_ratio) if self.ros_arm.protocol == BAXTER else 1.0
+        self.speed_ratio = float(speed_ratio) if self.ros_arm.has_speed_ratio else 1.0
         self.dropped = 0  # command frames the link process had no room for
         self._closed = False
         self._seq = -1.0
