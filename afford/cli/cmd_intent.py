@@ -121,15 +121,21 @@ def _fractions(value: str) -> tuple[float, ...]:
     return out
 
 
-def _run_eval(models, dataset, fractions=None):
-    """Per-trial scores of each model on DATASET (the onsets found once for all)."""
+def _run_eval(models, dataset, fractions=None, online=None):
+    """Per-trial scores of each model on DATASET (the onsets found once for all); `online`
+    (learn, every): the trials in session order, and the first model predicts while a model of
+    kind `learn` learns from each trial after it (afford.intent.online); the others as they are."""
     from afford.intent.dataset import read_dataset
     from afford.intent.evaluate import FRACTIONS, score_trials
     from afford.intent.models import load_model
+    from afford.intent.online import Prequential, session_order
     from afford.intent.onset import trial_onset
 
     trials = read_dataset(dataset)
     loaded = [load_model(m) for m in models]  # every model file checked before any work
+    if online is not None:
+        trials = session_order(trials)
+        loaded = [Prequential(loaded[0], *online), *loaded[1:]]
     progress = _progress()
     onsets = [trial_onset(tr.t, tr.x) for tr in trials]
     try:
@@ -137,7 +143,7 @@ def _run_eval(models, dataset, fractions=None):
     except InputError as e:
         raise InputError(f"{shown(dataset)}: {e}") from None
     _done(progress)
-    return scores
+    return scores, loaded
 
 
 def _summary(score, model_name):
@@ -160,7 +166,14 @@ def _summary(score, model_name):
               help="Also draw accuracy against time since onset (PNG).")
 @click.option("--confusion", type=click.Path(dir_okay=False, path_type=Path),
               help="Also draw the confusion matrix (PNG).")
-def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -> None:
+@click.option("--online", is_flag=True,
+              help="Prequential: the trials in session order, each predicted before it is learned from "
+                   "(MODEL predicts until a model of kind --learn is first trained on the trials before).")
+@click.option("--learn", type=click.Choice(["learned", "paper", "mincost", "default"]), default="learned",
+              show_default=True, help="With --online: the kind of model learnt from the session's trials.")
+@click.option("--every", type=click.IntRange(1, 100_000), default=10, show_default=True,
+              help="With --online: retrain after this many trials. (--against's model is scored as it is.)")
+def eval_command(model, dataset, fractions, against, as_json, plot, confusion, online, learn, every) -> None:
     """Evaluate MODEL on DATASET: a model file, `default` (the shipped model) or `mincost`
     (training-free).
 
@@ -169,6 +182,7 @@ def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -
     matrix and 95 % Wilson intervals; how many trials are too short for each horizon and
     how each onset was found (cut trials: estimated from the speed profile, or unknown).
     With --against, the paired comparison of the two models trial by trial (docs/intent.md).
+    With --online, each trial is scored before it is learned from (session order).
     """
     for option, path in (("--plot", plot), ("--confusion", confusion)):
         if path is not None:
@@ -177,8 +191,10 @@ def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -
     from afford.intent.paired import compare
 
     fr = _fractions(fractions)
-    scores = _run_eval([model] + ([against] if against else []), dataset, fr)
+    scores, used = _run_eval([model] + ([against] if against else []), dataset, fr, (learn, every) if online else None)
     r = _summary(scores[0], model)
+    if online:
+        r["online"] = {"learn": learn, "every": every, "retrained": used[0].retrained, "not_trainable": used[0].refused}
     if against:
         r["against"] = _summary(scores[1], against)
         r["paired"] = compare(scores[0], scores[1])
@@ -192,6 +208,11 @@ def eval_command(model, dataset, fractions, against, as_json, plot, confusion) -
         click.echo(json.dumps(r, indent=1))
         return
     _print_result(r, dataset)
+    if online:
+        o = r["online"]
+        click.echo(f"  online: {learn} retrained {o['retrained']} time(s) every {every} trials"
+                   + (f", {o['not_trainable']} time(s) not trainable yet (too few trials or groups)"
+                      if o["not_trainable"] else ""))
     if against:
         click.echo("")
         _print_result(r["against"], dataset)
@@ -264,7 +285,7 @@ def plot_command(dataset, models, out, title) -> None:
 
     refuse_input_as_output(out, [("dataset folder", dataset)]
                            + [("model file", m) for m in models if m != "default"])
-    results = [_summary(sc, m) for sc, m in zip(_run_eval(models, dataset), models)]
+    results = [_summary(sc, m) for sc, m in zip(_run_eval(models, dataset)[0], models)]
     plots.accuracy_curve(results, out, title=title)
     click.echo(shown(out))
 
