@@ -421,20 +421,3 @@ def test_the_intention_sees_each_offered_node_at_its_slots_goal_and_the_others_a
     sup.step(0.03, grasp, 1)
     seen = src.seen[-1]
     np.testing.assert_allclose(seen["pot"], origin["pot"] + [0, 0, 0.12] + sup.held_offset, atol=1e-9)
-
-
-def test_a_measured_pose_of_the_held_object_moves_the_held_offset_and_the_fixture_with_it(kitchen):
-    """The lid slipped in the fingers: the pot's cover funnel now lines up the lid where it is."""
-    sup = Supervisor(kitchen, ik=PointIK())
-    grasp = np.array(sup.objects["lid"]) + [0, 0, 0.04]
-    sup.step(0.0, grasp, 0, intent="lid")
-    sup.fire(afford.runtime.Event("grasp"), 0.01)
-    before = np.array(sup.candidates()["pot"].goal)
-    slipped = sup.ee - np.array([0.01, 0.0, 0.06])  # the lid 1 cm aside and 2 cm lower than at the grasp
-    sup.update_poses({"lid": slipped})
-    np.testing.assert_allclose(sup.held_offset, [0.01, 0.0, 0.06])
-    pot_cover = np.array(sup.objects["pot"]) + [0, 0, 0.12]
-    np.testing.assert_allclose(sup.candidates()["pot"].goal, pot_cover + [0.01, 0.0, 0.06], atol=1e-9)
-    assert not np.allclose(sup.candidates()["pot"].goal, before)
-    sup.update_poses({"pot": np.array(sup.objects["pot"])})  # another object's pose: the offset stays
-    np.testing.assert_allclose(sup.held_offset, [0.01, 0.0, 0.06])

@@ -226,13 +226,8 @@ class Supervisor:
 
         All or nothing: every pose is checked and every fixture on it re-placed before any
         is applied. Raises InputError (nothing changed) on an unknown node or a bad pose.
-        A pose of the object held is where it really is in the hand: the held offset (and so the
-        INTERACTION fixture, which lines the object up, not the gripper) follows it.
         """
         self._fixtures_placed.update(poses)
-        held = self.spec.by_name[self.state].object
-        if held is not None and held in poses and held in self._positions:
-            self.held_offset = self.ee - self._positions[held]
         self._current = self._effective(self.state)
         self._axis = approach_axis(self._current)
         self._offer.changed()
