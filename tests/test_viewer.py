@@ -172,7 +172,7 @@ def test_each_robot_is_drawn_from_its_urdf_and_follows_the_arm(name):
             links = [link for link in ET.parse(urdf_file(model)).getroot().iter("link")
                      if any(v.find("geometry") is not None for v in link.iter("visual"))]
             drawn = RobotVisual(server, model, root=f"/robot_{arm}")
-            # yourdfpy 0.0.60 keeps one of two unnamed visuals of a link (SO-100's motor covers)
+            # yourdfpy joins the visuals of one link into one mesh (SO-100's part and its motor cover)
             assert len(drawn.urdf.scene.graph.nodes_geometry) >= len(links)
             lo, hi = model.sample_range()
             q = lo + (hi - lo) * np.linspace(0.3, 0.7, model.n)
