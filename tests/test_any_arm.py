@@ -273,3 +273,28 @@ def test_a_five_joint_arm_holds_the_position_when_the_axis_is_out_of_reach(name)
         p, R = ik.fk(q)
         assert np.linalg.norm(p - target) < 1e-5  # the orientation is worked in the position's null space
         assert (R @ ik.model.approach)[2] > -0.99  # the axis task was indeed out of reach
+
+
+def test_a_specs_robot_model_is_checked_like_the_scenes_urdf():
+    """supervisor.json's robot_model is read as the scene's robot.urdf was: a path inside the
+    scene's folder, no arm beside it, a known robot's arm one of its arms."""
+    from afford.errors import DataError
+    from afford.spec.supervisor_spec import SupervisorSpec
+
+    base = {"format": 1, "initial": "FREE_MOTION", "objects": [],
+            "states": [{"name": "FREE_MOTION", "kind": "free_motion"}], "transitions": []}
+    ok = SupervisorSpec.from_dict({**base, "robot": "robot", "arm": "",
+                                   "robot_model": {"urdf": "arms/a.urdf", "tool": "tool0", "joints": None,
+                                                   "tool_offset": [0, 0, 0.1]}})
+    assert ok.robot_model is not None and ok.robot_model.tool_offset == (0.0, 0.0, 0.1)
+    assert SupervisorSpec.from_dict(ok.to_dict()).robot_model == ok.robot_model
+    for urdf in ("../a.urdf", "/etc/a.urdf", "c:a.urdf", 'a".urdf', "a\\..\\b.urdf"):
+        with pytest.raises(DataError, match="inside the scene's folder"):
+            SupervisorSpec.from_dict({**base, "robot": "robot", "arm": "", "robot_model": {"urdf": urdf, "tool": "t"}})
+    with pytest.raises(DataError, match="give no arm"):
+        SupervisorSpec.from_dict({**base, "robot": "robot", "arm": "left", "robot_model": {"urdf": "a.urdf", "tool": "t"}})
+    with pytest.raises(DataError, match="give no arm"):
+        SupervisorSpec.from_dict({**base, "robot": "panda", "arm": "left"})
+    with pytest.raises(DataError, match="not a robot afford knows"):
+        SupervisorSpec.from_dict({**base, "robot": "robot", "arm": ""})
+    assert SupervisorSpec.from_dict({**base, "robot": "baxter"}).arm == "left"

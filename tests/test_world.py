@@ -332,7 +332,7 @@ def test_observed_states_file_is_checked(tmp_path: Path) -> None:
 
 @st.composite
 def stateful_runs(draw):
-    scene = draw(scenes(max_objects=3, robots=robot_models(("baxter",))))  # the run time drives Baxter only
+    scene = draw(scenes(max_objects=3, robots=robot_models(("baxter",))))  # one arm: its IK, built per example, is not what the property tests
     spec = afford.compile_supervisor(afford.build_graph(scene), scene)
     stateful = {o.name: [s.name for s in o.states] for o in scene.objects if o.states}
     steps = []

@@ -7,7 +7,7 @@ from pathlib import Path
 from afford.errors import InputError
 from afford.ik.robot import ArmModel, load_arm, load_urdf_arm
 from afford.robots import DEFAULT_ROBOT, arms_of
-from afford.spec.robot_spec import check_robot_arm
+from afford.spec.robot_spec import checked_arm
 from afford.spec.supervisor_spec import SupervisorSpec
 
 
@@ -22,10 +22,7 @@ def arm_model_of(spec: SupervisorSpec, arm: str | None = None) -> ArmModel:
         IKError: a URDF whose joints the chain does not handle.
     """
     if arm is not None:
-        try:
-            arm = check_robot_arm(spec.robot, arm, spec.robot_model)
-        except ValueError as e:
-            raise InputError(str(e)) from None
+        arm = checked_arm(spec.robot, arm, spec.robot_model)
     m = spec.robot_model
     if m is not None:
         path = (Path(spec.source).parent if spec.source else Path()) / m.urdf

@@ -41,7 +41,7 @@ from afford.runtime.snapshot import Snapshot
 from afford.runtime.target_offer import TargetOffer
 from afford.runtime.world_state import ObjectStates
 from afford.spec.machine import build_machine
-from afford.spec.robot_spec import check_robot_arm
+from afford.spec.robot_spec import checked_arm
 from afford.spec.supervisor_spec import SupervisorSpec, parse_spec
 
 if TYPE_CHECKING:  # afford.ik imports pinocchio: only when the default ArmIK is built
@@ -91,7 +91,7 @@ class Supervisor:
         raw = load_spec(spec)
         where = str(spec) if isinstance(spec, (str, PathLike)) else None
         self.spec: SupervisorSpec = parse_spec(raw, where)  # checked before the machine is built from the same data
-        self.arm: str = self.spec.arm if arm is None else _checked_arm(self.spec, arm)
+        self.arm: str = self.spec.arm if arm is None else checked_arm(self.spec.robot, arm, self.spec.robot_model)
         if ik is None:
             from afford.ik import ArmIK
             from afford.ik.spec_arm import arm_model_of
@@ -412,10 +412,3 @@ class Supervisor:
 def _read_only(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
-
-
-def _checked_arm(spec: SupervisorSpec, arm: str) -> str:
-    try:
-        return check_robot_arm(spec.robot, arm, spec.robot_model)
-    except ValueError as e:
-        raise InputError(str(e)) from None

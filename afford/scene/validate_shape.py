@@ -7,6 +7,7 @@ from typing import cast
 from afford.scene.fields import Reader, describe
 from afford.scene.model import Shape, Vec3
 from afford.scene.spanned_tree import Node
+from afford.untrusted.folder_path import inside_folder
 
 SHAPE_FIELDS = ("kind", "size", "radius", "height", "file", "scale", "offset")
 SHAPE_NEEDS = {"box": ("size",), "cylinder": ("radius", "height"), "sphere": ("radius",),
@@ -69,8 +70,7 @@ def read_shape_file(r: Reader, node: Node, where: str, field: str = "shape.file"
         r.error(node.span, f"{where}: {field} must be a file name of 1 to "
                            f"{MAX_SHAPE_FILE} characters; found {describe(node)}")
         return None
-    parts = v.replace("\\", "/").split("/")
-    if v.startswith("/") or ":" in v or ".." in parts or any(ord(c) < 32 or c in '"\\' for c in v):
+    if not inside_folder(v):
         r.error(node.span, f"{where}: {field} {v!r} must be a path inside the scene's "
                            f"folder, e.g. {example}")
         return None

@@ -12,8 +12,10 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from afford.errors import InputError
 from afford.robots import DEFAULT_ROBOT, MAX_ARM_JOINTS, arms_of, known_robots
 from afford.untrusted.describe import describe
+from afford.untrusted.folder_path import inside_folder
 
 MAX_PATH = 1024  # characters of a URDF path
 MAX_NAME = 128  # characters of a joint or frame name
@@ -45,8 +47,7 @@ def read_robot_model(v: Any) -> RobotModelSpec | None:
     if not isinstance(v, Mapping) or set(v) - set(MODEL_FIELDS):
         raise ValueError(f"robot_model must be an object with the fields {', '.join(MODEL_FIELDS)}; found {describe(v)}")
     urdf = _name(v.get("urdf"), "robot_model.urdf", MAX_PATH)
-    parts = urdf.replace("\\", "/").split("/")
-    if urdf.startswith("/") or ":" in urdf or ".." in parts:
+    if not inside_folder(urdf):
         raise ValueError(f"robot_model.urdf {urdf!r} must be a path inside the scene's folder")
     joints = v.get("joints")
     if joints is not None:
@@ -87,6 +88,14 @@ def check_robot_arm(robot: str, arm: Any, model: RobotModelSpec | None) -> str:
     if arm not in arms:
         raise ValueError(f"robot {name}'s arm must be {' or '.join(repr(a) for a in arms)}; found {describe(arm)}")
     return str(arm)
+
+
+def checked_arm(robot: str, arm: Any, model: RobotModelSpec | None) -> str:
+    """`check_robot_arm` for a caller's argument (not a file's field): InputError when wrong."""
+    try:
+        return check_robot_arm(robot, arm, model)
+    except ValueError as e:
+        raise InputError(str(e)) from None
 
 
 def _name(v: Any, what: str, limit: int) -> str:
