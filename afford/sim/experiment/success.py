@@ -10,8 +10,6 @@ tick (the closed loop uses it); both give the same instant.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from afford.sim.experiment.params import TaskParams
@@ -73,10 +71,8 @@ class DwellMonitor:
     def update(self, t: float, ee) -> bool:
         if self.done_at is not None:
             return False
-        d = np.asarray(ee, float) - self.point
-        h = float(d @ self.axis)
-        lat = math.sqrt(max(float(d @ d) - h * h, 0.0))
-        if lat > self.task.lateral_tol or abs(h) > self.task.height_tol or t > self.task.time_limit + 1e-9:
+        # the offline rule's own test (`within`): the same rounding, so the same instant at the edge
+        if not within(ee, self.point, self.axis, self.task)[0] or t > self.task.time_limit + 1e-9:
             self.start = None
             return False
         if self.start is None:
