@@ -105,7 +105,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
     from afford.live.realtime import make_realtime
     from afford.runtime.load import load_spec
     from afford.runtime.supervisor import Supervisor
-    from afford.runtime.tracking import BaseMapping
+    from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping
     from afford.spec.supervisor_spec import parse_spec
     from afford.untrusted import refuse_input_as_output
 
@@ -127,7 +127,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
     model = arm_model_of(spec, arm)
     arm = model.arm or spec.arm
     try:
-        mapping = BaseMapping(offset) if offset is not None else BaseMapping()
+        mapping = BaseMapping(offset) if offset is not None else DEFAULT_MAPPING
     except ValueError as e:
         raise InputError(f"--offset: {e}") from None
     intention = intent_source(intent)
@@ -190,8 +190,7 @@ def run_command(ctx: click.Context, scene: Path, source: str, key: Path | None, 
             close()
     click.echo(terminal_safe(result.summary()))  # the live loop names its scene and log
     if reaches is not None and reaches_dir is not None:
-        reaches.write(reaches_dir)
-        click.echo(f"reaches: {len(reaches.trials)} confirmed -> {shown_name(reaches_dir)}")
+        click.echo(f"reaches: {reaches.write(reaches_dir)} -> {shown_name(reaches_dir)}")
     if result.robot_lost:
         ctx.exit(EXIT_ROBOT_LOST)
 

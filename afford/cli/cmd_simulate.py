@@ -81,7 +81,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
     """
     from afford.errors import InputError
     from afford.runtime.load import load_spec
-    from afford.runtime.tracking import BaseMapping
+    from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping
     from afford.sim.operator_csv import read_operator, read_skeleton
     from afford.sim.replay import simulate
     from afford.spec.supervisor_spec import parse_spec
@@ -100,7 +100,7 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
         rec = read_operator(operator)
     else:
         try:
-            mapping = BaseMapping(offset) if offset is not None else BaseMapping()
+            mapping = BaseMapping(offset) if offset is not None else DEFAULT_MAPPING
         except ValueError as e:
             raise InputError(f"--offset: {e}") from None
         assert skeleton is not None  # exactly one of the two, checked above
@@ -132,6 +132,4 @@ def simulate_command(scene: Path, operator: Path | None, skeleton: Path | None, 
     if not quiet:
         click.echo(result.summary())
     if reaches is not None and reaches_dir is not None:
-        reaches.write(reaches_dir)
-        targets = ", ".join(t.target for t in reaches.trials) or "none"
-        click.echo(f"reaches: {len(reaches.trials)} confirmed ({targets}) -> {shown(reaches_dir)}")
+        click.echo(f"reaches: {reaches.write(reaches_dir)} -> {shown(reaches_dir)}")

@@ -74,9 +74,8 @@ def view_command(scene: Path, log: Path | None, port: int | None, export: Path |
     try:
         if track is None:
             from afford.ik.kinematics import Kinematics
-            from afford.ik.spec_arm import arm_model_of
 
-            model = arm_model_of(world.spec)
+            model = viewer.arm_model
             q = model.home
             p = {n: v[:3, 3] for n, v in world.nominal.items()}
             tool = Kinematics(model).fk(q)[0]

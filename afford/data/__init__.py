@@ -74,13 +74,14 @@ def kitchen_scene(robot: str | None = None) -> Path:
     Raises:
         InputError: no kitchen ships for that robot (the message lists the robots that have one).
     """
-    name = KITCHEN if robot is None else kitchens().get(robot)
+    shipped = kitchens() if robot is not None else {}
+    name = KITCHEN if robot is None else shipped.get(robot)
     if name is None:
         from afford.errors import InputError
         from afford.untrusted.shown_name import shown
 
         raise InputError(f"no kitchen ships for robot {shown(str(robot))}; the robots with one: "
-                         f"{', '.join(sorted(kitchens()))} (or give --scene)")
+                         f"{', '.join(sorted(shipped))} (or give --scene)")
     local = Path("scenes") / name
     return local if local.is_file() else bundled_scene(name)
 

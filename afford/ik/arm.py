@@ -256,7 +256,7 @@ class ArmIK:
             qp.w[:] = self._w_axis
         # damping that grows with the error asked for (Levenberg-Marquardt): a target beyond the
         # reach would otherwise make a stretched, near-singular arm swing between two postures
-        excess = min(float(np.linalg.norm(p_target - p)), MAX_TASK_ERROR) - DAMPING_FREE_ERROR
+        excess = min(math.dist(p_target, p), MAX_TASK_ERROR) - DAMPING_FREE_ERROR
         if excess > 0.0:
             qp.w[3] += self.weights.position * self.weights.error_damping * excess * excess
         if qp.m:

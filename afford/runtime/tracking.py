@@ -105,11 +105,11 @@ class BaseMapping:
         return x
 
 
-
 DEFAULT_MAPPING = BaseMapping()  # the paper's torso -> base offset: one instance, shared
 
+
 def hand_in_base(ls: Vec, rs: Vec, ne: Vec, to: Vec, hand: Vec,
-                 mapping: BaseMapping = BaseMapping()) -> np.ndarray | None:
+                 mapping: BaseMapping = DEFAULT_MAPPING) -> np.ndarray | None:
     """One skeleton sample (camera frame) -> the hand in the robot base frame, or None (gap).
 
     The per-tick path: the same equations as `torso_frame` and `TorsoFrame.to_torso`, in

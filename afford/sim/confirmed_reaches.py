@@ -89,6 +89,8 @@ class ConfirmedReaches:
                 then(r, t, gripper)
         return tick
 
-    def write(self, folder: str | Path) -> list[Path]:
-        """The kept reaches as a dataset folder (replaced whole, as `afford intent import` does)."""
-        return write_dataset(folder, self.trials)
+    def write(self, folder: str | Path) -> str:
+        """The kept reaches as a dataset folder (replaced whole, as `afford intent import` does);
+        returns what was written, in words: `N confirmed (their targets)`."""
+        write_dataset(folder, self.trials)
+        return f"{len(self.trials)} confirmed ({', '.join(t.target for t in self.trials) or 'none'})"

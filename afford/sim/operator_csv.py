@@ -18,7 +18,7 @@ import numpy as np
 
 from afford.errors import DataError
 from afford.runtime.sample_check import MAX_TIME, checked_sample
-from afford.runtime.tracking import BaseMapping, hand_in_base
+from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping, hand_in_base
 from afford.untrusted.bounded_json import read_bounded
 
 OPERATOR_COLUMNS = ("t", "x", "y", "z", "gripper")
@@ -151,7 +151,7 @@ def _collect(path, data, required, convert, optional=()) -> Recording:
                      np.array(lines), tuple(bad), str(path))
 
 
-def read_recording(path: str | Path, arm: str = "left", mapping: BaseMapping = BaseMapping()) -> Recording:
+def read_recording(path: str | Path, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING) -> Recording:
     """An operator file or a skeleton file, told apart by the header (a skeleton has `ls_x`)."""
     data = _text(path)
     if "ls_x" in _header(data):
@@ -171,7 +171,7 @@ def _operator(path: str | Path, data: io.TextIOWrapper) -> Recording:
     return _collect(path, data, OPERATOR_COLUMNS, convert)
 
 
-def read_skeleton(path: str | Path, arm: str = "left", mapping: BaseMapping = BaseMapping()) -> Recording:
+def read_skeleton(path: str | Path, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING) -> Recording:
     """A skeleton file (camera frame [m]) -> the chosen hand in the robot base frame.
 
     Columns: t; ls_, rs_, neck_, torso_, lhand_, rhand_ each with x, y, z; and optionally

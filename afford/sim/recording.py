@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afford.runtime.tracking import BaseMapping
+from afford.runtime.tracking import DEFAULT_MAPPING, BaseMapping
 
 
 def torso_motion(t: np.ndarray):
@@ -30,7 +30,7 @@ def torso_motion(t: np.ndarray):
     return rots, origins
 
 
-def skeleton_rows(t, x_base, gripper, arm: str = "left", mapping: BaseMapping = BaseMapping()):
+def skeleton_rows(t, x_base, gripper, arm: str = "left", mapping: BaseMapping = DEFAULT_MAPPING):
     """Camera-frame skeleton rows whose `arm` hand is x_base (robot base frame)."""
     rots, origins = torso_motion(t)
     joints_t = {"ls": (0.0, 0.18, 0.30), "rs": (0.0, -0.18, 0.30), "neck": (0.0, 0.0, 0.32),

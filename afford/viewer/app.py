@@ -55,9 +55,10 @@ class Viewer:
             raise InputError(f"port {port} on {host} is taken (another program listens there); "
                              "stop it or choose another port")
         self.gate = DriveGate(self.server, host, token)  # before anything is drawn
-        model = arm_model_of(world.spec, arm or None)
-        self.server.initial_camera.position, self.server.initial_camera.look_at = start_camera(world, reach_bound(model))
-        self.view = SceneView(self.server, world, shapes, base_dir, arm, model if robot else None)
+        self.arm_model = arm_model_of(world.spec, arm or None)  # the arm the view shows (drawn or not)
+        camera = start_camera(world, reach_bound(self.arm_model))
+        self.server.initial_camera.position, self.server.initial_camera.look_at = camera
+        self.view = SceneView(self.server, world, shapes, base_dir, arm, self.arm_model if robot else None)
         self.state_label = self.server.scene.add_label(
             "/hud/state", "", position=(0.2, 0.0, 0.75), font_screen_scale=1.3)
         self.panel = Panel(self.server, world, title)
